@@ -130,9 +130,10 @@ def _clear_sympy_cache() -> None:
 
 def generate_ours(urdf: Path, name: str, base: str, tip: str) -> str:
     """Module source for ``urdf`` from base to tip: kinematics and gravity."""
-    from hatch_kinmodels.emit import emit_module
     from hatch_kinmodels.load_urdf import load_urdf
     from hatch_kinmodels.request import ModelRequest
+
+    from hatch_kinmodels.emit import emit_module
 
     model = load_urdf(urdf, source=urdf.name)
     return emit_module(ModelRequest(name=name, model=model, base=base, tip=tip))

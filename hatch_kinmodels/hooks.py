@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hatchling.plugin import hookimpl
 
-from .plugin import KinModelsBuildHook
+from .build.plugin import KinModelsBuildHook
 
 
 @hookimpl

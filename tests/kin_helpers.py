@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
-from hatch_kinmodels.transforms import (
+from hatch_kinmodels.model.transforms import (
     as_matrix4,
     make_transform,
     matrix_to_quat,
@@ -486,3 +486,11 @@ def fd_jacobian(fk, q: np.ndarray, h: float = 1e-6) -> np.ndarray:
         W = dR @ T0[:3, :3].T
         J[3:, i] = (W[2, 1], W[0, 2], W[1, 0])
     return J
+
+
+def dh_robot(table: dict, *, name: str = "dh", source: str = "<dh>") -> RobotModel:
+    """The RobotModel of a DH table given as a dict, read as specs and the seed read it."""
+    from hatch_kinmodels.describe.dh import dh_model, read_dh_table
+    from hatch_kinmodels.options import Where
+
+    return dh_model(read_dh_table(table, Where(source)), name=name, source=source)

@@ -254,8 +254,8 @@ def mujoco_mj(xml: Path, q: list[float]):
 def dh_rp(project: Path, q: list[float]):
     from hook_project import HOOK_CONFIG
 
+    from hatch_kinmodels.build.verify import dh_reference
     from hatch_kinmodels.spec import load_hook_config
-    from hatch_kinmodels.verify import dh_reference
 
     (rp,) = [r for r in load_hook_config(HOOK_CONFIG, project).robots if r.name == "rp"]
     return dh_reference(rp, np.array(q))

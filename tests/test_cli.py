@@ -743,7 +743,9 @@ def test_check_project_errors(
 def test_internal_error_is_one_line_exit_2(
     monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from hatch_kinmodels import cli
+    import importlib
+
+    cli = importlib.import_module("hatch_kinmodels.cli.commands")
 
     def boom(args: object) -> int:
         raise RuntimeError("kaboom")

@@ -14,10 +14,10 @@ import pytest
 from kin_helpers import import_source, panda_model
 
 from hatch_kinmodels import __version__
+from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
-from hatch_kinmodels.request import ModelRequest
-from hatch_kinmodels.transforms import as_matrix4, make_transform
+from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 
 SHA = "ab" * 32
 

@@ -14,6 +14,7 @@ import pytest
 from kin_helpers import (
     MujocoRef,
     PinocchioRef,
+    dh_robot,
     fd_jacobian,
     import_source,
     panda_model,
@@ -21,12 +22,11 @@ from kin_helpers import (
 )
 from random_robots import random_mjcf, random_urdf, write_files
 
+from hatch_kinmodels.derive import ModelRequest
+from hatch_kinmodels.describe.mjcf import load_mjcf
+from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.emit import emit_module
-from hatch_kinmodels.load_dh import DHTable, load_dh
-from hatch_kinmodels.load_mjcf import load_mjcf
-from hatch_kinmodels.load_urdf import load_urdf
-from hatch_kinmodels.request import ModelRequest
-from hatch_kinmodels.transforms import as_matrix4, make_transform, rpy_to_matrix
+from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
 
 TOL = 1e-12
 
@@ -147,7 +147,7 @@ def test_dh_robot_closed_form_and_finite_differences(tmp_path):
     alpha = (math.pi / 2, 0.0, 0.0, math.pi / 2, -math.pi / 2, 0.0)
     d = (0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823)
     theta = (0.0, 0.1, 0.0, -0.2, 0.0, 0.0)
-    model = load_dh(DHTable(a=a, alpha=alpha, d=d, theta=theta), name="ur5")
+    model = dh_robot(dict(a=a, alpha=alpha, d=d, theta=theta), name="ur5")
     mod = generate(tmp_path, model, "base", "tool", name="ur5", gravity=False)
     for q in configurations(mod, 3):
         np.testing.assert_allclose(mod.fk(q), _dh_reference(a, alpha, d, theta, q), atol=TOL)
@@ -159,7 +159,7 @@ def test_dh_robot_closed_form_and_finite_differences(tmp_path):
 def test_dh_robot_with_masses_and_prismatic_against_pinocchio(tmp_path, convention):
     rng = np.random.default_rng(len(convention))
     n = 5
-    table = DHTable(
+    table = dict(
         a=tuple(rng.uniform(-0.4, 0.4, n)),
         alpha=tuple(rng.choice([0.0, math.pi / 2, -math.pi / 2, 0.3], n)),
         d=tuple(rng.uniform(-0.3, 0.3, n)),
@@ -169,7 +169,7 @@ def test_dh_robot_with_masses_and_prismatic_against_pinocchio(tmp_path, conventi
         masses=tuple(rng.uniform(0.5, 3.0, n)),
         coms=tuple(tuple(rng.uniform(-0.1, 0.1, 3)) for _ in range(n)),
     )
-    model = load_dh(table, name="dh")
+    model = dh_robot(table, name="dh")
     mod = generate(tmp_path, model, "base", "tool", name="dh")
     check_against(mod, [PinocchioRef(model, "base", "tool", mod.JOINT_NAMES)], seed=4)
 
@@ -225,7 +225,7 @@ def test_load_only_model(tmp_path):
 
 
 def _tool_forms(T_tool):
-    from hatch_kinmodels.transforms import matrix_to_quat, matrix_to_rpy
+    from hatch_kinmodels.model.transforms import matrix_to_quat, matrix_to_rpy
 
     p = T_tool[:3, 3]
     return [

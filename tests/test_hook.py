@@ -14,14 +14,18 @@ import numpy as np
 import pytest
 from hook_project import HOOK_CONFIG, MODEL_FILES, write_project
 
-from hatch_kinmodels import generate as generate_mod
-from hatch_kinmodels.atomic import write_text_atomic
-from hatch_kinmodels.cache import Cache, cache_key
+from hatch_kinmodels.build import pipeline as generate_mod
+from hatch_kinmodels.build.atomic import write_text_atomic
+from hatch_kinmodels.build.cache import Cache, cache_key
+from hatch_kinmodels.build.output import output_files, write_output
+from hatch_kinmodels.build.pipeline import generate_all
+from hatch_kinmodels.build.plugin import KinModelsBuildHook
+from hatch_kinmodels.build.verify import load_module_text, verify_all
+from hatch_kinmodels.describe.mjcf import MJCF
 from hatch_kinmodels.errors import DescriptionError
-from hatch_kinmodels.generate import generate_all, output_files
-from hatch_kinmodels.plugin import MUJOCO_REQUIREMENT, KinModelsBuildHook
 from hatch_kinmodels.spec import load_hook_config
-from hatch_kinmodels.verify import load_module_text, verify_all
+
+MUJOCO_REQUIREMENT = MJCF.requirements[0]
 
 
 class Aborted(Exception):
@@ -325,7 +329,7 @@ class TestErrors:
         before = sorted(p.relative_to(cache_folder) for p in cache_folder.rglob("*.json"))
         config = load_hook_config(HOOK_CONFIG, project)
         with pytest.raises(DescriptionError):
-            generate_mod.write_output(out, output_files(generate_all(config.robots)))
+            write_output(out, output_files(generate_all(config.robots)))
         after = sorted(p.relative_to(cache_folder) for p in cache_folder.rglob("*.json"))
         assert before == after  # the other robots were cached before: no partial entry
         assert [p.name for p in out.iterdir()] == ["keep.py"]
@@ -447,8 +451,8 @@ class TestVerify:
 
     def test_dh_reference_matches_numeric_model(self, project):
         """The closed-form DH reference agrees with RobotModel's numeric FK (two codes)."""
-        from hatch_kinmodels.generate import load_model
-        from hatch_kinmodels.verify import dh_reference
+        from hatch_kinmodels.build.pipeline import load_model
+        from hatch_kinmodels.build.verify import dh_reference
 
         (rp,) = [r for r in load_hook_config(HOOK_CONFIG, project).robots if r.name == "rp"]
         model = load_model(rp)
@@ -544,11 +548,13 @@ class TestModuleContents:
             {**rp, "name": "grav", "models": ["gravity"]},
         ]
         config = load_hook_config({**HOOK_CONFIG, "robots": robots}, project)
-        results = {r.name: r for r in generate_all([r for r in config.robots if r.kind == "dh"])}
+        results = {
+            r.name: r for r in generate_all([r for r in config.robots if r.source.format == "dh"])
+        }
         kin = load_module_text("kin", results["kin"].text)
         grav = load_module_text("grav", results["grav"].text)
         assert hasattr(kin, "fk") and not hasattr(kin, "gravity")
         assert hasattr(grav, "gravity") and not hasattr(grav, "fk")
         for robot in config.robots:
-            if robot.kind == "dh":
+            if robot.source.format == "dh":
                 verify_all(robot, results[robot.name].text)

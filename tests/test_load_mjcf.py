@@ -18,9 +18,9 @@ from random_robots import (
     write_files,
 )
 
+from hatch_kinmodels.describe.mjcf import load_mjcf
 from hatch_kinmodels.errors import DescriptionError, KinModelsError
-from hatch_kinmodels.load_mjcf import load_mjcf
-from hatch_kinmodels.transforms import quat_to_matrix
+from hatch_kinmodels.model.transforms import quat_to_matrix
 
 
 def mjcf(body: str, head: str = "") -> str:

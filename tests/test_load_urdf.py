@@ -8,6 +8,7 @@ from pathlib import Path
 import mujoco
 import numpy as np
 import pytest
+from kin_helpers import dh_robot
 from random_robots import (
     mujoco_coms,
     mujoco_link_poses,
@@ -16,10 +17,9 @@ from random_robots import (
     random_urdf,
 )
 
+from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
-from hatch_kinmodels.load_dh import DHTable, load_dh
-from hatch_kinmodels.load_urdf import load_urdf
-from hatch_kinmodels.transforms import quat_to_matrix, rpy_to_matrix
+from hatch_kinmodels.model.transforms import quat_to_matrix, rpy_to_matrix
 
 LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
 
@@ -310,7 +310,7 @@ def test_missing_file(tmp_path):
 # -- the description files in robot_specs/ ---------------------------------------------------
 SPECS = Path(__file__).resolve().parent.parent / "robot_specs"
 HALF = math.pi / 2
-UR5_DH = DHTable(
+UR5_DH = dict(
     a=[0, -0.425, -0.39225, 0, 0, 0],
     alpha=[HALF, 0, 0, HALF, -HALF, 0],
     d=[0.089159, 0, 0, 0.10915, 0.09465, 0.0823],
@@ -340,7 +340,7 @@ def test_spec_urdfs_match_mujoco(robot):
 
 def test_ur5_urdf_matches_published_dh():
     model = load_urdf(SPECS / "ur5/ur5.urdf")
-    dh = load_dh(UR5_DH)
+    dh = dh_robot(UR5_DH)
     chain = model.chain("base_link", "tool0")
     assert chain.variables == tuple(UR5_JOINTS)
     rng = np.random.default_rng(5)
@@ -360,8 +360,8 @@ def test_ur5_urdf_matches_published_dh():
 
 def test_panda_urdf_matches_published_dh():
     model = load_urdf(SPECS / "panda/panda.urdf")
-    dh = load_dh(
-        DHTable(
+    dh = dh_robot(
+        dict(
             a=[0, 0, 0, 0.0825, -0.0825, 0, 0.088],
             d=[0.333, 0, 0.316, 0, 0.384, 0, 0],
             alpha=[0, -HALF, HALF, HALF, -HALF, HALF, HALF],

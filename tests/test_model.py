@@ -9,7 +9,7 @@ import pytest
 
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
-from hatch_kinmodels.transforms import as_matrix4, translation
+from hatch_kinmodels.model.transforms import as_matrix4, translation
 
 
 def planar_2r(l1: float = 0.7, l2: float = 0.4) -> RobotModel:

@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 from sympy.printing.codeprinter import PrintMethodNotImplementedError
 
-from hatch_kinmodels.printer import BatchPrinter, ScalarPrinter, float_literal
+from hatch_kinmodels.emit.expressions import BatchPrinter, ScalarPrinter, float_literal
 
 x, y, q0 = sp.symbols("x y q0", real=True)
 

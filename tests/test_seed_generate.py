@@ -11,10 +11,10 @@ from kin_helpers import MujocoRef, PinocchioRef, import_source
 from random_robots import random_mjcf, random_urdf
 
 from hatch_kinmodels import gen_models
+from hatch_kinmodels.describe.mjcf import load_mjcf
+from hatch_kinmodels.describe.urdf import load_urdf, model_from_yourdfpy
 from hatch_kinmodels.errors import KinModelsError
-from hatch_kinmodels.load_mjcf import load_mjcf
-from hatch_kinmodels.load_urdf import load_urdf
-from hatch_kinmodels.seed_generate import model_from_yourdfpy, read_sections
+from hatch_kinmodels.seed.generate import read_sections
 
 UR5 = {
     "nj": 6,

@@ -9,16 +9,18 @@ import numpy as np
 import pytest
 import sympy as sp
 import yourdfpy
+from kin_helpers import dh_robot
 from random_robots import random_urdf
 
-from hatch_kinmodels import gen_models, seed_inspect
+from hatch_kinmodels import gen_models
+from hatch_kinmodels.describe.mjcf import load_mjcf
+from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.errors import DescriptionError
-from hatch_kinmodels.inspect_text import format_joint_table, format_tree
-from hatch_kinmodels.load_dh import DHTable, load_dh
-from hatch_kinmodels.load_mjcf import load_mjcf
-from hatch_kinmodels.load_urdf import load_urdf
 from hatch_kinmodels.model import Joint, Link, RobotModel
-from hatch_kinmodels.seed_inspect import (
+from hatch_kinmodels.model.transforms import make_transform, quat_to_matrix, rpy_to_matrix
+from hatch_kinmodels.model.views import format_joint_table, format_tree
+from hatch_kinmodels.seed import inspect as seed_inspect
+from hatch_kinmodels.seed.inspect import (
     dh_transform,
     get_joint_chain,
     infer_joint_type,
@@ -31,7 +33,6 @@ from hatch_kinmodels.seed_inspect import (
     subsincos,
     symbolic_origin_matrix,
 )
-from hatch_kinmodels.transforms import make_transform, quat_to_matrix, rpy_to_matrix
 
 SEED_SIGNATURES = {
     "show_urdf": ["urdf_path"],
@@ -131,7 +132,7 @@ def test_show_mjcf_and_tree(mjcf_path, capsys):
 
 def test_format_tree_deep_chain_and_hostile_names():
     n = 1100  # deeper than Python's recursion limit
-    model = load_dh(DHTable(a=[0.1] * n, alpha=[0.0] * n, d=[0.0] * n))
+    model = dh_robot(dict(a=[0.1] * n, alpha=[0.0] * n, d=[0.0] * n))
     text = format_tree(model)
     assert text.count("\n") == len(model.joints)
     with pytest.raises(ValueError, match="max_depth"):
@@ -154,7 +155,7 @@ def test_held_joints_show_their_description_type(tmp_path):
 
 
 # -- sympy helpers -----------------------------------------------------------------------------
-def test_dh_transform_matches_load_dh():
+def test_dh_transform_matches_dh_robot():
     a, alpha, d, theta = sp.symbols("a alpha d theta")
     t = dh_transform(a, alpha, d, theta)
     assert isinstance(t, sp.MatrixBase) and t.shape == (4, 4)
@@ -163,7 +164,7 @@ def test_dh_transform_matches_load_dh():
     for _ in range(5):
         va, val, vd, vt = rng.uniform(-2, 2, 4)
         numeric = np.array(dh_transform(va, val, vd, vt).evalf(), dtype=float)
-        model = load_dh(DHTable(a=[va], alpha=[val], d=[vd], theta=[vt]))
+        model = dh_robot(dict(a=[va], alpha=[val], d=[vd], theta=[vt]))
         np.testing.assert_allclose(numeric, model.link_poses()["link1"], rtol=0, atol=1e-15)
         subs = np.array(t.subs({a: va, alpha: val, d: vd, theta: vt}).evalf(), dtype=float)
         np.testing.assert_allclose(subs, numeric, rtol=0, atol=1e-15)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import pytest
 
+from hatch_kinmodels.describe import Description
 from hatch_kinmodels.errors import SpecError
 from hatch_kinmodels.spec import (
     DEFAULT_GRAVITY,
@@ -69,12 +70,11 @@ class TestSpecFile:
         robot = spec(project)
         assert robot == RobotSpec(
             name="arm",
-            kind="urdf",
             origin="robot_specs/arm.toml",
-            source="descriptions/arm.urdf",
+            source=Description("urdf", "descriptions/arm.urdf", project),
             tip="l1",
         )
-        assert robot.source_path == project / "descriptions" / "arm.urdf"
+        assert robot.source.file == project / "descriptions" / "arm.urdf"
 
     def test_toml_syntax_error_names_file_and_line(self, project):
         with pytest.raises(
@@ -159,11 +159,11 @@ class TestName:
 
 class TestSource:
     def test_urdf(self, project):
-        assert spec(project).kind == "urdf"
+        assert spec(project).source.format == "urdf"
 
     def test_mjcf(self, project):
         robot = spec(project, base='mjcf = "../descriptions/arm.xml"\ntip = "b"\n')
-        assert (robot.kind, robot.source) == ("mjcf", "descriptions/arm.xml")
+        assert (robot.source.format, robot.source.path) == ("mjcf", "descriptions/arm.xml")
 
     def test_missing(self, project):
         with pytest.raises(SpecError, match=r"`urdf` .* is required: exactly one description"):
@@ -205,7 +205,7 @@ class TestSource:
 
     def test_inline_relative_to_root(self, project):
         (robot,) = inline(project, ROBOT).robots
-        assert robot.source == "descriptions/arm.urdf"
+        assert robot.source.path == "descriptions/arm.urdf"
 
 
 class TestBaseTip:
@@ -331,24 +331,32 @@ class TestDH:
         table["coms"] = [[0, 0, 0.1], [0.2, 0, 0]]
         table["base"] = {"xyz": [0, 0, 1]}
         (robot,) = inline(project, {"name": "rp", "dh": table}).robots
-        assert robot.kind == "dh" and robot.source is None
-        assert robot.dh.joints == "RP" and robot.dh.convention == "modified"
-        assert robot.dh.theta == (0.1, 0.2) and robot.dh.coms[1] == (0.2, 0.0, 0.0)
-        assert robot.dh.base == Frame((0.0, 0.0, 1.0)) and robot.dh.tool is None
-        assert robot.dh.has_masses
+        assert robot.source.format == "dh" and robot.source.path is None
+        assert robot.source.table.joints == "RP" and robot.source.table.convention == "modified"
+        assert robot.source.table.theta == (0.1, 0.2) and robot.source.table.coms[1] == (
+            0.2,
+            0.0,
+            0.0,
+        )
+        assert robot.source.table.base == Frame((0.0, 0.0, 1.0)) and robot.source.table.tool is None
+        assert robot.source.table.has_masses
 
     def test_defaults(self, project):
         (robot,) = inline(project, {"name": "rr", "dh": DH}).robots
-        assert (robot.dh.joints, robot.dh.theta, robot.dh.convention) == (
+        assert (
+            robot.source.table.joints,
+            robot.source.table.theta,
+            robot.source.table.convention,
+        ) == (
             "RR",
             (0.0, 0.0),
             "standard",
         )
-        assert robot.dh.masses is None and not robot.dh.has_masses
+        assert robot.source.table.masses is None and not robot.source.table.has_masses
 
     def test_joints_as_list(self, project):
         (robot,) = inline(project, {"name": "rr", "dh": {**DH, "joints": ["R", "p"]}}).robots
-        assert robot.dh.joints == "RP"
+        assert robot.source.table.joints == "RP"
 
     def test_unequal_lengths(self, project):
         with pytest.raises(SpecError, match=r"`robots\[0\].dh.d` .* has 3 entries but `a` has 2"):
@@ -394,14 +402,14 @@ class TestDH:
 
     def test_in_spec_file(self, project):
         robot = spec(project, base='name = "rr"\n[dh]\na = [0]\nalpha = [0]\nd = [0.5]\n')
-        assert robot.kind == "dh" and robot.origin == "robot_specs/arm.toml"
+        assert robot.source.format == "dh" and robot.origin == "robot_specs/arm.toml"
 
     def test_from_file(self, project):
         (project / "descriptions" / "rr_dh.toml").write_text(
             "a = [0, 1]\nalpha = [0, 0]\nd = [0, 0]\n"
         )
         robot = spec(project, base='name = "rr"\ndh = "../descriptions/rr_dh.toml"\n')
-        assert (robot.kind, robot.source, robot.dh.a) == (
+        assert (robot.source.format, robot.source.path, robot.source.table.a) == (
             "dh",
             "descriptions/rr_dh.toml",
             (0.0, 1.0),
@@ -545,11 +553,11 @@ class TestHatchlingKeys:
         assert load_hook_config(config, project).output == "p"
         assert strip_hatchling_keys(config).keys() == {"output", "robots"}
 
-    def test_uses_mujoco(self, project):
-        assert not inline(project, ROBOT).uses_mujoco
-        assert inline(project, ROBOT, verify=True).uses_mujoco
+    def test_requirements(self, project):
+        assert inline(project, ROBOT).requirements == ()
+        assert inline(project, ROBOT, verify=True).requirements == ("mujoco>=3.1",)
         mjcf = {"name": "m", "mjcf": "descriptions/arm.xml", "tip": "b"}
-        assert inline(project, mjcf).uses_mujoco
+        assert inline(project, mjcf).requirements == ("mujoco>=3.1",)
 
 
 class TestCollectRobots:

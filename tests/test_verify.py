@@ -8,16 +8,15 @@ import numpy as np
 import pytest
 from random_robots import random_mjcf, random_urdf, write_files
 
-from hatch_kinmodels.errors import DescriptionError
-from hatch_kinmodels.generate import generate_one
-from hatch_kinmodels.spec import load_hook_config
-from hatch_kinmodels.verify import (
+from hatch_kinmodels.build.pipeline import generate_one
+from hatch_kinmodels.build.verify import (
     TOLERANCE,
-    _mujoco_names,
     load_module_text,
     sample_configurations,
     verify_all,
 )
+from hatch_kinmodels.errors import DescriptionError
+from hatch_kinmodels.spec import load_hook_config
 
 
 def robot_spec(root: Path, kind: str, path: str, base: str, tip: str, **extra):
@@ -99,7 +98,12 @@ def test_unnamed_mujoco_names_follow_the_loader(tmp_path):
         '<mujoco><worldbody><body name="body1"/><body><joint/><joint name="joint0" axis="1 0 0"/>'
         '<inertial pos="0 0 0" mass="1" diaginertia="1 1 1"/></body></worldbody></mujoco>'
     )
+    from hatch_kinmodels.describe.mjcf import load_mjcf, mujoco_names
+
     m = mujoco.MjModel.from_xml_path(str(tmp_path / "m.xml"))
-    bodies, joints = _mujoco_names(m)
-    assert bodies == {"world": 0, "body1": 1, "body2": 2}
-    assert joints == {"joint0_": 0, "joint0": 1}
+    bodies, joints = mujoco_names(m)
+    assert bodies == ["world", "body1", "body2"]
+    assert joints == ["joint0_", "joint0"]
+    model = load_mjcf(tmp_path / "m.xml")
+    assert [link.name for link in model.links] == ["world", "body1", "body2", "body2/joint0_"]
+    assert [j.name for j in model.joints] == ["body1/weld", "joint0_", "joint0"]

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import pytest
 
-from hatch_kinmodels import xml_safety
+from hatch_kinmodels.describe import xml as xml_safety
+from hatch_kinmodels.describe.mjcf import load_mjcf
+from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.errors import DescriptionError
-from hatch_kinmodels.load_mjcf import load_mjcf
-from hatch_kinmodels.load_urdf import load_urdf
 
 LAUGHS = (
     '<?xml version="1.0"?>\n<!DOCTYPE robot [\n<!ENTITY lol "lol">\n'
@@ -122,7 +122,7 @@ def test_mjcf_asset_model_checked(write):
         '<mujoco><asset><model name="o" file="other.xml"/></asset><worldbody/></mujoco>',
         "robot.xml",
     )
-    with pytest.raises(DescriptionError, match=r"robot.xml: include other.xml: line 2: a DOCTYPE"):
+    with pytest.raises(DescriptionError, match=r"robot.xml: model other.xml: line 2: a DOCTYPE"):
         load_mjcf(main)
 
 

@@ -1,0 +1,328 @@
+"""The pipeline from a validated spec to module text, shared by the build hook and the CLI.
+
+    RobotSpec -> input files (+ sha256) -> cache lookup
+              -> the format's loader -> ModelRequest -> emit_module -> text
+
+Only ``output.write_output`` (and the cache) write files, always atomically, and only
+after every robot generated, so a failed build leaves the output folder as it was.
+Several robots generate in parallel processes; results come back in spec order.
+Warnings raised while a robot generates (a non-unit axis, a massless link) are
+collected into :attr:`Generated.warnings` so the caller can show them once, whatever
+process they came from.
+
+Every name kept here is relative to the project root (POSIX): nothing in a module,
+manifest or cache key depends on where the project lives or how the spec was named.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import sys
+import time
+import warnings
+from collections.abc import Callable, Sequence
+from concurrent.futures import FIRST_EXCEPTION, Future, ProcessPoolExecutor, wait
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
+from ..spec import RobotSpec
+from .cache import Cache, cache_key
+
+if TYPE_CHECKING:
+    from ..derive import ModelRequest
+    from ..model import RobotModel
+
+JOBS_ENV = "HATCH_KINMODELS_JOBS"
+
+
+@dataclass(frozen=True)
+class Generated:
+    """One robot's module text and what it was made from.
+
+    ``inputs`` are (path relative to the project root, sha256) of every file read,
+    the description first; ``spec`` the canonical spec (JSON-able); ``cached`` says
+    whether the text came from the cache; ``warnings`` the messages of warnings
+    raised while generating; ``origin`` where the robot was declared (a spec file
+    relative to the project root, or ``pyproject.toml``).
+    """
+
+    name: str
+    label: str
+    text: str
+    inputs: tuple[tuple[str, str], ...]
+    spec: dict[str, Any] = field(compare=False)
+    seconds: float = 0.0
+    cached: bool = False
+    warnings: tuple[str, ...] = ()
+    origin: str = ""
+
+    @property
+    def sha256(self) -> str:
+        return hashlib.sha256(self.text.encode("utf-8")).hexdigest()
+
+
+def file_sha256(path: Path) -> str:
+    digest = hashlib.sha256()
+    with open(path, "rb") as handle:
+        for block in iter(lambda: handle.read(1 << 20), b""):
+            digest.update(block)
+    return digest.hexdigest()
+
+
+# -- inputs ---------------------------------------------------------------------------
+
+
+def input_files(spec: RobotSpec) -> tuple[str, ...]:
+    """Every file the robot is made from, relative to the project root, description first.
+
+    The format lists them (URDF: the file, since meshes do not change kinematics or the
+    given inertials; MJCF: the file, includes, sub-models and assets; DH: its TOML file).
+    A description given inline in a spec file lives in that file. SpecError when a file
+    lies outside the project root (it could not ship in the sdist).
+    """
+    files = spec.format.input_files(spec.source)
+    if not files and spec.source.path is None and spec.origin != "pyproject.toml":
+        origin = spec.root / spec.origin
+        return (spec.origin,) if origin.is_file() else ()
+    root = spec.root.resolve()
+    out: list[str] = []
+    for path in files:
+        try:
+            rel = Path(os.path.normpath(path)).relative_to(spec.root)
+            path.resolve().relative_to(root)
+        except ValueError:
+            raise SpecError(
+                f"{spec.origin}: {spec.source.shown} uses {path.name}, which lies outside the "
+                "project root; keep every file of the description inside the project"
+            ) from None
+        if rel.as_posix() not in out:
+            out.append(rel.as_posix())
+    return tuple(out)
+
+
+def hashed_inputs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
+    """``input_files`` with the sha256 of each."""
+    return tuple((name, file_sha256(spec.root / name)) for name in input_files(spec))
+
+
+# -- model request ----------------------------------------------------------------------
+
+
+def load_model(spec: RobotSpec) -> RobotModel:
+    """The RobotModel of the spec's description (DescriptionError from the format's loader)."""
+    return spec.format.load(spec.source, name=spec.name)
+
+
+def _key_error(spec: RobotSpec, key: str, exc: DescriptionError) -> DescriptionError:
+    return DescriptionError(
+        f"{spec.origin}: option `{spec.key}{key}` of robot {spec.name!r}: {exc}"
+    )
+
+
+def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
+    """(base, tip) with the defaults applied, checked against the model.
+
+    Defaults are the format's: the root link (MJCF: the world body), DH ``base``/``tool``.
+    Errors name the spec file and key as well as the description's links.
+    """
+    base = spec.base if spec.base is not None else spec.format.default_base(model)
+    tip = spec.tip if spec.tip is not None else spec.format.default_tip
+    assert tip is not None, "specs without a tip are refused for formats without a default"
+    for key, link in (("base", base), ("tip", tip)):
+        try:
+            model.link(link)
+        except DescriptionError as exc:
+            raise _key_error(spec, key, exc) from None
+    try:
+        model.chain(base, tip)
+    except DescriptionError as exc:
+        raise _key_error(spec, "tip", exc) from None
+    return base, tip
+
+
+def model_kinds(spec: RobotSpec, model: RobotModel) -> tuple[bool, bool]:
+    """(kinematics, gravity): as given, or kinematics plus gravity when there are masses."""
+    if spec.models is not None:
+        return "kinematics" in spec.models, "gravity" in spec.models
+    return True, any(link.mass > 0 for link in model.links)
+
+
+def _warn_massless(model: RobotModel, base: str, tip: str) -> None:
+    """Warn once for each chain joint that carries no mass: its gravity torque is always 0."""
+    for joint in model.chain(base, tip).movable:
+        if not any(model.link(name).mass > 0 for name in model.subtree(joint.child)):
+            warnings.warn(
+                f"{model.source}: joint {joint.name!r} carries no mass (link {joint.child!r} "
+                "and every link below it are massless); its gravity torque is always 0",
+                KinModelsWarning,
+                stacklevel=3,
+            )
+
+
+def build_request(
+    spec: RobotSpec, inputs: tuple[tuple[str, str], ...] | None = None
+) -> ModelRequest:
+    """Load the description and make the ModelRequest for ``spec``."""
+    from ..derive import ModelRequest
+
+    if inputs is None:
+        inputs = hashed_inputs(spec)
+    model = load_model(spec)
+    base, tip = resolve_chain(spec, model)
+    kinematics, gravity = model_kinds(spec, model)
+    if gravity:
+        _warn_massless(model, base, tip)
+    sources = inputs
+    if spec.source.path is None and spec.source.table is not None:  # the table is the description
+        sources = ((spec.origin, spec.source.table.sha256()),)
+    return ModelRequest(
+        name=spec.name,
+        model=model,
+        base=base,
+        tip=tip,
+        description=spec.description,
+        kinematics=kinematics,
+        gravity=gravity,
+        gravity_vector=spec.gravity,
+        tcp=None if spec.tcp is None else spec.tcp.matrix(),
+        sources=tuple(sources),
+    )
+
+
+# -- one robot, many robots -----------------------------------------------------------------
+
+
+def _with_origin(spec: RobotSpec, exc: KinModelsError) -> KinModelsError:
+    """The error with the spec file in front, unless it already names it."""
+    message = str(exc)
+    root = str(spec.root)
+    if root in message:  # MuJoCo names files by absolute path; we name them from the root
+        message = message.replace(root + os.sep, "").replace(root, ".")
+    if not (message.startswith(spec.origin) or f" {spec.origin}" in message):
+        message = f"{spec.origin}: robot {spec.name!r}: {message}"
+    return exc if message == str(exc) else type(exc)(message)
+
+
+def generate_one(spec: RobotSpec, cache: Cache | None = None, *, store: bool = True) -> Generated:
+    """The module of one robot, from the cache when the same inputs made it before.
+
+    A new module goes into the cache when ``store`` (``generate_all`` stores only once
+    every robot has generated, so a failed build leaves the cache as it was).
+
+    Raises DescriptionError / SpecError (one line naming the spec file and the
+    description's link, joint or key).
+    """
+    start = time.perf_counter()
+    caught: list[str] = []
+    try:
+        with warnings.catch_warnings(record=True) as records:
+            warnings.simplefilter("always")
+            inputs = hashed_inputs(spec)
+            canonical = spec.canonical()
+            key = cache_key(canonical, inputs)
+            entry = cache.get_entry(key) if cache is not None else None
+            cached = entry is not None
+            if entry is not None:
+                text, caught = entry[0], list(entry[1])
+            else:
+                from ..emit import emit_module
+
+                text = emit_module(build_request(spec, inputs))
+        for record in records:
+            message = str(record.message)
+            if message not in caught:
+                caught.append(message)
+        if cache is not None and store and not cached:
+            cache.put(key, text, tuple(caught))
+    except KinModelsError as exc:
+        raise _with_origin(spec, exc) from None
+    return Generated(
+        name=spec.name,
+        label=spec.label,
+        text=text,
+        inputs=inputs,
+        spec=canonical,
+        seconds=time.perf_counter() - start,
+        cached=cached,
+        warnings=tuple(caught),
+        origin=spec.origin,
+    )
+
+
+def default_jobs(count: int) -> int:
+    """Worker processes for ``count`` robots: ``$HATCH_KINMODELS_JOBS`` or the CPU count."""
+    env = os.environ.get(JOBS_ENV, "")
+    jobs = int(env) if env.isdigit() and int(env) > 0 else (os.cpu_count() or 1)
+    return max(1, min(jobs, count))
+
+
+def _pool(jobs: int) -> ProcessPoolExecutor:
+    import multiprocessing
+
+    # fork on Linux: the workers need no importable __main__ and no second import of this
+    # package; elsewhere (macOS, Windows) fork is unsafe or missing, so spawn.
+    context = multiprocessing.get_context("fork" if sys.platform == "linux" else "spawn")
+    return ProcessPoolExecutor(max_workers=jobs, mp_context=context)
+
+
+def generate_all(
+    specs: Sequence[RobotSpec],
+    *,
+    cache: Cache | None = None,
+    jobs: int | None = None,
+    on_done: Callable[[Generated], None] | None = None,
+) -> tuple[Generated, ...]:
+    """Generate every robot, in parallel processes when there are several; spec order.
+
+    ``on_done`` is called for each robot as it finishes (in finishing order). The
+    first error stops the rest and is raised.
+    """
+    results = _generate_each(specs, cache, jobs, on_done)
+    if cache is not None:  # only now: a failed robot leaves the cache as it was
+        for result in results:
+            if not result.cached:
+                cache.put(cache_key(result.spec, result.inputs), result.text, result.warnings)
+    return results
+
+
+def _generate_each(
+    specs: Sequence[RobotSpec],
+    cache: Cache | None,
+    jobs: int | None,
+    on_done: Callable[[Generated], None] | None,
+) -> tuple[Generated, ...]:
+    """The modules of ``specs`` in spec order, none stored in the cache yet."""
+    jobs = default_jobs(len(specs)) if jobs is None else max(1, min(jobs, len(specs)))
+    if jobs <= 1 or len(specs) <= 1:
+        out = []
+        for spec in specs:
+            result = generate_one(spec, cache, store=False)
+            if on_done is not None:
+                on_done(result)
+            out.append(result)
+        return tuple(out)
+    with _pool(jobs) as pool, warnings.catch_warnings():
+        # Python >= 3.12 warns about fork() once a thread exists (numpy's BLAS pool, say);
+        # the workers only run this module's pure code, so that is safe here.
+        warnings.filterwarnings("ignore", message=r".*fork\(\)", category=DeprecationWarning)
+        futures: dict[Future[Generated], int] = {
+            pool.submit(generate_one, spec, cache, store=False): i for i, spec in enumerate(specs)
+        }
+        results: list[Generated | None] = [None] * len(specs)
+        pending = set(futures)
+        try:
+            while pending:
+                done, pending = wait(pending, return_when=FIRST_EXCEPTION)
+                for future in sorted(done, key=futures.__getitem__):
+                    result = future.result()
+                    results[futures[future]] = result
+                    if on_done is not None:
+                        on_done(result)
+        except BaseException:
+            for future in pending:
+                future.cancel()
+            raise
+    return tuple(r for r in results if r is not None)

@@ -1,0 +1,270 @@
+"""Check generated modules against an independent reference before they ship.
+
+URDF and MJCF robots are compared with MuJoCo's compiled model of the same description
+(MuJoCo reads URDF too): the tool pose, the geometric Jacobian (``mj_jac`` at the tool
+point, rotated into the base frame) and the gravity torques (``mj_rne`` at zero
+velocity, i.e. MuJoCo's ``qfrc_bias``, with the spec's gravity vector rotated from the
+base frame into the world), at
+seeded random configurations. DH robots are compared with a closed-form numpy product of
+the DH transforms (pose, Jacobian from the joint axes, gravity from the link masses).
+
+Any difference above ``TOLERANCE`` raises a DescriptionError naming the robot, the
+quantity, the joint (for Jacobian columns and torques) and the size of the error.
+
+Which reference a robot gets is its format's answer: ``mujoco_model()`` (MuJoCo's
+compiled model of the description, see ``describe.urdf.urdf_for_mujoco`` for how a
+URDF is given to MuJoCo), or None for DH tables.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+import warnings
+import zlib
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..errors import DescriptionError, KinModelsWarning
+from ..spec import RobotSpec
+
+TOLERANCE = 1e-9
+SAMPLES = 5
+
+
+def load_module_text(name: str, text: str) -> types.ModuleType:
+    """Execute generated module text in a fresh module object (not put in sys.modules)."""
+    module = types.ModuleType(f"_kinmodels_verify_{name}")
+    exec(compile(text, f"<kinmodels {name}>", "exec"), module.__dict__)
+    return module
+
+
+def sample_configurations(module: types.ModuleType, seed_name: str, count: int) -> np.ndarray:
+    """``count`` seeded configurations inside the joint limits (or +-pi / +-0.5 when unlimited)."""
+    rng = np.random.default_rng(zlib.crc32(seed_name.encode()))
+    n = int(module.NJ)
+    lo = np.array(getattr(module, "Q_MIN", [-math.inf] * n), dtype=float)
+    hi = np.array(getattr(module, "Q_MAX", [math.inf] * n), dtype=float)
+    lo = np.where(np.isfinite(lo), lo, -math.pi)
+    hi = np.where(np.isfinite(hi), hi, math.pi)
+    return rng.uniform(lo, hi, size=(count, n))
+
+
+def _fail(
+    spec: RobotSpec, what: str, error: float, q: np.ndarray, joint: str | None = None
+) -> None:
+    where = f", joint {joint!r}" if joint else ""
+    raise DescriptionError(
+        f"{spec.origin}: verify: robot {spec.name!r}: {what}{where} differs from the reference "
+        f"by {error:.3g} (> {TOLERANCE:g}) at q = {np.array2string(q, precision=6)}"
+    )
+
+
+def _compare(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    q: np.ndarray,
+    T_ref: np.ndarray,
+    J_ref: np.ndarray | None,
+    g_ref: np.ndarray | None,
+) -> None:
+    names = list(module.JOINT_NAMES)
+    if hasattr(module, "fk"):
+        error = float(np.max(np.abs(np.asarray(module.fk(q)) - T_ref)))
+        if error > TOLERANCE:
+            _fail(spec, "pose", error, q)
+    if J_ref is not None and hasattr(module, "jacobian"):
+        diff = np.abs(np.asarray(module.jacobian(q)) - J_ref)
+        if diff.size and diff.max() > TOLERANCE:
+            column = int(np.argmax(diff.max(axis=0)))
+            _fail(spec, "Jacobian column", float(diff.max()), q, names[column])
+    if g_ref is not None and hasattr(module, "gravity"):
+        diff = np.abs(np.asarray(module.gravity(q)) - g_ref)
+        if diff.size and diff.max() > TOLERANCE:
+            _fail(spec, "gravity torque", float(diff.max()), q, names[int(np.argmax(diff))])
+
+
+# -- MuJoCo reference ---------------------------------------------------------------------
+
+
+def _mujoco_model(spec: RobotSpec) -> Any:
+    from ..describe.mjcf import mujoco_warnings_as_python
+
+    try:
+        with mujoco_warnings_as_python():
+            return spec.format.mujoco_model(spec.source)
+    except ValueError as exc:
+        message = " ".join(str(exc).split())
+        raise DescriptionError(
+            f"{spec.origin}: verify: MuJoCo cannot compile {spec.source.shown}: {message}"
+        ) from None
+
+
+def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: int = SAMPLES) -> int:
+    """Compare ``module`` with MuJoCo's model ``m`` at ``samples`` configurations."""
+    import mujoco
+
+    from ..describe.mjcf import mujoco_names
+    from .pipeline import load_model, resolve_chain
+
+    robot = load_model(spec)
+    d = mujoco.MjData(m)
+    bodies, joints = mujoco_names(m)
+    body_ids = {name: i for i, name in enumerate(bodies)}
+    joint_ids = {name: i for i, name in enumerate(joints)}
+
+    def body(name: str) -> int:
+        bid = body_ids.get(name, -1)
+        if bid < 0 and name == robot.root:
+            return 0
+        if bid < 0:
+            raise DescriptionError(
+                f"{spec.origin}: verify: robot {spec.name!r}: body {name!r} is not in MuJoCo's "
+                "model of the description"
+            )
+        return bid
+
+    def joint(name: str) -> int:
+        jid = joint_ids.get(name, -1)
+        if jid < 0:
+            raise DescriptionError(
+                f"{spec.origin}: verify: robot {spec.name!r}: joint {name!r} is not in MuJoCo's "
+                "model of the description"
+            )
+        return jid
+
+    base, tip = resolve_chain(spec, robot)
+    base_id, tip_id = body(base), body(tip)
+    variables = list(module.JOINT_NAMES)
+    # every movable joint of the description: (mujoco qpos adr, dof adr, leader, mult, offset)
+    coupled: list[tuple[int, int, str, float, float]] = []
+    for j in robot.joints:
+        if not j.movable:
+            continue
+        leader, mult, off = robot.mimic_root(j) if j.mimic else (j.name, 1.0, 0.0)
+        if leader in variables:
+            jid = joint(j.name)
+            coupled.append((int(m.jnt_qposadr[jid]), int(m.jnt_dofadr[jid]), leader, mult, off))
+    tcp = np.eye(4) if spec.tcp is None else np.array(spec.tcp.matrix())
+    g_base = np.array(spec.gravity)
+    jacp = np.zeros((3, m.nv))
+    jacr = np.zeros((3, m.nv))
+    bias = np.zeros(m.nv)
+    for q in sample_configurations(module, spec.name, samples):
+        values = dict(zip(variables, q, strict=True))
+        d.qpos[:] = m.qpos0
+        d.qvel[:] = 0.0
+        for qadr, _, leader, mult, off in coupled:
+            d.qpos[qadr] = mult * values[leader] + off
+        mujoco.mj_kinematics(m, d)
+        R_wb = d.xmat[base_id].reshape(3, 3).copy()
+        T_wb = np.eye(4)
+        T_wb[:3, :3], T_wb[:3, 3] = R_wb, d.xpos[base_id]
+        T_wt = np.eye(4)
+        T_wt[:3, :3], T_wt[:3, 3] = d.xmat[tip_id].reshape(3, 3), d.xpos[tip_id]
+        T_w_tool = T_wt @ tcp
+        T_ref = np.linalg.inv(T_wb) @ T_w_tool
+        m.opt.gravity[:] = R_wb @ g_base
+        # kinematics, com quantities and RNE at zero velocity: the bias force is gravity.
+        # (Not mj_forward: factorising a near-singular mass matrix makes MuJoCo write
+        # MUJOCO_LOG.TXT into the working folder, the project root during a build.)
+        mujoco.mj_comPos(m, d)
+        mujoco.mj_rne(m, d, 0, bias)
+        mujoco.mj_jac(m, d, jacp, jacr, T_w_tool[:3, 3], tip_id)
+        J_ref = np.zeros((6, len(variables)))
+        g_ref = np.zeros(len(variables))
+        for _, dof, leader, mult, _ in coupled:
+            col = variables.index(leader)
+            J_ref[:3, col] += mult * (R_wb.T @ jacp[:, dof])
+            J_ref[3:, col] += mult * (R_wb.T @ jacr[:, dof])
+            g_ref[col] += mult * bias[dof]
+        _compare(spec, module, q, T_ref, J_ref, g_ref)
+    return samples
+
+
+# -- DH reference ----------------------------------------------------------------------------
+
+
+def dh_reference(spec: RobotSpec, q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Closed-form (T_base_tool, J (6 x n), gravity torques) of a DH robot at ``q``."""
+    from ..describe.dh import frame_matrix
+    from ..model.transforms import rot_x, rot_z
+
+    dh = spec.source.table
+    assert dh is not None
+    n = len(dh.a)
+
+    def tr(x: float, y: float, z: float) -> np.ndarray:
+        t = np.eye(4)
+        t[:3, 3] = (x, y, z)
+        return t
+
+    def rot(r: np.ndarray) -> np.ndarray:
+        t = np.eye(4)
+        t[:3, :3] = r
+        return t
+
+    T = frame_matrix(dh.base)
+    axes: list[tuple[np.ndarray, np.ndarray]] = []  # (z axis, origin) of each joint, base frame
+    frames: list[np.ndarray] = []  # T_base_link<i> for i = 1..n
+    for i in range(n):
+        theta = dh.theta[i] + (q[i] if dh.joints[i] == "R" else 0.0)
+        d = dh.d[i] + (q[i] if dh.joints[i] == "P" else 0.0)
+        if dh.convention == "standard":
+            axes.append((T[:3, 2].copy(), T[:3, 3].copy()))
+            T = T @ rot(rot_z(theta)) @ tr(0, 0, d) @ tr(dh.a[i], 0, 0) @ rot(rot_x(dh.alpha[i]))
+        else:
+            T = T @ rot(rot_x(dh.alpha[i])) @ tr(dh.a[i], 0, 0)
+            axes.append((T[:3, 2].copy(), T[:3, 3].copy()))
+            T = T @ rot(rot_z(theta)) @ tr(0, 0, d)
+        frames.append(T.copy())
+    T_tool = T @ frame_matrix(dh.tool)
+    if spec.tcp is not None:
+        T_tool = T_tool @ np.array(spec.tcp.matrix())
+
+    def point_jacobian(point: np.ndarray, upto: int) -> np.ndarray:
+        J = np.zeros((6, n))
+        for k in range(upto):
+            z, o = axes[k]
+            if dh.joints[k] == "R":
+                J[:3, k] = np.cross(z, point - o)
+                J[3:, k] = z
+            else:
+                J[:3, k] = z
+        return J
+
+    J = point_jacobian(T_tool[:3, 3], n)
+    g = np.zeros(n)
+    if dh.masses is not None:
+        coms = dh.coms or ((0.0, 0.0, 0.0),) * n
+        for i in range(n):
+            p = frames[i][:3, :3] @ np.array(coms[i]) + frames[i][:3, 3]
+            g -= dh.masses[i] * point_jacobian(p, i + 1)[:3].T @ np.array(spec.gravity)
+    return T_tool, J, g
+
+
+def verify_dh(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES) -> int:
+    """Compare a DH robot's module with the closed-form DH product."""
+    for q in sample_configurations(module, spec.name, samples):
+        T_ref, J_ref, g_ref = dh_reference(spec, q)
+        _compare(spec, module, q, T_ref, J_ref, g_ref)
+    return samples
+
+
+def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None = None) -> None:
+    """Verify one generated module (DescriptionError when it differs from the reference)."""
+    module = load_module_text(spec.name, text)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", KinModelsWarning)  # said when it was generated
+        m = _mujoco_model(spec)
+        if m is None:
+            count, reference = verify_dh(spec, module), "closed-form DH"
+        else:
+            count, reference = verify_mujoco(spec, module, m), "MuJoCo"
+    if display is not None:
+        display(
+            f"kinmodels: verified {spec.name} against {reference} at {count} configurations "
+            f"(pose, Jacobian, gravity within {TOLERANCE:g})"
+        )

@@ -1,0 +1,281 @@
+"""The command line, ``hatch-kinmodels`` (or ``python -m hatch_kinmodels``).
+
+A second door onto the rooms the build hook uses: the loaders and their text
+formatters (``show``, ``tree``), the spec reader and the generation pipeline
+(``generate``, ``check``). Nothing here parses a description or derives a model.
+
+Every problem ends with exit status 1 and one line on stderr beginning ``error:``
+that names the file and what is wrong; ``check`` prints one such line per problem.
+A bug of our own prints one ``error: internal error ...`` line and exits 2, unless
+``HATCH_KINMODELS_DEBUG=1`` asks for the traceback. Nothing is written unless
+everything asked for succeeded.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, NoReturn
+
+from .. import __version__
+from ..errors import KinModelsError, SpecError
+from .check import cmd_check
+from .output import DEBUG_ENV, PROG, cache_for, progress, say_error, say_warning
+
+if TYPE_CHECKING:
+    from ..build.pipeline import Generated
+    from ..model import RobotModel
+    from ..spec import RobotSpec
+
+
+class UsageError(KinModelsError):
+    """The command line itself is wrong (unknown verb, missing argument)."""
+
+
+# -- output helpers -------------------------------------------------------------------
+
+
+# -- descriptions (show, tree) --------------------------------------------------------
+
+
+def load_description(path_text: str) -> RobotModel:
+    """The model of the URDF or MJCF file ``path_text``, named as the user typed it."""
+    from ..describe import format_of_file
+
+    path = Path(path_text)
+    return format_of_file(path, path_text).load_file(path, shown=path_text)
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    model = load_description(args.path)
+    from ..model.views import format_joint_table
+
+    print(format_joint_table(model))
+    return 0
+
+
+def cmd_tree(args: argparse.Namespace) -> int:
+    model = load_description(args.path)
+    from ..model.views import format_tree
+
+    if args.start is not None:
+        model.link(args.start)  # DescriptionError listing the links
+    print(format_tree(model, start=args.start, max_depth=args.max_depth))
+    return 0
+
+
+# -- specs (generate) -------------------------------------------------------------------
+
+
+def project_root(spec_path: Path) -> Path:
+    """The nearest folder at or above the spec's that holds pyproject.toml, else the spec's.
+
+    Names in modules are relative to this root, so the CLI writes the same bytes as the
+    build hook, whatever the working folder or the spelling of the spec path.
+    """
+    folder = spec_path.parent
+    for candidate in (folder, *folder.parents):
+        if (candidate / "pyproject.toml").is_file():
+            return candidate
+    return folder
+
+
+def load_specs(paths: Sequence[str], root: str | None) -> list[RobotSpec]:
+    from ..spec import load_spec_file
+
+    specs: list[RobotSpec] = []
+    for text in paths:
+        path = Path(os.path.normpath(os.path.abspath(text)))
+        if not path.is_file():
+            raise SpecError(
+                f"{text}: spec file not found" if not path.exists() else f"{text}: is not a file"
+            )
+        base = Path(os.path.abspath(root)) if root is not None else project_root(path)
+        specs.append(load_spec_file(path, root=base))
+    seen: dict[str, RobotSpec] = {}
+    for spec in specs:
+        if spec.name in seen:
+            raise SpecError(
+                f"{spec.origin}: robot name {spec.name!r} is also the name in "
+                f"{seen[spec.name].origin}; each module needs its own name"
+            )
+        seen[spec.name] = spec
+    return specs
+
+
+def _report(result: Generated) -> None:
+    how = "cached" if result.cached else f"{result.seconds:.2f} s"
+    progress(f"{result.name}: {result.label}, {how}")
+    for message in result.warnings:
+        say_warning(f"{result.label}: {message}" if result.label not in message else message)
+
+
+def check_output_folder(folder: Path, shown: str) -> None:
+    """The output folder must be a writable folder, or not exist yet."""
+    existing = folder
+    while not existing.exists():
+        existing = existing.parent
+    if existing == folder and not folder.is_dir():
+        raise KinModelsError(f"{shown}: is not a folder; --output needs a folder")
+    if not existing.is_dir():
+        raise KinModelsError(f"{shown}: {existing.name} is a file, so the folder cannot be made")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise KinModelsError(f"{shown}: folder is not writable")
+
+
+def cmd_generate(args: argparse.Namespace) -> int:
+    from ..build.output import write_output
+    from ..build.pipeline import generate_all
+
+    folder = Path(args.output)
+    check_output_folder(folder, args.output)
+    specs = load_specs(args.specs, args.root)
+    if len(specs) > 1 or sys.stderr.isatty():  # a terminal sees that work has started
+        names = ", ".join(spec.name for spec in specs)
+        progress(f"generating {len(specs)} robot(s): {names}")
+    results = generate_all(specs, cache=cache_for(args.no_cache), jobs=args.jobs, on_done=_report)
+    files = {f"{result.name}.py": result.text for result in results}
+    try:
+        written = write_output(folder, files)
+    except OSError as exc:
+        raise KinModelsError(f"{args.output}: cannot write ({exc.strerror or exc})") from None
+    for path in written:
+        print(f"wrote {path}")
+    return 0
+
+
+# -- parser --------------------------------------------------------------------------------------
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that raises UsageError (one ``error:`` line, exit 1) instead of exiting 2."""
+
+    def error(self, message: str) -> NoReturn:
+        raise UsageError(f"{self.prog}: {message}; see `{self.prog} --help`")
+
+
+def _non_negative(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text!r} is negative; give 0 or more")
+    return value
+
+
+def _positive(text: str) -> int:
+    value = _non_negative(text)
+    if value == 0:
+        raise argparse.ArgumentTypeError("0 jobs; give 1 or more")
+    return value
+
+
+def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
+    parser = _Parser(
+        prog=PROG,
+        description="Inspect robot descriptions and generate exact, fast, numpy-only robot "
+        "model modules (forward kinematics, Jacobian, gravity).",
+        epilog=f"Run `{PROG} help VERB` for the options of one verb.",
+    )
+    parser.add_argument("--version", action="version", version=f"{PROG} {__version__}")
+    sub = parser.add_subparsers(dest="verb", metavar="VERB", parser_class=_Parser)
+    verbs: dict[str, _Parser] = {}
+
+    def verb(name: str, text: str, func: Callable[[argparse.Namespace], int]) -> _Parser:
+        p = sub.add_parser(name, help=text, description=text)
+        p.set_defaults(func=func)
+        verbs[name] = p
+        return p
+
+    p = verb("show", "Print the joint table of a URDF or MJCF file.", cmd_show)
+    p.add_argument("path", metavar="PATH", help="a .urdf, .xml (URDF or MJCF) or .mjcf file")
+
+    p = verb("tree", "Print the link (body) tree of a URDF or MJCF file.", cmd_tree)
+    p.add_argument("path", metavar="PATH", help="a .urdf, .xml (URDF or MJCF) or .mjcf file")
+    p.add_argument("--start", metavar="NAME", help="link (body) to start from; default: the root")
+    p.add_argument("--max-depth", metavar="N", type=_non_negative, help="levels to print")
+
+    p = verb(
+        "generate",
+        "Write DIR/<name>.py for each spec file; nothing is written unless all succeed.",
+        cmd_generate,
+    )
+    p.add_argument("specs", metavar="SPEC.toml", nargs="+", help="robot spec files")
+    p.add_argument("--output", "-o", metavar="DIR", required=True, help="folder to write into")
+    p.add_argument(
+        "--root",
+        metavar="DIR",
+        help="project root the spec's paths must stay in (default: the nearest folder above "
+        "the spec with a pyproject.toml, else the spec's folder)",
+    )
+    p.add_argument("--jobs", "-j", metavar="N", type=_positive, help="worker processes")
+    p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+
+    p = verb(
+        "check",
+        "Check a project: every spec, description and generated module, all problems at once.",
+        cmd_check,
+    )
+    p.add_argument(
+        "project",
+        metavar="PROJECT_DIR",
+        nargs="?",
+        default=".",
+        help="folder with pyproject.toml (default: the current folder)",
+    )
+    p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+
+    p = verb("help", "Show the help of a verb.", lambda a: 0)
+    p.add_argument("topic", metavar="VERB", nargs="?", help="one of: show, tree, generate, check")
+    return parser, verbs
+
+
+def run(argv: Sequence[str] | None) -> int:
+    parser, verbs = build_parser()
+    args = parser.parse_args(argv)
+    if args.verb is None:
+        parser.print_help()
+        return 0
+    if args.verb == "help":
+        if args.topic is None:
+            parser.print_help()
+            return 0
+        if args.topic not in verbs or args.topic == "help":
+            raise UsageError(
+                f"{PROG} help: unknown verb {args.topic!r}; verbs are: show, tree, generate, check"
+            )
+        verbs[args.topic].print_help()
+        return 0
+    return int(args.func(args))
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; returns the exit status (0 ok, 1 bad input, 2 our bug)."""
+    try:
+        return run(argv)
+    except KinModelsError as exc:
+        say_error(str(exc))
+        return 1
+    except KeyboardInterrupt:
+        say_error("interrupted")
+        return 130
+    except BrokenPipeError:  # e.g. `hatch-kinmodels show x.urdf | head`: the reader left
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())  # so the final flush at exit does not fail again
+        return 0
+    except Exception as exc:
+        if os.environ.get(DEBUG_ENV):
+            raise
+        say_error(
+            f"internal error ({type(exc).__name__}: {exc}); this is a bug in {PROG} "
+            f"{__version__}: please report it; set {DEBUG_ENV}=1 to see the traceback"
+        )
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    raise SystemExit(main())

@@ -1,0 +1,139 @@
+"""The chain from base to tip as the derivations see it: joints folded into steps.
+
+:func:`plan_chain` folds fixed joints, pivots and the tcp into numeric transforms
+between the movable joints, so each derivation walks one ``Step`` per movable joint:
+``T_prev_frame = P @ motion(axis, value)``, with the frame's origin on the pivot.
+:class:`Trig` binds each joint's cosine and sine (or displacement) once.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import DescriptionError
+from ..model import Joint, RobotModel
+from ..model.transforms import translation
+from .request import ModelRequest
+from .symbols import Bindings, num, smat, trivial
+
+__all__ = ["Plan", "Step", "Trig", "motion_terms", "plan_chain", "rotate_by_motion", "transform"]
+
+
+@dataclass(frozen=True)
+class Step:
+    """One movable chain joint: ``T_prev_frame = P @ motion``; frame origin on the pivot."""
+
+    joint: Joint
+    index: int  # movable joint number j (c<j>, s<j>, d<j>)
+    variable: int  # index into q of its (root) leader
+    multiplier: float  # d value / d q[variable]
+    P: np.ndarray  # numeric 4x4 from the previous frame to the joint frame at the pivot
+    axis: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class Plan:
+    variables: tuple[str, ...]
+    steps: tuple[Step, ...]
+    rest: np.ndarray  # numeric 4x4 from the last frame to the tip (tool)
+
+
+def plan_chain(request: ModelRequest) -> Plan:
+    """Fold fixed joints, pivots and the tcp into numeric transforms between the joints."""
+    model = request.model
+    chain = model.chain(request.base, request.tip)
+    for joint in chain.joints:
+        if joint.movable and joint.type not in ("revolute", "continuous", "prismatic"):
+            raise DescriptionError(
+                f"{model.source}: joint {joint.name!r} has type {joint.type!r}, which cannot be "
+                "modelled on a chain; use revolute, continuous, prismatic or fixed"
+            )
+    var_index = {name: i for i, name in enumerate(chain.variables)}
+    steps: list[Step] = []
+    pending = np.eye(4)
+    for joint in chain.joints:
+        origin = np.array(joint.origin, dtype=float)
+        if not joint.movable:
+            pending = pending @ origin
+            continue
+        pivot = np.asarray(joint.pivot, dtype=float)
+        P = pending @ origin
+        if pivot.any():
+            P = P @ translation(pivot)
+        if joint.mimic is not None:
+            leader, mult, _ = model.mimic_root(joint)
+        else:
+            leader, mult = joint.name, 1.0
+        steps.append(
+            Step(
+                joint=joint,
+                index=len(steps),
+                variable=var_index[leader],
+                multiplier=mult,
+                P=P,
+                axis=tuple(float(a) for a in joint.axis),  # type: ignore[arg-type]
+            )
+        )
+        pending = translation(-pivot) if pivot.any() else np.eye(4)
+    rest = pending
+    if request.tcp is not None:
+        rest = rest @ np.array(request.tcp, dtype=float)
+    return Plan(variables=chain.variables, steps=tuple(steps), rest=rest)
+
+
+def _joint_value(model: RobotModel, step: Step, q):
+    """``value - reference`` of the step's joint as a sympy expression in q."""
+    joint = step.joint
+    if joint.mimic is not None:
+        _, mult, off = model.mimic_root(joint)
+        return num(mult) * q[step.variable] + num(off - joint.reference)
+    return q[step.variable] - num(joint.reference)
+
+
+def motion_terms(axis: Sequence[float]):
+    """Rodrigues ``R = A + B cos + C sin`` as three exact numeric 3x3 matrices."""
+    k = np.asarray(axis, dtype=float)
+    kk = np.outer(k, k)
+    skew = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
+    return kk, np.eye(3) - kk, skew
+
+
+def rotate_by_motion(b: Bindings, R, A, B, C, c, s):
+    """``R @ (A + B c + C s)`` collected as ``R@A + c (R@B) + s (R@C)``, entries bound."""
+    import sympy as sp
+
+    RA, RB, RC = R * smat(A), R * smat(B), R * smat(C)
+    return sp.Matrix(3, 3, [b.let(RA[i] + c * RB[i] + s * RC[i]) for i in range(9)])
+
+
+def transform(b: Bindings, T, P: np.ndarray):
+    """``T @ P`` for numeric P, entries bound."""
+    import sympy as sp
+
+    out = T * smat(P)
+    return sp.Matrix(4, 4, [b.let(e) if i < 12 else e for i, e in enumerate(out)])
+
+
+class Trig:
+    """Binds each movable joint's cos/sin (or displacement) once, on first use."""
+
+    def __init__(self, b: Bindings, model: RobotModel, q) -> None:
+        self.b, self.model, self.q = b, model, q
+        self._done: dict[int, tuple[object, ...]] = {}
+
+    def __call__(self, step: Step):
+        import sympy as sp
+
+        if step.index not in self._done:
+            value = _joint_value(self.model, step, self.q)
+            if step.joint.revolute:
+                c = self.b.bind(f"c{step.index}", sp.cos(value))
+                s = self.b.bind(f"s{step.index}", sp.sin(value))
+                self._done[step.index] = (c, s)
+            else:
+                d = value if trivial(value) else self.b.bind(f"d{step.index}", value)
+                self._done[step.index] = (d,)
+        return self._done[step.index]

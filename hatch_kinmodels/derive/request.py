@@ -1,0 +1,36 @@
+"""What to generate for one robot: the single input of derivation and emission."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..model import RobotModel
+from ..model.transforms import Matrix4, Vector3
+
+DEFAULT_GRAVITY: Vector3 = (0.0, 0.0, -9.81)
+
+
+@dataclass(frozen=True)
+class ModelRequest:
+    """One robot model module to derive and emit.
+
+    ``tcp`` is a fixed tool frame ``T_tip_tool`` appended to the chain at build
+    time (the module's pose, Jacobian and payload frame are then the tool's).
+    ``gravity_vector`` is in the base frame. ``prefix`` goes in front of the name
+    in the seed-compatible function names (``kinmodel_<prefix><name>``).
+    ``sources`` lists every input file as (name relative to the spec, sha256); the
+    first is the description. No absolute path ever goes in here.
+    """
+
+    name: str
+    model: RobotModel
+    base: str
+    tip: str
+    description: str = ""
+    kinematics: bool = True
+    gravity: bool = True
+    gravity_vector: Vector3 = DEFAULT_GRAVITY
+    tcp: Matrix4 | None = None
+    include_link_masses: bool = True
+    prefix: str = ""
+    sources: tuple[tuple[str, str], ...] = ()

@@ -1,0 +1,100 @@
+"""What every description format provides, and the description a spec points at.
+
+A format (``urdf.URDF``, ``mjcf.MJCF``, ``dh.DH``) is the only place that knows its
+files: how a spec names them, how to read them into a RobotModel, which files a model
+is made from (so the cache, the manifest, ``SOURCES`` and the sdist see every one),
+the default base and tip, and how MuJoCo compiles them (for ``verify``). The registry
+in ``describe/__init__.py`` dispatches on the spec key; nothing else asks which format
+a robot has.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, ClassVar
+
+from ..errors import SpecError
+from ..model import RobotModel
+from ..options import Where, describe_type
+
+
+@dataclass(frozen=True)
+class Description:
+    """Where one robot's description is, as a spec gives it.
+
+    ``path`` is the main file, POSIX and relative to the project ``root`` (None for a
+    table given inline); ``table`` is a format's own validated inline data (a DH
+    table); ``shown`` is how messages and the model name the description (default: the
+    path). ``root`` only opens files: it never enters a module, manifest or cache key.
+    """
+
+    format: str
+    path: str | None
+    root: Path = field(compare=False, repr=False)
+    table: Any = None
+    shown: str = ""
+
+    def __post_init__(self) -> None:
+        if not self.shown:
+            object.__setattr__(self, "shown", self.path or self.format)
+
+    @property
+    def file(self) -> Path | None:
+        """The main file's absolute path (None when the description is inline)."""
+        return None if self.path is None else self.root / self.path
+
+
+class DescriptionFormat:
+    """Base of the formats; a subclass sets the class attributes and ``load``."""
+
+    key: ClassVar[str]
+    """The spec key (``urdf = "arm.urdf"``) and the registry name."""
+    title: ClassVar[str]
+    """The format's name in messages."""
+    suffixes: ClassVar[tuple[str, ...]] = ()
+    """File name endings that say a loose file (``hatch-kinmodels show``) is this format."""
+    root_tag: ClassVar[str | None] = None
+    """The XML root element that says the same of any other file."""
+    requirements: ClassVar[tuple[str, ...]] = ()
+    """Distributions a wheel build with a robot of this format needs (``dependencies()``)."""
+    default_tip: ClassVar[str | None] = None
+    """The chain's tip when a spec gives none (None: the spec must give one)."""
+    accepts_table: ClassVar[bool] = False
+    """Whether a spec may give the description inline as a table."""
+
+    def default_base(self, model: RobotModel) -> str:
+        """The chain's base when a spec gives none: the root link."""
+        return model.root
+
+    def from_file(self, path: str, root: Path) -> Description:
+        """The description of the file ``path`` (relative to ``root``, checked to exist)."""
+        return Description(self.key, path, root)
+
+    def from_table(self, table: Mapping[str, Any], where: Where, root: Path) -> Description:
+        """The description given inline as ``table``; formats that take none refuse it."""
+        raise SpecError(f"{where.option(self.key)} must be a string, not {describe_type(table)}")
+
+    def load(self, description: Description, *, name: str = "robot") -> RobotModel:
+        """The RobotModel of ``description`` (DescriptionError naming the file and element)."""
+        raise NotImplementedError
+
+    def load_file(self, path: str | Path, *, shown: str | None = None) -> RobotModel:
+        """The RobotModel of a loose file (command line, seed API), named ``shown``."""
+        p = Path(path)
+        text = str(path) if shown is None else shown
+        return self.load(Description(self.key, p.name, p.parent, shown=text), name=p.stem)
+
+    def input_files(self, description: Description) -> tuple[Path, ...]:
+        """Every file the model is made from (absolute paths), the main file first."""
+        return () if description.file is None else (description.file,)
+
+    def canonical(self, description: Description) -> dict[str, Any]:
+        """The spec entries that name the description (JSON-able, no absolute path)."""
+        return {self.key: description.path}
+
+    def mujoco_model(self, description: Description) -> Any | None:
+        """MuJoCo's compiled model of the description (for ``verify``); None when MuJoCo
+        cannot read the format."""
+        return None

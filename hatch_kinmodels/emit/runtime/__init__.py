@@ -1,0 +1,40 @@
+"""Runtime helpers pasted into generated modules, kept here as real, linted, tested code.
+
+Each file is an ordinary module: its imports, then the line ``PASTE_MARK``, then the
+definitions a generated module gets verbatim. :func:`helper` reads a file with
+``importlib.resources`` and returns the imports it needs and the text to paste, so
+the module printer imports exactly what the pasted code uses. Names a helper reads
+from the generated module (``NJ``) are defined above the mark for linting only.
+"""
+
+from __future__ import annotations
+
+import ast
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+
+PASTE_MARK = "# -- pasted into generated modules below this line --"
+
+
+@dataclass(frozen=True)
+class Helper:
+    """A runtime file's pasted text and the ``import x as _x`` lines it needs (module, alias)."""
+
+    name: str
+    imports: tuple[tuple[str, str], ...]
+    text: str
+
+
+@cache
+def helper(name: str, package: str = __name__) -> Helper:
+    """The runtime helper file ``<package>/<name>.py``, split at ``PASTE_MARK``."""
+    source = resources.files(package).joinpath(f"{name}.py").read_text(encoding="utf-8")
+    head, mark, text = source.partition(PASTE_MARK + "\n")
+    if not mark:
+        raise ValueError(f"runtime helper {name}.py has no paste mark")
+    imports = []
+    for node in ast.parse(head).body:
+        if isinstance(node, ast.Import):
+            imports += [(alias.name, alias.asname or alias.name) for alias in node.names]
+    return Helper(name=name, imports=tuple(imports), text=text.strip("\n") + "\n")

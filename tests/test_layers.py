@@ -1,0 +1,94 @@
+"""Data flows one way: no stage of the package imports a stage after it.
+
+Every module's imports (at the top and inside functions) are read from its source and
+checked against the stages it may use; the stages are the package's folders (and a
+few single modules), in the order data flows:
+
+    errors, model, options -> describe -> spec -> ... -> build -> cli, seed, hooks
+                      \\-> derive -> routines -> emit -/
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PACKAGE = Path(__file__).resolve().parent.parent / "hatch_kinmodels"
+
+BASE = {"__init__", "errors"}
+ALLOWED: dict[str, set[str]] = {
+    "__init__": set(),
+    "errors": set(),
+    "model": BASE,
+    "options": BASE | {"model"},
+    "describe": BASE | {"model", "options"},
+    "spec": BASE | {"model", "options", "describe"},
+    "derive": BASE | {"model"},
+    "routines": BASE | {"model", "derive"},
+    "emit": BASE | {"model", "derive", "routines"},
+    "build": BASE | {"model", "options", "describe", "spec", "derive", "routines", "emit"},
+    "cli": BASE | {"model", "options", "describe", "spec", "derive", "emit", "build"},
+    "seed": BASE | {"model", "options", "describe", "derive", "routines", "emit", "build"},
+    "gen_models": BASE | {"seed"},
+    "hooks": BASE | {"build"},
+    "__main__": BASE | {"cli"},
+}
+
+
+def stage_of(module: str) -> str:
+    """``hatch_kinmodels.emit.python`` -> ``emit``; the package itself -> ``__init__``."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def _is_module(name: str) -> bool:
+    """Whether dotted ``name`` is a module or package of this package (not an attribute)."""
+    path = PACKAGE.parent.joinpath(*name.split("."))
+    return path.with_suffix(".py").is_file() or (path / "__init__.py").is_file()
+
+
+def imports_of(path: Path) -> list[tuple[int, str]]:
+    """(line, absolute module) of every ``hatch_kinmodels`` import in the file."""
+    package = list(path.relative_to(PACKAGE.parent).with_suffix("").parts[:-1])
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            found += [(node.lineno, a.name) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            base = package[: len(package) - node.level + 1] if node.level else []
+            target = ".".join([*base, *([node.module] if node.module else [])])
+            for alias in node.names:  # ``from . import x``: x may be a submodule
+                sub = f"{target}.{alias.name}"
+                found.append((node.lineno, sub if _is_module(sub) else target))
+    return [(line, name) for line, name in found if name.split(".")[0] == "hatch_kinmodels"]
+
+
+MODULES = sorted(p for p in PACKAGE.rglob("*.py"))
+
+
+@pytest.mark.parametrize("path", MODULES, ids=lambda p: p.relative_to(PACKAGE).as_posix())
+def test_no_stage_imports_a_later_one(path: Path) -> None:
+    rel = path.relative_to(PACKAGE)
+    stage = rel.parts[0].removesuffix(".py")
+    assert stage in ALLOWED, f"{rel}: a new stage; add it to ALLOWED in {Path(__file__).name}"
+    for line, module in imports_of(path):
+        target = stage_of(module)
+        if target == stage:
+            continue
+        assert target in ALLOWED[stage], f"{rel}:{line}: stage {stage} imports {module}"
+
+
+def test_the_check_sees_relative_and_lazy_imports() -> None:
+    """A later stage imported lazily, relatively, is found (so the check can fail)."""
+    source = PACKAGE / "model" / "robot.py"
+    found = {m for _, m in imports_of(source)}
+    assert "hatch_kinmodels.errors" in found
+    lazy = [m for _, m in imports_of(PACKAGE / "build" / "pipeline.py")]
+    assert "hatch_kinmodels.emit" in lazy  # imported inside generate_one
+    assert "hatch_kinmodels.emit" not in {
+        m for _, m in imports_of(PACKAGE / "derive" / "derivation.py")
+    }
+    assert stage_of("hatch_kinmodels.emit.python") == "emit"
+    assert "emit" not in ALLOWED["derive"]
