@@ -15,7 +15,9 @@ from pathlib import Path
 
 import pytest
 
-PACKAGE = Path(__file__).resolve().parent.parent / "hatch_kinmodels"
+from tests.helpers import REPO
+
+PACKAGE = REPO / "hatch_kinmodels"
 
 BASE = {"__init__", "errors"}
 ALLOWED: dict[str, set[str]] = {

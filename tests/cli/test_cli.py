@@ -18,9 +18,11 @@ from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pytest
-from random_robots import random_mjcf, random_urdf
 
-ROOT = Path(__file__).resolve().parent.parent
+from tests.helpers import REPO
+from tests.helpers.random_files import random_mjcf, random_urdf
+
+ROOT = REPO
 
 
 @pytest.fixture(scope="module")

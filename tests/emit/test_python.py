@@ -11,13 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from kin_helpers import import_source, panda_model
 
 from hatch_kinmodels import __version__
 from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
+from tests.helpers import REPO
+from tests.helpers.robots import import_source, panda_model
 
 SHA = "ab" * 32
 
@@ -100,11 +101,11 @@ def test_same_request_same_bytes_in_any_process(panda_source, tmp_path):
     assert emit_module(panda_request()) == panda_source
     script = (
         "import sys; sys.path.insert(0, sys.argv[1]);"
-        "from test_emit import panda_request;"
+        "from tests.emit.test_python import panda_request;"
         "from hatch_kinmodels.emit import emit_module;"
         "sys.stdout.write(emit_module(panda_request()))"
     )
-    tests = str(Path(__file__).parent)
+    tests = str(REPO)
     for seed in ("0", "12345"):
         env = {**os.environ, "PYTHONHASHSEED": seed}
         out = subprocess.run(

@@ -3,23 +3,23 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
-from kin_helpers import dh_robot
-from random_robots import (
+
+from hatch_kinmodels.describe.urdf import load_urdf
+from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
+from hatch_kinmodels.model.transforms import quat_to_matrix, rpy_to_matrix
+from tests.helpers import REPO
+from tests.helpers.random_files import (
     mujoco_coms,
     mujoco_link_poses,
     mujoco_urdf,
     mujoco_values,
     random_urdf,
 )
-
-from hatch_kinmodels.describe.urdf import load_urdf
-from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
-from hatch_kinmodels.model.transforms import quat_to_matrix, rpy_to_matrix
+from tests.helpers.robots import dh_robot
 
 LIMIT = '<limit lower="-1" upper="1" effort="1" velocity="1"/>'
 
@@ -308,7 +308,7 @@ def test_missing_file(tmp_path):
 
 
 # -- the description files in robot_specs/ ---------------------------------------------------
-SPECS = Path(__file__).resolve().parent.parent / "robot_specs"
+SPECS = REPO / "robot_specs"
 HALF = math.pi / 2
 UR5_DH = dict(
     a=[0, -0.425, -0.39225, 0, 0, 0],

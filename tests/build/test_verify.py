@@ -6,7 +6,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from random_robots import random_mjcf, random_urdf, write_files
 
 from hatch_kinmodels.build.pipeline import generate_one
 from hatch_kinmodels.build.verify import (
@@ -17,6 +16,7 @@ from hatch_kinmodels.build.verify import (
 )
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.spec import load_hook_config
+from tests.helpers.random_files import random_mjcf, random_urdf, write_files
 
 
 def robot_spec(root: Path, kind: str, path: str, base: str, tip: str, **extra):

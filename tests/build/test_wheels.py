@@ -25,11 +25,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hook_project import MODEL_FILES, write_project
+
+from tests.helpers import REPO
+from tests.helpers.projects import MODEL_FILES, write_project
 
 pytestmark = pytest.mark.slow
 
-REPO = Path(__file__).resolve().parents[1]
 PY = sys.executable
 EPOCH = "1700000000"
 TOL = 1e-10
@@ -252,10 +253,9 @@ def mujoco_mj(xml: Path, q: list[float]):
 
 
 def dh_rp(project: Path, q: list[float]):
-    from hook_project import HOOK_CONFIG
-
     from hatch_kinmodels.build.verify import dh_reference
     from hatch_kinmodels.spec import load_hook_config
+    from tests.helpers.projects import HOOK_CONFIG
 
     (rp,) = [r for r in load_hook_config(HOOK_CONFIG, project).robots if r.name == "rp"]
     return dh_reference(rp, np.array(q))

@@ -9,8 +9,6 @@ import numpy as np
 import pytest
 import sympy as sp
 import yourdfpy
-from kin_helpers import dh_robot
-from random_robots import random_urdf
 
 from hatch_kinmodels import gen_models
 from hatch_kinmodels.describe.mjcf import load_mjcf
@@ -33,6 +31,8 @@ from hatch_kinmodels.seed.inspect import (
     subsincos,
     symbolic_origin_matrix,
 )
+from tests.helpers.random_files import random_urdf
+from tests.helpers.robots import dh_robot
 
 SEED_SIGNATURES = {
     "show_urdf": ["urdf_path"],

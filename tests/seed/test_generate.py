@@ -7,14 +7,14 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from kin_helpers import MujocoRef, PinocchioRef, import_source
-from random_robots import random_mjcf, random_urdf
 
 from hatch_kinmodels import gen_models
 from hatch_kinmodels.describe.mjcf import load_mjcf
 from hatch_kinmodels.describe.urdf import load_urdf, model_from_yourdfpy
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.seed.generate import read_sections
+from tests.helpers.random_files import random_mjcf, random_urdf
+from tests.helpers.robots import MujocoRef, PinocchioRef, import_source
 
 UR5 = {
     "nj": 6,

@@ -12,7 +12,6 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hook_project import HOOK_CONFIG, MODEL_FILES, write_project
 
 from hatch_kinmodels.build import pipeline as generate_mod
 from hatch_kinmodels.build.atomic import write_text_atomic
@@ -24,6 +23,7 @@ from hatch_kinmodels.build.verify import load_module_text, verify_all
 from hatch_kinmodels.describe.mjcf import MJCF
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.spec import load_hook_config
+from tests.helpers.projects import HOOK_CONFIG, MODEL_FILES, write_project
 
 MUJOCO_REQUIREMENT = MJCF.requirements[0]
 

@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 import sympy as sp
-from kin_helpers import panda_model, random_model
 
 from hatch_kinmodels.derive import ModelRequest, derive
 from hatch_kinmodels.derive.passes import count_ops, full_expressions, prune, specialize
@@ -15,6 +14,7 @@ from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from hatch_kinmodels.seed.dh_runtime import derive_dh_runtime
+from tests.helpers.robots import panda_model, random_model
 
 L1, L2, LC1, LC2, M1, M2 = 0.7, 0.45, 0.3, 0.2, 2.0, 1.5
 

@@ -5,19 +5,19 @@ from __future__ import annotations
 import math
 import re
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
+
+from tests.helpers import REPO
 
 if sys.version_info >= (3, 11):
     pass
 else:  # pragma: no cover
     pass
 
-from kin_helpers import dh_robot
-
 from hatch_kinmodels.errors import SpecError
+from tests.helpers.robots import dh_robot
 
 
 def standard(a, alpha, d, theta):
@@ -259,7 +259,7 @@ def test_spec_puma560_toml():
     from hatch_kinmodels.build.pipeline import load_model
     from hatch_kinmodels.spec import load_spec_file
 
-    root = Path(__file__).resolve().parent.parent
+    root = REPO
     spec = load_spec_file(root / "robot_specs" / "puma560.toml", root=root)
     dh = spec.source.table
     assert dh is not None

@@ -11,7 +11,14 @@ import math
 
 import numpy as np
 import pytest
-from kin_helpers import (
+
+from hatch_kinmodels.derive import ModelRequest
+from hatch_kinmodels.describe.mjcf import load_mjcf
+from hatch_kinmodels.describe.urdf import load_urdf
+from hatch_kinmodels.emit import emit_module
+from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
+from tests.helpers.random_files import random_mjcf, random_urdf, write_files
+from tests.helpers.robots import (
     MujocoRef,
     PinocchioRef,
     dh_robot,
@@ -20,13 +27,6 @@ from kin_helpers import (
     panda_model,
     random_model,
 )
-from random_robots import random_mjcf, random_urdf, write_files
-
-from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.describe.mjcf import load_mjcf
-from hatch_kinmodels.describe.urdf import load_urdf
-from hatch_kinmodels.emit import emit_module
-from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
 
 TOL = 1e-12
 

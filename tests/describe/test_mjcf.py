@@ -4,12 +4,16 @@ from __future__ import annotations
 
 import math
 import sys
-from pathlib import Path
 
 import mujoco
 import numpy as np
 import pytest
-from random_robots import (
+
+from hatch_kinmodels.describe.mjcf import load_mjcf
+from hatch_kinmodels.errors import DescriptionError, KinModelsError
+from hatch_kinmodels.model.transforms import quat_to_matrix
+from tests.helpers import REPO
+from tests.helpers.random_files import (
     body_names,
     mujoco_coms,
     mujoco_link_poses,
@@ -17,10 +21,6 @@ from random_robots import (
     random_mjcf,
     write_files,
 )
-
-from hatch_kinmodels.describe.mjcf import load_mjcf
-from hatch_kinmodels.errors import DescriptionError, KinModelsError
-from hatch_kinmodels.model.transforms import quat_to_matrix
 
 
 def mjcf(body: str, head: str = "") -> str:
@@ -197,7 +197,7 @@ def test_missing_file():
 
 
 def test_spec_arm6_matches_mujoco():
-    path = Path(__file__).resolve().parent.parent / "robot_specs" / "arm6" / "arm6.xml"
+    path = REPO / "robot_specs" / "arm6" / "arm6.xml"
     model = load_mjcf(path)
     compare(model, mujoco.MjModel.from_xml_path(str(path)), np.random.default_rng(2))
     chain = model.chain("base", "flange")

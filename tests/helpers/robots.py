@@ -318,7 +318,8 @@ class MujocoRef:
         self, model: RobotModel, base: str, tip: str, variables, xml=None, gravity=(0.0, 0.0, -9.81)
     ) -> None:
         import mujoco
-        from random_robots import body_names, joint_names
+
+        from tests.helpers.random_files import body_names, joint_names
 
         self.mj = mujoco
         self.robot = model
