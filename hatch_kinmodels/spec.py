@@ -36,6 +36,7 @@ from .options import (
     check_keys,
     describe_type,
     read_frame,
+    read_numbers,
     read_string,
     read_table,
     read_toml,
@@ -60,7 +61,7 @@ __all__ = [
 
 DEFAULT_SPECS: tuple[str, ...] = ("robot_specs/*.toml",)
 DEFAULT_GRAVITY: tuple[float, float, float] = (0.0, 0.0, -9.81)
-MODEL_KINDS: tuple[str, ...] = ("kinematics", "gravity")
+MODEL_KINDS: tuple[str, ...] = ("kinematics", "gravity", "dynamics")
 HATCHLING_KEYS: frozenset[str] = frozenset(
     {
         "enable-by-default",
@@ -80,9 +81,11 @@ ROBOT_KEYS: tuple[str, ...] = (
     "models",
     "tcp",
     "gravity",
+    "dynamics",
 )
 HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify")
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
+DYNAMICS_KEYS: tuple[str, ...] = ("armature",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
 VERIFY_REQUIREMENTS: tuple[str, ...] = ("mujoco>=3.1",)
 """What ``verify = true`` needs in the build environment (MuJoCo is the reference)."""
@@ -102,7 +105,9 @@ class RobotSpec:
     (``""`` in a spec file, ``robots[2].`` inline). ``source`` is the description (its
     format, the file relative to the project root, or the inline table). ``base`` and
     ``tip`` are None where the format's default applies; ``models`` is None for the
-    default (kinematics, plus gravity when the description has masses).
+    default (kinematics, plus gravity when the description has masses); "dynamics"
+    brings gravity with it. ``armature`` is ``[dynamics] armature``: one rotor inertia
+    per joint variable (None: none given).
     """
 
     name: str
@@ -115,6 +120,7 @@ class RobotSpec:
     models: tuple[str, ...] | None = None
     tcp: Frame | None = None
     gravity: Vector3 = DEFAULT_GRAVITY
+    armature: tuple[float, ...] | None = None
 
     @property
     def format(self) -> DescriptionFormat:
@@ -146,6 +152,8 @@ class RobotSpec:
             out["tip"] = self.tip
         if self.tcp is not None:
             out["tcp"] = self.tcp.canonical()
+        if self.armature is not None:
+            out["dynamics"] = {"armature": list(self.armature)}
         return out
 
 
@@ -308,7 +316,7 @@ def parse_robot(
         raw_models = table["models"]
         what = where.option("models")
         if not isinstance(raw_models, list) or not all(isinstance(m, str) for m in raw_models):
-            raise SpecError(f'{what} must be an array of strings like ["kinematics", "gravity"]')
+            raise SpecError(f'{what} must be an array of strings like ["kinematics", "dynamics"]')
         if not raw_models:
             raise SpecError(f"{what} is empty; valid kinds are: {', '.join(MODEL_KINDS)}")
         for m in raw_models:
@@ -330,6 +338,7 @@ def parse_robot(
         check_keys(sub, GRAVITY_KEYS, inner)
         if "vector" in sub:
             gravity = read_vector3(sub, "vector", inner)
+    armature = _armature(table, where, source, models)
     return RobotSpec(
         name=name,
         origin=origin,
@@ -341,7 +350,37 @@ def parse_robot(
         models=models,
         tcp=tcp,
         gravity=gravity,
+        armature=armature,
     )
+
+
+def _armature(
+    table: Mapping[str, Any], where: Where, source: Description, models: tuple[str, ...] | None
+) -> tuple[float, ...] | None:
+    """``[dynamics] armature``: rotor inertias >= 0, one per joint variable (checked
+    against the chain when the description is read)."""
+    if "dynamics" not in table:
+        return None
+    sub = read_table(table, "dynamics", where)
+    inner = where.sub("dynamics")
+    check_keys(sub, DYNAMICS_KEYS, inner)
+    if "armature" not in sub:
+        return None
+    if get_format(source.format).own_armature:
+        raise SpecError(
+            f"{inner.option('armature')} is given, but a {source.format} description holds its "
+            "own armature (MuJoCo's joint armature); remove the key"
+        )
+    if models is None or "dynamics" not in models:
+        raise SpecError(
+            f"{inner.option('armature')} is given, but `{where.key('models')}` does not ask "
+            'for "dynamics"; add it, e.g. models = ["kinematics", "dynamics"]'
+        )
+    values = read_numbers(sub, "armature", inner)
+    for i, value in enumerate(values):
+        if value < 0:
+            raise SpecError(f"{inner.option('armature')} item {i} is negative ({value!r})")
+    return values
 
 
 # -- files ------------------------------------------------------------------------

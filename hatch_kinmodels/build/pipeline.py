@@ -143,11 +143,26 @@ def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
     return base, tip
 
 
-def model_kinds(spec: RobotSpec, model: RobotModel) -> tuple[bool, bool]:
-    """(kinematics, gravity): as given, or kinematics plus gravity when there are masses."""
+def model_kinds(spec: RobotSpec, model: RobotModel) -> tuple[bool, bool, bool]:
+    """(kinematics, gravity, dynamics): as given ("dynamics" brings gravity), or else
+    kinematics, plus gravity when there are masses."""
     if spec.models is not None:
-        return "kinematics" in spec.models, "gravity" in spec.models
-    return True, any(link.mass > 0 for link in model.links)
+        dynamics = "dynamics" in spec.models
+        return "kinematics" in spec.models, dynamics or "gravity" in spec.models, dynamics
+    return True, any(link.mass > 0 for link in model.links), False
+
+
+def _armature(spec: RobotSpec, variables: tuple[str, ...]) -> tuple[float, ...]:
+    """The spec's armature, checked to hold one number per joint variable."""
+    if spec.armature is None:
+        return ()
+    if len(spec.armature) != len(variables):
+        raise DescriptionError(
+            f"{spec.origin}: option `{spec.key}dynamics.armature` of robot {spec.name!r} has "
+            f"{len(spec.armature)} numbers, but the chain has {len(variables)} joint "
+            f"variables: {', '.join(variables)}"
+        )
+    return spec.armature
 
 
 def _warn_massless(model: RobotModel, base: str, tip: str) -> None:
@@ -172,9 +187,10 @@ def build_request(
         inputs = hashed_inputs(spec)
     model = load_model(spec)
     base, tip = resolve_chain(spec, model)
-    kinematics, gravity = model_kinds(spec, model)
+    kinematics, gravity, dynamics = model_kinds(spec, model)
     if gravity:
         _warn_massless(model, base, tip)
+    armature = _armature(spec, model.chain(base, tip).variables)
     sources = inputs
     if spec.source.path is None and spec.source.table is not None:  # the table is the description
         sources = ((spec.origin, spec.source.table.sha256()),)
@@ -189,6 +205,8 @@ def build_request(
         gravity_vector=spec.gravity,
         tcp=None if spec.tcp is None else spec.tcp.matrix(),
         sources=tuple(sources),
+        dynamics=dynamics,
+        armature=armature,
     )
 
 

@@ -5,8 +5,12 @@ URDF and MJCF robots are compared with MuJoCo's compiled model of the same descr
 point, rotated into the base frame) and the gravity torques (``mj_rne`` at zero
 velocity, i.e. MuJoCo's ``qfrc_bias``, with the spec's gravity vector rotated from the
 base frame into the world), at
-seeded random configurations. DH robots are compared with a closed-form numpy product of
-the DH transforms (pose, Jacobian from the joint axes, gravity from the link masses).
+seeded random configurations. With dynamics: the mass matrix (``mj_crb``/``mj_fullM``,
+armature included), the bias at a random velocity (``mj_rne``), the Jacobian's time
+derivative (``mj_jacDot``), and the functions against each other (``C qd + g`` is the
+bias, inverse dynamics is ``M qdd + bias``, forward dynamics inverts it). DH robots are
+compared with a closed-form numpy product of the DH transforms (pose, Jacobian from the
+joint axes, gravity from the link masses), their dynamics functions with each other.
 
 Any difference above ``TOLERANCE`` raises a DescriptionError naming the robot, the
 quantity, the joint (for Jacobian columns and torques) and the size of the error.
@@ -62,6 +66,28 @@ def _fail(
     )
 
 
+def _check(
+    spec: RobotSpec,
+    names: list[str],
+    what: str,
+    ours: Any,
+    reference: np.ndarray,
+    q: np.ndarray,
+    by: str | None = None,
+) -> None:
+    """Fail naming ``what`` (and the joint of the worst column when ``by`` is "column",
+    of the worst entry when "entry") if ``ours`` differs from ``reference``."""
+    diff = np.abs(np.asarray(ours, dtype=float) - reference)
+    if not diff.size or diff.max() <= TOLERANCE:
+        return
+    joint = None
+    if by == "column":
+        joint = names[int(np.argmax(diff.max(axis=0)))]
+    elif by == "entry":
+        joint = names[int(np.unravel_index(np.argmax(diff), diff.shape)[0])]
+    _fail(spec, what, float(diff.max()), q, joint)
+
+
 def _compare(
     spec: RobotSpec,
     module: types.ModuleType,
@@ -72,18 +98,45 @@ def _compare(
 ) -> None:
     names = list(module.JOINT_NAMES)
     if hasattr(module, "fk"):
-        error = float(np.max(np.abs(np.asarray(module.fk(q)) - T_ref)))
-        if error > TOLERANCE:
-            _fail(spec, "pose", error, q)
+        _check(spec, names, "pose", module.fk(q), T_ref, q)
     if J_ref is not None and hasattr(module, "jacobian"):
-        diff = np.abs(np.asarray(module.jacobian(q)) - J_ref)
-        if diff.size and diff.max() > TOLERANCE:
-            column = int(np.argmax(diff.max(axis=0)))
-            _fail(spec, "Jacobian column", float(diff.max()), q, names[column])
+        _check(spec, names, "Jacobian column", module.jacobian(q), J_ref, q, "column")
     if g_ref is not None and hasattr(module, "gravity"):
-        diff = np.abs(np.asarray(module.gravity(q)) - g_ref)
-        if diff.size and diff.max() > TOLERANCE:
-            _fail(spec, "gravity torque", float(diff.max()), q, names[int(np.argmax(diff))])
+        _check(spec, names, "gravity torque", module.gravity(q), g_ref, q, "entry")
+
+
+def _compare_dynamics(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    M_ref: np.ndarray | None,
+    bias_ref: np.ndarray | None,
+    Jdot_ref: np.ndarray | None,
+) -> None:
+    """The dynamics functions against the reference, and against each other."""
+    names = list(module.JOINT_NAMES)
+    at = np.concatenate([q, qd])
+    if Jdot_ref is not None and hasattr(module, "jacobian_dot"):
+        ours = module.jacobian_dot(q, qd)
+        _check(spec, names, "Jacobian derivative column", ours, Jdot_ref, at, "column")
+    if not hasattr(module, "mass_matrix"):
+        return
+    M = np.asarray(module.mass_matrix(q))
+    if M_ref is not None:
+        _check(spec, names, "mass matrix row", M, M_ref, q, "entry")
+    _check(spec, names, "mass matrix symmetry, row", M, M.T, q, "entry")
+    g = np.asarray(module.gravity(q))
+    bias = np.asarray(module.bias(q, qd))
+    _check(spec, names, "bias at zero velocity", module.bias(q, 0.0 * qd), g, q, "entry")
+    if bias_ref is not None:
+        _check(spec, names, "bias torque", bias, bias_ref, at, "entry")
+    C = np.asarray(module.coriolis_matrix(q, qd))
+    _check(spec, names, "Coriolis matrix times qd, row", C @ qd + g, bias, at, "entry")
+    tau = np.asarray(module.inverse_dynamics(q, qd, qdd))
+    _check(spec, names, "inverse dynamics torque", tau, M @ qdd + bias, at, "entry")
+    _check(spec, names, "forward dynamics", module.forward_dynamics(q, qd, tau), qdd, at, "entry")
 
 
 # -- MuJoCo reference ---------------------------------------------------------------------
@@ -152,6 +205,12 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
     jacp = np.zeros((3, m.nv))
     jacr = np.zeros((3, m.nv))
     bias = np.zeros(m.nv)
+    n = len(variables)
+    G = np.zeros((m.nv, n))  # dof rates from the variables' rates (mimic multipliers)
+    for _, dof, leader, mult, _ in coupled:
+        G[dof, variables.index(leader)] += mult
+    armature = np.diag(np.asarray(spec.armature or [0.0] * n, dtype=float))
+    rng = np.random.default_rng(zlib.crc32(f"{spec.name}/rates".encode()))
     for q in sample_configurations(module, spec.name, samples):
         values = dict(zip(variables, q, strict=True))
         d.qpos[:] = m.qpos0
@@ -171,6 +230,7 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
         # (Not mj_forward: factorising a near-singular mass matrix makes MuJoCo write
         # MUJOCO_LOG.TXT into the working folder, the project root during a build.)
         mujoco.mj_comPos(m, d)
+        mujoco.mj_comVel(m, d)  # zero velocity: no velocity left over from the last sample
         mujoco.mj_rne(m, d, 0, bias)
         mujoco.mj_jac(m, d, jacp, jacr, T_w_tool[:3, 3], tip_id)
         J_ref = np.zeros((6, len(variables)))
@@ -181,7 +241,30 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
             J_ref[3:, col] += mult * (R_wb.T @ jacr[:, dof])
             g_ref[col] += mult * bias[dof]
         _compare(spec, module, q, T_ref, J_ref, g_ref)
+        qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
+        d.qvel[:] = G @ qd
+        mujoco.mj_comVel(m, d)
+        Jdot_ref = None
+        if hasattr(mujoco, "mj_jacDot"):
+            mujoco.mj_jacDot(m, d, jacp, jacr, T_w_tool[:3, 3], tip_id)
+            Jdot_ref = np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G
+        mujoco.mj_crb(m, d)  # the joint-space inertia, armature included
+        full = _full_inertia(mujoco, m, d)
+        mujoco.mj_rne(m, d, 0, bias)  # qfrc_bias at this velocity
+        M_ref = G.T @ full @ G + armature
+        _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref)
     return samples
+
+
+def _full_inertia(mujoco: Any, m: Any, d: Any) -> np.ndarray:
+    """MuJoCo's joint-space inertia as a dense matrix (``mj_fullM`` changed its arguments
+    in MuJoCo 4)."""
+    full = np.zeros((m.nv, m.nv))
+    try:
+        mujoco.mj_fullM(m, d, full)  # MuJoCo >= 4
+    except TypeError:
+        mujoco.mj_fullM(m, full, d.qM)
+    return full
 
 
 # -- DH reference ----------------------------------------------------------------------------
@@ -246,10 +329,15 @@ def dh_reference(spec: RobotSpec, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 def verify_dh(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES) -> int:
-    """Compare a DH robot's module with the closed-form DH product."""
+    """Compare a DH robot's module with the closed-form DH product (and its dynamics with
+    each other: no closed form of the DH table's C or bias is at hand)."""
+    rng = np.random.default_rng(zlib.crc32(f"{spec.name}/rates".encode()))
     for q in sample_configurations(module, spec.name, samples):
         T_ref, J_ref, g_ref = dh_reference(spec, q)
         _compare(spec, module, q, T_ref, J_ref, g_ref)
+        n = len(q)
+        qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
+        _compare_dynamics(spec, module, q, qd, qdd, None, None, None)
     return samples
 
 
@@ -264,7 +352,8 @@ def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None
         else:
             count, reference = verify_mujoco(spec, module, m), "MuJoCo"
     if display is not None:
+        checked = "pose, Jacobian, gravity" + (", dynamics" if hasattr(module, "bias") else "")
         display(
             f"kinmodels: verified {spec.name} against {reference} at {count} configurations "
-            f"(pose, Jacobian, gravity within {TOLERANCE:g})"
+            f"({checked} within {TOLERANCE:g})"
         )

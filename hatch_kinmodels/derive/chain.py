@@ -17,9 +17,19 @@ from ..errors import DescriptionError
 from ..model import Joint, RobotModel
 from ..model.transforms import translation
 from .request import ModelRequest
-from .symbols import Bindings, num, smat, trivial
+from .symbols import Bindings, nmul, num, smat, trivial
 
-__all__ = ["Plan", "Step", "Trig", "motion_terms", "plan_chain", "rotate_by_motion", "transform"]
+__all__ = [
+    "Plan",
+    "Step",
+    "Trig",
+    "apply_motion",
+    "let3",
+    "motion_terms",
+    "plan_chain",
+    "rotate_by_motion",
+    "transform",
+]
 
 
 @dataclass(frozen=True)
@@ -115,6 +125,24 @@ def transform(b: Bindings, T, P: np.ndarray):
 
     out = T * smat(P)
     return sp.Matrix(4, 4, [b.let(e) if i < 12 else e for i, e in enumerate(out)])
+
+
+def let3(b: Bindings, v):
+    """A 3-vector with its entries bound."""
+    import sympy as sp
+
+    return sp.Matrix(3, 1, [b.let(e) for e in v])
+
+
+def apply_motion(b: Bindings, motion, v, transpose: bool):
+    """``(A + B c + C s) v`` (or the transpose), entries bound."""
+    import sympy as sp
+
+    A, B, C, c, s = motion
+    if transpose:
+        A, B, C = A.T, B.T, C.T
+    Av, Bv, Cv = nmul(A, v), nmul(B, v), nmul(C, v)
+    return sp.Matrix(3, 1, [b.let(Av[i] + c * Bv[i] + s * Cv[i]) for i in range(3)])
 
 
 class Trig:

@@ -7,6 +7,7 @@ layer applies them when it builds a module's routines, so printers only print.
 from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 from .symbols import trivial
@@ -73,7 +74,7 @@ def specialize(
     mapping = dict(values)
     kept: list[tuple[object, object]] = []
     for sym, expr in assignments:
-        new = expr.xreplace(mapping) if mapping else expr
+        new = expr.xreplace(mapping) if not expr.free_symbols.isdisjoint(mapping) else expr
         if trivial(new):
             mapping[sym] = new
         else:
@@ -90,7 +91,6 @@ def inline_single_use(
     Saves a store and a load per value in plain Python; the operation count is
     unchanged. Values whose expression has more than ``max_ops`` operations stay.
     """
-    import sympy as sp
 
     assignments = tuple(assignments)
     uses: dict[object, int] = {}
@@ -103,10 +103,18 @@ def inline_single_use(
     mapping: dict[object, object] = {}
     kept: list[tuple[object, object]] = []
     for sym, expr in assignments:
-        new = expr.xreplace(mapping) if mapping else expr
+        new = expr.xreplace(mapping) if not expr.free_symbols.isdisjoint(mapping) else expr
         name = str(sym)
-        if uses.get(sym, 0) == 1 and name.startswith("x") and sp.count_ops(new) <= max_ops:
+        if uses.get(sym, 0) == 1 and name.startswith("x") and _count_ops(new) <= max_ops:
             mapping[sym] = new
         else:
             kept.append((sym, new))
     return tuple(kept), [e.xreplace(mapping) for e in outputs]
+
+
+@lru_cache(maxsize=1 << 16)
+def _count_ops(expr) -> int:
+    """sympy's ``count_ops`` (slow), remembered: the same bindings recur in many routines."""
+    import sympy as sp
+
+    return int(sp.count_ops(expr))

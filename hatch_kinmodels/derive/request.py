@@ -19,7 +19,10 @@ class ModelRequest:
     ``gravity_vector`` is in the base frame. ``prefix`` goes in front of the name
     in the seed-compatible function names (``kinmodel_<prefix><name>``).
     ``sources`` lists every input file as (name relative to the spec, sha256); the
-    first is the description. No absolute path ever goes in here.
+    first is the description. No absolute path ever goes in here. ``dynamics`` asks
+    for the mass matrix, Coriolis matrix, bias, inverse and forward dynamics;
+    ``armature`` holds a rotor inertia per joint variable added on M's diagonal (on top
+    of each joint's own ``Joint.armature``).
     """
 
     name: str
@@ -34,3 +37,5 @@ class ModelRequest:
     include_link_masses: bool = True
     prefix: str = ""
     sources: tuple[tuple[str, str], ...] = ()
+    dynamics: bool = False
+    armature: tuple[float, ...] = ()

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-__all__ = ["Bindings", "num", "smat", "symbols", "trivial"]
+__all__ = ["Bindings", "mmul", "nmul", "num", "rate_symbols", "smat", "symbols", "trivial"]
 
 
 def num(value: float):
@@ -53,7 +53,7 @@ class Bindings:
     def bind(self, name: str, expr):
         import sympy as sp
 
-        sym = sp.Symbol(name, real=True)
+        sym = sp.Symbol(name)
         self.assignments.append((sym, expr))
         return sym
 
@@ -85,7 +85,43 @@ def symbols(n: int):
     """The joint symbols ``q0 .. q<n-1>``, ``load`` and ``com0 .. com2`` (all real)."""
     import sympy as sp
 
-    q = tuple(sp.Symbol(f"q{i}", real=True) for i in range(n))
-    load = sp.Symbol("load", real=True)
-    com = tuple(sp.Symbol(f"com{i}", real=True) for i in range(3))
+    q = tuple(sp.Symbol(f"q{i}") for i in range(n))
+    load = sp.Symbol("load")
+    com = tuple(sp.Symbol(f"com{i}") for i in range(3))
     return q, load, com
+
+
+def rate_symbols(n: int):
+    """The rate, acceleration and torque symbols ``qd<i>``, ``qdd<i>``, ``tau<i>`` (real)."""
+    import sympy as sp
+
+    names = ("qd", "qdd", "tau")
+    return tuple(tuple(sp.Symbol(f"{p}{i}") for i in range(n)) for p in names)
+
+
+def nmul(a: np.ndarray, m):
+    """``a @ m`` for a numeric matrix ``a`` and a sympy matrix ``m``, skipping exact zeros
+    (much faster than sympy's general matrix product for these small, sparse cases)."""
+    import sympy as sp
+
+    a = np.asarray(a, dtype=float)
+    rows, inner = a.shape
+    out = []
+    for i in range(rows):
+        for j in range(m.cols):
+            terms = [num(a[i, k]) * m[k, j] for k in range(inner) if a[i, k] != 0.0]
+            out.append(sp.Add(*terms))
+    return sp.Matrix(rows, m.cols, out)
+
+
+def mmul(a, b):
+    """``a @ b`` for small sympy matrices, skipping zero entries (faster than sympy's
+    general product, which goes through its domain machinery)."""
+    import sympy as sp
+
+    out = []
+    for i in range(a.rows):
+        row = [(k, a[i, k]) for k in range(a.cols) if a[i, k] != 0]
+        for j in range(b.cols):
+            out.append(sp.Add(*(e * b[k, j] for k, e in row if b[k, j] != 0)))
+    return sp.Matrix(a.rows, b.cols, out)

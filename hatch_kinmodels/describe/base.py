@@ -63,6 +63,8 @@ class DescriptionFormat:
     """The chain's tip when a spec gives none (None: the spec must give one)."""
     accepts_table: ClassVar[bool] = False
     """Whether a spec may give the description inline as a table."""
+    own_armature: ClassVar[bool] = False
+    """Whether the description gives each joint's rotor inertia (then a spec may not)."""
 
     def default_base(self, model: RobotModel) -> str:
         """The chain's base when a spec gives none: the root link."""

@@ -17,8 +17,9 @@ a prismatic joint (``P``) adds ``q_i`` to ``d_i`` instead of ``theta_i``. The mo
 with ``base`` and ``tool`` the optional fixed transforms (identity by default). In the
 standard convention the joint moves first, so joint ``i`` ends in a massless link
 ``link<i-1>/joint<i>`` (``Rz(theta_i) Tz(d_i)`` then the motion) and a fixed joint
-``joint<i>_a_alpha`` (``Tx(a_i) Rx(alpha_i)``) leads to ``link<i>``. Masses and centres
-of mass are those of ``link1..link<n>``, with each com in its DH frame ``i``.
+``joint<i>_a_alpha`` (``Tx(a_i) Rx(alpha_i)``) leads to ``link<i>``. Masses, centres
+of mass and inertias (about the centre of mass) are those of ``link1..link<n>``, each in
+its DH frame ``i``.
 """
 
 from __future__ import annotations
@@ -62,6 +63,7 @@ DH_KEYS: tuple[str, ...] = (
     "tool",
     "masses",
     "coms",
+    "inertias",
 )
 
 
@@ -72,7 +74,8 @@ class DHTable:
     ``joints`` holds one letter per joint, ``R`` (revolute: theta is the variable) or
     ``P`` (prismatic: d is the variable). ``base`` and ``tool`` are fixed frames before
     the first and after the last joint, as given (``{xyz, rpy}`` or a 4x4 matrix).
-    ``masses``/``coms`` (com in DH frame i) belong to ``link1..link<n>``.
+    ``masses``/``coms`` (com in DH frame i) and ``inertias`` (``[ixx, iyy, izz, ixy,
+    ixz, iyz]`` about the com, in DH frame i) belong to ``link1..link<n>``.
     Made by :func:`read_dh_table`.
     """
 
@@ -86,6 +89,7 @@ class DHTable:
     tool: Frame | Matrix4 | None = None
     masses: tuple[float, ...] | None = None
     coms: tuple[Vector3, ...] | None = None
+    inertias: tuple[tuple[float, float, float, float, float, float], ...] | None = None
 
     @property
     def has_masses(self) -> bool:
@@ -109,6 +113,8 @@ class DHTable:
             out["masses"] = list(self.masses)
         if self.coms is not None:
             out["coms"] = [list(c) for c in self.coms]
+        if self.inertias is not None:
+            out["inertias"] = [list(i) for i in self.inertias]
         return out
 
     def sha256(self) -> str:
@@ -172,6 +178,7 @@ def read_dh_table(table: Mapping[str, Any], where: Where) -> DHTable:
         tool=read_transform(table, "tool", where) if table.get("tool") is not None else None,
         masses=_masses(table, where, n),
         coms=_coms(table, where, n),
+        inertias=_inertias(table, where, n),
     )
 
 
@@ -253,6 +260,38 @@ def _coms(table: Mapping[str, Any], where: Where, n: int) -> tuple[Vector3, ...]
     return tuple(out)
 
 
+def _inertias(table: Mapping[str, Any], where: Where, n: int):
+    if table.get("inertias") is None:
+        return None
+    raw = table["inertias"]
+    what = where.option("inertias")
+    if not is_array(raw) or not all(is_array(c) for c in as_list(raw)):
+        raise SpecError(
+            f"{what} must be an array of [ixx, iyy, izz, ixy, ixz, iyz] arrays, one per link"
+        )
+    rows = as_list(raw)
+    if len(rows) != n:
+        raise SpecError(
+            f"{what} has {len(rows)} entries but the table has {n} joints; give one "
+            "[ixx, iyy, izz, ixy, ixz, iyz] per link"
+        )
+    out = []
+    for i, row in enumerate(rows):
+        values = as_list(row)
+        if len(values) != 6:
+            raise SpecError(f"{what} item {i} must hold exactly 6 numbers, not {len(values)}")
+        ixx, iyy, izz, ixy, ixz, iyz = (number(v, f"{what} item {i}") for v in values)
+        inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
+        if np.linalg.eigvalsh(inertia).min() < -1e-12 * max(1.0, abs(inertia).max()):
+            raise SpecError(
+                f"{what} item {i} is not a physical inertia (it has a negative principal moment)"
+            )
+        out.append((ixx, iyy, izz, ixy, ixz, iyz))
+    if table.get("masses") is None:
+        raise SpecError(f"{what} is given without `masses`; give both or neither")
+    return tuple(out)
+
+
 # -- the model -------------------------------------------------------------------------
 
 
@@ -285,7 +324,11 @@ def dh_model(table: DHTable, *, name: str = "dh", source: str = "<dh>") -> Robot
             )
         mass = table.masses[i - 1] if table.masses is not None else 0.0
         com = table.coms[i - 1] if table.coms is not None else (0.0, 0.0, 0.0)
-        links.append(Link(child, mass=mass, com=com))
+        inertia = ((0.0,) * 3,) * 3
+        if table.inertias is not None:
+            ixx, iyy, izz, ixy, ixz, iyz = table.inertias[i - 1]
+            inertia = ((ixx, ixy, ixz), (ixy, iyy, iyz), (ixz, iyz, izz))
+        links.append(Link(child, mass=mass, com=com, inertia=inertia))
     links.append(Link("tool"))
     joints.append(
         Joint(

@@ -15,7 +15,7 @@ MuJoCo simulates:
 - hinge -> revolute (continuous when unlimited), slide -> prismatic; the pivot is
   ``jnt_pos``, the axis ``jnt_axis`` and the reference ``qpos0``: the joint variable
   is MuJoCo's qpos, and a hinge turns by ``qpos - qpos0`` about the line through
-  the pivot, as in ``mj_kinematics``;
+  the pivot, as in ``mj_kinematics``; ``dof_armature`` is the joint's armature;
 - ball and free joints are fixed joints held at qpos0 (``Joint.held`` = "ball" or
   "free"); a chain through one is refused;
 - unnamed bodies and joints are named ``body<id>`` / ``joint<id>`` (MuJoCo ids),
@@ -208,6 +208,7 @@ def model_from_mujoco(mj: Any, *, name: str, source: str) -> RobotModel:
                         reference=qpos0,
                         lower=lower,
                         upper=upper,
+                        armature=float(mj.dof_armature[int(mj.jnt_dofadr[j])]),
                     )
                 )
             else:  # pragma: no cover - MuJoCo has no other joint types
@@ -345,6 +346,7 @@ class MJCFFormat(DescriptionFormat):
     suffixes = (".mjcf",)
     root_tag = "mujoco"
     requirements = ("mujoco>=3.1",)
+    own_armature = True
 
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
         return load_mjcf(description.file, source=description.shown)  # type: ignore[arg-type]

@@ -45,12 +45,22 @@ class _Printer(PythonCodePrinter):
         "atan2": "atan2",
     }
 
-    def __init__(self, settings: dict | None = None) -> None:
-        base = {"strict": True, "fully_qualified_modules": True, "standard": "python3"}
+    def __init__(self, settings: dict | None = None, shared: _Printer | None = None) -> None:
+        # order "none": an Add prints its terms in sympy's canonical argument order (which
+        # is deterministic) instead of sorting them again, which halves printing time
+        base = {
+            "strict": True,
+            "fully_qualified_modules": True,
+            "standard": "python3",
+            "order": "none",
+        }
         super().__init__({**base, **(settings or {})})
+        self.shared = shared
+        """Another printer whose function-free texts this one may reuse."""
         # only the functions listed in ``_functions`` may be printed (strict)
         self.known_functions = {}
         self.known_constants = {}
+        self._printed: dict = {}
 
     # -- names ---------------------------------------------------------------
     def _func(self, name: str) -> str:
@@ -113,6 +123,28 @@ class _Printer(PythonCodePrinter):
         return self._alias
 
     # -- statements ----------------------------------------------------------
+    def doprint(self, expr, assign_to=None) -> str:
+        """The text of ``expr``, remembered: one module prints the same bindings in many
+        functions. (Imports are recorded on the first print, which is the one that
+        matters.)"""
+        if assign_to is not None:
+            return super().doprint(expr, assign_to)
+        text = self._printed.get(expr)
+        if text is None:
+            text = self._borrow(expr)
+            if text is None:
+                text = super().doprint(expr)
+            self._printed[expr] = text
+        return text
+
+    def _borrow(self, expr) -> str | None:
+        """Text another printer already made for ``expr``, when it calls no function (then
+        every target prints it alike); None otherwise."""
+        if self.shared is None:
+            return None
+        text = self.shared._printed.get(expr)
+        return None if text is None or self.shared._alias + "." in text else text
+
     def assignment(self, target: str, expr) -> str:
         """``target = <expr>`` as one line."""
         return f"{target} = {self.doprint(expr)}"

@@ -90,6 +90,9 @@ class Joint:
     held: str | None = None
     """The description's type ("floating", "planar", "ball", "free") of a joint
     that is modelled as ``fixed`` at its reference; None for every other joint."""
+    armature: float = 0.0
+    """Rotor inertia reflected to the joint (kg m^2, or kg for a prismatic joint), added
+    on the mass matrix's diagonal: MuJoCo's ``armature``."""
 
     @property
     def movable(self) -> bool:
@@ -354,6 +357,10 @@ def _validate(model: RobotModel) -> None:
             raise DescriptionError(f"{where} is held ({joint.held}) but has type {joint.type!r}")
         if any(math.isnan(v) for v in (joint.lower, joint.upper)):
             raise DescriptionError(f"{where} has a NaN limit")
+        if not (math.isfinite(joint.armature) and joint.armature >= 0.0):
+            raise DescriptionError(
+                f"{where} has armature {joint.armature!r}; it must be a finite number >= 0"
+            )
     # cycles: walk up from every link (in description order), each link once: O(n)
     child_to_parent = {j.child: j.parent for j in model.joints}
     acyclic: set[str] = set()

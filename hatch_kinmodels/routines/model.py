@@ -89,6 +89,7 @@ class ModelModule:
     functions: tuple[ModelFunction | SeedPose | SeedGravity, ...]
     kinematics: bool
     gravity: bool
+    dynamics: bool = False
 
 
 # -- names and inputs ------------------------------------------------------------------
@@ -295,41 +296,159 @@ def seed_pose_routine(d: Derivation, nj: int, name: str, doc: Doc, extra=()) -> 
     return _single(routine.with_outputs(entries, prune(d.assignments, entries)))
 
 
+def _payload(d: Derivation, load_default: Any = 0.0, com_name: str = "com"):
+    """The payload arguments: ``load`` kg at ``com`` in the tip frame, shared by a batch."""
+    com_default = (0.0, 0.0, 0.0) if load_default is not None else None
+    return (
+        Argument("load", (d.load,), per_configuration=False, default=load_default),
+        Argument(com_name, tuple(d.com), per_configuration=False, default=com_default),
+    )
+
+
+def model_function(
+    d: Derivation,
+    name: str,
+    arguments: tuple[Argument, ...],
+    output: Output,
+    doc: Doc,
+    zero_load: bool = False,
+    inline: bool = True,
+) -> ModelFunction:
+    """A public function of ``arguments`` (per configuration ones first) to ``output``.
+
+    With ``zero_load``, the routine carries its payload-free variant, specialised to
+    ``load = 0`` (worth it where the payload is a large share of the work: gravity).
+    Without ``inline`` one configuration runs the batch's bindings as they are (for
+    very large routines, where inlining costs more generation time than it saves).
+    """
+    entries = list(output.entries)
+    bindings = prune(d.assignments, entries)
+    zero = None
+    if zero_load:
+        free = {d.load: 0, d.com[0]: 0, d.com[1]: 0, d.com[2]: 0}
+        bindings0, entries0 = specialize(bindings, entries, free)
+        per_config = tuple(a for a in arguments if a.per_configuration)
+        zero = Routine(name, per_config, (output,), ()).with_outputs(entries0, bindings0)
+    batch = Routine(name, arguments, (output,), bindings, doc, zero_load=zero)
+    return ModelFunction(single=_single(batch) if inline else batch, batch=batch)
+
+
 def gravity_routines(d: Derivation, nj: int, seed_name: str) -> tuple[ModelFunction, SeedGravity]:
     """``gravity`` (one configuration or a batch) and the seed's ``gravmodel_<name>``."""
-    outputs = list(d.gravity)
-    assignments = prune(d.assignments, outputs)
-    free = {d.load: 0, d.com[0]: 0, d.com[1]: 0, d.com[2]: 0}
-    bindings0, outputs0 = specialize(assignments, outputs, free)
-    q = Argument("q", tuple(d.q))
-    g = Output("g", (nj,), tuple(outputs))
-    unloaded = Routine("gravity", (q,), (g,), ()).with_outputs(outputs0, bindings0)
-    batch = Routine(
-        "gravity",
-        (
-            q,
-            Argument("load", (d.load,), per_configuration=False, default=0.0),
-            Argument("com", tuple(d.com), per_configuration=False, default=(0.0, 0.0, 0.0)),
-        ),
-        (g,),
-        assignments,
-        _gravity_doc(nj),
-        zero_load=unloaded,
-    )
     from dataclasses import replace
 
-    single = _single(batch)
+    q = Argument("q", tuple(d.q))
+    g = Output("g", (nj,), tuple(d.gravity))
+    function = model_function(d, "gravity", (q, *_payload(d)), g, _gravity_doc(nj), True)
     seed = replace(
-        single,
+        function.single,
         name=seed_name,
-        arguments=(
-            q,
-            Argument("load", (d.load,), per_configuration=False, default=None),
-            Argument("COM", tuple(d.com), per_configuration=False, default=None),
-        ),
+        arguments=(q, *_payload(d, None, "COM")),
         doc=_seed_gravity_doc(nj),
     )
-    return ModelFunction(single=single, batch=batch), SeedGravity(seed)
+    return function, SeedGravity(seed)
+
+
+def _vector_entry(name: str, nj: int, text: str) -> DocEntry:
+    return DocEntry(name, "array_like", (f"{text}, shape ({nj},), or (N, {nj}) for a batch.",))
+
+
+_PAYLOAD_DOCS = (
+    DocEntry("load", "float", ("Payload mass in kg (shared by a batch).",)),
+    DocEntry("com", "array_like", ("Payload centre of mass in the tip frame, shape (3,).",)),
+)
+
+
+def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
+    """``mass_matrix``, ``coriolis_matrix``, ``bias``, ``inverse_dynamics`` and
+    ``forward_dynamics``, each for one configuration or a batch."""
+    q = Argument("q", tuple(d.q))
+    qd = Argument("qd", tuple(d.qd))
+    qdd = Argument("qdd", tuple(d.qdd))
+    tau = Argument("tau", tuple(d.tau))
+    payload = _payload(d)
+    rate = _vector_entry("qd", nj, "Joint velocities")
+    square = f"Shape ({nj}, {nj}), or (N, {nj}, {nj}) for a batch."
+    vector = f"Shape ({nj},), or (N, {nj}) for a batch."
+    specs = [
+        (
+            "mass_matrix",
+            (q, *payload),
+            Output("M", (nj, nj), _entries(d.mass_matrix, range(nj), range(nj))),
+            (
+                "Joint-space inertia matrix M(q), symmetric positive definite, armature on",
+                "the diagonal (the payload counts as a point mass).",
+            ),
+            (_q_entry(nj), *_PAYLOAD_DOCS),
+            DocEntry("M", "ndarray", (square,)),
+        ),
+        (
+            "coriolis_matrix",
+            (q, qd, *payload),
+            Output("C", (nj, nj), _entries(d.coriolis, range(nj), range(nj))),
+            (
+                "Coriolis and centrifugal matrix C(q, qd) from the Christoffel symbols:",
+                "``C(q, qd) qd`` is the velocity part of ``bias`` and dM/dt - 2C is skew.",
+            ),
+            (_q_entry(nj), rate, *_PAYLOAD_DOCS),
+            DocEntry("C", "ndarray", (square,)),
+        ),
+        (
+            "bias",
+            (q, qd, *payload),
+            Output("h", (nj,), tuple(d.bias)),
+            ("Bias torques C(q, qd) qd + g(q): what the joints need at zero acceleration.",),
+            (_q_entry(nj), rate, *_PAYLOAD_DOCS),
+            DocEntry("h", "ndarray", (vector,)),
+        ),
+        (
+            "inverse_dynamics",
+            (q, qd, qdd, *payload),
+            Output("tau", (nj,), tuple(d.inverse_dynamics)),
+            ("Joint torques tau = M(q) qdd + C(q, qd) qd + g(q) (no friction, no springs).",),
+            (_q_entry(nj), rate, _vector_entry("qdd", nj, "Joint accelerations"), *_PAYLOAD_DOCS),
+            DocEntry("tau", "ndarray", (vector,)),
+        ),
+        (
+            "forward_dynamics",
+            (q, qd, tau, *payload),
+            Output("qdd", (nj,), tuple(d.forward_dynamics)),
+            (
+                "Joint accelerations qdd = M(q)^-1 (tau - C(q, qd) qd - g(q)), solved with an",
+                "unrolled LDL^T factorisation of M. No damping, springs, friction or",
+                "constraints: those are the caller's (add them to tau).",
+            ),
+            (_q_entry(nj), rate, _vector_entry("tau", nj, "Joint torques"), *_PAYLOAD_DOCS),
+            DocEntry("qdd", "ndarray", (vector,)),
+        ),
+    ]
+    return [
+        model_function(
+            d,
+            name,
+            args,
+            output,
+            Doc(summary, params, (returns,)),
+            inline=name != "coriolis_matrix",
+        )
+        for name, args, output, summary, params, returns in specs
+    ]
+
+
+def jacobian_dot_routine(d: Derivation, nj: int) -> ModelFunction:
+    """``jacobian_dot(q, qd)``: dJ/dt, so that the tip's classical acceleration is
+    ``J qdd + jacobian_dot(q, qd) qd``."""
+    doc = Doc(
+        (
+            "Time derivative of the geometric Jacobian (base frame) at velocity ``qd``: the",
+            "tip's classical acceleration is ``J qdd + jacobian_dot(q, qd) qd``.",
+        ),
+        (_q_entry(nj), _vector_entry("qd", nj, "Joint velocities")),
+        (DocEntry("Jdot", "ndarray", (f"Shape (6, {nj}), or (N, 6, {nj}) for a batch.",)),),
+    )
+    output = Output("Jdot", (6, nj), _entries(d.jacobian_dot, range(6), range(nj)))
+    args = (Argument("q", tuple(d.q)), Argument("qd", tuple(d.qd)))
+    return model_function(d, "jacobian_dot", args, output, doc)
 
 
 # -- the module --------------------------------------------------------------------------
@@ -345,12 +464,17 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
     functions: list[ModelFunction | SeedPose | SeedGravity] = []
     if request.kinematics:
-        exports += ["fk", "fk_jacobian", "jacobian", kin_name]
+        exports += ["fk", "fk_jacobian", "jacobian", "jacobian_dot", kin_name]
         functions += pose_routines(d, nj).values()
+        functions.append(jacobian_dot_routine(d, nj))
         functions.append(SeedPose(seed_pose_routine(d, nj, kin_name, seed_pose_doc(nj))))
     if request.gravity:
         exports += ["gravity", grav_name]
         functions += gravity_routines(d, nj, grav_name)
+    if request.dynamics:
+        dynamics = dynamics_routines(d, nj)
+        exports += [f.single.name for f in dynamics]
+        functions += dynamics
     constants = (
         Constant("NAME", request.name),
         Constant("DESCRIPTION", request.description),
@@ -375,4 +499,5 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         functions=tuple(functions),
         kinematics=request.kinematics,
         gravity=request.gravity,
+        dynamics=request.dynamics,
     )

@@ -18,7 +18,7 @@ def derive_dh_runtime(n: int) -> Derivation:
     import sympy as sp
 
     q, load, com = symbols(n)
-    sym = lambda name: sp.Symbol(name, real=True)  # noqa: E731
+    sym = lambda name: sp.Symbol(name)  # noqa: E731
     b = Bindings()
     T = sp.eye(4)
     axes = []

@@ -135,7 +135,7 @@ def seed_dh_section(n: int) -> tuple[str, str]:
 
     d = derive_dh_runtime(n)
     name = f"kinmodel_dh_{n}dof"
-    table = tuple(sp.Symbol(f"{p}{i}", real=True) for _, p in _DH_COLUMNS for i in range(n))
+    table = tuple(sp.Symbol(f"{p}{i}") for _, p in _DH_COLUMNS for i in range(n))
     dh = Argument("DH", table, per_configuration=False)
     routine = seed_pose_routine(d, n, name, seed_pose_doc(n, dh_table=True), extra=(dh,))
     return name, SeedFilePrinter().section(SeedDHPose(routine), [])

@@ -45,7 +45,7 @@ def planar_arm(mimic: bool = False) -> RobotModel:
 
 def _numeric(matrix, symbols, values):
     subs = dict(zip(symbols, values, strict=True))
-    subs.update({sp.Symbol(n, real=True): 0 for n in ("load", "com0", "com1", "com2")})
+    subs.update({sp.Symbol(n): 0 for n in ("load", "com0", "com1", "com2")})
     return np.array(matrix.subs(subs).evalf(), dtype=float)
 
 
@@ -158,7 +158,7 @@ def test_dh_runtime_matches_numeric_table():
     for i in range(3):
         subs.update(
             {
-                sp.Symbol(f"{k}{i}", real=True): v[i]
+                sp.Symbol(f"{k}{i}"): v[i]
                 for k, v in zip(("a", "al", "d", "th"), (a, alpha, dd, theta), strict=True)
             }
         )

@@ -1,4 +1,8 @@
-"""Printers: exact strings and the imports they record."""
+"""Printers: exact strings and the imports they record.
+
+Terms of a sum print in sympy's canonical argument order (``order="none"``), which is
+deterministic; the strings below pin it.
+"""
 
 from __future__ import annotations
 
@@ -16,17 +20,17 @@ x, y, q0 = sp.symbols("x y q0", real=True)
 @pytest.mark.parametrize(
     ("expr", "scalar", "batch"),
     [
-        (sp.cos(q0 - sp.Float(0.5)), "_math.cos(q0 - 0.5)", "_np.cos(q0 - 0.5)"),
+        (sp.cos(q0 - sp.Float(0.5)), "_math.cos(-0.5 + q0)", "_np.cos(-0.5 + q0)"),
         (sp.sin(q0), "_math.sin(q0)", "_np.sin(q0)"),
-        (-sp.Float(0.1) * x + y, "-0.1*x + y", "-0.1*x + y"),
+        (-sp.Float(0.1) * x + y, "y - 0.1*x", "y - 0.1*x"),
         (x**2, "x*x", "x*x"),
         ((x + y) ** 2, "(x + y)*(x + y)", "(x + y)*(x + y)"),
         (x**3, "x*x*x", "x*x*x"),
         (sp.sqrt(x), "_math.sqrt(x)", "_np.sqrt(x)"),
         (1 / x, "1/x", "1/x"),
         (2 * x * y, "2*x*y", "2*x*y"),
-        (sp.Float(-9.81) * x - 3, "-9.81*x - 3", "-9.81*x - 3"),
-        (sp.Float(0.1) + sp.Float(0.2) * x, "0.2*x + 0.1", "0.2*x + 0.1"),
+        (sp.Float(-9.81) * x - 3, "-3 - 9.81*x", "-3 - 9.81*x"),
+        (sp.Float(0.1) + sp.Float(0.2) * x, "0.1 + 0.2*x", "0.1 + 0.2*x"),
         (sp.Float(1e-300) * x, "1e-300*x", "1e-300*x"),
         (sp.Integer(0), "0", "0"),
         (sp.Integer(-1), "-1", "-1"),

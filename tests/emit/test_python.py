@@ -49,7 +49,7 @@ def test_header_constants_and_all(panda_source, tmp_path):
     assert set(mod.__all__) == {
         "BASE", "DESCRIPTION", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES", "NAME", "NJ",
         "Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP", "fk", "fk_jacobian", "gravity",
-        "gravmodel_panda", "jacobian", "kinmodel_panda",
+        "gravmodel_panda", "jacobian", "jacobian_dot", "kinmodel_panda",
     }  # fmt: skip
     for name in mod.__all__:
         assert hasattr(mod, name)

@@ -300,7 +300,8 @@ def test_inputs_and_shape_errors(tmp_path):
     T = mod.fk(np.array(q))
     np.testing.assert_array_equal(mod.fk(q), T)
     np.testing.assert_array_equal(mod.fk(tuple(q)), T)
-    np.testing.assert_array_equal(mod.kinmodel_panda(q, out="T")[0], T)
+    # the seed's function inlines other values (its outputs differ): same to rounding
+    np.testing.assert_allclose(mod.kinmodel_panda(q, out="T")[0], T, rtol=0, atol=1e-15)
     for bad in ([0.0] * 6, np.zeros((2, 6)), np.zeros((2, 7, 1)), 0.5):
         for f in (mod.fk, mod.jacobian, mod.fk_jacobian, mod.gravity):
             with pytest.raises(ValueError, match=r"q must have shape \(7,\) or \(N, 7\)"):

@@ -196,7 +196,7 @@ def test_compute_functions_accept_yourdfpy_and_model(tmp_path):
     ref = PinocchioRef(model, base, tip, model.chain(base, tip).variables, xml=text)
     for q in np.random.default_rng(6).uniform(-1, 1, size=(2, len(Qg))):
         subs = dict(zip(list(Q), q, strict=True))
-        subs.update({sp.Symbol(n, real=True): 0 for n in ("load", "com0", "com1", "com2")})
+        subs.update({sp.Symbol(n): 0 for n in ("load", "com0", "com1", "com2")})
         T_ref, J_ref = ref.fk_jacobian(q)
         np.testing.assert_allclose(
             np.array(p.subs(subs), dtype=float).ravel(), T_ref[:3, 3], atol=1e-9
