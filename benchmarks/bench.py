@@ -128,15 +128,15 @@ def _clear_sympy_cache() -> None:
 # -- this project -------------------------------------------------------------------
 
 
-def generate_ours(urdf: Path, name: str, base: str, tip: str) -> str:
-    """Module source for ``urdf`` from base to tip: kinematics and gravity."""
-    from hatch_kinmodels.load_urdf import load_urdf
-    from hatch_kinmodels.request import ModelRequest
-
+def generate_ours(urdf: Path, name: str, base: str, tip: str, dynamics: bool = False) -> str:
+    """Module source for ``urdf`` from base to tip: kinematics and gravity (and dynamics)."""
+    from hatch_kinmodels.derive import ModelRequest
+    from hatch_kinmodels.describe import get_format
     from hatch_kinmodels.emit import emit_module
 
-    model = load_urdf(urdf, source=urdf.name)
-    return emit_module(ModelRequest(name=name, model=model, base=base, tip=tip))
+    model = get_format("urdf").load_file(urdf, shown=urdf.name)
+    request = ModelRequest(name=name, model=model, base=base, tip=tip, dynamics=dynamics)
+    return emit_module(request)
 
 
 def bench_ours(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) -> tuple[Result, Any]:
@@ -366,14 +366,15 @@ def _with_compiler(urdf_text: str) -> str:
 
 
 def random_chain_urdf(n: int, seed: int) -> str:
-    """A serial chain of ``n`` revolute joints: axes along x, y or z, origins at right
-    angles or at random angles, random masses and centres of mass."""
+    """A serial chain of ``n`` revolute joints: axes along x, y or z, origins at random
+    positions and right angles, random masses and centres of mass."""
     rng = np.random.default_rng(seed)
     lines = ['<?xml version="1.0"?>', f'<robot name="chain{n}">', '<link name="l0"/>']
     for i in range(1, n + 1):
         xyz = " ".join(f"{v:.4f}" for v in rng.uniform(-0.3, 0.3, 3))
+        # quarter turns written in full (as URDF exporters do), so they stay exact
         rpy = " ".join(
-            f"{v:.4f}" for v in (rng.choice([0.0, math.pi / 2, -math.pi / 2]) for _ in range(3))
+            repr(float(v)) for v in (rng.choice([0.0, math.pi / 2, -math.pi / 2]) for _ in range(3))
         )
         axis = ["1 0 0", "0 1 0", "0 0 1"][int(rng.integers(3))]
         com = " ".join(f"{v:.4f}" for v in rng.uniform(-0.1, 0.1, 3))

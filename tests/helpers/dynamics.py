@@ -1,0 +1,186 @@
+"""Independent references for the dynamics functions: Pinocchio and MuJoCo.
+
+The references run the full description (every joint of it; joints off the chain at
+their reference) and map the chain's variables to their joints with the mimic
+multipliers ``G`` (joint rates = ``G @ qd``), so ``M_ref = G^T M G``, ``bias_ref = G^T
+bias(G qd)`` and so on. A payload becomes a point-mass link fixed to the tip.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+
+import numpy as np
+
+from hatch_kinmodels.model import Joint, Link, RobotModel
+from hatch_kinmodels.model.transforms import as_matrix4, translation
+from tests.helpers.robots import full_values, to_mjcf, to_urdf
+
+
+def with_payload(model: RobotModel, tip: str, load: float, com) -> RobotModel:
+    """``model`` with a point mass ``load`` fixed at ``com`` in the ``tip`` frame."""
+    if not load:
+        return model
+    link = Link("payload_mass", mass=float(load), inertia=((0.0,) * 3,) * 3)
+    joint = Joint(
+        "payload_fixed", "fixed", tip, link.name, origin=as_matrix4(translation(np.asarray(com)))
+    )
+    return RobotModel(
+        name=model.name,
+        source=model.source,
+        links=(*model.links, link),
+        joints=(*model.joints, joint),
+    )
+
+
+def mjcf_with_armature(model: RobotModel) -> str:
+    """``to_mjcf(model)`` with each joint's armature written on it."""
+    text = to_mjcf(model)
+    for joint in model.joints:
+        if joint.armature:
+            text = re.sub(
+                rf'(<joint name="{re.escape(joint.name)}" )',
+                rf'\1armature="{joint.armature!r}" ',
+                text,
+            )
+    return text
+
+
+def _rate_map(model: RobotModel, chain, variables, index_of) -> np.ndarray:
+    """``G``: dof rates from the variables' rates, mimic multipliers included."""
+    column = {v: i for i, v in enumerate(variables)}
+    rows = []
+    for joint in chain:
+        if not joint.movable:
+            continue
+        leader, mult, _ = model.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
+        rows.append((index_of(joint.name), column[leader], mult))
+    return rows
+
+
+class PinocchioDynamics:
+    """Pinocchio (``crba``, ``nonLinearEffects``, ``rnea``, ``computeCoriolisMatrix``,
+    ``aba``, ``getFrameJacobianTimeVariation``) on the URDF of ``model``."""
+
+    def __init__(self, model: RobotModel, base: str, tip: str, variables, gravity=(0, 0, -9.81)):
+        import pinocchio as pin
+
+        self.pin, self.robot, self.variables = pin, model, tuple(variables)
+        self.chain = model.path(base, tip)
+        self.m = pin.buildModelFromXML(to_urdf(model))
+        self.d = self.m.createData()
+        self.base, self.tip = self.m.getFrameId(base), self.m.getFrameId(tip)
+        self.m.gravity.linear = np.asarray(gravity, dtype=float)  # base = root here
+        rows = _rate_map(model, self.chain, self.variables, self._idx_v)
+        self.G = np.zeros((self.m.nv, len(self.variables)))
+        for r, c, mult in rows:
+            self.G[r, c] += mult
+
+    def _idx_v(self, name: str) -> int:
+        return self.m.joints[self.m.getJointId(name)].idx_v
+
+    def _q(self, q) -> np.ndarray:
+        values = full_values(self.robot, self.chain, self.variables, q)
+        out = self.pin.neutral(self.m)
+        for name, v in values.items():
+            joint = self.m.joints[self.m.getJointId(name)]
+            if joint.nq == 2:  # continuous joint: (cos, sin)
+                out[joint.idx_q : joint.idx_q + 2] = (math.cos(v), math.sin(v))
+            else:
+                out[joint.idx_q] = v
+        return out
+
+    def forward(self, q, qd, tau, armature=None) -> np.ndarray:
+        """``aba`` on the model reduced to exactly the chain's joints (the others locked at
+        their reference): the joint accelerations. Chains without mimic joints only."""
+        pin = self.pin
+        assert not any(j.mimic for j in self.chain), "aba sees mimic joints as free"
+        keep = {j.name for j in self.chain if j.movable}
+        locked = [i for i in range(1, self.m.njoints) if self.m.names[i] not in keep]
+        reduced = pin.buildReducedModel(self.m, locked, self._q(np.zeros(len(self.variables))))
+        if armature is not None:
+            reduced.armature = np.asarray(armature, dtype=float)
+        order = [reduced.getJointId(v) for v in self.variables]
+        assert [reduced.joints[i].idx_v for i in order] == list(range(len(self.variables)))
+        q_reduced = pin.neutral(reduced)
+        for v, i in zip(np.asarray(q), order, strict=True):
+            joint = reduced.joints[i]
+            if joint.nq == 2:
+                q_reduced[joint.idx_q : joint.idx_q + 2] = (math.cos(v), math.sin(v))
+            else:
+                q_reduced[joint.idx_q] = v
+        return pin.aba(reduced, reduced.createData(), q_reduced, np.asarray(qd), np.asarray(tau))
+
+    def __call__(self, q, qd, qdd) -> dict[str, np.ndarray]:
+        pin, m, d, G = self.pin, self.m, self.d, self.G
+        qq, v, a = self._q(q), G @ np.asarray(qd), G @ np.asarray(qdd)
+        M = pin.crba(m, d, qq)
+        M = np.triu(M) + np.triu(M, 1).T
+        out = {
+            "M": G.T @ M @ G,
+            "bias": G.T @ pin.nonLinearEffects(m, d, qq, v),
+            "tau": G.T @ pin.rnea(m, d, qq, v, a),
+            "C": G.T @ pin.computeCoriolisMatrix(m, d, qq, v) @ G,
+            "g": G.T @ pin.computeGeneralizedGravity(m, d, qq),
+        }
+        pin.computeJointJacobiansTimeVariation(m, d, qq, v)
+        pin.updateFramePlacements(m, d)
+        Jdot = pin.getFrameJacobianTimeVariation(m, d, self.tip, pin.LOCAL_WORLD_ALIGNED)
+        Rb = d.oMf[self.base].rotation
+        out["Jdot"] = np.vstack([Rb.T @ Jdot[:3], Rb.T @ Jdot[3:]]) @ G
+        return out
+
+
+class MujocoDynamics:
+    """MuJoCo (``mj_crb``/``mj_fullM`` with armature, ``mj_rne``, ``mj_jacDot``) on MJCF
+    text; the base is the world body."""
+
+    def __init__(self, model: RobotModel, xml: str, base: str, tip: str, variables):
+        import mujoco
+
+        from hatch_kinmodels.describe.mjcf import mujoco_names
+
+        self.mj, self.robot, self.variables = mujoco, model, tuple(variables)
+        self.chain = model.path(base, tip)
+        self.m = mujoco.MjModel.from_xml_string(xml)
+        self.d = mujoco.MjData(self.m)
+        bodies, joints = mujoco_names(self.m)
+        self.joint_id = {n: i for i, n in enumerate(joints)}
+        self.tip = bodies.index(tip)
+        rows = _rate_map(model, self.chain, self.variables, self._dof)
+        self.G = np.zeros((self.m.nv, len(self.variables)))
+        for r, c, mult in rows:
+            self.G[r, c] += mult
+
+    def _dof(self, name: str) -> int:
+        return int(self.m.jnt_dofadr[self.joint_id[name]])
+
+    def __call__(self, q, qd, qdd) -> dict[str, np.ndarray]:
+        mj, m, d, G = self.mj, self.m, self.d, self.G
+        values = full_values(self.robot, self.chain, self.variables, q)
+        d.qpos[:] = m.qpos0
+        for name, v in values.items():
+            d.qpos[m.jnt_qposadr[self.joint_id[name]]] = v
+        d.qvel[:] = G @ np.asarray(qd)
+        mj.mj_kinematics(m, d)
+        mj.mj_comPos(m, d)
+        mj.mj_comVel(m, d)
+        mj.mj_crb(m, d)
+        full = np.zeros((m.nv, m.nv))
+        try:
+            mj.mj_fullM(m, d, full)
+        except TypeError:  # MuJoCo 3
+            mj.mj_fullM(m, full, d.qM)
+        bias = np.zeros(m.nv)
+        mj.mj_rne(m, d, 0, bias)
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        mj.mj_jacDot(m, d, jacp, jacr, d.xpos[self.tip], self.tip)
+        M = G.T @ full @ G
+        h = G.T @ bias
+        return {
+            "M": M,
+            "bias": h,
+            "tau": M @ np.asarray(qdd) + h,
+            "Jdot": np.vstack([jacp, jacr]) @ G,
+        }
