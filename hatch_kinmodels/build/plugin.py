@@ -66,7 +66,8 @@ class KinModelsBuildHook(BuildHookInterface):
     def dependencies(self) -> list[str]:
         """What the robots' formats need for a wheel (MuJoCo for MJCF), and ``verify``'s.
 
-        An sdist only lists files (the MJCF includes are read with lxml), so it needs none.
+        An sdist only lists files (the MJCF includes are read with the standard library), so it
+        needs none.
         """
         try:
             settings = self.settings  # validated for every target: errors show up early

@@ -293,7 +293,7 @@ def walk_mjcf(main: Path, source: str) -> MjcfFiles:
             root = load_xml(file, shown)
             main_root = root if main_root is None else main_root
             files.append((file, root))
-            for element in root.iter("include", "model"):
+            for element in (e for e in root.iter() if e.tag in ("include", "model")):
                 target = element.get("file")
                 found = _first_file(target, (model_dir, file.parent))
                 if found is None:
@@ -311,7 +311,7 @@ def walk_mjcf(main: Path, source: str) -> MjcfFiles:
                         dirs[name] = compiler.get(name)
         for file, root in files:
             for element in root.iter():
-                tag = element.tag if isinstance(element.tag, str) else ""
+                tag = element.tag
                 if tag in ("include", "model"):
                     continue
                 for attribute in _FILE_ATTRIBUTES:

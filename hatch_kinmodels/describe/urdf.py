@@ -29,6 +29,7 @@ import io
 import math
 import os
 import warnings
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
@@ -362,28 +363,26 @@ def urdf_for_mujoco(source: Path, folder: Path) -> Path:
     not matter to the model); ``boundmass``/``boundinertia`` of 1e-12 let massless moving
     links compile (they change a torque by far less than any tolerance used here).
     """
-    from lxml import etree
-
     root = load_xml(source, source.name)
-    for element in list(root.iter("visual", "collision")):
-        element.getparent().remove(element)
-    for element in list(root.findall("mujoco")):
+    for parent in list(root.iter()):
+        for element in [e for e in parent if e.tag in ("visual", "collision")]:
+            parent.remove(element)
+    for element in root.findall("mujoco"):
         root.remove(element)
-    extension = root.makeelement("mujoco", {})
-    extension.append(
-        extension.makeelement(
-            "compiler",
-            {
-                "fusestatic": "false",
-                "discardvisual": "true",
-                "boundmass": "1e-12",
-                "boundinertia": "1e-12",
-            },
-        )
+    extension = ET.Element("mujoco")
+    ET.SubElement(
+        extension,
+        "compiler",
+        {
+            "fusestatic": "false",
+            "discardvisual": "true",
+            "boundmass": "1e-12",
+            "boundinertia": "1e-12",
+        },
     )
     root.insert(0, extension)
     path = folder / "robot.urdf"
-    path.write_bytes(etree.tostring(root))
+    path.write_bytes(ET.tostring(root))
     return path
 
 

@@ -1,24 +1,34 @@
-"""Hostile XML guard: run on every description file before a parser sees it.
+"""Hostile XML guard and the one XML parser: every description file passes here first.
 
-Robot descriptions come from strangers. Before yourdfpy or MuJoCo reads a file we
-refuse, fast and with bounded memory:
+Robot descriptions come from strangers. Before anything reads a file we refuse, fast
+and with bounded memory:
 
 - files larger than ``MAX_XML_BYTES`` (checked with ``stat`` before reading);
 - any ``<!DOCTYPE`` with an internal subset (where entities are declared) or an
-  external DTD (billion laughs, XXE): a byte scan first, then lxml with ``resolve_entities=False``,
-  ``no_network=True``, ``load_dtd=False`` and ``huge_tree=False`` as a second line;
+  external DTD (billion laughs, XXE): a byte scan first, then the parser itself as a
+  second line (it refuses every DOCTYPE with a subset or an external id, every entity
+  declaration and every external entity reference, and never reads a DTD);
 - XML that does not parse (the message names the line).
 
-Every XML file a description reads goes through here: the MJCF walk
-(``describe.mjcf.walk_mjcf``) checks each included file and sub-model the same way.
-Meshes and other assets MuJoCo reads are not XML and are not checked here.
+The parser is the standard library's expat (``xml.parsers.expat``), building
+``xml.etree.ElementTree`` elements (:class:`XmlElement`) that carry ``sourceline``,
+the line their start tag begins on, for messages. Comments and processing
+instructions are dropped; namespaced names read ``{uri}local`` as in ElementTree.
+No third-party XML library is needed.
+
+Every XML file a description reads goes through here: the URDF reader
+(``describe.urdf``), and the MJCF walk (``describe.mjcf.walk_mjcf``) for each included
+file and sub-model. Meshes and other assets MuJoCo reads are not XML and are not
+checked here.
 """
 
 from __future__ import annotations
 
 import os
 import re
+import xml.etree.ElementTree as ET
 from pathlib import Path
+from xml.parsers import expat
 
 from ..errors import DescriptionError
 
@@ -104,41 +114,86 @@ def check_xml_bytes(data: bytes, source: str) -> None:
         )
 
 
-def parse_xml(data: bytes, source: str):  # -> lxml.etree._Element
-    """Parse checked bytes with a parser that expands nothing and fetches nothing."""
-    from lxml import etree
+class XmlElement(ET.Element):
+    """An ElementTree element that knows where it is: ``sourceline`` is the line its
+    start tag begins on (None for an element made in code)."""
 
+    sourceline: int | None = None
+
+
+class _Refused(Exception):
+    """Raised from inside the parser on a DOCTYPE subset, an external id or an entity."""
+
+
+def _name(raw: str) -> str:
+    """expat's ``uri}local`` (namespace separator ``}``) as ElementTree's ``{uri}local``."""
+    return "{" + raw if "}" in raw else raw
+
+
+def parse_xml(data: bytes, source: str) -> XmlElement:
+    """Parse checked bytes with a parser that expands nothing and fetches nothing."""
     check_xml_bytes(data, source)
-    parser = etree.XMLParser(
-        resolve_entities=False,
-        no_network=True,
-        load_dtd=False,
-        dtd_validation=False,
-        huge_tree=False,
-        remove_comments=True,
-        remove_pis=True,
-    )
+    parser = expat.ParserCreate(namespace_separator="}")
+    parser.buffer_text = True
+    parser.specified_attributes = True  # nothing defaulted from a DTD
+    parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
+    stack: list[XmlElement] = []
+    roots: list[XmlElement] = []
+
+    def start(tag: str, attrs: dict[str, str]) -> None:
+        element = XmlElement(_name(tag), {_name(k): v for k, v in attrs.items()})
+        element.sourceline = parser.CurrentLineNumber
+        if stack:
+            stack[-1].append(element)
+        else:
+            roots.append(element)
+        stack.append(element)
+
+    def end(tag: str) -> None:
+        stack.pop()
+
+    def text(data: str) -> None:
+        if not stack:
+            return
+        current = stack[-1]
+        if len(current):  # after a child: that child's tail
+            last = current[-1]
+            last.tail = (last.tail or "") + data
+        else:
+            current.text = (current.text or "") + data
+
+    def doctype(name: str, system_id: str | None, public_id: str | None, subset: int) -> None:
+        if system_id or public_id or subset:
+            raise _Refused
+
+    def refuse(*args: object) -> None:
+        raise _Refused
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
+    parser.CharacterDataHandler = text
+    parser.StartDoctypeDeclHandler = doctype
+    parser.EntityDeclHandler = refuse
+    parser.UnparsedEntityDeclHandler = refuse
+    parser.ExternalEntityRefHandler = refuse
     try:
-        root = etree.fromstring(data, parser=parser)
-    except etree.XMLSyntaxError as exc:
-        line = getattr(exc, "lineno", None)
-        msg = str(exc.msg if getattr(exc, "msg", None) else exc).splitlines()[0]
-        msg = re.sub(r",? line \d+, column \d+$", "", msg)
-        where = f"line {line}: " if line else ""
-        raise DescriptionError(f"{source}: {where}XML does not parse: {msg}") from None
-    except ValueError as exc:  # e.g. an encoding declaration lxml cannot use
-        raise DescriptionError(f"{source}: XML does not parse: {exc}") from None
-    if root is None:
-        raise DescriptionError(f"{source}: XML does not parse: the document is empty")
-    docinfo = root.getroottree().docinfo
-    dtd = docinfo.internalDTD
-    if docinfo.system_url or docinfo.public_id or (dtd is not None and any(dtd.iterentities())):
+        parser.Parse(data, True)
+    except _Refused:
         raise DescriptionError(
             f"{source}: a DOCTYPE with entity declarations or an external DTD is refused"
-        )
-    return root
+        ) from None
+    except expat.ExpatError as exc:
+        message = expat.errors.messages.get(exc.code, str(exc).split(":")[0])
+        raise DescriptionError(
+            f"{source}: line {exc.lineno}: XML does not parse: {message}"
+        ) from None
+    except (ValueError, LookupError) as exc:  # e.g. an encoding expat cannot use
+        raise DescriptionError(f"{source}: XML does not parse: {exc}") from None
+    if not roots:  # pragma: no cover - expat reports a document without an element
+        raise DescriptionError(f"{source}: XML does not parse: the document is empty")
+    return roots[0]
 
 
-def load_xml(path: str | os.PathLike[str], source: str):  # -> lxml.etree._Element
+def load_xml(path: str | os.PathLike[str], source: str) -> XmlElement:
     """Read and parse ``path`` safely (see the module docstring)."""
     return parse_xml(read_xml_bytes(path, source), source)

@@ -60,13 +60,17 @@ def test_plain_doctype_allowed(write):
 
 
 def test_parser_refuses_entities_even_without_the_scan(monkeypatch):
-    """The lxml parser is a second line of defence: entities declared are refused."""
+    """The parser is a second line of defence: any DOCTYPE subset or external id is refused."""
     monkeypatch.setattr(xml_safety, "check_xml_bytes", lambda data, source: None)
-    with pytest.raises(DescriptionError, match=r"entity amplification|entity declarations"):
-        xml_safety.parse_xml(LAUGHS.encode(), "x.urdf")
-    with pytest.raises(DescriptionError, match=r"^x.urdf: line 3: .*references external entity"):
-        xml_safety.parse_xml(XXE.encode(), "x.urdf")
-    for text in ('<!DOCTYPE r [<!ENTITY x "y">]><robot name="&x;"/>', EXTERNAL_DTD):
+    attlist = '<!DOCTYPE robot [<!ATTLIST joint type CDATA "floating">]><robot name="r"/>'
+    for text in (
+        LAUGHS,
+        XXE,
+        PARAMETER,
+        EXTERNAL_DTD,
+        attlist,
+        '<!DOCTYPE r [<!ENTITY x "y">]><robot name="&x;"/>',
+    ):
         with pytest.raises(DescriptionError, match=r"^x.urdf: a DOCTYPE with entity declarations"):
             xml_safety.parse_xml(text.encode(), "x.urdf")
 
