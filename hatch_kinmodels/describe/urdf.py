@@ -1,31 +1,38 @@
-"""Read a URDF file into a RobotModel, exactly, with yourdfpy (no meshes).
+"""Read a URDF file into a RobotModel, exactly, with the standard library's XML parser.
 
-URDF conventions, as the URDF specification and urdfdom read them:
+A strict reader of the URDF specification (as urdfdom reads it) over the tree that the
+hostile-XML guard (``describe.xml``) parses; no third-party URDF or mesh library:
 
 - ``<origin xyz rpy>``: ``T = Tr(xyz) @ Rz(yaw) @ Ry(pitch) @ Rx(roll)``, built with
   ``transforms.rpy_to_matrix`` (a cosine or sine within 1e-12 of 0/+-1 is exact);
-  a missing ``<origin>`` is the identity.
+  a missing ``<origin>`` (or a missing ``xyz``/``rpy``) is the identity (zeros).
 - ``<axis xyz>`` defaults to (1, 0, 0); a non-unit axis is normalised with a
   KinModelsWarning; a zero, near-zero (norm < 1e-9) or non-finite axis is refused.
 - ``<limit lower upper>``: missing attributes are 0 (urdfdom); a joint without
-  ``<limit>`` and every continuous joint is unlimited (+-inf).
+  ``<limit>`` and every continuous joint is unlimited (+-inf). ``effort`` and
+  ``velocity`` are checked to be numbers when given, and not used.
 - ``<mimic joint multiplier offset>`` is kept (multiplier 1, offset 0 by default).
-- A link without ``<inertial>`` is massless. The inertia is rotated from the
-  ``<inertial><origin rpy>`` frame into the link frame: ``I_link = R I R^T``; the
-  com is the inertial origin's ``xyz``.
+- A link without ``<inertial>`` is massless; an ``<inertial>`` needs ``<mass value>``;
+  without ``<inertia>`` the inertia is zero, with it all six ``ixx ... izz`` are
+  required. The inertia is rotated from the ``<inertial><origin rpy>`` frame into the
+  link frame: ``I_link = R I R^T``; the com is the inertial origin's ``xyz``.
 - ``floating`` and ``planar`` joints are kept as fixed joints held at zero with
   ``Joint.held`` set (the model stays right off a chain); a chain through one is
   refused by ``RobotModel.chain``.
+- Numbers are Python floats of the whitespace-separated words (scientific notation,
+  ``inf``/``nan`` spelled out; a non-finite origin, mass or limit is refused later).
+- ``<visual>``, ``<collision>``, ``<material>``, ``<transmission>``, ``<gazebo>``,
+  ``<dynamics>``, ``<calibration>`` and ``<safety_controller>`` do not enter a model
+  and are not read; names and numbers are what yourdfpy reads from the same file
+  (the tests compare the two readers on every URDF they have).
 
-yourdfpy reads the names, types, parents, children, axes, limits, mimics and masses;
-origins and inertias are read from the same (safely parsed) XML elements so that
-``rpy`` goes through ``rpy_to_matrix``. Every problem is one DescriptionError line
-naming the file and the link or joint.
+Every problem is one DescriptionError line naming the file and the link or joint
+(with its line). :func:`model_from_yourdfpy` maps an already parsed yourdfpy ``URDF``
+(the seed's input) the same way; yourdfpy itself is an optional extra.
 """
 
 from __future__ import annotations
 
-import io
 import math
 import os
 import warnings
@@ -39,7 +46,7 @@ from ..errors import DescriptionError, KinModelsWarning
 from ..model import Joint, Link, Mimic, RobotModel
 from ..model.transforms import as_matrix4, as_vector3, make_transform, rpy_to_matrix, snap
 from .base import Description, DescriptionFormat
-from .xml import load_xml, parse_xml, read_xml_bytes
+from .xml import load_xml
 
 URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 HELD_TYPES = ("floating", "planar")
@@ -58,37 +65,12 @@ def load_urdf(path: str | os.PathLike[str], *, source: str | None = None) -> Rob
     ``str(path)`` as given; it is never made absolute).
     """
     src = str(path) if source is None else source
-    data = read_xml_bytes(path, src)
-    root = parse_xml(data, src)
+    root = load_xml(path, src)
     _check_tree(root, src)
-    robot = _yourdfpy(data, src)
-    return _to_model(robot, root, src)
+    return _read_robot(root, src)
 
 
-def _yourdfpy(data: bytes, src: str) -> Any:
-    """yourdfpy's URDF object for checked bytes; its exceptions become DescriptionError."""
-    try:
-        import yourdfpy
-    except ImportError:  # pragma: no cover - a hard dependency
-        from ..errors import KinModelsError
-
-        raise KinModelsError(
-            f"{src}: reading URDF needs yourdfpy; install it with `pip install yourdfpy`"
-        ) from None
-    try:
-        return yourdfpy.URDF.load(
-            io.BytesIO(data),
-            build_scene_graph=False,
-            build_collision_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises KeyError, AttributeError, ValueError, ...
-        detail = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
-        raise DescriptionError(f"{src}: yourdfpy cannot read the URDF: {detail}") from None
-
-
-# -- checks on the XML tree, so yourdfpy never meets what it cannot read --------
+# -- checks on the XML tree: every element and number a model reads, before reading it --
 def _where(kind: str, name: str | None, element: Any) -> str:
     label = f"{kind} {name!r}" if name else f"a <{kind}> without a name"
     line = getattr(element, "sourceline", None)
@@ -184,8 +166,14 @@ def _check_origin(src: str, where: str, origin: Any) -> None:
     if origin is None:
         return
     for key in ("xyz", "rpy"):
-        if origin.get(key) is not None:
-            _floats(src, where, f"origin {key}", origin.get(key), 3)
+        text = origin.get(key)
+        if text is not None and not all(
+            math.isfinite(v) for v in _floats(src, where, f"origin {key}", text, 3)
+        ):
+            raise DescriptionError(
+                f"{src}: {where} has a non-finite origin {key}={text!r}; an origin needs "
+                "finite numbers"
+            )
 
 
 def _origin(origin: Any) -> np.ndarray:
@@ -197,36 +185,75 @@ def _origin(origin: Any) -> np.ndarray:
     return make_transform(rpy_to_matrix(rpy), xyz)
 
 
-# -- conversion ----------------------------------------------------------------
+# -- the model ---------------------------------------------------------------------
+def _read_robot(root: Any, src: str) -> RobotModel:
+    """The RobotModel of a tree that passed ``_check_tree``."""
+    links = tuple(_read_link(element) for element in root.findall("link"))
+    joints = tuple(_read_joint(element, src) for element in root.findall("joint"))
+    return RobotModel(name=root.get("name"), source=src, links=links, joints=joints)
+
+
+def _read_link(element: Any) -> Link:
+    name = element.get("name")
+    inertial = element.find("inertial")
+    if inertial is None:
+        return Link(name=name)
+    inertia_el = inertial.find("inertia")
+    inertia = None
+    if inertia_el is not None:
+        v = {key: float(inertia_el.get(key)) for key in _INERTIA_KEYS}
+        inertia = np.array(
+            [
+                [v["ixx"], v["ixy"], v["ixz"]],
+                [v["ixy"], v["iyy"], v["iyz"]],
+                [v["ixz"], v["iyz"], v["izz"]],
+            ]
+        )
+    mass = float(inertial.find("mass").get("value"))
+    return _make_link(name, mass, _origin(inertial.find("origin")), inertia)
+
+
+def _read_joint(element: Any, src: str) -> Joint:
+    axis = element.find("axis")
+    limit = element.find("limit")
+    mimic = element.find("mimic")
+    return _make_joint(
+        src,
+        name=element.get("name"),
+        jtype=element.get("type"),
+        parent=element.find("parent").get("link"),
+        child=element.find("child").get("link"),
+        origin=_origin(element.find("origin")),
+        axis=(1.0, 0.0, 0.0) if axis is None else _numbers(axis.get("xyz", "1 0 0")),
+        limit=None if limit is None else (_number(limit.get("lower")), _number(limit.get("upper"))),
+        mimic=None
+        if mimic is None
+        else (
+            mimic.get("joint"),
+            float(mimic.get("multiplier", "1")),
+            float(mimic.get("offset", "0")),
+        ),
+    )
+
+
+def _numbers(text: str) -> list[float]:
+    return [float(v) for v in text.split()]
+
+
+def _number(text: str | None) -> float | None:
+    return None if text is None else float(text)
+
+
 def model_from_yourdfpy(robot: Any, *, source: str = "<urdf>") -> RobotModel:
     """The RobotModel of an already parsed yourdfpy ``URDF`` (the seed's input).
 
     Same mapping as :func:`load_urdf`; only the origins come from yourdfpy's 4x4
     matrices (entries within 1e-12 of 0/+-1 snapped) since there is no XML to read.
+    Reads the object's attributes only: yourdfpy is not imported here.
     """
-    return _to_model(robot, None, source)
-
-
-def _to_model(robot: Any, root: Any | None, src: str) -> RobotModel:
-    """Map yourdfpy's links and joints; origins from ``root``'s XML elements when given."""
-    ylinks, yjoints = robot.robot.links, robot.robot.joints
-    if root is None:
-        link_elements: list[Any] = [None] * len(ylinks)
-        joint_elements: list[Any] = [None] * len(yjoints)
-    else:
-        link_elements, joint_elements = root.findall("link"), root.findall("joint")
-    if len(ylinks) != len(link_elements) or len(yjoints) != len(
-        joint_elements
-    ):  # pragma: no cover - yourdfpy reads the same elements
-        raise DescriptionError(f"{src}: yourdfpy read a different number of links or joints")
-    links = tuple(
-        _link(ylink, element, src) for ylink, element in zip(ylinks, link_elements, strict=True)
-    )
-    joints = tuple(
-        _joint(yjoint, element, src)
-        for yjoint, element in zip(yjoints, joint_elements, strict=True)
-    )
-    return RobotModel(name=str(robot.robot.name), source=src, links=links, joints=joints)
+    links = tuple(_yourdfpy_link(link) for link in robot.robot.links)
+    joints = tuple(_yourdfpy_joint(joint, source) for joint in robot.robot.joints)
+    return RobotModel(name=str(robot.robot.name), source=source, links=links, joints=joints)
 
 
 def _matrix(origin: Any) -> np.ndarray:
@@ -236,35 +263,39 @@ def _matrix(origin: Any) -> np.ndarray:
     return np.vectorize(snap)(np.asarray(origin, dtype=float))
 
 
-def _link(ylink: Any, element: Any, src: str) -> Link:
+def _yourdfpy_link(ylink: Any) -> Link:
     inertial = ylink.inertial
     if inertial is None or inertial.mass is None:
-        return Link(name=ylink.name)
-    if element is None:
-        t = _matrix(inertial.origin)
-        inertia = np.zeros((3, 3)) if inertial.inertia is None else np.asarray(inertial.inertia)
-        return _inertial_link(ylink.name, float(inertial.mass), t, inertia)
-    xml_inertial = element.find("inertial")
-    t = _origin(xml_inertial.find("origin"))
-    inertia_el = xml_inertial.find("inertia")
-    if inertia_el is None:
-        inertia = np.zeros((3, 3))
-    else:
-        v = {key: float(inertia_el.get(key)) for key in _INERTIA_KEYS}
-        inertia = np.array(
-            [
-                [v["ixx"], v["ixy"], v["ixz"]],
-                [v["ixy"], v["iyy"], v["iyz"]],
-                [v["ixz"], v["iyz"], v["izz"]],
-            ]
-        )
-    return _inertial_link(ylink.name, float(inertial.mass), t, inertia)
+        return Link(name=str(ylink.name))
+    inertia = None if inertial.inertia is None else np.asarray(inertial.inertia, dtype=float)
+    return _make_link(str(ylink.name), float(inertial.mass), _matrix(inertial.origin), inertia)
 
 
-def _inertial_link(name: str, mass: float, t: np.ndarray, inertia: np.ndarray) -> Link:
+def _yourdfpy_joint(yjoint: Any, src: str) -> Joint:
+    limit, mimic = yjoint.limit, yjoint.mimic
+    return _make_joint(
+        src,
+        name=str(yjoint.name),
+        jtype=str(yjoint.type),
+        parent=str(yjoint.parent),
+        child=str(yjoint.child),
+        origin=_matrix(yjoint.origin),
+        axis=(1.0, 0.0, 0.0) if yjoint.axis is None else yjoint.axis,
+        limit=None if limit is None else (limit.lower, limit.upper),
+        mimic=None
+        if mimic is None
+        else (
+            str(mimic.joint),
+            1.0 if mimic.multiplier is None else float(mimic.multiplier),
+            0.0 if mimic.offset is None else float(mimic.offset),
+        ),
+    )
+
+
+def _make_link(name: str, mass: float, t: np.ndarray, inertia: np.ndarray | None) -> Link:
     """A link whose inertial frame is ``t`` in the link frame: I_link = R I R^T."""
     r = t[:3, :3]
-    inertia_link = r @ inertia @ r.T
+    inertia_link = r @ (np.zeros((3, 3)) if inertia is None else inertia) @ r.T
     inertia_link = 0.5 * (inertia_link + inertia_link.T)
     return Link(
         name=name,
@@ -274,38 +305,36 @@ def _inertial_link(name: str, mass: float, t: np.ndarray, inertia: np.ndarray) -
     )
 
 
-def _joint(yjoint: Any, element: Any, src: str) -> Joint:
-    name = str(yjoint.name)
-    jtype = str(yjoint.type)
-    origin = as_matrix4(
-        _matrix(yjoint.origin) if element is None else _origin(element.find("origin"))
-    )
-    common = {"name": name, "parent": str(yjoint.parent), "child": str(yjoint.child)}
+def _make_joint(
+    src: str,
+    *,
+    name: str,
+    jtype: str,
+    parent: str,
+    child: str,
+    origin: np.ndarray,
+    axis: Any,
+    limit: tuple[float | None, float | None] | None,
+    mimic: tuple[str, float, float] | None,
+) -> Joint:
+    """The model's joint; ``limit`` is (lower, upper) of a ``<limit>`` (None: no element,
+    a None bound: no attribute, i.e. 0), ``mimic`` (leader, multiplier, offset)."""
+    common = {"name": name, "parent": parent, "child": child, "origin": as_matrix4(origin)}
     if jtype in HELD_TYPES:
-        return Joint(type="fixed", origin=origin, held=jtype, **common)
+        return Joint(type="fixed", held=jtype, **common)
     if jtype == "fixed":
-        return Joint(type="fixed", origin=origin, **common)
-    axis_values = (1.0, 0.0, 0.0) if yjoint.axis is None else yjoint.axis
-    axis = _unit_axis(np.asarray(axis_values, dtype=float), name, src)
+        return Joint(type="fixed", **common)
+    unit = _unit_axis(np.asarray(axis, dtype=float), name, src)
     lower, upper = -math.inf, math.inf
-    if jtype != "continuous" and yjoint.limit is not None:
-        lower = 0.0 if yjoint.limit.lower is None else float(yjoint.limit.lower)
-        upper = 0.0 if yjoint.limit.upper is None else float(yjoint.limit.upper)
-    mimic = None
-    if yjoint.mimic is not None:
-        m = yjoint.mimic
-        mimic = Mimic(
-            leader=str(m.joint),
-            multiplier=1.0 if m.multiplier is None else float(m.multiplier),
-            offset=0.0 if m.offset is None else float(m.offset),
-        )
+    if jtype != "continuous" and limit is not None:
+        lower = 0.0 if limit[0] is None else float(limit[0])
+        upper = 0.0 if limit[1] is None else float(limit[1])
     return Joint(
         type=jtype,  # type: ignore[arg-type]
-        origin=origin,
-        axis=axis,
+        axis=unit,
         lower=lower,
         upper=upper,
-        mimic=mimic,
+        mimic=None if mimic is None else Mimic(*mimic),
         **common,
     )
 

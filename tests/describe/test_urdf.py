@@ -231,7 +231,10 @@ BAD = [
     ),
     (two_links(f'<origin xyz="1 2"/>{LIMIT}'), r"joint 'j' \(line 1\) has origin xyz='1 2'"),
     (two_links(f'<origin rpy="a b c"/>{LIMIT}'), r"has origin rpy='a b c'; expected 3 numbers"),
-    (two_links(f'<origin xyz="nan 0 0"/>{LIMIT}'), r"joint 'j' has a non-finite origin"),
+    (
+        two_links(f'<origin xyz="nan 0 0"/>{LIMIT}'),
+        r"joint 'j' \(line 1\) has a non-finite origin xyz='nan 0 0'",
+    ),
     (two_links('<limit lower="x" effort="1" velocity="1"/>'), r"has limit lower='x'"),
     (two_links('<mimic multiplier="2"/>' + LIMIT), r"has <mimic> without joint"),
     (two_links('<mimic joint="nope"/>' + LIMIT), r"joint 'j' mimics joint 'nope', which is not"),
@@ -383,23 +386,6 @@ def test_panda_urdf_matches_published_dh():
     finger = model.joint("panda_finger_joint2")
     assert finger.mimic.leader == "panda_finger_joint1"
     assert {"panda_hand", "panda_leftfinger"} <= set(model.subtree("panda_link8"))
-
-
-def test_yourdfpy_errors_are_translated(write, monkeypatch):
-    text = urdf('<material name="m"><color rgba="x y z w"/></material><link name="a"/>')
-    path = write(text)
-    with pytest.raises(DescriptionError, match=r"robot.urdf: yourdfpy cannot read the URDF: could"):
-        load_urdf(path)
-    import yourdfpy
-
-    def broken(*args, **kwargs):
-        raise KeyError("name")
-
-    monkeypatch.setattr(yourdfpy.URDF, "load", broken)
-    with pytest.raises(
-        DescriptionError, match=r"^.*robot.urdf: yourdfpy cannot read the URDF: 'name'$"
-    ):
-        load_urdf(write(urdf('<link name="a"/>')))
 
 
 def test_hostile_names_come_back_exactly(write):
