@@ -244,6 +244,20 @@ def _number(text: str | None) -> float | None:
     return None if text is None else float(text)
 
 
+YOURDFPY_HINT = 'pip install "hatch-kinmodels[yourdfpy]" (or pip install yourdfpy)'
+
+
+def import_yourdfpy(what: str) -> Any:
+    """The yourdfpy module (an optional extra); ImportError naming the install command."""
+    try:
+        import yourdfpy
+    except ImportError:
+        raise ImportError(
+            f"{what} needs yourdfpy, which is not installed; {YOURDFPY_HINT}"
+        ) from None
+    return yourdfpy
+
+
 def model_from_yourdfpy(robot: Any, *, source: str = "<urdf>") -> RobotModel:
     """The RobotModel of an already parsed yourdfpy ``URDF`` (the seed's input).
 

@@ -10,7 +10,8 @@ and replaces the one of the same name, so writing the same models again gives
 the same bytes. A file that was not written by hatch-kinmodels is never touched.
 
 ``compute_forward_kinematics`` and ``compute_gravity_model`` accept a yourdfpy
-``URDF`` (like the seed) or a ``RobotModel`` and return full sympy expressions in
+``URDF`` (like the seed; yourdfpy is the optional extra ``hatch-kinmodels[yourdfpy]``)
+or a ``RobotModel`` (no extra needed) and return full sympy expressions in
 the joint symbols ``q0 .. q<n-1>``. Our constants are the description's exact
 numbers inside the expressions, so ``a_vars``, ``p_vars``, ``Lc_vars`` and
 ``mass_vars`` (the seed's symbolised constants) are empty lists. The payload
@@ -249,12 +250,13 @@ def gen_kinmodel_dh_all(number_of_joints: int, filename: str | None = None) -> N
 # -- symbolic results ----------------------------------------------------------------
 
 
-def _as_model(robot: Any) -> RobotModel:
+def _as_model(robot: Any, caller: str) -> RobotModel:
     if isinstance(robot, RobotModel):
         return robot
-    if hasattr(robot, "robot") and hasattr(robot.robot, "joints"):
-        from ..describe.urdf import model_from_yourdfpy
+    from ..describe.urdf import import_yourdfpy, model_from_yourdfpy
 
+    import_yourdfpy(f"{caller} of a {type(robot).__name__} (a yourdfpy URDF, not a RobotModel)")
+    if hasattr(robot, "robot") and hasattr(robot.robot, "joints"):
         return model_from_yourdfpy(robot)
     raise TypeError(f"robot must be a yourdfpy URDF or a RobotModel, got {type(robot).__name__}")
 
@@ -272,7 +274,7 @@ def compute_forward_kinematics(robot: Any, start_link: str, end_link: str):
     from ..derive import derive_kinematics
     from ..derive.passes import full_expressions
 
-    model = _as_model(robot)
+    model = _as_model(robot, "compute_forward_kinematics")
     request = ModelRequest(name="robot", model=model, base=start_link, tip=end_link, gravity=False)
     d = derive_kinematics(request)
     T, J, _ = full_expressions(d)
@@ -292,7 +294,7 @@ def compute_gravity_model(
     from ..derive import derive_gravity
     from ..derive.passes import full_expressions
 
-    model = _as_model(robot)
+    model = _as_model(robot, "compute_gravity_model")
     request = ModelRequest(
         name="robot",
         model=model,

@@ -246,7 +246,13 @@ def joint_transform(joint_type: str, q: Any) -> sp.Matrix:
 
 def get_joint_chain(robot: Any, start_link: str, end_link: str) -> list[str]:
     """Joint names from ``start_link`` down to ``end_link`` of a yourdfpy URDF, fixed
-    joints included; ValueError when either link is unknown or end is not below start."""
+    joints included; ValueError when either link is unknown or end is not below start.
+
+    Needs yourdfpy (``pip install "hatch-kinmodels[yourdfpy]"``); ImportError saying so
+    when it is not installed."""
+    from ..describe.urdf import import_yourdfpy
+
+    import_yourdfpy("get_joint_chain")
     joints = list(robot.robot.joints)
     links = {link.name for link in robot.robot.links}
     for name in (start_link, end_link):
