@@ -278,13 +278,16 @@ def generate_all(
     """Generate every robot, in parallel processes when there are several; spec order.
 
     ``on_done`` is called for each robot as it finishes (in finishing order). The
-    first error stops the rest and is raised.
+    first error stops the rest and is raised. When new modules went into ``cache``, its
+    entries unused for longer than its ``max_age_days`` are removed (``Cache.prune``).
     """
     results = _generate_each(specs, cache, jobs, on_done)
     if cache is not None:  # only now: a failed robot leaves the cache as it was
-        for result in results:
-            if not result.cached:
-                cache.put(cache_key(result.spec, result.inputs), result.text, result.warnings)
+        new = [result for result in results if not result.cached]
+        for result in new:
+            cache.put(cache_key(result.spec, result.inputs), result.text, result.warnings)
+        if new:  # a build that wrote to the cache removes the entries unused for long
+            cache.prune()
     return results
 
 

@@ -2,7 +2,8 @@
 
 A second door onto the rooms the build hook uses: the loaders and their text
 formatters (``show``, ``tree``), the spec reader and the generation pipeline
-(``generate``, ``check``). Nothing here parses a description or derives a model.
+(``generate``, ``check``), and the cache of generated modules (``cache``). Nothing
+here parses a description or derives a model.
 
 Every problem ends with exit status 1 and one line on stderr beginning ``error:``
 that names the file and what is wrong; ``check`` prints one such line per problem.
@@ -29,6 +30,9 @@ if TYPE_CHECKING:
     from ..build.pipeline import Generated
     from ..model import RobotModel
     from ..spec import RobotSpec
+
+
+VERBS = "show, tree, generate, check, cache"
 
 
 class UsageError(KinModelsError):
@@ -147,6 +151,43 @@ def cmd_generate(args: argparse.Namespace) -> int:
     return 0
 
 
+# -- the cache (cache) ------------------------------------------------------------------
+
+
+def _size(count: int) -> str:
+    """``count`` bytes, readable: ``512 bytes``, ``12.3 kB (12345 bytes)``, ``1.4 MB (...)``."""
+    if count < 1000:
+        return f"{count} byte{'' if count == 1 else 's'}"
+    unit, scale = ("kB", 1e3) if count < 1e6 else ("MB", 1e6)
+    return f"{count / scale:.1f} {unit} ({count} bytes)"
+
+
+def cmd_cache(args: argparse.Namespace) -> int:
+    from ..build.cache import DAYS_ENV, default_cache
+
+    cache = default_cache()
+    if cache.folder.exists() and not cache.folder.is_dir():
+        raise KinModelsError(f"{cache.folder}: is not a folder; the cache needs a folder")
+    if args.clear:
+        held = cache.clear()
+        entries = f"{held.entries} entr{'y' if held.entries == 1 else 'ies'}"
+        print(f"removed {entries}, {_size(held.bytes)}, from {cache.folder}")
+        return 0
+    stats = cache.stats()
+    if cache.max_age_days:
+        pruning = (
+            f"entries unused for more than {cache.max_age_days} days are removed when a build "
+            f"or generate writes to the cache (set by ${DAYS_ENV}; 0 keeps them)"
+        )
+    else:
+        pruning = f"off (${DAYS_ENV}=0): entries are kept until `{PROG} cache --clear`"
+    print(f"folder:  {cache.folder}")
+    print(f"entries: {stats.entries}")
+    print(f"size:    {_size(stats.bytes)}")
+    print(f"pruning: {pruning}")
+    return 0
+
+
 # -- parser --------------------------------------------------------------------------------------
 
 
@@ -229,8 +270,15 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
     )
     p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
 
+    p = verb(
+        "cache",
+        "Show the cache of generated modules (folder, entries, size); --clear empties it.",
+        cmd_cache,
+    )
+    p.add_argument("--clear", action="store_true", help="remove every entry")
+
     p = verb("help", "Show the help of a verb.", lambda a: 0)
-    p.add_argument("topic", metavar="VERB", nargs="?", help="one of: show, tree, generate, check")
+    p.add_argument("topic", metavar="VERB", nargs="?", help=f"one of: {VERBS}")
     return parser, verbs
 
 
@@ -245,9 +293,7 @@ def run(argv: Sequence[str] | None) -> int:
             parser.print_help()
             return 0
         if args.topic not in verbs or args.topic == "help":
-            raise UsageError(
-                f"{PROG} help: unknown verb {args.topic!r}; verbs are: show, tree, generate, check"
-            )
+            raise UsageError(f"{PROG} help: unknown verb {args.topic!r}; verbs are: {VERBS}")
         verbs[args.topic].print_help()
         return 0
     return int(args.func(args))
