@@ -539,6 +539,38 @@ def test_bad_configuration_ends_with_one_clear_line(kind, build_env, tmp_path):
     assert not (project / "demo_robots" / "models").exists()
 
 
+# -- the plugin's own install -------------------------------------------------------------
+
+HEAVY = {"yourdfpy", "lxml", "trimesh", "scipy", "shapely", "networkx", "embreex", "manifold3d"}
+
+
+def test_plugin_installs_only_what_generation_needs(wheelhouse, build_env, tmp_path):
+    """A fresh venv's ``pip install`` of the plugin's wheel: no URDF, XML or mesh library,
+    no MuJoCo, and ``generate`` of a URDF robot there gives the test environment's bytes."""
+    folder = tmp_path / "venv"
+    venv.EnvBuilder(with_pip=True, clear=True).create(folder)
+    python = folder / "bin" / "python"
+    (plugin,) = wheelhouse.glob("hatch_kinmodels-*.whl")
+    run([python, "-m", "pip", "install", "-q", plugin], build_env)
+    listed = run([python, "-m", "pip", "list", "--format=freeze"], build_env).stdout.split()
+    names = {line.split("==")[0].lower().replace("_", "-") for line in listed}
+    assert not names & (HEAVY | {"mujoco"}), sorted(names)
+    assert {"hatch-kinmodels", "hatchling", "numpy", "sympy", "platformdirs"} <= names
+    spec = REPO / "robot_specs" / "ur5.toml"
+    out = tmp_path / "models"
+    run([python, "-m", "hatch_kinmodels", "generate", spec, "--output", out, "--no-cache"],
+        build_env)  # fmt: skip
+    from hatch_kinmodels.build.pipeline import generate_one
+    from hatch_kinmodels.spec import load_spec_file
+
+    sympy = run([python, "-c", "import sympy; print(sympy.__version__)"], build_env).stdout
+    import sympy as sp
+
+    if sympy.strip() == sp.__version__:  # the same generator and sympy: the same bytes
+        expected = generate_one(load_spec_file(spec, root=REPO)).text
+        assert (out / "ur5.py").read_text(encoding="utf-8") == expected
+
+
 # -- the example project --------------------------------------------------------------------
 
 
