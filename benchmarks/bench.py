@@ -142,7 +142,7 @@ def generate_ours(urdf: Path, name: str, base: str, tip: str) -> str:
 def bench_ours(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) -> tuple[Result, Any]:
     res = Result("hatch-kinmodels")
     warm = warm_up_urdf(tmp)
-    generate_ours(warm, "warm", "l0", "l2")  # imports (sympy, yourdfpy) are not timed
+    generate_ours(warm, "warm", "l0", "l2")  # imports (sympy) are not timed
     _clear_sympy_cache()
     start = time.perf_counter()
     source = generate_ours(urdf, "panda", BASE, TIP)

@@ -343,6 +343,29 @@ def test_generated_module_is_the_same_with_yourdfpy(relative, monkeypatch):
     assert ours == theirs
 
 
+def _generate_both(folder: Path, text: str, base: str, tip: str, monkeypatch) -> tuple[str, str]:
+    (folder / "r.urdf").write_text(text, encoding="utf-8")
+    spec = folder / "r.toml"
+    spec.write_text(f'urdf = "r.urdf"\nbase = "{base}"\ntip = "{tip}"\n', encoding="utf-8")
+    ours = generate_one(load_spec_file(spec)).text
+    with monkeypatch.context() as patch:
+        patch.setattr(urdf_module, "load_urdf", load_urdf_yourdfpy)
+        theirs = generate_one(load_spec_file(spec)).text
+    return ours, theirs
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_generated_module_of_random_robots_is_the_same_with_yourdfpy(seed, tmp_path, monkeypatch):
+    text, base, tip = random_urdf(seed, n_joints=3 + seed, mimic_on_chain=seed % 2 == 1)
+    ours, theirs = _generate_both(tmp_path, text, base, tip, monkeypatch)
+    assert ours == theirs and "def gravity(" in ours
+
+
+def test_generated_module_of_the_test_projects_arm_is_the_same_with_yourdfpy(tmp_path, monkeypatch):
+    ours, theirs = _generate_both(tmp_path, ARM_URDF, "base", "hand", monkeypatch)
+    assert ours == theirs
+
+
 # -- malformed files: one line naming the file and the link or joint -----------------------
 BAD = [
     (
