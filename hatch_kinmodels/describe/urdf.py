@@ -180,9 +180,8 @@ def _origin(origin: Any) -> np.ndarray:
     """``Tr(xyz) @ Rz(yaw) @ Ry(pitch) @ Rx(roll)`` of an ``<origin>`` element."""
     if origin is None:
         return np.eye(4)
-    xyz = [float(v) for v in origin.get("xyz", "0 0 0").split()]
-    rpy = [float(v) for v in origin.get("rpy", "0 0 0").split()]
-    return make_transform(rpy_to_matrix(rpy), xyz)
+    xyz = _numbers(origin.get("xyz", "0 0 0"))
+    return make_transform(rpy_to_matrix(_numbers(origin.get("rpy", "0 0 0"))), xyz)
 
 
 # -- the model ---------------------------------------------------------------------
