@@ -362,6 +362,199 @@ def _with_compiler(urdf_text: str) -> str:
     return head + sep + tail[:close] + extension + tail[close:]
 
 
+# -- dynamics ---------------------------------------------------------------------------
+
+DYNAMICS_ROWS = ("mass matrix", "inverse dynamics", "forward dynamics")
+
+
+@dataclass
+class DynamicsResult:
+    """One competitor's dynamics column: (one call, batch per config) seconds per row."""
+
+    name: str
+    calls: dict[str, tuple[float | str, float | str]]
+    diff: float | str = "-"
+
+
+def _pinocchio_arm(urdf: Path) -> tuple[Any, Any] | None:
+    """Pinocchio's model of the Panda reduced to its 7 arm joints, or None."""
+    try:
+        import pinocchio as pin
+    except ImportError:
+        return None
+    full = pin.buildModelFromUrdf(str(urdf))
+    locked = [i for i in range(1, full.njoints) if full.names[i] not in JOINTS]
+    model = pin.buildReducedModel(full, locked, pin.neutral(full)) if locked else full
+    return pin, model
+
+
+def bench_dynamics(
+    urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray
+) -> tuple[list[DynamicsResult], float | str, str]:
+    """mass_matrix / inverse_dynamics / forward_dynamics against crba / rnea / aba and
+    MuJoCo's mj_crb, mj_rne and the factorised solve; also generation time and op counts."""
+    rng = np.random.default_rng(11)
+    qds, qdds = rng.uniform(-1, 1, qs.shape), rng.uniform(-1, 1, qs.shape)
+    big_qd, big_x = rng.uniform(-1, 1, big.shape), rng.uniform(-1, 1, big.shape)
+    _clear_sympy_cache()
+    start = time.perf_counter()
+    source = generate_ours(urdf, "pandad", BASE, TIP, dynamics=True)
+    generation = time.perf_counter() - start
+    ops = ", ".join(
+        f"{name} {count_ops(source, (name,))}"
+        for name in ("mass_matrix", "bias", "inverse_dynamics", "forward_dynamics")
+    )
+    path = tmp / "dyn_panda.py"
+    path.write_text(source, encoding="utf-8")
+    mod = import_file(path, "dyn_panda")
+    q, qd, x = qs[0], qds[0], qdds[0]
+    ours = DynamicsResult(
+        "hatch-kinmodels",
+        {
+            "mass matrix": (
+                per_call(lambda: mod.mass_matrix(q)),
+                once(lambda: mod.mass_matrix(big)) / len(big),
+            ),
+            "inverse dynamics": (
+                per_call(lambda: mod.inverse_dynamics(q, qd, x)),
+                once(lambda: mod.inverse_dynamics(big, big_qd, big_x)) / len(big),
+            ),
+            "forward dynamics": (
+                per_call(lambda: mod.forward_dynamics(q, qd, x)),
+                once(lambda: mod.forward_dynamics(big, big_qd, big_x)) / len(big),
+            ),
+        },
+    )
+    ours.diff = max(
+        float(np.abs(mod.inverse_dynamics(big[:5], big_qd[:5], big_x[:5])[i]
+                     - mod.inverse_dynamics(big[i], big_qd[i], big_x[i])).max())
+        for i in range(5)
+    )  # fmt: skip
+    results = [ours]
+    arm = _pinocchio_arm(urdf)
+    if arm is None:
+        results.append(DynamicsResult("Pinocchio", {k: (NA, NA) for k in DYNAMICS_ROWS}))
+    else:
+        pin, model = arm
+        data = model.createData()
+
+        def loop(fn: Callable[[np.ndarray, np.ndarray, np.ndarray], Any]) -> float:
+            def run() -> None:
+                for k in range(len(big)):
+                    fn(big[k], big_qd[k], big_x[k])
+
+            return once(run) / len(big)
+
+        crba = lambda a, b, c: pin.crba(model, data, a)  # noqa: E731
+        rnea = lambda a, b, c: pin.rnea(model, data, a, b, c)  # noqa: E731
+        aba = lambda a, b, c: pin.aba(model, data, a, b, c)  # noqa: E731
+        pin_result = DynamicsResult(
+            "Pinocchio",
+            {
+                "mass matrix": (per_call(lambda: crba(q, qd, x)), loop(crba)),
+                "inverse dynamics": (per_call(lambda: rnea(q, qd, x)), loop(rnea)),
+                "forward dynamics": (per_call(lambda: aba(q, qd, x)), loop(aba)),
+            },
+        )
+        diffs = []
+        for i in range(len(qs)):
+            M = pin.crba(model, data, qs[i])
+            M = np.triu(M) + np.triu(M, 1).T
+            diffs.append(np.abs(M - mod.mass_matrix(qs[i])).max())
+            tau = pin.rnea(model, data, qs[i], qds[i], qdds[i])
+            diffs.append(np.abs(tau - mod.inverse_dynamics(qs[i], qds[i], qdds[i])).max())
+            qdd = pin.aba(model, data, qs[i], qds[i], qdds[i])
+            diffs.append(np.abs(qdd - mod.forward_dynamics(qs[i], qds[i], qdds[i])).max())
+        pin_result.diff = float(max(diffs))
+        results.append(pin_result)
+    results.append(_mujoco_dynamics(urdf, mod, qs, qds, qdds, big, big_qd, big_x))
+    return results, generation, ops
+
+
+def _mujoco_dynamics(urdf, mod, qs, qds, qdds, big, big_qd, big_x) -> DynamicsResult:
+    try:
+        import mujoco
+    except ImportError:
+        return DynamicsResult("MuJoCo", {k: (NA, NA) for k in DYNAMICS_ROWS})
+    model = mujoco.MjModel.from_xml_string(_with_compiler(urdf.read_text(encoding="utf-8")))
+    data = mujoco.MjData(model)
+    qadr = np.array([model.joint(name).qposadr[0] for name in JOINTS])
+    dofs = np.array([model.joint(name).dofadr[0] for name in JOINTS])
+    full = np.zeros((model.nv, model.nv))
+    bias = np.zeros(model.nv)
+    acc = np.zeros(model.nv)
+
+    def set_state(q: np.ndarray, qd: np.ndarray) -> None:
+        data.qpos[qadr] = q
+        data.qvel[dofs] = qd
+        mujoco.mj_kinematics(model, data)
+        mujoco.mj_comPos(model, data)
+
+    def mass(q: np.ndarray, qd: np.ndarray, x: np.ndarray) -> np.ndarray:
+        set_state(q, qd)
+        mujoco.mj_crb(model, data)
+        try:
+            mujoco.mj_fullM(model, data, full)
+        except TypeError:  # MuJoCo 3
+            mujoco.mj_fullM(model, full, data.qM)
+        return full[np.ix_(dofs, dofs)]
+
+    def inverse(q: np.ndarray, qd: np.ndarray, x: np.ndarray) -> np.ndarray:
+        set_state(q, qd)
+        mujoco.mj_comVel(model, data)
+        data.qacc[:] = 0.0
+        data.qacc[dofs] = x
+        mujoco.mj_rne(model, data, 1, bias)
+        return bias[dofs]
+
+    def forward(q: np.ndarray, qd: np.ndarray, x: np.ndarray) -> np.ndarray:
+        set_state(q, qd)
+        mujoco.mj_comVel(model, data)
+        mujoco.mj_crb(model, data)
+        mujoco.mj_factorM(model, data)
+        mujoco.mj_rne(model, data, 0, bias)
+        rhs = -bias
+        rhs[dofs] += x
+        mujoco.mj_solveM(model, data, acc.reshape(1, -1), rhs.reshape(1, -1))
+        return acc[dofs]
+
+    def loop(fn: Callable[..., Any]) -> float:
+        def run() -> None:
+            for k in range(len(big)):
+                fn(big[k], big_qd[k], big_x[k])
+
+        return once(run) / len(big)
+
+    q, qd, x = qs[0], qds[0], qdds[0]
+    result = DynamicsResult(
+        "MuJoCo",
+        {
+            "mass matrix": (per_call(lambda: mass(q, qd, x)), loop(mass)),
+            "inverse dynamics": (per_call(lambda: inverse(q, qd, x)), loop(inverse)),
+            "forward dynamics": (per_call(lambda: forward(q, qd, x)), loop(forward)),
+        },
+    )
+    diffs = [
+        np.abs(mass(q_, qd_, x_) - mod.mass_matrix(q_)).max()
+        for q_, qd_, x_ in zip(qs, qds, qdds, strict=True)
+    ]
+    result.diff = float(max(diffs))  # the fingers' rotors are in MuJoCo's M, not ours
+    return result
+
+
+def dynamics_table(results: list[DynamicsResult], n_batch: int) -> str:
+    head = "| | " + " | ".join(r.name for r in results) + " |"
+    rule = "|---" * (len(results) + 1) + "|"
+    rows = []
+    for row in DYNAMICS_ROWS:
+        rows.append((f"{row}, one call (us)", [us(r.calls[row][0]) for r in results]))
+        rows.append(
+            (f"{row}, batch of {n_batch} (us per config)", [us(r.calls[row][1]) for r in results])
+        )
+    rows.append(("max abs difference (M, tau, qdd)", [_sci(r.diff) for r in results]))
+    return "\n".join([head, rule, *(f"| {k} | " + " | ".join(v) + " |" for k, v in rows)])
+
+
 # -- scaling --------------------------------------------------------------------------
 
 
@@ -390,7 +583,7 @@ def random_chain_urdf(n: int, seed: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def scaling(tmp: Path, sizes: list[int]) -> list[tuple[int, str, str]]:
+def scaling(tmp: Path, sizes: list[int], dynamics: bool = False) -> list[tuple[int, str, str]]:
     """(joints, seconds, operations) of this project's generation for random chains."""
     rows = []
     for n in sizes:
@@ -398,15 +591,23 @@ def scaling(tmp: Path, sizes: list[int]) -> list[tuple[int, str, str]]:
         path.write_text(random_chain_urdf(n, seed=n), encoding="utf-8")
         _clear_sympy_cache()
         start = time.perf_counter()
-        try:
-            source = generate_ours(path, f"chain{n}", "l0", f"l{n}")
-        except ImportError:
-            rows.append((n, NA, NA))
-            continue
+        source = generate_ours(path, f"chain{n}", "l0", f"l{n}", dynamics)
         seconds = time.perf_counter() - start
-        ops = f"{count_ops(source, ('kinmodel_',))} + {count_ops(source, ('gravmodel_',))}"
+        if dynamics:
+            ops = " / ".join(
+                str(count_ops(source, (name,)))
+                for name in (
+                    "mass_matrix",
+                    "coriolis_matrix",
+                    "inverse_dynamics",
+                    "forward_dynamics",
+                )
+            )
+        else:
+            ops = f"{count_ops(source, ('kinmodel_',))} + {count_ops(source, ('gravmodel_',))}"
         rows.append((n, f"{seconds:.2f}", ops))
-        print(f"  generated {n} joints in {seconds:.2f} s", file=sys.stderr)
+        what = "with dynamics " if dynamics else ""
+        print(f"  generated {n} joints {what}in {seconds:.2f} s", file=sys.stderr)
     return rows
 
 
@@ -487,10 +688,16 @@ def main(argv: list[str] | None = None) -> int:
         default="2,4,7,10,15,20,30",
         help="comma-separated chain sizes for the scaling table (default 2,4,7,10,15,20,30)",
     )
+    parser.add_argument(
+        "--dynamics-joints",
+        default="2,4,7,10,15,20,30",
+        help="chain sizes for the dynamics generation table (default 2,4,7,10,15,20,30)",
+    )
     parser.add_argument("--quick", action="store_true", help="batch 1000, chains 2,7")
     args = parser.parse_args(argv)
     n_batch = 1000 if args.quick else args.batch
     sizes = [2, 7] if args.quick else [int(s) for s in args.joints.split(",")]
+    dyn_sizes = [2, 7] if args.quick else [int(s) for s in args.dynamics_joints.split(",")]
 
     rng = np.random.default_rng(7)
     panda_files = sorted((ROOT / "robot_specs").glob("panda*/*.urdf"))
@@ -500,17 +707,16 @@ def main(argv: list[str] | None = None) -> int:
         qs = rng.uniform(-1.5, 1.5, (5, 7))
         big = rng.uniform(-1.5, 1.5, (n_batch, 7))
         print(f"benchmarking {urdf.name} ...", file=sys.stderr)
-        try:
-            ours, ref = bench_ours(urdf, tmp, qs, big)
-        except ImportError as exc:  # the emitter is not there yet
-            ours, ref = Result("hatch-kinmodels", generation=f"unavailable ({exc})"), None
+        ours, ref = bench_ours(urdf, tmp, qs, big)
         results = [
             ours,
             bench_seed(urdf, tmp, qs, big, ref),
             bench_pinocchio(urdf, qs, big, ref),
             bench_mujoco(urdf, qs, big, ref),
         ]
+        dynamics, dyn_generation, dyn_ops = bench_dynamics(urdf, tmp, qs, big)
         rows = scaling(tmp, sizes)
+        dyn_rows = scaling(tmp, dyn_sizes, dynamics=True)
     print(f"Machine: {machine()}\n")
     print(f"Franka Panda, {BASE} -> {TIP}, 7 joints ({urdf.name}); best of repeated runs.\n")
     print(table(results, n_batch))
@@ -529,10 +735,30 @@ def main(argv: list[str] | None = None) -> int:
             "The seed's gravity model leaves out the bodies past the tip link (here the hand and "
             "its fingers), which Pinocchio, MuJoCo and this project count."
         )
+    print("\nDynamics, the same Panda; best of repeated runs:\n")
+    print(dynamics_table(dynamics, n_batch))
+    ours_dyn = dynamics[0]
+    for other in dynamics[1:]:
+        parts = []
+        for row in DYNAMICS_ROWS:
+            (a1, a2), (b1, b2) = other.calls[row], ours_dyn.calls[row]
+            if all(isinstance(v, float) for v in (a1, a2, b1, b2)):
+                parts.append(f"{row} {a1 / b1:.2f}x one call, {a2 / b2:.1f}x batch")
+        if parts:
+            print(f"- {other.name} / hatch-kinmodels: " + "; ".join(parts))
+    print(
+        f"\nGeneration with dynamics (all functions): {dyn_generation:.2f} s; operations in the "
+        f"one-configuration functions: {dyn_ops}."
+    )
     print("\nGeneration (load + derive + emit, pose + Jacobian + gravity) by chain length:\n")
     print("| joints | generation (s) | operations (FK+J + gravity) |")
     print("|---|---|---|")
     for n, seconds, ops in rows:
+        print(f"| {n} | {seconds} | {ops} |")
+    print("\nGeneration with dynamics (every function) by chain length:\n")
+    print("| joints | generation (s) | operations (M / C / inverse / forward dynamics) |")
+    print("|---|---|---|")
+    for n, seconds, ops in dyn_rows:
         print(f"| {n} | {seconds} | {ops} |")
     return 0
 

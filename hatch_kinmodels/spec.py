@@ -78,6 +78,7 @@ ROBOT_KEYS: tuple[str, ...] = (
     *FORMATS,
     "base",
     "tip",
+    "frames",
     "models",
     "tcp",
     "gravity",
@@ -107,7 +108,9 @@ class RobotSpec:
     ``tip`` are None where the format's default applies; ``models`` is None for the
     default (kinematics, plus gravity when the description has masses); "dynamics"
     brings gravity with it. ``armature`` is ``[dynamics] armature``: one rotor inertia
-    per joint variable (None: none given).
+    per joint variable (None: none given). ``frames`` are the links whose poses and
+    Jacobians the module reports too: names, or ``"all"`` (every link below the base);
+    without a ``tip`` the first frame is the tip.
     """
 
     name: str
@@ -121,6 +124,7 @@ class RobotSpec:
     tcp: Frame | None = None
     gravity: Vector3 = DEFAULT_GRAVITY
     armature: tuple[float, ...] | None = None
+    frames: tuple[str, ...] | str = ()
 
     @property
     def format(self) -> DescriptionFormat:
@@ -154,6 +158,8 @@ class RobotSpec:
             out["tcp"] = self.tcp.canonical()
         if self.armature is not None:
             out["dynamics"] = {"armature": list(self.armature)}
+        if self.frames:
+            out["frames"] = self.frames if isinstance(self.frames, str) else list(self.frames)
         return out
 
 
@@ -306,6 +312,14 @@ def parse_robot(
     source = _description(table, where, base_dir, root, origin, name)
     base = read_string(table, "base", where) if "base" in table else None
     tip = read_string(table, "tip", where) if "tip" in table else None
+    frames = _frames(table, where)
+    if tip is None and frames == "all":
+        raise SpecError(
+            f'{where.option("tip")} is required with frames = "all": the link (body) whose '
+            "pose fk() gives and where a payload sits"
+        )
+    if tip is None and frames:
+        tip = frames[0]
     if tip is None and get_format(source.format).default_tip is None:
         raise SpecError(
             f"{where.option('tip')} is required for a {source.format} robot: the link (body) "
@@ -351,7 +365,30 @@ def parse_robot(
         tcp=tcp,
         gravity=gravity,
         armature=armature,
+        frames=frames,
     )
+
+
+def _frames(table: Mapping[str, Any], where: Where) -> tuple[str, ...] | str:
+    """``frames``: ``"all"``, or link names (each once)."""
+    if "frames" not in table:
+        return ()
+    value = table["frames"]
+    what = where.option("frames")
+    if value == "all":
+        return "all"
+    if not isinstance(value, list) or not all(isinstance(v, str) and v for v in value):
+        raise SpecError(
+            f'{what} must be "all" or an array of link names like ["left_hand", "right_hand"]'
+        )
+    if not value:
+        raise SpecError(f'{what} is empty; give link names, or "all"')
+    seen: set[str] = set()
+    for name in value:
+        if name in seen:
+            raise SpecError(f"{what} lists frame {name!r} twice")
+        seen.add(name)
+    return tuple(value)
 
 
 def _armature(

@@ -143,6 +143,25 @@ def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
     return base, tip
 
 
+def resolve_frames(spec: RobotSpec, model: RobotModel, base: str) -> tuple[str, ...]:
+    """The spec's frames checked against the model; ``"all"``: every link below ``base``
+    (depth first, in the description's order) but those behind a joint that cannot move
+    on a chain (floating, planar, ball, free)."""
+    if spec.frames == "all":
+        out = []
+        for name in model.subtree(base)[1:]:
+            if all(j.held is None for j in model.path(base, name)):
+                out.append(name)
+        return tuple(out)
+    for name in spec.frames:
+        try:
+            model.link(name)
+            model.select(base, name)
+        except DescriptionError as exc:
+            raise _key_error(spec, "frames", exc) from None
+    return tuple(spec.frames)
+
+
 def model_kinds(spec: RobotSpec, model: RobotModel) -> tuple[bool, bool, bool]:
     """(kinematics, gravity, dynamics): as given ("dynamics" brings gravity), or else
     kinematics, plus gravity when there are masses."""
@@ -165,9 +184,9 @@ def _armature(spec: RobotSpec, variables: tuple[str, ...]) -> tuple[float, ...]:
     return spec.armature
 
 
-def _warn_massless(model: RobotModel, base: str, tip: str) -> None:
-    """Warn once for each chain joint that carries no mass: its gravity torque is always 0."""
-    for joint in model.chain(base, tip).movable:
+def _warn_massless(model: RobotModel, base: str, tip: str, frames: tuple[str, ...]) -> None:
+    """Warn once for each moving joint that carries no mass: its gravity torque is always 0."""
+    for joint in model.select(base, tip, frames).moving:
         if not any(model.link(name).mass > 0 for name in model.subtree(joint.child)):
             warnings.warn(
                 f"{model.source}: joint {joint.name!r} carries no mass (link {joint.child!r} "
@@ -187,10 +206,11 @@ def build_request(
         inputs = hashed_inputs(spec)
     model = load_model(spec)
     base, tip = resolve_chain(spec, model)
+    frames = resolve_frames(spec, model, base)
     kinematics, gravity, dynamics = model_kinds(spec, model)
     if gravity:
-        _warn_massless(model, base, tip)
-    armature = _armature(spec, model.chain(base, tip).variables)
+        _warn_massless(model, base, tip, frames)
+    armature = _armature(spec, model.select(base, tip, frames).variables)
     sources = inputs
     if spec.source.path is None and spec.source.table is not None:  # the table is the description
         sources = ((spec.origin, spec.source.table.sha256()),)
@@ -207,6 +227,7 @@ def build_request(
         sources=tuple(sources),
         dynamics=dynamics,
         armature=armature,
+        frames=frames,
     )
 
 

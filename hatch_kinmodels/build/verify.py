@@ -57,9 +57,14 @@ def sample_configurations(module: types.ModuleType, seed_name: str, count: int) 
 
 
 def _fail(
-    spec: RobotSpec, what: str, error: float, q: np.ndarray, joint: str | None = None
+    spec: RobotSpec,
+    what: str,
+    error: float,
+    q: np.ndarray,
+    joint: str | None = None,
+    label: str = "joint",
 ) -> None:
-    where = f", joint {joint!r}" if joint else ""
+    where = f", {label} {joint!r}" if joint else ""
     raise DescriptionError(
         f"{spec.origin}: verify: robot {spec.name!r}: {what}{where} differs from the reference "
         f"by {error:.3g} (> {TOLERANCE:g}) at q = {np.array2string(q, precision=6)}"
@@ -74,9 +79,11 @@ def _check(
     reference: np.ndarray,
     q: np.ndarray,
     by: str | None = None,
+    label: str = "joint",
 ) -> None:
-    """Fail naming ``what`` (and the joint of the worst column when ``by`` is "column",
-    of the worst entry when "entry") if ``ours`` differs from ``reference``."""
+    """Fail naming ``what`` (and the ``names`` entry, a joint or a frame, of the worst
+    column when ``by`` is "column", of the worst row when "entry") if ``ours`` differs
+    from ``reference``."""
     diff = np.abs(np.asarray(ours, dtype=float) - reference)
     if not diff.size or diff.max() <= TOLERANCE:
         return
@@ -85,7 +92,7 @@ def _check(
         joint = names[int(np.argmax(diff.max(axis=0)))]
     elif by == "entry":
         joint = names[int(np.unravel_index(np.argmax(diff), diff.shape)[0])]
-    _fail(spec, what, float(diff.max()), q, joint)
+    _fail(spec, what, float(diff.max()), q, joint, label)
 
 
 def _compare(
@@ -190,6 +197,7 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
 
     base, tip = resolve_chain(spec, robot)
     base_id, tip_id = body(base), body(tip)
+    frame_ids = [body(name) for name in getattr(module, "FRAMES", ())]
     variables = list(module.JOINT_NAMES)
     # every movable joint of the description: (mujoco qpos adr, dof adr, leader, mult, offset)
     coupled: list[tuple[int, int, str, float, float]] = []
@@ -241,6 +249,18 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
             J_ref[3:, col] += mult * (R_wb.T @ jacr[:, dof])
             g_ref[col] += mult * bias[dof]
         _compare(spec, module, q, T_ref, J_ref, g_ref)
+        if frame_ids and hasattr(module, "fk_jacobian_frames"):
+            Ts, Js = [], []
+            for fid in frame_ids:
+                T_wf = np.eye(4)
+                T_wf[:3, :3], T_wf[:3, 3] = d.xmat[fid].reshape(3, 3), d.xpos[fid]
+                Ts.append(np.linalg.inv(T_wb) @ T_wf)
+                mujoco.mj_jac(m, d, jacp, jacr, d.xpos[fid], fid)
+                Js.append(np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G)
+            T_frames, J_frames = module.fk_jacobian_frames(q)
+            names = list(module.FRAMES)
+            _check(spec, names, "pose", T_frames, np.array(Ts), q, "entry", "frame")
+            _check(spec, names, "Jacobian", J_frames, np.array(Js), q, "entry", "frame")
         qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
         d.qvel[:] = G @ qd
         mujoco.mj_comVel(m, d)
@@ -352,7 +372,8 @@ def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None
         else:
             count, reference = verify_mujoco(spec, module, m), "MuJoCo"
     if display is not None:
-        checked = "pose, Jacobian, gravity" + (", dynamics" if hasattr(module, "bias") else "")
+        checked = "pose, Jacobian, gravity" + (", frames" if getattr(module, "FRAMES", ()) else "")
+        checked += ", dynamics" if hasattr(module, "bias") else ""
         display(
             f"kinmodels: verified {spec.name} against {reference} at {count} configurations "
             f"({checked} within {TOLERANCE:g})"

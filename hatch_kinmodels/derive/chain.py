@@ -1,8 +1,9 @@
-"""The chain from base to tip as the derivations see it: joints folded into steps.
+"""The subtree from base to tip (and frames) as the derivations see it: a tree of steps.
 
-:func:`plan_chain` folds fixed joints, pivots and the tcp into numeric transforms
-between the movable joints, so each derivation walks one ``Step`` per movable joint:
-``T_prev_frame = P @ motion(axis, value)``, with the frame's origin on the pivot.
+:func:`plan_chain` folds fixed joints, held joints, pivots and the tcp into numeric
+transforms between the moving joints, so each derivation walks one ``Step`` per moving
+joint, parents first: ``T_parent_frame = P @ motion(axis, value)``, with the frame's
+origin on the pivot. A chain is the tree whose steps each follow the one before.
 :class:`Trig` binds each joint's cosine and sine (or displacement) once.
 """
 
@@ -22,6 +23,7 @@ from .symbols import Bindings, nmul, num, smat, trivial
 __all__ = [
     "Plan",
     "Step",
+    "Target",
     "Trig",
     "apply_motion",
     "let3",
@@ -34,43 +36,97 @@ __all__ = [
 
 @dataclass(frozen=True)
 class Step:
-    """One movable chain joint: ``T_prev_frame = P @ motion``; frame origin on the pivot."""
+    """One moving joint: ``T_parent_frame = P @ motion``; the frame's origin on the pivot.
+
+    ``parent`` is the step whose frame ``P`` starts from (-1: the base frame).
+    """
 
     joint: Joint
-    index: int  # movable joint number j (c<j>, s<j>, d<j>)
+    index: int  # moving joint number j (c<j>, s<j>, d<j>)
     variable: int  # index into q of its (root) leader
     multiplier: float  # d value / d q[variable]
-    P: np.ndarray  # numeric 4x4 from the previous frame to the joint frame at the pivot
+    P: np.ndarray  # numeric 4x4 from the parent step's frame to the joint frame at the pivot
     axis: tuple[float, float, float]
+    parent: int = -1
+
+
+@dataclass(frozen=True)
+class Target:
+    """A frame the module reports: ``T_base_frame = T_base_step @ rest`` (step -1: base)."""
+
+    name: str
+    step: int
+    rest: np.ndarray
 
 
 @dataclass(frozen=True)
 class Plan:
+    """The moving joints as a tree (depth-first: parents before children) and the frames.
+
+    ``rest`` and ``tip_step`` place the tip (with the tcp); ``frames`` are the extra
+    frames the spec asks for, in its order.
+    """
+
     variables: tuple[str, ...]
     steps: tuple[Step, ...]
-    rest: np.ndarray  # numeric 4x4 from the last frame to the tip (tool)
+    rest: np.ndarray
+    tip_step: int = -1
+    frames: tuple[Target, ...] = ()
+
+    def path(self, step: int) -> list[int]:
+        """The steps from the base to ``step`` (inclusive), root first."""
+        out = []
+        while step >= 0:
+            out.append(step)
+            step = self.steps[step].parent
+        return out[::-1]
+
+    @property
+    def tip_path(self) -> tuple[Step, ...]:
+        """The steps from the base to the tip, in order: the chain."""
+        return tuple(self.steps[i] for i in self.path(self.tip_step))
 
 
 def plan_chain(request: ModelRequest) -> Plan:
-    """Fold fixed joints, pivots and the tcp into numeric transforms between the joints."""
+    """Fold fixed and held joints, pivots and the tcp into numeric transforms between the
+    moving joints (the steps) and from them to the tip and the frames."""
     model = request.model
-    chain = model.chain(request.base, request.tip)
-    for joint in chain.joints:
-        if joint.movable and joint.type not in ("revolute", "continuous", "prismatic"):
+    selection = model.select(request.base, request.tip, request.frames)
+    for joint in selection.moving:
+        if joint.type not in ("revolute", "continuous", "prismatic"):
             raise DescriptionError(
                 f"{model.source}: joint {joint.name!r} has type {joint.type!r}, which cannot be "
                 "modelled on a chain; use revolute, continuous, prismatic or fixed"
             )
-    var_index = {name: i for i, name in enumerate(chain.variables)}
+    var_index = {name: i for i, name in enumerate(selection.variables)}
+    step_of = {joint.name: i for i, joint in enumerate(selection.moving)}
+
+    def above(link: str) -> tuple[int, np.ndarray]:
+        """The nearest step above ``link`` (-1: the base) and the transform from that
+        step's frame (at its pivot) to ``link``'s frame."""
+        joints: list[Joint] = []
+        name = link
+        while name != request.base:
+            joint = model.parent_joint(name)
+            assert joint is not None  # select() checked the link is below the base
+            if joint.name in step_of:
+                break
+            joints.append(joint)
+            name = joint.parent
+        parent = step_of[joint.name] if name != request.base else -1
+        pending = np.eye(4)
+        if parent >= 0:
+            pivot = np.asarray(selection.moving[parent].pivot, dtype=float)
+            pending = translation(-pivot) if pivot.any() else np.eye(4)
+        for joint in reversed(joints):
+            pending = pending @ joint.transform()
+        return parent, pending
+
     steps: list[Step] = []
-    pending = np.eye(4)
-    for joint in chain.joints:
-        origin = np.array(joint.origin, dtype=float)
-        if not joint.movable:
-            pending = pending @ origin
-            continue
+    for joint in selection.moving:
+        parent, pending = above(joint.parent)
         pivot = np.asarray(joint.pivot, dtype=float)
-        P = pending @ origin
+        P = pending @ np.array(joint.origin, dtype=float)
         if pivot.any():
             P = P @ translation(pivot)
         if joint.mimic is not None:
@@ -85,13 +141,14 @@ def plan_chain(request: ModelRequest) -> Plan:
                 multiplier=mult,
                 P=P,
                 axis=tuple(float(a) for a in joint.axis),  # type: ignore[arg-type]
+                parent=parent,
             )
         )
-        pending = translation(-pivot) if pivot.any() else np.eye(4)
-    rest = pending
+    tip_step, rest = above(request.tip)
     if request.tcp is not None:
         rest = rest @ np.array(request.tcp, dtype=float)
-    return Plan(variables=chain.variables, steps=tuple(steps), rest=rest)
+    frames = tuple(Target(name, *above(name)) for name in request.frames)
+    return Plan(selection.variables, tuple(steps), rest, tip_step, frames)
 
 
 def _joint_value(model: RobotModel, step: Step, q):

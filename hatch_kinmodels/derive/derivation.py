@@ -49,6 +49,8 @@ class Derivation:
     qdd: tuple[object, ...] = ()
     tau: tuple[object, ...] = ()
     jacobian_dot: object | None = None
+    frames: tuple[tuple[object, object], ...] = ()
+    """``(T_base_frame, J)`` of each of the request's frames, in its order."""
     mass_matrix: object | None = None
     coriolis: object | None = None
     bias: object | None = None
@@ -77,8 +79,8 @@ def _derive(
     trig = Trig(b, request.model, q)
     out: dict[str, object] = {}
     if kinematics:
-        T, J = derive_pose_jacobian(plan, request.model, b, trig)
-        out["pose"], out["jacobian"] = T, J
+        (T, J), frames = derive_pose_jacobian(plan, request.model, b, trig)
+        out["pose"], out["jacobian"], out["frames"] = T, J, tuple(frames)
     if gravity:
         out["gravity"] = derive_gravity_torques(request, plan, b, trig, load, com)
     if kinematics and rates:
@@ -113,6 +115,7 @@ def _derive(
         qdd=qdd,
         tau=tau,
         jacobian_dot=out.get("jacobian_dot"),
+        frames=out.get("frames", ()),  # type: ignore[arg-type]
         mass_matrix=out.get("mass_matrix"),
         coriolis=out.get("coriolis"),
         bias=out.get("bias"),

@@ -1,4 +1,4 @@
-"""Rigid-body dynamics of the chain from the recursions, in the joints' own frames.
+"""Rigid-body dynamics of the subtree from the recursions, in the joints' own frames.
 
 Featherstone's algorithms (*Rigid Body Dynamics Algorithms*, ch. 5-6), written over
 sympy with every intermediate bound, so code and generation time stay linear per
@@ -83,7 +83,8 @@ def _dot(a, b) -> Any:
 
 
 class ChainDynamics:
-    """The recursions over one chain plan, sharing bindings and joint trigonometry."""
+    """The recursions over one plan (a tree of steps, parents first; a chain is one),
+    sharing bindings and joint trigonometry."""
 
     def __init__(self, request: ModelRequest, plan: Plan, b: Bindings, trig: Trig) -> None:
         self.request, self.plan, self.b, self.trig = request, plan, b, trig
@@ -173,14 +174,14 @@ class ChainDynamics:
             )
             for g in self.groups
         ]
-        if out:
+        if self.plan.tip_step >= 0:  # the payload, in the tip's step frame
             rest = self.plan.rest
             r = let3(self.b, smat(rest[:3, :3]) * sp.Matrix(com) + smat(rest[:3, 3].reshape(3, 1)))
-            last = out[-1]
-            out[-1] = _Inertia(
-                last.m + load,
-                let3(self.b, last.h + load * r),
-                _matrix3(self.b, last.J + load * _k(r)),
+            tip = out[self.plan.tip_step]
+            out[self.plan.tip_step] = _Inertia(
+                tip.m + load,
+                let3(self.b, tip.h + load * r),
+                _matrix3(self.b, tip.J + load * _k(r)),
             )
         return out
 
@@ -209,10 +210,13 @@ class ChainDynamics:
         """M(q) (n x n) by the composite-rigid-body algorithm."""
         b = self.b
         composite = self.bodies(load, com)
-        for i in range(len(self.steps) - 1, 0, -1):
+        for i in range(len(self.steps) - 1, -1, -1):  # children before their parent
+            j = self.steps[i].parent
+            if j < 0:
+                continue
             moved = self.inertia_to_parent(self.steps[i], composite[i])
-            parent = composite[i - 1]
-            composite[i - 1] = _Inertia(
+            parent = composite[j]
+            composite[j] = _Inertia(
                 parent.m + moved.m,
                 let3(b, parent.h + moved.h),
                 _matrix3(b, parent.J + moved.J),
@@ -225,9 +229,11 @@ class ChainDynamics:
             else:
                 f, n = let3(b, inertia.m * k), let3(b, inertia.h.cross(k))
             entries[(i, i)] = self._pair(step, f, n)
-            for j in range(i - 1, -1, -1):
-                f, n = self.to_parent(self.steps[j + 1], f, n)
-                entries[(j, i)] = self._pair(self.steps[j], f, n)
+            child = i
+            while self.steps[child].parent >= 0:  # the column's force, up the ancestors
+                f, n = self.to_parent(self.steps[child], f, n)
+                child = self.steps[child].parent
+                entries[(child, i)] = self._pair(self.steps[child], f, n)
         return self._joint_matrix(entries, armature, len(self.plan.variables))
 
     def _pair(self, step: Step, f, n) -> Any:
@@ -245,14 +251,14 @@ class ChainDynamics:
 
         b = self.b
         zero = sp.zeros(3, 1)
-        v, w = zero, zero
-        a = sp.Matrix([num(-x) for x in self.request.gravity_vector])
-        al = zero
+        base = (zero, zero, sp.Matrix([num(-x) for x in self.request.gravity_vector]), zero)
+        motions: list[tuple[Any, Any, Any, Any]] = []  # (v, w, a, al) of every step frame
         forces = []
         for step, body in zip(self.steps, self.bodies(load, com), strict=True):
             k = self._axis(step)
             rate = num(step.multiplier) * qd[step.variable]
             acc = num(step.multiplier) * qdd[step.variable]
+            v, w, a, al = base if step.parent < 0 else motions[step.parent]
             v, w = self.to_child(step, v, w)
             a, al = self.to_child(step, a, al)
             kq = k * rate
@@ -263,21 +269,23 @@ class ChainDynamics:
             else:
                 a = let3(b, a + w.cross(kq) + k * acc)
                 v = let3(b, v + kq)
+            motions.append((v, w, a, al))
             forces.append(self._body_force(body, v, w, a, al))
         n = len(self.plan.variables)
         tau = [sp.Integer(0)] * n
-        carried = None
-        for i in range(len(self.steps) - 1, -1, -1):
+        carried: list[list[tuple[Any, Any]]] = [[] for _ in self.steps]
+        for i in range(len(self.steps) - 1, -1, -1):  # children before their parent
             step = self.steps[i]
             f, nn = forces[i]
-            if carried is not None:
-                f, nn = let3(b, f + carried[0]), let3(b, nn + carried[1])
+            if carried[i]:
+                f = let3(b, f + sum((c[0] for c in carried[i]), sp.zeros(3, 1)))
+                nn = let3(b, nn + sum((c[1] for c in carried[i]), sp.zeros(3, 1)))
             joint_tau = self._pair(step, f, nn)
             if step.joint.armature:  # the rotor: armature * the joint's acceleration
                 joint_tau += num(step.joint.armature * step.multiplier) * qdd[step.variable]
             tau[step.variable] += num(step.multiplier) * joint_tau
-            if i > 0:
-                carried = self.to_parent(step, f, nn)
+            if step.parent >= 0:
+                carried[step.parent].append(self.to_parent(step, f, nn))
         for a_index, value in enumerate(armature):
             if value:
                 tau[a_index] += num(value) * qdd[a_index]

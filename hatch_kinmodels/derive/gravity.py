@@ -23,23 +23,25 @@ __all__ = ["gravity"]
 def gravity(request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, load, com):
     """The n x 1 gravity torques, with a payload ``load`` at ``com`` in the tip frame.
 
-    A backward recursion in the chain frames (cheap: no base-frame rotations needed).
+    A recursion over the steps' own frames (cheap: no base-frame rotations needed):
+    gravity forward into every frame, mass and first moment backward, children before
+    their parent.
     """
     import sympy as sp
 
     n = len(plan.variables)
     steps = plan.steps
     groups = rigid_groups(request, plan)
-    # gravity in each frame, forward: gv_i = R_i^T gv_{i-1}
-    gv = sp.Matrix(3, 1, [num(v) for v in request.gravity_vector])
+    # gravity in each frame, forward: gv_i = R_i^T gv_parent
+    base_gv = sp.Matrix(3, 1, [num(v) for v in request.gravity_vector])
     motions = []  # per step: (A, B, C, c, s) of a revolute joint, None for prismatic
     translations = []
-    gvs = []
+    gvs: list[object] = []
     for step in steps:
         Rp = smat(step.P[:3, :3])
         tp = smat(step.P[:3, 3].reshape(3, 1))
         k = smat(np.asarray(step.axis).reshape(3, 1))
-        gv = let3(b, Rp.T * gv)
+        gv = let3(b, Rp.T * (base_gv if step.parent < 0 else gvs[step.parent]))
         if step.joint.revolute:
             c, s = trig(step)
             A, B, C = motion_terms(step.axis)
@@ -53,17 +55,18 @@ def gravity(request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, load, co
         motions.append((Rp, motion))
         translations.append(t)
         gvs.append(gv)
-    # payload in the last frame
-    total = sp.Integer(0)
-    H = sp.zeros(3, 1)
-    if steps:
+    # what each step's frame carries, backward: children's first moments moved into it
+    carried: list[list[tuple[object, object]]] = [[] for _ in steps]  # (H, mass) per child
+    if plan.tip_step >= 0:  # the payload, in the tip's step frame
         r = smat(plan.rest[:3, :3]) * sp.Matrix(com) + smat(plan.rest[:3, 3].reshape(3, 1))
-        H = load * r
-        total = load
+        carried[plan.tip_step].append((load * r, load))
     torques: list[object] = [sp.Integer(0)] * n
     for i in range(len(steps) - 1, -1, -1):
         step, group = steps[i], groups[i]
-        total = total + num(group.mass)
+        total = sp.Add(*(m for _, m in carried[i])) + num(group.mass)
+        H = sp.zeros(3, 1)
+        for h, _ in carried[i]:
+            H = H + h
         H = let3(b, H + sp.Matrix([num(v) for v in group.moment]))
         k = smat(np.asarray(step.axis).reshape(3, 1))
         g = gvs[i]
@@ -75,11 +78,11 @@ def gravity(request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, load, co
         else:
             tau = -total * (k.T * g)[0]
         torques[step.variable] = torques[step.variable] + num(step.multiplier) * tau
-        if i == 0:
-            break
-        # first moment about the previous frame's origin, in the previous frame
+        if step.parent < 0:
+            continue
+        # first moment about the parent frame's origin, in the parent frame
         Rp, motion = motions[i]
         if motion is not None:
             H = apply_motion(b, motion, H, transpose=False)
-        H = Rp * H + total * translations[i]
+        carried[step.parent].append((Rp * H + total * translations[i], total))
     return sp.Matrix(n, 1, torques)

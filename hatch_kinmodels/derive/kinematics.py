@@ -1,35 +1,37 @@
-"""Pose and geometric Jacobian of the chain's tip, built joint by joint.
+"""Poses and geometric Jacobians of the tip and the frames, built joint by joint.
 
-``T_base_tip`` is the running product of the steps' transforms, entries bound after
-every step; the Jacobian column of a revolute joint is ``z x (p_tip - o)`` over ``z``,
-of a prismatic one ``z`` over zeros (base frame), and a mimic joint's column adds to
-its leader's, times the multiplier.
+Every step's frame is its parent's times the step's transform, entries bound after
+every step (each joint's transform is computed once, shared by every frame below it);
+a frame's Jacobian column of a revolute joint is ``z x (p - o)`` over ``z``, of a
+prismatic one ``z`` over zeros (base frame), for the joints on its path, and a mimic
+joint's column adds to its leader's, times the multiplier.
 """
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from ..model import RobotModel
-from .chain import Plan, Step, Trig, motion_terms, rotate_by_motion, transform
+from .chain import Plan, Target, Trig, motion_terms, rotate_by_motion, transform
 from .symbols import Bindings, num, smat
 
 __all__ = ["kinematics"]
 
 
-def kinematics(plan: Plan, model: RobotModel, b: Bindings, trig: Trig):
-    """``(T_base_tip, J)`` as sympy matrices in the bound symbols."""
+def step_poses(plan: Plan, b: Bindings, trig: Trig) -> list[tuple[Any, Any, Any]]:
+    """Per step, parents first: ``(T_base_frame, z, o)``: the step's frame after its
+    motion, its axis in the base frame and a point on the axis (its pivot)."""
     import sympy as sp
 
-    n = len(plan.variables)
-    T = sp.eye(4)
-    columns: list[list[object]] = [[sp.Integer(0)] * 6 for _ in range(n)]
-    axes: list[tuple[Step, object, object]] = []  # (step, z in base, point on axis)
+    out: list[tuple[Any, Any, Any]] = []
     for step in plan.steps:
+        T = sp.eye(4) if step.parent < 0 else out[step.parent][0]
         T = transform(b, T, step.P)  # joint frame at the pivot, before the motion
         k = smat(np.asarray(step.axis).reshape(3, 1))
         z = sp.Matrix(3, 1, [b.let(e) for e in T[:3, :3] * k])
-        axes.append((step, z, T[:3, 3]))
+        o = T[:3, 3]
         if step.joint.revolute:
             c, s = trig(step)
             A, B, C = motion_terms(step.axis)
@@ -41,19 +43,42 @@ def kinematics(plan: Plan, model: RobotModel, b: Bindings, trig: Trig):
             p = sp.Matrix(3, 1, [b.let(T[i, 3] + d * z[i]) for i in range(3)])
             T = T.copy()
             T[:3, 3] = p
-    T = transform(b, T, plan.rest)
+        out.append((T, z, o))
+    return out
+
+
+def frame_kinematics(
+    plan: Plan, poses: list[tuple[Any, Any, Any]], b: Bindings, target: Target
+) -> tuple[Any, Any]:
+    """``(T_base_frame, J)`` of one target: its pose, and the Jacobian columns of the
+    steps on its path (each added into its variable's column, times the multiplier)."""
+    import sympy as sp
+
+    n = len(plan.variables)
+    T = sp.eye(4) if target.step < 0 else poses[target.step][0]
+    T = transform(b, T, target.rest)
     p_tip = T[:3, 3]
-    for step, z, o in axes:
+    columns: list[list[object]] = [[sp.Integer(0)] * 6 for _ in range(n)]
+    for i in plan.path(target.step):
+        step, (_, z, o) = plan.steps[i], poses[i]
         col = columns[step.variable]
         mult = num(step.multiplier)
         if step.joint.revolute:
-            r = [b.let(p_tip[i] - o[i]) for i in range(3)]
+            r = [b.let(p_tip[k] - o[k]) for k in range(3)]
             lin = [z[1] * r[2] - z[2] * r[1], z[2] * r[0] - z[0] * r[2], z[0] * r[1] - z[1] * r[0]]
             ang = list(z)
         else:
             lin = list(z)
             ang = [sp.Integer(0)] * 3
-        for i, e in enumerate(lin + ang):
-            col[i] = col[i] + mult * e
+        for k, e in enumerate(lin + ang):
+            col[k] = col[k] + mult * e
     J = sp.Matrix(6, n, lambda i, j: columns[j][i])
     return T, J
+
+
+def kinematics(plan: Plan, model: RobotModel, b: Bindings, trig: Trig):
+    """``(T_base_tip, J)`` of the tip, and ``[(T, J)]`` of each frame of the plan."""
+    poses = step_poses(plan, b, trig)
+    tip = frame_kinematics(plan, poses, b, Target("tip", plan.tip_step, plan.rest))
+    frames = [frame_kinematics(plan, poses, b, target) for target in plan.frames]
+    return tip, frames

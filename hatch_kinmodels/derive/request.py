@@ -22,7 +22,8 @@ class ModelRequest:
     first is the description. No absolute path ever goes in here. ``dynamics`` asks
     for the mass matrix, Coriolis matrix, bias, inverse and forward dynamics;
     ``armature`` holds a rotor inertia per joint variable added on M's diagonal (on top
-    of each joint's own ``Joint.armature``).
+    of each joint's own ``Joint.armature``). ``frames`` are links whose poses and
+    Jacobians the module reports besides the tip's (their paths add joint variables).
     """
 
     name: str
@@ -39,3 +40,4 @@ class ModelRequest:
     sources: tuple[tuple[str, str], ...] = ()
     dynamics: bool = False
     armature: tuple[float, ...] = ()
+    frames: tuple[str, ...] = ()

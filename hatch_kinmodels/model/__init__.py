@@ -5,7 +5,16 @@ maths the loaders and the model share, ``views`` the plain-text joint table and 
 Nothing here knows a file format or sympy.
 """
 
-from .robot import JOINT_TYPES, MOVABLE_TYPES, Chain, Joint, Link, Mimic, RobotModel
+from .robot import (
+    JOINT_TYPES,
+    MOVABLE_TYPES,
+    Chain,
+    Joint,
+    Link,
+    Mimic,
+    RobotModel,
+    Selection,
+)
 from .transforms import Frame
 
 __all__ = [
@@ -17,4 +26,5 @@ __all__ = [
     "Link",
     "Mimic",
     "RobotModel",
+    "Selection",
 ]

@@ -139,6 +139,25 @@ class Chain:
 
 
 @dataclass(frozen=True)
+class Selection:
+    """What one model covers: the paths from ``base`` to ``tip`` and to every frame.
+
+    ``variables`` are the independent joint variables, in depth-first order of the
+    description (children in description order) over the union of the paths: a
+    movable joint on a path that is not a mimic follower, or the root leader of one
+    that is, where it first matters. ``moving`` holds every joint those variables move
+    (on a path or not: a mimic leader off the paths, other followers), depth-first;
+    every other joint is held at its reference. ``frames`` are as given.
+    """
+
+    base: str
+    tip: str
+    frames: tuple[str, ...]
+    variables: tuple[str, ...]
+    moving: tuple[Joint, ...]
+
+
+@dataclass(frozen=True)
 class RobotModel:
     """A validated tree of links and joints read from one description.
 
@@ -267,6 +286,40 @@ class RobotModel:
             leader = self.mimic_root(joint)[0] if joint.mimic else joint.name
             variables.setdefault(leader, None)
         return Chain(base=base, tip=tip, joints=joints, variables=tuple(variables))
+
+    def select(self, base: str, tip: str, frames: tuple[str, ...] = ()) -> Selection:
+        """The subtree from ``base`` to ``tip`` and ``frames`` (see :class:`Selection`).
+
+        DescriptionError when a target is not below ``base`` or is reached only through
+        a joint that cannot move on a chain (floating, planar, ball, free).
+        """
+        on_paths: set[str] = {base}
+        for target in (tip, *frames):
+            for joint in self.path(base, target):
+                if joint.held is not None:
+                    what = "the chain" if target == tip else f"the path to frame {target!r}"
+                    raise DescriptionError(
+                        f"{self.source}: joint {joint.name!r} is a {joint.held} joint on "
+                        f"{what} from {base!r}; paths can hold revolute, continuous, "
+                        "prismatic and fixed joints only"
+                    )
+                on_paths.add(joint.child)
+        variables: dict[str, None] = {}  # ordered set: first occurrence wins
+        below = self.subtree(base)
+        for name in below:
+            joint = self._parent_joint.get(name)
+            if name == base or name not in on_paths or joint is None or not joint.movable:
+                continue
+            leader = self.mimic_root(joint)[0] if joint.mimic else joint.name
+            variables.setdefault(leader, None)
+        moving = []
+        for name in below[1:]:
+            joint = self._parent_joint[name]
+            if joint.movable:
+                leader = self.mimic_root(joint)[0] if joint.mimic else joint.name
+                if leader in variables:
+                    moving.append(joint)
+        return Selection(base, tip, tuple(frames), tuple(variables), tuple(moving))
 
     # -- numeric kinematics (the reference the symbolic stage must agree with) ---
     def joint_values(self, values: Mapping[str, float]) -> dict[str, float]:

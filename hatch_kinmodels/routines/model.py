@@ -131,7 +131,10 @@ Conventions
 -----------
 - ``q`` holds the ``NJ`` joint variables in ``JOINT_NAMES`` order: radians for
   revolute joints, metres for prismatic ones (MuJoCo's qpos; mimic joints follow
-  their leader). A batch ``q`` of shape (N, NJ) gives N results at once.
+  their leader). A batch ``q`` of shape (N, NJ) gives N results at once. The
+  variables are the movable joints on the paths from ``BASE`` to ``TIP`` and to
+  every frame of ``FRAMES``, depth first in the description's order; a variable
+  moves every joint it drives (its mimic followers, on a path or not).
 - Lengths in metres, masses in kilograms, torques in N m (forces in N).
 - ``fk`` returns ``T_base_tip``: the pose of the tip frame (the tool frame when a
   tcp was given at build time) in the base frame, a 4x4 homogeneous matrix.
@@ -142,8 +145,12 @@ Conventions
 - ``gravity`` returns the joint torques that hold the robot still against
   gravity ``GRAVITY`` (m/s^2, in the base frame): g = dV/dq, the sign of
   Pinocchio's computeGeneralizedGravity and MuJoCo's qfrc_bias at zero velocity.
-  Every body carried by a chain joint counts; joints off the chain are held at
-  their reference. A payload of mass ``load`` at ``com`` (tip frame) is added.
+  Every body a joint variable moves counts, bodies past the tip and off the
+  paths included; every other joint is held at its reference. A payload of mass
+  ``load`` at ``com`` (tip frame) is added.
+- ``fk_frames``/``jacobian_frames`` (when ``FRAMES`` is not empty) give the pose
+  and Jacobian of every frame at once, in ``FRAMES`` order (a column is zero for a
+  joint that does not move the frame).
 - Quaternions are (w, x, y, z) with w >= 0; roll-pitch-yaw is URDF's
   R = Rz(yaw) Ry(pitch) Rx(roll).
 """
@@ -281,6 +288,56 @@ def pose_routines(d: Derivation, nj: int) -> dict[str, ModelFunction]:
         entries = [e for o in outputs for e in o.entries]
         batch = Routine(name, (q,), outputs, prune(d.assignments, entries), docs[name])
         out[name] = ModelFunction(single=_single(batch), batch=batch)
+    return out
+
+
+def frame_routines(d: Derivation, nj: int) -> list[ModelFunction]:
+    """``fk_frames``, ``jacobian_frames`` and ``fk_jacobian_frames``: every frame of
+    ``FRAMES`` at once (the steps they share are computed once)."""
+    F = len(d.frames)
+    q = Argument("q", tuple(d.q))
+    T = Output(
+        "T", (F, 4, 4), tuple(e for T_f, _ in d.frames for e in _entries(T_f, range(4), range(4)))
+    )
+    J = Output(
+        "J", (F, 6, nj), tuple(e for _, J_f in d.frames for e in _entries(J_f, range(6), range(nj)))
+    )
+    t_doc = DocEntry("T", "ndarray", (f"Shape ({F}, 4, 4), or (N, {F}, 4, 4) for a batch.",))
+    j_doc = DocEntry("J", "ndarray", (f"Shape ({F}, 6, {nj}), or (N, {F}, 6, {nj}) for a batch.",))
+    specs = (
+        (
+            "fk_frames",
+            (T,),
+            ("Poses ``T_base_frame`` of the frames ``FRAMES``, in that order.",),
+            (t_doc,),
+        ),
+        (
+            "jacobian_frames",
+            (J,),
+            (
+                "Geometric Jacobians of the frames ``FRAMES`` in the base frame (columns of the",
+                "joints that do not move a frame are zero).",
+            ),
+            (j_doc,),
+        ),
+        (
+            "fk_jacobian_frames",
+            (T, J),
+            ("Poses and Jacobians of the frames ``FRAMES``, computed together.",),
+            (t_doc, j_doc),
+        ),
+    )
+    out = []
+    for name, outputs, summary, returns in specs:
+        entries = [e for o in outputs for e in o.entries]
+        batch = Routine(
+            name,
+            (q,),
+            outputs,
+            prune(d.assignments, entries),
+            Doc(summary, (_q_entry(nj),), returns),
+        )
+        out.append(ModelFunction(single=_single(batch), batch=batch))
     return out
 
 
@@ -460,13 +517,18 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
     d = derive(request) if derivation is None else derivation
     model = request.model
     nj = len(d.variables)
-    exports = ["BASE", "DESCRIPTION", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES", "NAME", "NJ"]
+    exports = ["BASE", "DESCRIPTION", "FRAMES", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES"]
+    exports += ["NAME", "NJ"]
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
     functions: list[ModelFunction | SeedPose | SeedGravity] = []
     if request.kinematics:
         exports += ["fk", "fk_jacobian", "jacobian", "jacobian_dot", kin_name]
         functions += pose_routines(d, nj).values()
         functions.append(jacobian_dot_routine(d, nj))
+        if d.frames:
+            frames = frame_routines(d, nj)
+            exports += [f.single.name for f in frames]
+            functions += frames
         functions.append(SeedPose(seed_pose_routine(d, nj, kin_name, seed_pose_doc(nj))))
     if request.gravity:
         exports += ["gravity", grav_name]
@@ -482,6 +544,7 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         Constant("NJ", nj),
         Constant("BASE", request.base),
         Constant("TIP", request.tip),
+        Constant("FRAMES", tuple(request.frames)),
         Constant("Q_MIN", tuple(float(model.joint(v).lower) for v in d.variables)),
         Constant("Q_MAX", tuple(float(model.joint(v).upper) for v in d.variables)),
         Constant("GRAVITY", tuple(float(v) for v in request.gravity_vector)),
