@@ -7,7 +7,6 @@ import os
 import shutil
 import subprocess
 import sys
-import types
 from pathlib import Path
 
 import numpy as np
@@ -18,66 +17,25 @@ from hatch_kinmodels.build.atomic import write_text_atomic
 from hatch_kinmodels.build.cache import Cache, cache_key
 from hatch_kinmodels.build.output import output_files, write_output
 from hatch_kinmodels.build.pipeline import generate_all
-from hatch_kinmodels.build.plugin import KinModelsBuildHook
 from hatch_kinmodels.build.verify import load_module_text, verify_all
 from hatch_kinmodels.describe.mjcf import MJCF
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.spec import load_hook_config
+from tests.helpers import hooks, snapshot
+from tests.helpers.hooks import Aborted, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, MODEL_FILES, write_project
 
 MUJOCO_REQUIREMENT = MJCF.requirements[0]
 
 
-class Aborted(Exception):
-    """What FakeApp.abort raises (hatchling's real abort calls sys.exit)."""
-
-
-class FakeApp:
-    def __init__(self) -> None:
-        self.info: list[str] = []
-        self.warnings: list[str] = []
-        self.aborted: list[str] = []
-
-    def display_info(self, message: str = "", **kwargs) -> None:
-        self.info.append(message)
-
-    def display_warning(self, message: str = "", **kwargs) -> None:
-        self.warnings.append(message)
-
-    def abort(self, message: str = "", code: int = 1, **kwargs) -> None:
-        self.aborted.append(message)
-        raise Aborted(message)
-
-
 def make_hook(root: Path, config: dict | None = None, target: str = "wheel", sources=None):
-    app = FakeApp()
-    build_config = types.SimpleNamespace(sources=sources or {})
-    metadata = types.SimpleNamespace(core=types.SimpleNamespace(name="demo-robots"))
-    config = HOOK_CONFIG if config is None else config
-    hook = KinModelsBuildHook(str(root), config, build_config, metadata, "", target, app)
-    return hook, app
-
-
-@pytest.fixture(scope="session")
-def cache_dir(tmp_path_factory) -> Path:
-    return tmp_path_factory.mktemp("kinmodels-cache")
-
-
-@pytest.fixture
-def cache_env(cache_dir, monkeypatch) -> Path:
-    monkeypatch.setenv("HATCH_KINMODELS_CACHE_DIR", str(cache_dir))
-    return cache_dir
+    """The demo project's hook (its hook table unless ``config``) and its FakeApp."""
+    return hooks.make_hook(root, HOOK_CONFIG if config is None else config, target, sources)
 
 
 @pytest.fixture
 def project(tmp_path) -> Path:
     return write_project(tmp_path / "proj")
-
-
-def run_initialize(hook, version="standard"):
-    build_data: dict = {"force_include": {}}
-    hook.initialize(version, build_data)
-    return build_data
 
 
 def error_of(hook, app, version="standard") -> str:
@@ -90,7 +48,7 @@ def error_of(hook, app, version="standard") -> str:
 
 
 class TestWheel:
-    def test_files_handed_to_hatchling(self, project, cache_env):
+    def test_files_handed_to_hatchling(self, project):
         hook, _ = make_hook(project)
         build_data = run_initialize(hook)
         targets = sorted(build_data["force_include"].values())
@@ -103,7 +61,7 @@ class TestWheel:
         hook.finalize("standard", build_data, "x.whl")
         assert not temp.exists()
 
-    def test_manifest_lists_every_input(self, project, cache_env):
+    def test_manifest_lists_every_input(self, project):
         hook, _ = make_hook(project)
         build_data = run_initialize(hook)
         texts = {t: Path(s).read_text() for s, t in build_data["force_include"].items()}
@@ -132,7 +90,7 @@ class TestWheel:
             assert str(project) not in text and "/tmp" not in text
         hook.finalize("standard", build_data, "")
 
-    def test_init_lists_robots(self, project, cache_env):
+    def test_init_lists_robots(self, project):
         hook, _ = make_hook(project)
         build_data = run_initialize(hook)
         folder = Path(hook._temp)
@@ -145,8 +103,8 @@ class TestWheel:
         assert init.__all__ == ["ROBOTS", "arm", "mj", "rp"]
         hook.finalize("standard", build_data, "")
 
-    def test_progress_one_line_per_robot_then_cached(self, project, tmp_path, monkeypatch):
-        monkeypatch.setenv("HATCH_KINMODELS_CACHE_DIR", str(tmp_path / "fresh-cache"))
+    def test_progress_one_line_per_robot_then_cached(self, project, fresh_cache, monkeypatch):
+        monkeypatch.setenv("HATCH_KINMODELS_JOBS", "2")  # the robots generate in workers
         hook, app = make_hook(project)
         hook.finalize("standard", run_initialize(hook), "")
         lines = [line for line in app.info if line.startswith("kinmodels: ") and " s, " in line]
@@ -160,7 +118,7 @@ class TestWheel:
         assert len(lines) == 3 and all(line.endswith(", cached") for line in lines)
         assert any(line.startswith("kinmodels: rp (dh in pyproject.toml) ") for line in lines)
 
-    def test_own_init_is_kept(self, project, cache_env):
+    def test_own_init_is_kept(self, project):
         (project / "demo_robots" / "models").mkdir()
         (project / "demo_robots" / "models" / "__init__.py").write_text("# mine\n")
         hook, _ = make_hook(project)
@@ -169,7 +127,7 @@ class TestWheel:
         assert "demo_robots/models/arm.py" in build_data["force_include"].values()
         hook.finalize("standard", build_data, "")
 
-    def test_own_init_under_sources(self, tmp_path, cache_env):
+    def test_own_init_under_sources(self, tmp_path):
         project = write_project(tmp_path / "src-layout")
         shutil.move(project / "demo_robots", project / "src" / "demo_robots")
         (project / "src" / "demo_robots" / "models").mkdir()
@@ -179,15 +137,14 @@ class TestWheel:
         assert "demo_robots/models/__init__.py" not in build_data["force_include"].values()
         hook.finalize("standard", build_data, "")
 
-    def test_other_targets_do_nothing(self, project, cache_env):
+    def test_other_targets_do_nothing(self, project):
         hook, app = make_hook(project, target="binary")
         assert run_initialize(hook) == {"force_include": {}}
         assert app.info == ["kinmodels: nothing to do for build target `binary`"]
 
 
 class TestWarnings:
-    def test_shown_once_per_build_also_when_cached(self, project, tmp_path, monkeypatch):
-        monkeypatch.setenv("HATCH_KINMODELS_CACHE_DIR", str(tmp_path / "warn-cache"))
+    def test_shown_once_per_build_also_when_cached(self, project, fresh_cache):
         urdf = project / "descriptions" / "arm.urdf"
         urdf.write_text(urdf.read_text().replace('<axis xyz="0 0 1"/>', '<axis xyz="0 0 2"/>'))
         for state in ("generated", "cached"):
@@ -264,7 +221,7 @@ class TestErrors:
             "kinmodels: unknown key `bsae` in robot_specs/arm.toml; did you mean `base`?"
         )
 
-    def test_unknown_tip(self, project, cache_env):
+    def test_unknown_tip(self, project):
         text = (project / "robot_specs" / "arm.toml").read_text()
         (project / "robot_specs" / "arm.toml").write_text(text.replace('"hand"', '"hnad"'))
         hook, app = make_hook(project)
@@ -272,7 +229,7 @@ class TestErrors:
         assert message.startswith("kinmodels: robot_specs/arm.toml: option `tip` of robot 'arm': ")
         assert "'hnad'" in message and "hand" in message
 
-    def test_base_not_above_tip(self, project, cache_env):
+    def test_base_not_above_tip(self, project):
         text = (project / "robot_specs" / "arm.toml").read_text()
         (project / "robot_specs" / "arm.toml").write_text(text + 'base = "fore"\n')
         (project / "robot_specs" / "arm.toml").write_text(
@@ -283,56 +240,55 @@ class TestErrors:
         assert "robot_specs/arm.toml: option `tip` of robot 'arm'" in message
         assert "is not below link 'fore'" in message
 
-    def test_xml_that_does_not_parse(self, project, cache_env):
+    def test_xml_that_does_not_parse(self, project):
         (project / "descriptions" / "arm.urdf").write_text("<robot><link name='a'></robot>")
         hook, app = make_hook(project)
         message = error_of(hook, app)
         assert message.startswith("kinmodels: robot_specs/arm.toml: robot 'arm': ")
         assert "descriptions/arm.urdf" in message
 
-    def test_mjcf_mujoco_will_not_compile(self, project, cache_env):
+    def test_mjcf_mujoco_will_not_compile(self, project):
         (project / "descriptions" / "meshes" / "tet.obj").unlink()
         hook, app = make_hook(project)
         message = error_of(hook, app)
         assert "robot_specs/mj.toml" in message and "tet.obj" in message
 
-    def test_internal_error_is_one_line(self, project, cache_env, monkeypatch):
+    def test_internal_error_is_one_line(self, project, monkeypatch):
         def broken(spec, cache=None, **kwargs):
             raise ZeroDivisionError("boom\n  second line")
 
-        monkeypatch.setattr(generate_mod, "generate_one", broken)
-        monkeypatch.setenv("HATCH_KINMODELS_JOBS", "1")
+        monkeypatch.setattr(generate_mod, "generate_one", broken)  # one process: jobs=1
         hook, app = make_hook(project)
         message = error_of(hook, app)
         assert message.startswith(
             "kinmodels: internal error: ZeroDivisionError: boom second line (set "
         )
 
-    def test_debug_env_reraises(self, project, cache_env, monkeypatch):
+    def test_debug_env_reraises(self, project, monkeypatch):
         monkeypatch.setattr(generate_mod, "generate_one", lambda s, c=None, **kw: 1 / 0)
         monkeypatch.setenv("HATCH_KINMODELS_DEBUG", "1")
-        monkeypatch.setenv("HATCH_KINMODELS_JOBS", "1")
         hook, _ = make_hook(project)
         with pytest.raises(ZeroDivisionError):
             run_initialize(hook)
         assert hook._temp is None
 
-    def test_failed_generation_leaves_cache_and_output_alone(self, project, tmp_path, monkeypatch):
-        cache_folder = tmp_path / "c"
-        monkeypatch.setenv("HATCH_KINMODELS_CACHE_DIR", str(cache_folder))
-        (project / "descriptions" / "arm.urdf").write_text("<robot>")
+    def test_failed_generation_leaves_cache_and_output_alone(self, project, tmp_path, fresh_cache):
+        # robots generate in spec order (arm, mj, rp): arm generates, then mj fails
+        (project / "descriptions" / "meshes" / "tet.obj").unlink()
         hook, app = make_hook(project)
-        error_of(hook, app)
+        assert "robot_specs/mj.toml" in error_of(hook, app)
+        assert snapshot(fresh_cache) == {}  # arm generated, but nothing was stored
         out = tmp_path / "out"
         out.mkdir()
         (out / "keep.py").write_text("old\n")
-        before = sorted(p.relative_to(cache_folder) for p in cache_folder.rglob("*.json"))
         config = load_hook_config(HOOK_CONFIG, project)
-        with pytest.raises(DescriptionError):
-            write_output(out, output_files(generate_all(config.robots)))
-        after = sorted(p.relative_to(cache_folder) for p in cache_folder.rglob("*.json"))
-        assert before == after  # the other robots were cached before: no partial entry
+        cache = Cache(fresh_cache / "modules")
+        with pytest.raises(DescriptionError, match=r"tet\.obj"):
+            write_output(out, output_files(generate_all(config.robots, cache=cache)))
+        assert snapshot(fresh_cache) == {}
         assert [p.name for p in out.iterdir()] == ["keep.py"]
+        (arm,) = generate_all(config.robots[:1], cache=cache)  # the cache does work
+        assert not arm.cached and len(snapshot(fresh_cache)) == 1
 
 
 class TestCache:
@@ -390,7 +346,7 @@ class TestAtomic:
 
 
 class TestDeterminism:
-    def test_same_bytes_from_other_folder_and_spec_path(self, tmp_path, cache_env):
+    def test_same_bytes_from_other_folder_and_spec_path(self, tmp_path):
         one = write_project(tmp_path / "one")
         two = write_project(tmp_path / "deeper" / "two")
         config_one = load_hook_config(HOOK_CONFIG, one)
@@ -406,7 +362,7 @@ class TestDeterminism:
         for text in files_one.values():
             assert str(tmp_path) not in text
 
-    def test_parallel_keeps_spec_order(self, project, cache_env):
+    def test_parallel_keeps_spec_order(self, project):
         robots = load_hook_config(HOOK_CONFIG, project).robots
         seen: list[str] = []
         results = generate_all(robots, jobs=3, on_done=lambda r: seen.append(r.name))
@@ -415,7 +371,7 @@ class TestDeterminism:
 
 
 class TestVerify:
-    def test_verify_passes_and_reports(self, project, cache_env):
+    def test_verify_passes_and_reports(self, project):
         hook, app = make_hook(project, {**HOOK_CONFIG, "verify": True})
         hook.finalize("standard", run_initialize(hook), "")
         verified = [line for line in app.info if line.startswith("kinmodels: verified ")]
@@ -423,7 +379,7 @@ class TestVerify:
         assert "against MuJoCo" in verified[0] and "closed-form DH" in verified[2]
 
     @pytest.mark.parametrize("name", ["arm", "mj", "rp"])
-    def test_tampered_module_fails_naming_robot(self, project, cache_env, name):
+    def test_tampered_module_fails_naming_robot(self, project, name):
         robots = {r.name: r for r in load_hook_config(HOOK_CONFIG, project).robots}
         (result,) = generate_all([robots[name]])
         text = result.text + (
@@ -434,7 +390,7 @@ class TestVerify:
         ):
             verify_all(robots[name], text)
 
-    def test_tampered_gravity_names_joint(self, project, cache_env):
+    def test_tampered_gravity_names_joint(self, project):
         robots = {r.name: r for r in load_hook_config(HOOK_CONFIG, project).robots}
         (result,) = generate_all([robots["mj"]])
         text = result.text + (
@@ -464,7 +420,7 @@ class TestVerify:
 
 
 class TestEditable:
-    def test_also_into_force_include_editable_when_another_hook_set_it(self, project, cache_env):
+    def test_also_into_force_include_editable_when_another_hook_set_it(self, project):
         hook, _ = make_hook(project)
         build_data: dict = {"force_include": {}, "force_include_editable": {"/x/y.py": "y.py"}}
         hook.initialize("editable", build_data)
@@ -472,7 +428,7 @@ class TestEditable:
         assert build_data["force_include_editable"] == {"/x/y.py": "y.py", **ours}
         hook.finalize("editable", build_data, "")
 
-    def test_files_and_import_hook(self, project, cache_env, tmp_path):
+    def test_files_and_import_hook(self, project, tmp_path):
         hook, _ = make_hook(project)
         build_data = run_initialize(hook, "editable")
         targets = sorted(build_data["force_include"].values())
@@ -525,7 +481,7 @@ class TestEditable:
 
 
 class TestModuleContents:
-    def test_hostile_description_is_data(self, project, cache_env, tmp_path):
+    def test_hostile_description_is_data(self, project, tmp_path):
         marker = tmp_path / "pwned"
         hostile = f'x"""\nimport os; open({str(marker)!r}, "w")\n\'\'\'\\ é\n'
         robot = {
@@ -541,7 +497,7 @@ class TestModuleContents:
         assert hostile == module.DESCRIPTION
         assert not marker.exists()
 
-    def test_model_kinds(self, project, cache_env):
+    def test_model_kinds(self, project):
         rp = HOOK_CONFIG["robots"][0]
         robots = [
             {**rp, "name": "kin", "models": ["kinematics"]},

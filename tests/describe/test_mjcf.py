@@ -12,6 +12,7 @@ import pytest
 from hatch_kinmodels.describe.mjcf import load_mjcf
 from hatch_kinmodels.errors import DescriptionError, KinModelsError
 from hatch_kinmodels.model.transforms import quat_to_matrix
+from tests import helpers
 from tests.helpers import REPO
 from tests.helpers.random_files import (
     body_names,
@@ -29,12 +30,8 @@ def mjcf(body: str, head: str = "") -> str:
 
 @pytest.fixture
 def write(tmp_path):
-    def _write(text: str, name: str = "robot.xml"):
-        path = tmp_path / name
-        path.write_text(text, encoding="utf-8")
-        return path
-
-    return _write
+    """``write(data, name="robot.xml")``: an MJCF file in the test's folder."""
+    return lambda data, name="robot.xml": helpers.write(tmp_path / name, data)
 
 
 def compare(model, mj, rng, rounds=3):

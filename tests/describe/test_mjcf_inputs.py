@@ -9,7 +9,6 @@ module, from the cache or not.
 from __future__ import annotations
 
 import json
-import types
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +19,7 @@ from hatch_kinmodels.build.pipeline import generate_one, input_files
 from hatch_kinmodels.build.plugin import KinModelsBuildHook
 from hatch_kinmodels.build.verify import load_module_text
 from hatch_kinmodels.spec import load_hook_config
+from tests.helpers.hooks import make_hook, run_initialize
 
 pytest.importorskip("mujoco")
 
@@ -50,19 +50,6 @@ ARM = """<mujoco model="arm">
 DEEP = '<mujoco><default><default class="deep"><joint axis="{axis}"/></default></default></mujoco>'
 
 
-class FakeApp:
-    def __init__(self) -> None:
-        self.info: list[str] = []
-
-    def display_info(self, message: str = "", **kwargs) -> None:
-        self.info.append(message)
-
-    display_warning = display_info
-
-    def abort(self, message: str = "", code: int = 1, **kwargs) -> None:
-        raise AssertionError(message)
-
-
 @pytest.fixture
 def project(tmp_path: Path) -> Path:
     (tmp_path / "descriptions" / "arm").mkdir(parents=True)
@@ -81,9 +68,8 @@ FILES = ["descriptions/cell.xml", "descriptions/arm/arm.xml", "descriptions/arm/
 
 
 def hook(root: Path, target: str) -> KinModelsBuildHook:
-    build_config = types.SimpleNamespace(sources={})
-    metadata = types.SimpleNamespace(core=types.SimpleNamespace(name="cell"))
-    return KinModelsBuildHook(str(root), CONFIG, build_config, metadata, "", target, FakeApp())
+    hook, _ = make_hook(root, CONFIG, target, distribution="cell")
+    return hook
 
 
 def test_sub_model_include_is_an_input_everywhere(project: Path, tmp_path_factory) -> None:
@@ -95,13 +81,11 @@ def test_sub_model_include_is_an_input_everywhere(project: Path, tmp_path_factor
     assert [name for name, _ in module.SOURCES] == FILES
     # the sdist carries the deep file
     sdist = hook(project, "sdist")
-    build_data: dict = {"force_include": {}}
-    sdist.initialize("standard", build_data)
+    build_data = run_initialize(sdist)
     assert sorted(build_data["force_include"].values()) == sorted(FILES)
     # the manifest of a wheel lists it
     wheel = hook(project, "wheel")
-    build_data = {"force_include": {}}
-    wheel.initialize("standard", build_data)
+    build_data = run_initialize(wheel)
     texts = {t: Path(s).read_text() for s, t in build_data["force_include"].items()}
     manifest = json.loads(texts["cell/models/_kinmodels.json"])
     assert [i["path"] for i in manifest["robots"]["cell"]["inputs"]] == FILES

@@ -35,16 +35,6 @@ def two_links(joint: str = "", *, jtype: str = "revolute", extra: str = "") -> s
     )
 
 
-@pytest.fixture
-def write(tmp_path):
-    def _write(text: str, name: str = "robot.urdf"):
-        path = tmp_path / name
-        path.write_text(text, encoding="utf-8")
-        return path
-
-    return _write
-
-
 # -- against MuJoCo on random robots ------------------------------------------------
 @pytest.mark.parametrize("seed", range(12))
 def test_random_robot_matches_mujoco(seed, write):

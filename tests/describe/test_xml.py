@@ -26,18 +26,6 @@ PARAMETER = '<!DOCTYPE r [<!ENTITY % p SYSTEM "http://example.com/x">%p;]><robot
 UTF16 = XXE.replace('<?xml version="1.0"?>', '<?xml version="1.0" encoding="UTF-16"?>')
 
 
-@pytest.fixture
-def write(tmp_path):
-    def _write(data, name="robot.urdf"):
-        path = tmp_path / name
-        if isinstance(data, str):
-            data = data.encode("utf-8")
-        path.write_bytes(data)
-        return path
-
-    return _write
-
-
 @pytest.mark.parametrize("loader", [load_urdf, load_mjcf])
 @pytest.mark.parametrize(
     ("text", "line"), [(LAUGHS, 2), (XXE, 2), (EXTERNAL_DTD, 1), (PARAMETER, 1)]

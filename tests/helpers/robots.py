@@ -465,6 +465,11 @@ class PinocchioRef:
 def import_source(source: str, path: Path, name: str = "genmod"):
     """Write ``source`` to ``path`` and import it as module ``name``."""
     path.write_text(source, encoding="utf-8")
+    return import_path(path, name)
+
+
+def import_path(path: Path, name: str = "genmod"):
+    """Import the file ``path`` as module ``name`` (not left in ``sys.modules``)."""
     spec = importlib.util.spec_from_file_location(name, path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
@@ -487,6 +492,24 @@ def fd_jacobian(fk, q: np.ndarray, h: float = 1e-6) -> np.ndarray:
         W = dR @ T0[:3, :3].T
         J[3:, i] = (W[2, 1], W[0, 2], W[1, 0])
     return J
+
+
+def dh_standard_product(a, alpha, d, theta, q) -> np.ndarray:
+    """The closed-form pose of a standard-DH chain: the product of
+    ``Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``, written out entry by entry."""
+    T = np.eye(4)
+    for ai, al, di, th, qi in zip(a, alpha, d, theta, q, strict=True):
+        ct, st = math.cos(th + qi), math.sin(th + qi)
+        ca, sa = math.cos(al), math.sin(al)
+        T = T @ np.array(
+            [
+                [ct, -st * ca, st * sa, ai * ct],
+                [st, ct * ca, -ct * sa, ai * st],
+                [0, sa, ca, di],
+                [0, 0, 0, 1],
+            ]
+        )
+    return T
 
 
 def dh_robot(table: dict, *, name: str = "dh", source: str = "<dh>") -> RobotModel:

@@ -22,6 +22,7 @@ from tests.helpers.robots import (
     MujocoRef,
     PinocchioRef,
     dh_robot,
+    dh_standard_product,
     fd_jacobian,
     import_source,
     panda_model,
@@ -126,22 +127,6 @@ def test_base_below_the_root_and_gravity_vector(tmp_path):
     check_against(mod, refs, seed=7)
 
 
-def _dh_reference(a, alpha, d, theta, q):
-    T = np.eye(4)
-    for ai, al, di, th, qi in zip(a, alpha, d, theta, q, strict=True):
-        ct, st = math.cos(th + qi), math.sin(th + qi)
-        ca, sa = math.cos(al), math.sin(al)
-        T = T @ np.array(
-            [
-                [ct, -st * ca, st * sa, ai * ct],
-                [st, ct * ca, -ct * sa, ai * st],
-                [0, sa, ca, di],
-                [0, 0, 0, 1],
-            ]
-        )
-    return T
-
-
 def test_dh_robot_closed_form_and_finite_differences(tmp_path):
     a = (0.0, -0.425, -0.39225, 0.0, 0.0, 0.0)
     alpha = (math.pi / 2, 0.0, 0.0, math.pi / 2, -math.pi / 2, 0.0)
@@ -150,7 +135,7 @@ def test_dh_robot_closed_form_and_finite_differences(tmp_path):
     model = dh_robot(dict(a=a, alpha=alpha, d=d, theta=theta), name="ur5")
     mod = generate(tmp_path, model, "base", "tool", name="ur5", gravity=False)
     for q in configurations(mod, 3):
-        np.testing.assert_allclose(mod.fk(q), _dh_reference(a, alpha, d, theta, q), atol=TOL)
+        np.testing.assert_allclose(mod.fk(q), dh_standard_product(a, alpha, d, theta, q), atol=TOL)
         np.testing.assert_allclose(mod.jacobian(q), fd_jacobian(mod.fk, q), atol=1e-8)
     assert not hasattr(mod, "gravity") and "gravity" not in mod.__all__
 

@@ -14,7 +14,7 @@ from hatch_kinmodels.describe.urdf import load_urdf, model_from_yourdfpy
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.seed.generate import read_sections
 from tests.helpers.random_files import random_mjcf, random_urdf
-from tests.helpers.robots import MujocoRef, PinocchioRef, import_source
+from tests.helpers.robots import MujocoRef, PinocchioRef, dh_standard_product, import_source
 
 UR5 = {
     "nj": 6,
@@ -28,19 +28,9 @@ UR5 = {
 
 
 def dh_forward(table, q):
-    T = np.eye(4)
+    """The table's closed-form pose (``theta`` defaults to zeros, as the seed reads it)."""
     theta = table.get("theta") or [0.0] * len(q)
-    for a, al, d, th, qi in zip(table["a"], table["alpha"], table["d"], theta, q, strict=True):
-        ct, st, ca, sa = math.cos(qi + th), math.sin(qi + th), math.cos(al), math.sin(al)
-        T = T @ np.array(
-            [
-                [ct, -st * ca, st * sa, a * ct],
-                [st, ct * ca, -ct * sa, a * st],
-                [0, sa, ca, d],
-                [0, 0, 0, 1],
-            ]
-        )
-    return T
+    return dh_standard_product(table["a"], table["alpha"], table["d"], theta, q)
 
 
 def test_api_is_the_seeds():

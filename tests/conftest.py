@@ -1,0 +1,80 @@
+"""Fixtures every test shares.
+
+- ``kinmodels_env`` (autouse): no ``HATCH_KINMODELS_*`` variable of the caller's shell
+  reaches a test (``HATCH_KINMODELS_DEBUG=1`` would turn one-line errors into
+  tracebacks); every test, and every subprocess it starts, uses one module cache for
+  the whole session in a temporary folder (never the user's cache; a robot generated
+  by one test is served to the next) and one worker process
+  (``HATCH_KINMODELS_JOBS=1``): a test of the parallel path asks for more itself.
+- ``fresh_cache``: an empty cache folder of the test's own, set as
+  ``HATCH_KINMODELS_CACHE_DIR``, for tests that check what is generated or stored.
+- ``run_cli``: ``hatch_kinmodels.cli.main(argv)`` in this process, in a working folder
+  and environment of the test's choosing (see ``tests.helpers.cli``).
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from tests.helpers.cli import CliResult
+
+ENV_PREFIX = "HATCH_KINMODELS_"
+CACHE_ENV = "HATCH_KINMODELS_CACHE_DIR"
+JOBS_ENV = "HATCH_KINMODELS_JOBS"
+
+
+@pytest.fixture(scope="session")
+def session_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """The module cache folder shared by the whole session."""
+    return tmp_path_factory.mktemp("kinmodels-cache")
+
+
+@pytest.fixture(autouse=True)
+def kinmodels_env(monkeypatch: pytest.MonkeyPatch, session_cache: Path) -> None:
+    for name in list(os.environ):
+        if name.startswith(ENV_PREFIX):
+            monkeypatch.delenv(name)
+    monkeypatch.setenv(CACHE_ENV, str(session_cache))
+    monkeypatch.setenv(JOBS_ENV, "1")
+
+
+@pytest.fixture
+def fresh_cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    """An empty cache folder of this test's own (``HATCH_KINMODELS_CACHE_DIR``)."""
+    folder = tmp_path / "fresh-cache"
+    monkeypatch.setenv(CACHE_ENV, str(folder))
+    return folder
+
+
+RunCli = Callable[..., CliResult]
+
+
+@pytest.fixture
+def run_cli(capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch) -> RunCli:
+    """``run_cli(*argv, cwd=None, env=None)``: the command line in this process.
+
+    ``cwd`` is the working folder and ``env`` extra environment variables, both for
+    this call only. argparse's own exits (``--help``, ``--version``) count as the exit
+    status they carry.
+    """
+    from hatch_kinmodels.cli import main
+
+    def run(*argv: str, cwd: Path | None = None, env: dict[str, str] | None = None) -> CliResult:
+        capsys.readouterr()  # what the test printed before is not this command's
+        with monkeypatch.context() as patch:
+            if cwd is not None:
+                patch.chdir(cwd)
+            for name, value in (env or {}).items():
+                patch.setenv(name, value)
+            try:
+                status = main([str(a) for a in argv])
+            except SystemExit as exc:
+                status = 0 if exc.code is None else exc.code if isinstance(exc.code, int) else 1
+            out, err = capsys.readouterr()
+        return CliResult(status, out, err)
+
+    return run
