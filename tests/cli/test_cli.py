@@ -1,74 +1,31 @@
-"""The command line, driven as a subprocess (``python -m hatch_kinmodels``) on real files.
+"""The command line on real files, run in this process (``hatch_kinmodels.cli.main``).
 
 Every verb on real descriptions and specs; every error path checked for its exit status,
 its one ``error:`` line, what that line names, and that nothing was written. Hostile
 input (names that try to break out of string literals, entity bombs) goes through the
 same door. Generated numbers are checked against MuJoCo, an independent reference.
+
+The ``run_cli`` fixture (tests/conftest.py) calls ``main(argv)`` in a working folder of
+the test's choosing and captures stdout and stderr. Three smoke tests at the end start
+real processes: the console script, ``python -m hatch_kinmodels`` failing with status 1,
+and a real ``generate`` whose module is imported in a fresh interpreter.
 """
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
-import time
 from pathlib import Path
 from xml.sax.saxutils import quoteattr
 
 import numpy as np
 import pytest
 
-from tests.helpers import REPO
+from tests.conftest import RunCli
+from tests.helpers import snapshot, write
 from tests.helpers.random_files import random_mjcf, random_urdf
-
-ROOT = REPO
-
-
-@pytest.fixture(scope="module")
-def cache_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    return tmp_path_factory.mktemp("cache")
-
-
-def run(*args: str, cwd: Path, cache: Path, env: dict[str, str] | None = None):
-    environment = {k: v for k, v in os.environ.items() if not k.startswith("HATCH_KINMODELS")}
-    environment["HATCH_KINMODELS_CACHE_DIR"] = str(cache)
-    environment["PYTHONPATH"] = str(ROOT)
-    environment.update(env or {})
-    return subprocess.run(
-        [sys.executable, "-m", "hatch_kinmodels", *args],
-        cwd=cwd,
-        env=environment,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-
-
-def error_line(proc: subprocess.CompletedProcess[str], status: int = 1) -> str:
-    """The one ``error:`` line of a failed run (after checking status and no traceback)."""
-    assert proc.returncode == status, (proc.returncode, proc.stdout, proc.stderr)
-    assert "Traceback" not in proc.stderr
-    errors = [line for line in proc.stderr.splitlines() if line.startswith("error:")]
-    assert len(errors) == 1, proc.stderr
-    return errors[0]
-
-
-def snapshot(folder: Path) -> dict[str, bytes]:
-    """Every file under ``folder`` (relative path -> bytes); {} when it does not exist."""
-    if not folder.exists():
-        return {}
-    return {
-        p.relative_to(folder).as_posix(): p.read_bytes()
-        for p in sorted(folder.rglob("*"))
-        if p.is_file()
-    }
-
-
-def write(path: Path, text: str) -> Path:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text, encoding="utf-8")
-    return path
+from tests.helpers.robots import import_path
 
 
 def toml_string(value: str) -> str:
@@ -105,43 +62,35 @@ def project(tmp_path: Path) -> Path:
     return root
 
 
-def import_module(path: Path):
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location(f"gen_{path.stem}_{time.time_ns()}", path)
-    assert spec is not None and spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 # -- version and help ------------------------------------------------------------------
 
 
-def test_version(tmp_path: Path, cache_dir: Path) -> None:
+def test_version(tmp_path: Path, run_cli: RunCli) -> None:
     from hatch_kinmodels import __version__
 
-    proc = run("--version", cwd=tmp_path, cache=cache_dir)
-    assert proc.returncode == 0
-    assert proc.stdout.strip() == f"hatch-kinmodels {__version__}"
+    result = run_cli("--version", cwd=tmp_path)
+    assert result.status == 0
+    assert result.stdout.strip() == f"hatch-kinmodels {__version__}"
 
 
-def test_help_lists_every_verb(tmp_path: Path, cache_dir: Path) -> None:
-    proc = run("--help", cwd=tmp_path, cache=cache_dir)
-    assert proc.returncode == 0
+def test_help_lists_every_verb(tmp_path: Path, run_cli: RunCli) -> None:
+    result = run_cli("--help", cwd=tmp_path)
+    assert result.status == 0
     for verb in ("show", "tree", "generate", "check", "help"):
-        assert f"\n    {verb} " in proc.stdout
+        assert f"\n    {verb} " in result.stdout
+    assert run_cli(cwd=tmp_path).stdout == result.stdout  # no verb: the same help
 
 
 @pytest.mark.parametrize(
     ("verb", "option"),
     [("show", "PATH"), ("tree", "--max-depth"), ("generate", "--output"), ("check", "PROJECT_DIR")],
 )
-def test_help_verb(verb: str, option: str, tmp_path: Path, cache_dir: Path) -> None:
-    proc = run("help", verb, cwd=tmp_path, cache=cache_dir)
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.startswith(f"usage: hatch-kinmodels {verb}")
-    assert option in proc.stdout
+def test_help_verb(verb: str, option: str, tmp_path: Path, run_cli: RunCli) -> None:
+    result = run_cli("help", verb, cwd=tmp_path)
+    assert result.status == 0, result.stderr
+    assert result.stdout.startswith(f"usage: hatch-kinmodels {verb}")
+    assert option in result.stdout
+    assert run_cli(verb, "--help", cwd=tmp_path).stdout == result.stdout
 
 
 @pytest.mark.parametrize(
@@ -151,11 +100,12 @@ def test_help_verb(verb: str, option: str, tmp_path: Path, cache_dir: Path) -> N
         (["bogus"], "'bogus'"),
         (["generate", "x.toml"], "--output"),
         (["tree", "x.urdf", "--max-depth", "-1"], "--max-depth"),
+        (["generate", "x.toml", "-o", "out", "--jobs", "0"], "--jobs"),
         (["show"], "PATH"),
     ],
 )
-def test_usage_errors(args: list[str], named: str, tmp_path: Path, cache_dir: Path) -> None:
-    line = error_line(run(*args, cwd=tmp_path, cache=cache_dir))
+def test_usage_errors(args: list[str], named: str, tmp_path: Path, run_cli: RunCli) -> None:
+    line = run_cli(*args, cwd=tmp_path).error_line()
     assert named in line
     assert snapshot(tmp_path) == {}
 
@@ -163,48 +113,48 @@ def test_usage_errors(args: list[str], named: str, tmp_path: Path, cache_dir: Pa
 # -- show and tree ---------------------------------------------------------------------
 
 
-def test_show_urdf(tmp_path: Path, cache_dir: Path) -> None:
+def test_show_urdf(tmp_path: Path, run_cli: RunCli) -> None:
     text, _, _ = random_urdf(3, n_joints=4)
     write(tmp_path / "robot.urdf", text)
-    proc = run("show", "robot.urdf", cwd=tmp_path, cache=cache_dir)
-    assert proc.returncode == 0, proc.stderr
+    result = run_cli("show", "robot.urdf", cwd=tmp_path)
+    assert result.status == 0, result.stderr
     for name in ("j1", "j2", "j3", "j4", "tip_fixed", "finger_b_joint"):
-        assert name in proc.stdout
+        assert name in result.stdout
     # the same file named .xml is recognised by its <robot> root element
     write(tmp_path / "robot.xml", text)
-    again = run("show", "robot.xml", cwd=tmp_path, cache=cache_dir)
-    assert again.returncode == 0, again.stderr
-    assert again.stdout.replace("robot.xml", "robot.urdf") == proc.stdout
+    again = run_cli("show", "robot.xml", cwd=tmp_path)
+    assert again.status == 0, again.stderr
+    assert again.stdout.replace("robot.xml", "robot.urdf") == result.stdout
 
 
-def test_show_mjcf(tmp_path: Path, cache_dir: Path) -> None:
+def test_show_mjcf(tmp_path: Path, run_cli: RunCli) -> None:
     import mujoco
 
     text, _, _ = random_mjcf(5, n_bodies=4)
     path = write(tmp_path / "model.xml", text)
     model = mujoco.MjModel.from_xml_path(str(path))
-    proc = run("show", "model.xml", cwd=tmp_path, cache=cache_dir)
-    assert proc.returncode == 0, proc.stderr
+    result = run_cli("show", "model.xml", cwd=tmp_path)
+    assert result.status == 0, result.stderr
     names = [model.joint(i).name for i in range(model.njnt)]
     assert names
     for name in names:
         if name:
-            assert name in proc.stdout
+            assert name in result.stdout
 
 
-def test_tree_start_and_depth(tmp_path: Path, cache_dir: Path) -> None:
+def test_tree_start_and_depth(tmp_path: Path, run_cli: RunCli) -> None:
     text, _, _ = random_urdf(4, n_joints=5, branches=0)
     write(tmp_path / "robot.urdf", text)
-    full = run("tree", "robot.urdf", cwd=tmp_path, cache=cache_dir)
-    assert full.returncode == 0, full.stderr
+    full = run_cli("tree", "robot.urdf", cwd=tmp_path)
+    assert full.status == 0, full.stderr
     for link in ("root", "base", "link1", "link5", "tip", "finger_a"):
         assert link in full.stdout
-    sub = run("tree", "robot.urdf", "--start", "link3", cwd=tmp_path, cache=cache_dir)
-    assert sub.returncode == 0, sub.stderr
+    sub = run_cli("tree", "robot.urdf", "--start", "link3", cwd=tmp_path)
+    assert sub.status == 0, sub.stderr
     assert "link3" in sub.stdout and "link4" in sub.stdout and "finger_b" in sub.stdout
     assert "link2" not in sub.stdout and "root" not in sub.stdout
-    shallow = run("tree", "robot.urdf", "--max-depth", "1", cwd=tmp_path, cache=cache_dir)
-    assert shallow.returncode == 0, shallow.stderr
+    shallow = run_cli("tree", "robot.urdf", "--max-depth", "1", cwd=tmp_path)
+    assert shallow.status == 0, shallow.stderr
     assert "base" in shallow.stdout and "link5" not in shallow.stdout
     assert len(shallow.stdout.splitlines()) < len(full.stdout.splitlines())
 
@@ -226,20 +176,20 @@ def test_tree_start_and_depth(tmp_path: Path, cache_dir: Path) -> None:
     ],
 )
 def test_show_errors(
-    name: str, content: str | None, named: str, tmp_path: Path, cache_dir: Path
+    name: str, content: str | None, named: str, tmp_path: Path, run_cli: RunCli
 ) -> None:
     if content is not None:
         write(tmp_path / name, content)
     before = snapshot(tmp_path)
-    line = error_line(run("show", name, cwd=tmp_path, cache=cache_dir))
+    line = run_cli("show", name, cwd=tmp_path).error_line()
     assert name in line and named in line
     assert snapshot(tmp_path) == before
 
 
-def test_tree_unknown_start(tmp_path: Path, cache_dir: Path) -> None:
+def test_tree_unknown_start(tmp_path: Path, run_cli: RunCli) -> None:
     text, _, _ = random_urdf(4, n_joints=2, branches=0)
     write(tmp_path / "robot.urdf", text)
-    line = error_line(run("tree", "robot.urdf", "--start", "nolink", cwd=tmp_path, cache=cache_dir))
+    line = run_cli("tree", "robot.urdf", "--start", "nolink", cwd=tmp_path).error_line()
     assert "robot.urdf" in line and "'nolink'" in line and "link1" in line  # valid choices
 
 
@@ -257,13 +207,29 @@ ENTITY_BOMB = """<?xml version="1.0"?>
 """
 
 
+@pytest.fixture
+def no_xml_parser(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Any use of lxml's parser fails the test: a refusal must come before parsing."""
+    from lxml import etree
+
+    def refuse(*args: object, **kwargs: object) -> None:
+        raise AssertionError("the XML parser saw a file the byte scan should have refused")
+
+    monkeypatch.setattr(etree, "fromstring", refuse)
+    monkeypatch.setattr(etree, "parse", refuse)
+
+
 @pytest.mark.parametrize("verb", ["show", "tree"])
-def test_entity_bomb_fails_fast(verb: str, tmp_path: Path, cache_dir: Path) -> None:
+def test_entity_bomb_is_refused_before_any_parser(
+    verb: str, tmp_path: Path, run_cli: RunCli, no_xml_parser: None
+) -> None:
     write(tmp_path / "bomb.urdf", ENTITY_BOMB)
-    start = time.perf_counter()
-    line = error_line(run(verb, "bomb.urdf", cwd=tmp_path, cache=cache_dir))
-    assert time.perf_counter() - start < 60  # a generous bound: expansion would take hours
-    assert "bomb.urdf" in line and "entit" in line
+    line = run_cli(verb, "bomb.urdf", cwd=tmp_path).error_line()
+    # "line 2:" is the byte scan's message (the parser's own refusal names no line)
+    assert line == (
+        "error: bomb.urdf: line 2: a DOCTYPE with entity declarations or an external DTD is "
+        "refused (entity expansion and external entities are not allowed in descriptions)"
+    )
 
 
 # -- generate ----------------------------------------------------------------------------
@@ -300,16 +266,15 @@ def _mujoco_check(module, urdf: Path, tip: str, rng: np.random.Generator) -> Non
 
 
 def test_generate_writes_module_that_matches_mujoco(
-    project: Path, tmp_path: Path, cache_dir: Path
+    project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:
     out = tmp_path / "out"
-    proc = run(
-        "generate", "robot_specs/arm.toml", "--output", str(out), cwd=project, cache=cache_dir
-    )
-    assert proc.returncode == 0, proc.stderr
+    result = run_cli("generate", "robot_specs/arm.toml", "--output", out, cwd=project)
+    assert result.status == 0, result.stderr
     assert sorted(snapshot(out)) == ["arm.py"]
-    assert "arm: descriptions/arm.urdf" in proc.stderr  # the progress line
-    module = import_module(out / "arm.py")
+    assert result.stdout == f"wrote {out / 'arm.py'}\n"
+    assert "arm: descriptions/arm.urdf" in result.stderr  # the progress line
+    module = import_path(out / "arm.py", "gen_arm")
     assert module.NAME == "arm"
     assert tuple(module.JOINT_NAMES) == ("j1", "j2", "j3")
     _mujoco_check(module, project / "descriptions" / "arm.urdf", "tip", np.random.default_rng(0))
@@ -317,7 +282,23 @@ def test_generate_writes_module_that_matches_mujoco(
     assert str(tmp_path) not in text  # no absolute path of this machine
 
 
-def test_generate_several_specs(project: Path, tmp_path: Path, cache_dir: Path) -> None:
+def test_generate_progress_says_generated_then_cached(
+    project: Path, tmp_path: Path, run_cli: RunCli, fresh_cache: Path
+) -> None:
+    first = run_cli("generate", "robot_specs/arm.toml", "-o", tmp_path / "a", cwd=project)
+    second = run_cli("generate", "robot_specs/arm.toml", "-o", tmp_path / "b", cwd=project)
+    assert first.status == second.status == 0, (first.stderr, second.stderr)
+    assert first.stderr.startswith("arm: descriptions/arm.urdf, ") and first.stderr.endswith(" s\n")
+    assert second.stderr == "arm: descriptions/arm.urdf, cached\n"
+    assert snapshot(tmp_path / "a") == snapshot(tmp_path / "b") != {}
+    no_cache = run_cli(
+        "generate", "robot_specs/arm.toml", "-o", tmp_path / "c", "--no-cache", cwd=project
+    )
+    assert no_cache.status == 0 and "cached" not in no_cache.stderr
+
+
+@pytest.mark.parametrize("jobs", ["1", "2"])
+def test_generate_several_specs(project: Path, tmp_path: Path, run_cli: RunCli, jobs: str) -> None:
     text, base, tip = random_urdf(12, n_joints=2)
     write(project / "descriptions" / "small.urdf", text)
     write(
@@ -325,27 +306,30 @@ def test_generate_several_specs(project: Path, tmp_path: Path, cache_dir: Path) 
         f'urdf = "../descriptions/small.urdf"\nbase = "{base}"\ntip = "{tip}"\n',
     )
     out = tmp_path / "out"
-    proc = run(
-        "generate", "robot_specs/arm.toml", "robot_specs/small.toml", "-o", str(out),
-        cwd=project, cache=cache_dir,
+    result = run_cli(
+        "generate", "robot_specs/arm.toml", "robot_specs/small.toml", "-o", out, "--jobs", jobs,
+        cwd=project,
     )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
+    assert result.status == 0, result.stderr
     assert sorted(snapshot(out)) == ["arm.py", "small.py"]
-    assert "arm: " in proc.stderr and "small: " in proc.stderr
+    lines = result.stderr.splitlines()
+    assert lines[0] == "generating 2 robot(s): arm, small"
+    assert sorted(line.split(":")[0] for line in lines[1:]) == ["arm", "small"]
+    assert result.stdout.splitlines() == [f"wrote {out / 'arm.py'}", f"wrote {out / 'small.py'}"]
 
 
 def test_generate_is_deterministic_across_folders_and_spellings(
-    project: Path, tmp_path: Path, cache_dir: Path
+    project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:
     """Same bytes from another working folder, another spelling of the spec path, no cache."""
     out1, out2 = tmp_path / "out1", tmp_path / "out2"
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
-    first = run("generate", "robot_specs/arm.toml", "-o", str(out1), cwd=project, cache=cache_dir)
-    assert first.returncode == 0, first.stderr
+    first = run_cli("generate", "robot_specs/arm.toml", "-o", out1, cwd=project)
+    assert first.status == 0, first.stderr
     spelled = f"{project}/descriptions/../robot_specs/./arm.toml"
-    second = run("generate", spelled, "-o", "../out2", "--no-cache", cwd=elsewhere, cache=cache_dir)
-    assert second.returncode == 0, second.stderr
+    second = run_cli("generate", spelled, "-o", "../out2", "--no-cache", cwd=elsewhere)
+    assert second.status == 0, second.stderr
     assert snapshot(out1) == snapshot(out2) != {}
 
 
@@ -369,18 +353,17 @@ def test_generate_is_deterministic_across_folders_and_spellings(
     ],
 )
 def test_generate_spec_errors_write_nothing(
-    spec: str, named: str, project: Path, tmp_path: Path, cache_dir: Path
+    spec: str, named: str, project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:
     write(project / "robot_specs" / "bad.toml", spec)
     out = tmp_path / "out"
     write(out / "keep.txt", "untouched")
     before = snapshot(out)
     # a good spec first: it must not be written either
-    proc = run(
-        "generate", "robot_specs/arm.toml", "robot_specs/bad.toml", "-o", str(out),
-        cwd=project, cache=cache_dir,
-    )  # fmt: skip
-    line = error_line(proc)
+    result = run_cli(
+        "generate", "robot_specs/arm.toml", "robot_specs/bad.toml", "-o", out, cwd=project
+    )
+    line = result.error_line()
     assert "bad.toml" in line and named in line, line
     assert snapshot(out) == before
 
@@ -452,24 +435,45 @@ def test_generate_spec_errors_write_nothing(
     ],
 )
 def test_generate_description_errors_write_nothing(
-    urdf: str, named: str, project: Path, tmp_path: Path
+    urdf: str, named: str, project: Path, tmp_path: Path, run_cli: RunCli, session_cache: Path
 ) -> None:
     write(project / "descriptions" / "bad.urdf", urdf)
     write(project / "robot_specs" / "bad.toml", 'urdf = "../descriptions/bad.urdf"\ntip = "tip"\n')
-    out, fresh_cache = tmp_path / "out", tmp_path / "cache"
-    # the good robot generates (in another process) but is not written either
-    proc = run(
-        "generate", "robot_specs/arm.toml", "robot_specs/bad.toml", "-o", str(out),
-        cwd=project, cache=fresh_cache, env={"HATCH_KINMODELS_JOBS": "2"},
+    out = tmp_path / "out"
+    cached = snapshot(session_cache)
+    # the good robot and the bad one go to two worker processes; neither is written
+    result = run_cli(
+        "generate", "robot_specs/arm.toml", "robot_specs/bad.toml", "-o", out, "--jobs", "2",
+        cwd=project,
     )  # fmt: skip
-    line = error_line(proc)
+    line = result.error_line()
     assert "bad.urdf" in line and named in line, line
     assert not out.exists()
-    # nor cached: a failed generation leaves the cache as it was
-    assert not [p for p in fresh_cache.rglob("*") if p.is_file()]
+    assert snapshot(session_cache) == cached  # a failed generation stores nothing
 
 
-def test_generate_mjcf_mujoco_refuses(project: Path, tmp_path: Path, cache_dir: Path) -> None:
+def test_a_failed_generation_stores_not_even_the_robots_that_generated(
+    project: Path, tmp_path: Path, run_cli: RunCli, fresh_cache: Path
+) -> None:
+    """The good robot is generated in its worker, with a cache that does not hold it yet;
+    the bad one fails: the cache stays empty, and nothing is written."""
+    write(project / "descriptions" / "bad.urdf", "<robot name='x'><link name='a'>")
+    write(project / "robot_specs" / "bad.toml", 'urdf = "../descriptions/bad.urdf"\ntip = "tip"\n')
+    out = tmp_path / "out"
+    result = run_cli(
+        "generate", "robot_specs/arm.toml", "robot_specs/bad.toml", "-o", out,
+        cwd=project, env={"HATCH_KINMODELS_JOBS": "2"},
+    )  # fmt: skip
+    assert "bad.urdf" in result.error_line()
+    assert not out.exists()
+    assert snapshot(fresh_cache) == {}
+    # the same good robot alone is generated and stored
+    alone = run_cli("generate", "robot_specs/arm.toml", "-o", out, cwd=project)
+    assert alone.status == 0, alone.stderr
+    assert len(snapshot(fresh_cache)) == 1
+
+
+def test_generate_mjcf_mujoco_refuses(project: Path, tmp_path: Path, run_cli: RunCli) -> None:
     """MJCF that MuJoCo will not compile: its message is passed on, on one line."""
     write(
         project / "descriptions" / "bad.xml",
@@ -478,15 +482,14 @@ def test_generate_mjcf_mujoco_refuses(project: Path, tmp_path: Path, cache_dir: 
     )
     write(project / "robot_specs" / "bad.toml", 'mjcf = "../descriptions/bad.xml"\ntip = "b"\n')
     out = tmp_path / "out"
-    proc = run("generate", "robot_specs/bad.toml", "-o", str(out), cwd=project, cache=cache_dir)
-    line = error_line(proc)
+    line = run_cli("generate", "robot_specs/bad.toml", "-o", out, cwd=project).error_line()
     assert "bad.xml" in line and "nomaterial" in line, line
     assert not out.exists()
 
 
 @pytest.mark.parametrize("joint", ["ball", "free"])
 def test_generate_mjcf_joint_type_on_chain(
-    joint: str, project: Path, tmp_path: Path, cache_dir: Path
+    joint: str, project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:
     write(
         project / "descriptions" / "bad.xml",
@@ -495,13 +498,12 @@ def test_generate_mjcf_joint_type_on_chain(
     )
     write(project / "robot_specs" / "bad.toml", 'mjcf = "../descriptions/bad.xml"\ntip = "b"\n')
     out = tmp_path / "out"
-    proc = run("generate", "robot_specs/bad.toml", "-o", str(out), cwd=project, cache=cache_dir)
-    line = error_line(proc)
+    line = run_cli("generate", "robot_specs/bad.toml", "-o", out, cwd=project).error_line()
     assert "bad.xml" in line and "'odd'" in line and joint in line, line
     assert not out.exists()
 
 
-def test_generate_warns_once(project: Path, tmp_path: Path, cache_dir: Path) -> None:
+def test_generate_warns_once(project: Path, tmp_path: Path, run_cli: RunCli) -> None:
     """A non-unit axis does not stop the model: one warning line naming the joint."""
     write(
         project / "descriptions" / "long.urdf",
@@ -514,30 +516,19 @@ def test_generate_warns_once(project: Path, tmp_path: Path, cache_dir: Path) -> 
         project / "robot_specs" / "long.toml", 'urdf = "../descriptions/long.urdf"\ntip = "tip"\n'
     )
     out = tmp_path / "out"
-    proc = run(
-        "generate", "robot_specs/long.toml", "-o", str(out), "--no-cache", cwd=project,
-        cache=cache_dir,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    warnings = [line for line in proc.stderr.splitlines() if line.startswith("warning:")]
-    assert len(warnings) == 1, proc.stderr
-    assert "long.urdf" in warnings[0] and "'stretched'" in warnings[0]
-    module = import_module(out / "long.py")
+    for flags in (["--no-cache"], [], []):  # generated, then stored, then from the cache
+        result = run_cli("generate", "robot_specs/long.toml", "-o", out, *flags, cwd=project)
+        assert result.status == 0, result.stderr
+        warnings = [line for line in result.stderr.splitlines() if line.startswith("warning:")]
+        assert len(warnings) == 1, result.stderr
+        assert "long.urdf" in warnings[0] and "'stretched'" in warnings[0]
+    module = import_path(out / "long.py", "gen_long")
     T = np.asarray(module.fk([0.5]))
     np.testing.assert_allclose(T[:2, :2], [[np.cos(0.5), -np.sin(0.5)], [np.sin(0.5), np.cos(0.5)]])
 
 
-def test_console_script(tmp_path: Path, cache_dir: Path) -> None:
-    """The ``hatch-kinmodels`` console script installed beside this interpreter."""
-    script = Path(sys.executable).parent / "hatch-kinmodels"
-    if not script.exists():
-        pytest.skip("the package is not installed in this environment (no console script)")
-    proc = subprocess.run([str(script), "--version"], capture_output=True, text=True, timeout=60)
-    assert proc.returncode == 0 and proc.stdout.startswith("hatch-kinmodels ")
-
-
-def test_generate_huge_description_fails_fast(
-    project: Path, tmp_path: Path, cache_dir: Path
+def test_generate_huge_description_is_refused_before_reading(
+    project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:
     big = project / "descriptions" / "big.urdf"
     with big.open("w") as handle:
@@ -547,42 +538,40 @@ def test_generate_huge_description_fails_fast(
         handle.write("</joint></robot>")
     write(project / "robot_specs" / "big.toml", 'urdf = "../descriptions/big.urdf"\ntip = "tip"\n')
     out = tmp_path / "out"
-    start = time.perf_counter()
-    line = error_line(
-        run("generate", "robot_specs/big.toml", "-o", str(out), cwd=project, cache=cache_dir)
-    )
-    assert time.perf_counter() - start < 60
-    assert "big.urdf" in line and "32 MiB" in line, line
+    line = run_cli("generate", "robot_specs/big.toml", "-o", out, cwd=project).error_line()
+    # "file is N bytes" is the size check made with stat, before the file is read
+    size = big.stat().st_size
+    assert f"big.urdf: file is {size} bytes; descriptions larger than" in line, line
+    assert "(32 MiB) are refused" in line, line
     assert not out.exists()
 
 
-def test_generate_duplicate_names(project: Path, tmp_path: Path, cache_dir: Path) -> None:
+def test_generate_duplicate_names(project: Path, tmp_path: Path, run_cli: RunCli) -> None:
     write(
         project / "robot_specs" / "copy.toml",
         'name = "arm"\nurdf = "../descriptions/arm.urdf"\ntip = "tip"\n',
     )
     out = tmp_path / "out"
-    proc = run(
-        "generate", "robot_specs/arm.toml", "robot_specs/copy.toml", "-o", str(out),
-        cwd=project, cache=cache_dir,
-    )  # fmt: skip
-    line = error_line(proc)
+    result = run_cli(
+        "generate", "robot_specs/arm.toml", "robot_specs/copy.toml", "-o", out, cwd=project
+    )
+    line = result.error_line()
     assert "copy.toml" in line and "'arm'" in line
     assert not out.exists()
 
 
 def test_generate_missing_spec_and_bad_output(
-    project: Path, tmp_path: Path, cache_dir: Path
+    project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:
-    line = error_line(run("generate", "nope.toml", "-o", "out", cwd=project, cache=cache_dir))
+    line = run_cli("generate", "nope.toml", "-o", "out", cwd=project).error_line()
     assert "nope.toml" in line
     write(tmp_path / "afile", "x")
-    line = error_line(
-        run("generate", "robot_specs/arm.toml", "-o", str(tmp_path / "afile"), cwd=project,
-            cache=cache_dir)
-    )  # fmt: skip
+    line = run_cli(
+        "generate", "robot_specs/arm.toml", "-o", tmp_path / "afile", cwd=project
+    ).error_line()
     assert "afile" in line and "folder" in line
     assert (tmp_path / "afile").read_text() == "x"
+    assert not (project / "out").exists()
 
 
 # -- hostile names ---------------------------------------------------------------------------
@@ -624,38 +613,17 @@ def hostile_urdf() -> str:
     return "".join(parts)
 
 
-def test_hostile_names_round_trip_and_run_no_code(tmp_path: Path, cache_dir: Path) -> None:
-    root = tmp_path / "proj"
+HOSTILE_TIP = "tip '''\"\\\n\u00e9"
+
+
+def write_hostile_project(root: Path) -> Path:
+    """hostile.urdf and hostile.toml (whose description tries to close its docstring)."""
     write(root / "hostile.urdf", hostile_urdf())
-    tip = "tip '''\"\\\n\u00e9"
-    write(
+    return write(
         root / "hostile.toml",
-        f'urdf = "hostile.urdf"\nbase = "base"\ntip = {toml_string(tip)}\n'
+        f'urdf = "hostile.urdf"\nbase = "base"\ntip = {toml_string(HOSTILE_TIP)}\n'
         f"description = {toml_string(chr(34) * 3 + ' import os; os.system(1) ' + chr(92))}\n",
     )
-    out = tmp_path / "out"
-    proc = run("generate", "hostile.toml", "-o", str(out), cwd=root, cache=cache_dir)
-    assert proc.returncode == 0, proc.stderr
-    # import in a fresh interpreter, in an empty folder: nothing may be created
-    probe = tmp_path / "probe"
-    probe.mkdir()
-    code = (
-        "import importlib.util, json, sys\n"
-        f"spec = importlib.util.spec_from_file_location('hostile', {str(out / 'hostile.py')!r})\n"
-        "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)\n"
-        "print(json.dumps({'joints': list(m.JOINT_NAMES), 'tip': m.TIP, 'nj': m.NJ}))\n"
-    )
-    result = subprocess.run(
-        [sys.executable, "-c", code], cwd=probe, capture_output=True, text=True, timeout=120
-    )
-    assert result.returncode == 0, result.stderr
-    assert list(probe.iterdir()) == []  # no PWNED file: importing ran no code
-    got = json.loads(result.stdout)
-    assert got == {"joints": list(HOSTILE), "tip": tip, "nj": len(HOSTILE)}
-    # the names appear only as escaped literals: no raw newline-name, no raw triple quote name
-    text = (out / "hostile.py").read_text(encoding="utf-8")
-    assert "new\nline" not in text
-    assert "os.system('touch PWNED')" not in text.replace(repr(HOSTILE[-1]), "")
 
 
 # -- check -----------------------------------------------------------------------------------
@@ -664,16 +632,19 @@ def test_hostile_names_round_trip_and_run_no_code(tmp_path: Path, cache_dir: Pat
 @pytest.mark.parametrize(
     "table", ["tool.hatch.build.hooks", "tool.hatch.build.targets.wheel.hooks"]
 )
-def test_check_good_project(table: str, project: Path, cache_dir: Path) -> None:
+def test_check_good_project(table: str, project: Path, run_cli: RunCli) -> None:
     text = PYPROJECT.replace("[tool.hatch.build.hooks.kinmodels]", f"[{table}.kinmodels]")
     write(project / "pyproject.toml", text)
-    proc = run("check", str(project), cwd=project.parent, cache=cache_dir)
-    assert proc.returncode == 0, proc.stderr
-    assert "error:" not in proc.stderr
-    assert "ok arm: descriptions/arm.urdf" in proc.stdout
+    before = snapshot(project)
+    result = run_cli("check", project, cwd=project.parent)
+    assert result.status == 0, result.stderr
+    assert result.stderr == ""
+    assert result.stdout.splitlines()[0].startswith("ok arm: descriptions/arm.urdf, ")
+    assert result.stdout.splitlines()[-1] == "1 robot(s) ok, 0 generated module(s) up to date"
+    assert snapshot(project) == before
 
 
-def test_check_reports_every_problem(project: Path, cache_dir: Path) -> None:
+def test_check_reports_every_problem(project: Path, run_cli: RunCli) -> None:
     write(project / "robot_specs" / "typo.toml", 'urdf = "../descriptions/arm.urdf"\ntpi = "x"\n')
     write(project / "robot_specs" / "notoml.toml", "urdf = \n")
     write(project / "robot_specs" / "tipless.toml", 'urdf = "../descriptions/arm.urdf"\n'
@@ -684,41 +655,40 @@ def test_check_reports_every_problem(project: Path, cache_dir: Path) -> None:
         'urdf = "descriptions/missing.urdf"\ntip = "tip"\n',
     )
     before = snapshot(project)
-    proc = run("check", cwd=project, cache=cache_dir)
-    assert proc.returncode == 1
-    assert "Traceback" not in proc.stderr
-    errors = [line for line in proc.stderr.splitlines() if line.startswith("error:")]
-    assert len(errors) == 4, proc.stderr
+    result = run_cli("check", cwd=project)
+    assert result.status == 1
+    assert "Traceback" not in result.stderr
+    errors = [line for line in result.stderr.splitlines() if line.startswith("error:")]
+    assert len(errors) == 4, result.stderr
     joined = "\n".join(errors)
     for named in ("typo.toml", "`tip`", "notoml.toml", "tipless.toml", "'nolink'", "missing.urdf"):
         assert named in joined, named
-    assert "ok arm:" in proc.stdout  # the good robot is still checked
+    assert "ok arm:" in result.stdout  # the good robot is still checked
     assert snapshot(project) == before
 
 
-def test_check_reports_stale_modules(project: Path, cache_dir: Path) -> None:
+def test_check_reports_stale_modules(project: Path, run_cli: RunCli) -> None:
     models = project / "src" / "demo" / "models"
-    proc = run("generate", "robot_specs/arm.toml", "-o", "src/demo/models", cwd=project,
-               cache=cache_dir)  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
-    fresh = run("check", cwd=project, cache=cache_dir)
-    assert fresh.returncode == 0, fresh.stderr
+    result = run_cli("generate", "robot_specs/arm.toml", "-o", "src/demo/models", cwd=project)
+    assert result.status == 0, result.stderr
+    fresh = run_cli("check", cwd=project)
+    assert fresh.status == 0, fresh.stderr
     assert "1 generated module(s) up to date" in fresh.stdout
     # the description changes: the module in the tree is stale
     urdf = project / "descriptions" / "arm.urdf"
     urdf.write_text(urdf.read_text().replace("<robot ", "<robot  "), encoding="utf-8")
     before = snapshot(project)
-    line = error_line(run("check", cwd=project, cache=cache_dir))
+    line = run_cli("check", cwd=project).error_line()
     assert "src/demo/models/arm.py" in line and "stale" in line
+    assert "descriptions/arm.urdf changed since it was generated" in line
     assert "generate robot_specs/arm.toml --output src/demo/models" in line
     assert snapshot(project) == before
     # an edited module is stale too
-    proc = run("generate", "robot_specs/arm.toml", "-o", "src/demo/models", cwd=project,
-               cache=cache_dir)  # fmt: skip
-    assert proc.returncode == 0
+    result = run_cli("generate", "robot_specs/arm.toml", "-o", "src/demo/models", cwd=project)
+    assert result.status == 0
     module = models / "arm.py"
     module.write_text(module.read_text() + "\n# edited\n", encoding="utf-8")
-    line = error_line(run("check", cwd=project, cache=cache_dir))
+    line = run_cli("check", cwd=project).error_line()
     assert "src/demo/models/arm.py" in line and "stale" in line
 
 
@@ -731,19 +701,21 @@ def test_check_reports_stale_modules(project: Path, cache_dir: Path) -> None:
     ],
 )
 def test_check_project_errors(
-    pyproject: str | None, named: str, tmp_path: Path, cache_dir: Path
+    pyproject: str | None, named: str, tmp_path: Path, run_cli: RunCli
 ) -> None:
     if pyproject is not None:
         write(tmp_path / "pyproject.toml", pyproject)
-    line = error_line(run("check", str(tmp_path), cwd=tmp_path, cache=cache_dir))
+    before = snapshot(tmp_path)
+    line = run_cli("check", tmp_path, cwd=tmp_path).error_line()
     assert named in line
+    assert snapshot(tmp_path) == before
 
 
 # -- internal errors -----------------------------------------------------------------------------
 
 
 def test_internal_error_is_one_line_exit_2(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+    monkeypatch: pytest.MonkeyPatch, run_cli: RunCli, tmp_path: Path
 ) -> None:
     import importlib
 
@@ -753,12 +725,81 @@ def test_internal_error_is_one_line_exit_2(
         raise RuntimeError("kaboom")
 
     monkeypatch.setattr(cli, "cmd_show", boom)
-    monkeypatch.delenv(cli.DEBUG_ENV, raising=False)
-    assert cli.main(["show", "x.urdf"]) == 2
-    err = capsys.readouterr().err
-    assert err.count("\n") == 1
-    assert err.startswith("error: internal error (RuntimeError: kaboom)")
-    assert cli.DEBUG_ENV in err
-    monkeypatch.setenv(cli.DEBUG_ENV, "1")
+    result = run_cli("show", "x.urdf", cwd=tmp_path)
+    line = result.error_line(status=2)
+    assert result.stderr == line + "\n"
+    assert line.startswith("error: internal error (RuntimeError: kaboom)")
+    assert cli.DEBUG_ENV in line
     with pytest.raises(RuntimeError, match="kaboom"):
-        cli.main(["show", "x.urdf"])
+        run_cli("show", "x.urdf", cwd=tmp_path, env={cli.DEBUG_ENV: "1"})
+
+
+# -- real processes: the console script, `python -m`, a fresh interpreter --------------------
+
+
+def test_console_script_version() -> None:
+    """The ``hatch-kinmodels`` console script installed beside this interpreter."""
+    from hatch_kinmodels import __version__
+
+    script = Path(sys.executable).parent / "hatch-kinmodels"
+    if not script.exists():
+        pytest.skip("the package is not installed in this environment (no console script)")
+    proc = subprocess.run([str(script), "--version"], capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == f"hatch-kinmodels {__version__}\n"
+
+
+def test_python_dash_m_exits_1_with_one_error_line(tmp_path: Path) -> None:
+    text, _, _ = random_urdf(4, n_joints=2, branches=0)
+    write(tmp_path / "robot.urdf", text)
+    proc = subprocess.run(
+        [sys.executable, "-m", "hatch_kinmodels", "tree", "robot.urdf", "--start", "nolink"],
+        cwd=tmp_path, capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 1, (proc.stdout, proc.stderr)
+    assert proc.stdout == ""
+    (line,) = proc.stderr.splitlines()
+    assert line.startswith("error: robot.urdf: link 'nolink' is not in the description; ")
+
+
+def test_real_generate_imports_in_a_fresh_interpreter_and_runs_no_code(tmp_path: Path) -> None:
+    """``python -m hatch_kinmodels generate`` on the hostile robot (derived in that process,
+    not read from the cache), then the module imported in a fresh interpreter started in
+    an empty folder: nothing is created, the names come back, the numbers are this
+    process's."""
+    root = tmp_path / "proj"
+    write_hostile_project(root)
+    out = tmp_path / "out"
+    proc = subprocess.run(
+        [sys.executable, "-m", "hatch_kinmodels", "generate", "hostile.toml", "-o", str(out),
+         "--no-cache"],
+        cwd=root, capture_output=True, text=True, timeout=300,
+    )  # fmt: skip
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout == f"wrote {out / 'hostile.py'}\n"
+    probe = tmp_path / "probe"
+    probe.mkdir()
+    code = (
+        "import importlib.util, json, sys\n"
+        f"spec = importlib.util.spec_from_file_location('hostile', {str(out / 'hostile.py')!r})\n"
+        "m = importlib.util.module_from_spec(spec); spec.loader.exec_module(m)\n"
+        "heavy = sorted(k for k in ('sympy', 'hatch_kinmodels', 'mujoco') if k in sys.modules)\n"
+        "print(json.dumps({'joints': list(m.JOINT_NAMES), 'tip': m.TIP, 'nj': m.NJ,\n"
+        "                  'fk': m.fk([0.1] * m.NJ).tolist(), 'heavy': heavy}))\n"
+    )
+    result = subprocess.run(
+        [sys.executable, "-c", code], cwd=probe, capture_output=True, text=True, timeout=120
+    )
+    assert result.returncode == 0, result.stderr
+    assert list(probe.iterdir()) == []  # no PWNED file: importing ran no code
+    got = json.loads(result.stdout)
+    assert got["heavy"] == []
+    assert {k: got[k] for k in ("joints", "tip", "nj")} == {
+        "joints": list(HOSTILE), "tip": HOSTILE_TIP, "nj": len(HOSTILE),
+    }  # fmt: skip
+    here = import_path(out / "hostile.py", "hostile_here")
+    np.testing.assert_array_equal(got["fk"], here.fk([0.1] * here.NJ))
+    # the names appear only as escaped literals: no raw newline-name, no raw triple quote name
+    text = (out / "hostile.py").read_text(encoding="utf-8")
+    assert "new\nline" not in text
+    assert "os.system('touch PWNED')" not in text.replace(repr(HOSTILE[-1]), "")
