@@ -1,24 +1,24 @@
 """The README's examples are ones the tests run.
 
-Every ``$ hatch-kinmodels ...`` line of the README's console blocks runs (as
-``python -m hatch_kinmodels``) in a copy of the example project, and the output
-lines shown under it must appear, in order, in what it prints (``...`` stands for
-lines left out). An ``error:`` line shown means the command must exit with status 1.
-The quick-start commands must be the scripts that CI runs.
+Every ``$ hatch-kinmodels ...`` line of the README's console blocks runs (through
+``hatch_kinmodels.cli.main``, in this process; tests/cli/test_cli.py starts the real
+console script) in a copy of the example project, and the output lines shown under it
+must appear, in order, in what it prints (``...`` stands for lines left out). An
+``error:`` line shown means the command must exit with status 1. The quick-start
+commands must be the scripts that CI runs.
 """
 
 from __future__ import annotations
 
-import os
 import re
 import shlex
 import shutil
-import subprocess
 import sys
 from pathlib import Path
 
 import pytest
 
+from tests.conftest import RunCli
 from tests.helpers import REPO
 
 ROOT = REPO
@@ -59,21 +59,15 @@ def workspace(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 
 @pytest.mark.parametrize(("command", "expected"), examples(), ids=lambda v: str(v)[:60])
-def test_readme_example(command: str, expected: list[str], workspace: Path, tmp_path: Path) -> None:
-    env = {k: v for k, v in os.environ.items() if not k.startswith("HATCH_KINMODELS")}
-    env["HATCH_KINMODELS_CACHE_DIR"] = str(tmp_path / "cache")
-    args = shlex.split(command)[1:]
-    proc = subprocess.run(
-        [sys.executable, "-m", "hatch_kinmodels", *args],
-        cwd=workspace,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+def test_readme_example(
+    command: str, expected: list[str], workspace: Path, run_cli: RunCli
+) -> None:
+    result = run_cli(*shlex.split(command)[1:], cwd=workspace)
     failing = any(line.startswith("error:") for line in expected)
-    assert proc.returncode == (1 if failing else 0), proc.stderr
-    printed = (proc.stdout + proc.stderr).splitlines()
+    assert result.status == (1 if failing else 0), result.stderr
+    if failing:
+        assert result.error_line() in expected
+    printed = result.lines
     position = 0
     for line in expected:
         if line == "...":
@@ -107,16 +101,15 @@ def test_toml_examples_are_the_example_projects_files() -> None:
         assert any(block in text for text in texts), block
 
 
-def test_python_example_runs(tmp_path: Path) -> None:
+def test_python_example_runs(
+    tmp_path: Path, run_cli: RunCli, monkeypatch: pytest.MonkeyPatch
+) -> None:
     """The README's Python example, on the example project's ur5_like model."""
     block = re.findall(r"```python\n(.*?)```", _section("Using the build hook"), re.S)[0]
     package = tmp_path / "kinmodels_example" / "models"
-    proc = subprocess.run(
-        [sys.executable, "-m", "hatch_kinmodels", "generate", "--no-cache", "--output",
-         str(package), str(ROOT / "example_project" / "robot_specs" / "ur5_like.toml")],
-        capture_output=True, text=True, timeout=300,
-    )  # fmt: skip
-    assert proc.returncode == 0, proc.stderr
+    spec = ROOT / "example_project" / "robot_specs" / "ur5_like.toml"
+    result = run_cli("generate", "--output", package, spec)
+    assert result.status == 0, result.stderr
     (package.parent / "__init__.py").write_text("")
     (package / "__init__.py").write_text("")
     check = (
@@ -129,7 +122,11 @@ def test_python_example_runs(tmp_path: Path) -> None:
         "want = -1.5 * J[:3].T @ np.array(ur5_like.GRAVITY)\n"
         "assert np.allclose(extra, want, atol=1e-12), (extra, want)\n"
     )
-    run = subprocess.run(
-        [sys.executable, "-c", check], cwd=tmp_path, capture_output=True, text=True, timeout=120
-    )
-    assert run.returncode == 0, run.stderr
+    monkeypatch.syspath_prepend(str(tmp_path))
+    try:
+        namespace: dict[str, object] = {}
+        exec(compile(check, "README.md", "exec"), namespace)
+        assert namespace["ur5_like"].__file__ == str(package / "ur5_like.py")
+    finally:  # the package is this test's own: forget it
+        for name in [m for m in sys.modules if m.split(".")[0] == "kinmodels_example"]:
+            del sys.modules[name]
