@@ -750,16 +750,14 @@ def test_console_script_version() -> None:
 
 
 def test_python_dash_m_exits_1_with_one_error_line(tmp_path: Path) -> None:
-    text, _, _ = random_urdf(4, n_joints=2, branches=0)
-    write(tmp_path / "robot.urdf", text)
     proc = subprocess.run(
-        [sys.executable, "-m", "hatch_kinmodels", "tree", "robot.urdf", "--start", "nolink"],
+        [sys.executable, "-m", "hatch_kinmodels", "show", "missing.urdf"],
         cwd=tmp_path, capture_output=True, text=True, timeout=300,
     )  # fmt: skip
     assert proc.returncode == 1, (proc.stdout, proc.stderr)
     assert proc.stdout == ""
-    (line,) = proc.stderr.splitlines()
-    assert line.startswith("error: robot.urdf: link 'nolink' is not in the description; ")
+    assert proc.stderr == "error: missing.urdf: file not found\n"
+    assert list(tmp_path.iterdir()) == []
 
 
 def test_real_generate_imports_in_a_fresh_interpreter_and_runs_no_code(tmp_path: Path) -> None:

@@ -67,13 +67,13 @@ def test_unlimited_joints_are_infinite(tmp_path):
     assert (-np.inf,) == mod.Q_MIN and (np.inf,) == mod.Q_MAX
 
 
-def test_only_requested_functions(tmp_path):
+def test_only_requested_functions(panda_source, tmp_path):
     kin = import_source(emit_module(panda_request(gravity=False)), tmp_path / "k.py", "k")
     grav = import_source(emit_module(panda_request(kinematics=False)), tmp_path / "g.py", "g")
     assert not hasattr(kin, "gravity") and not hasattr(kin, "gravmodel_panda")
     assert not hasattr(grav, "fk") and not hasattr(grav, "kinmodel_panda")
     q = np.linspace(-1, 1, 7)
-    full = import_source(emit_module(panda_request()), tmp_path / "f.py", "f")
+    full = import_source(panda_source, tmp_path / "f.py", "f")
     np.testing.assert_array_equal(kin.fk(q), full.fk(q))
     np.testing.assert_array_equal(grav.gravity(q), full.gravity(q))
 
@@ -97,8 +97,13 @@ def test_bad_sha_is_refused():
         )
 
 
-def test_same_request_same_bytes_in_any_process(panda_source, tmp_path):
+@pytest.mark.parametrize("seed", ["0", pytest.param("12345", marks=pytest.mark.slow)])
+def test_same_request_same_bytes_in_any_process(seed, panda_source, tmp_path):
+    """Another process with another hash seed (this one's is random, or the caller's)
+    writes the same bytes."""
     assert emit_module(panda_request()) == panda_source
+    if os.environ.get("PYTHONHASHSEED") == seed:
+        seed = str(int(seed) + 1)
     script = (
         "import sys; sys.path.insert(0, sys.argv[1]);"
         "from tests.emit.test_python import panda_request;"
@@ -106,13 +111,12 @@ def test_same_request_same_bytes_in_any_process(panda_source, tmp_path):
         "sys.stdout.write(emit_module(panda_request()))"
     )
     tests = str(REPO)
-    for seed in ("0", "12345"):
-        env = {**os.environ, "PYTHONHASHSEED": seed}
-        out = subprocess.run(
-            [sys.executable, "-c", script, tests], capture_output=True, text=True, env=env,
-            cwd=tmp_path, check=True,
-        )  # fmt: skip
-        assert out.stdout == panda_source
+    env = {**os.environ, "PYTHONHASHSEED": seed}
+    out = subprocess.run(
+        [sys.executable, "-c", script, tests], capture_output=True, text=True, env=env,
+        cwd=tmp_path, check=True,
+    )  # fmt: skip
+    assert out.stdout == panda_source
 
 
 HOSTILE = [

@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import (
@@ -27,6 +28,13 @@ from hatch_kinmodels.model.transforms import (
 )
 
 HALF_PI = math.pi / 2
+
+
+def seeds(inner: int, total: int) -> list:
+    """Seeds ``0 .. total-1`` for a parametrised test of random robots: the first ``inner``
+    run in the inner loop (``-m "not slow"``), the others only in the full suite."""
+    slow = [pytest.param(seed, marks=pytest.mark.slow) for seed in range(inner, total)]
+    return [*range(inner), *slow]
 
 
 def _random_rotation(rng: np.random.Generator) -> np.ndarray:

@@ -3,6 +3,10 @@
 Robots: a Panda-like arm, random trees built as RobotModels (arbitrary axes,
 prismatic, mimic, pivots and references, branches carried by chain joints, links
 past the tip), random URDF and MJCF files read by the loaders, and DH tables.
+
+The random robots of a parametrised test run in the inner loop for their first seeds
+and all of them (``slow``) in the full suite; modules that several tests read (the
+Panda, one random arm with and without a tool) are generated once per module.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from tests.helpers.robots import (
     import_source,
     panda_model,
     random_model,
+    seeds,
 )
 
 TOL = 1e-12
@@ -48,9 +53,12 @@ def configurations(mod, seed, count=4):
 
 
 def check_against(mod, refs, seed, count=4):
+    """Pose, Jacobian and gravity against each reference; the Jacobian also against
+    finite differences of the module's own pose."""
     for q in configurations(mod, seed, count):
         T, J = mod.fk_jacobian(q)
         g = mod.gravity(q)
+        np.testing.assert_allclose(J, fd_jacobian(mod.fk, q), rtol=0, atol=1e-8)
         for ref in refs:
             T_ref, J_ref = ref.fk_jacobian(q)
             np.testing.assert_allclose(T, T_ref, rtol=0, atol=TOL)
@@ -61,9 +69,28 @@ def check_against(mod, refs, seed, count=4):
 # -- references -----------------------------------------------------------------------
 
 
-def test_panda_against_pinocchio_and_mujoco(tmp_path):
+@pytest.fixture(scope="module")
+def panda(tmp_path_factory):
+    """The Panda-like arm and its generated module (``kinmodel_panda``)."""
     model, base, tip = panda_model()
-    mod = generate(tmp_path, model, base, tip, name="panda")
+    mod = generate(tmp_path_factory.mktemp("panda"), model, base, tip, name="panda")
+    return model, base, tip, mod
+
+
+@pytest.fixture(scope="module")
+def arm(tmp_path_factory):
+    """A random 6-joint tree, its module ``r``, a tool frame and the module ``rt`` of the
+    same arm with that tool (``tcp``)."""
+    model, base, tip = random_model(11, n=6)
+    T_tool = make_transform(rpy_to_matrix((0.3, -0.2, 1.1)), (0.05, 0.02, 0.12))
+    folder = tmp_path_factory.mktemp("arm")
+    plain = generate(folder, model, base, tip, name="r")
+    with_tool = generate(folder, model, base, tip, name="rt", tcp=as_matrix4(T_tool))
+    return plain, with_tool, T_tool
+
+
+def test_panda_against_pinocchio_and_mujoco(panda):
+    model, base, tip, mod = panda
     refs = [
         PinocchioRef(model, base, tip, mod.JOINT_NAMES),
         MujocoRef(model, base, tip, mod.JOINT_NAMES),
@@ -73,7 +100,7 @@ def test_panda_against_pinocchio_and_mujoco(tmp_path):
     assert mod.Q_MIN[3] == -3.0718 and mod.Q_MAX[5] == 3.7525
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", seeds(2, 6))
 def test_random_tree_against_pinocchio_and_mujoco(tmp_path, seed):
     model, base, tip = random_model(seed, n=3 + seed % 5, branches=3)
     mod = generate(tmp_path, model, base, tip)
@@ -84,14 +111,14 @@ def test_random_tree_against_pinocchio_and_mujoco(tmp_path, seed):
     check_against(mod, refs, seed)
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", seeds(2, 6))
 def test_pivots_and_references_against_mujoco(tmp_path, seed):
     model, base, tip = random_model(100 + seed, n=4 + seed % 3, pivots=True)
     mod = generate(tmp_path, model, base, tip)
     check_against(mod, [MujocoRef(model, base, tip, mod.JOINT_NAMES)], seed)
 
 
-@pytest.mark.parametrize("seed", range(6))
+@pytest.mark.parametrize("seed", seeds(3, 6))
 def test_random_urdf_files(tmp_path, seed):
     text, base, tip = random_urdf(seed, n_joints=3 + seed % 5, mimic_on_chain=seed % 2 == 1)
     path = write_files(tmp_path, {"robot.urdf": text})
@@ -104,7 +131,7 @@ def test_random_urdf_files(tmp_path, seed):
     check_against(mod, refs, seed)
 
 
-@pytest.mark.parametrize("seed", range(8))
+@pytest.mark.parametrize("seed", seeds(3, 8))
 def test_random_mjcf_files(tmp_path, seed):
     text, base, tip = random_mjcf(seed, n_bodies=2 + seed % 5)
     path = write_files(tmp_path, {"robot.xml": text})
@@ -159,7 +186,7 @@ def test_dh_robot_with_masses_and_prismatic_against_pinocchio(tmp_path, conventi
     check_against(mod, [PinocchioRef(model, "base", "tool", mod.JOINT_NAMES)], seed=4)
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", seeds(0, 4))  # check_against compares with them too
 def test_jacobian_against_finite_differences(tmp_path, seed):
     model, base, tip = random_model(200 + seed, n=5, pivots=seed % 2 == 0)
     mod = generate(tmp_path, model, base, tip)
@@ -170,9 +197,8 @@ def test_jacobian_against_finite_differences(tmp_path, seed):
 # -- payload, tcp, seed API -------------------------------------------------------------
 
 
-def test_payload_matches_the_jacobian_transpose(tmp_path):
-    model, base, tip = panda_model()
-    mod = generate(tmp_path, model, base, tip, name="panda")
+def test_payload_matches_the_jacobian_transpose(panda):
+    mod = panda[3]
     load, com = 2.5, (0.01, -0.02, 0.1)
     gvec = np.array(mod.GRAVITY)
     for q in configurations(mod, 5):
@@ -183,24 +209,20 @@ def test_payload_matches_the_jacobian_transpose(tmp_path):
         assert_gravity_close(mod.gravmodel_panda(q), mod.gravity(q))
 
 
-def test_payload_lives_in_the_tool_frame(tmp_path):
-    model, base, tip = random_model(12, n=5)
-    T_tool = make_transform(rpy_to_matrix((0.4, 0.1, -0.7)), (0.02, -0.03, 0.15))
-    plain = generate(tmp_path, model, base, tip, name="plain")
-    tool = generate(tmp_path, model, base, tip, name="tool", tcp=as_matrix4(T_tool))
+def test_payload_lives_in_the_tool_frame(arm):
+    plain, tool, T_tool = arm
     load, com = 1.7, np.array([0.03, 0.01, -0.02])
     point = T_tool[:3, :3] @ com + T_tool[:3, 3]  # the payload in the tip frame
     for q in configurations(plain, 12):
-        _, J_point = plain.kinmodel_plain(q, tcp=point, out="p")
+        _, J_point = plain.kinmodel_r(q, tcp=point, out="p")
         expected = plain.gravity(q) - load * J_point[:3].T @ np.array(plain.GRAVITY)
         assert_gravity_close(tool.gravity(q, load, com), expected)
         assert_gravity_close(tool.gravity(q), plain.gravity(q))
 
 
-def test_load_only_model(tmp_path):
-    model, base, tip = panda_model()
+def test_load_only_model(tmp_path, panda):
+    model, base, tip, full = panda
     mod = generate(tmp_path, model, base, tip, name="p0", include_link_masses=False)
-    full = generate(tmp_path, model, base, tip, name="p1")
     for q in configurations(mod, 6):
         np.testing.assert_array_equal(mod.gravity(q), np.zeros(7))
         assert_gravity_close(
@@ -220,11 +242,8 @@ def _tool_forms(T_tool):
     ]
 
 
-def test_kinmodel_outputs_and_tcp_forms(tmp_path):
-    model, base, tip = random_model(11, n=6)
-    T_tool = make_transform(rpy_to_matrix((0.3, -0.2, 1.1)), (0.05, 0.02, 0.12))
-    mod = generate(tmp_path, model, base, tip, name="r")
-    with_tool = generate(tmp_path, model, base, tip, name="rt", tcp=as_matrix4(T_tool))
+def test_kinmodel_outputs_and_tcp_forms(arm):
+    mod, with_tool, T_tool = arm
     for q in configurations(mod, 8):
         T, J = mod.fk_jacobian(q)
         p, R, J1 = mod.kinmodel_r(q, out="pR")
@@ -278,9 +297,8 @@ def test_batches_match_single_calls(tmp_path):
     assert mod.fk(Q[:0]).shape == (0, 4, 4)
 
 
-def test_inputs_and_shape_errors(tmp_path):
-    model, base, tip = panda_model()
-    mod = generate(tmp_path, model, base, tip, name="panda")
+def test_inputs_and_shape_errors(panda):
+    mod = panda[3]
     q = [0.1, -0.2, 0.3, -1.0, 0.5, 1.0, 0.2]
     T = mod.fk(np.array(q))
     np.testing.assert_array_equal(mod.fk(q), T)
