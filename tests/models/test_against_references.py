@@ -4,9 +4,11 @@ Robots: a Panda-like arm, random trees built as RobotModels (arbitrary axes,
 prismatic, mimic, pivots and references, branches carried by chain joints, links
 past the tip), random URDF and MJCF files read by the loaders, and DH tables.
 
-The random robots of a parametrised test run in the inner loop for their first seeds
-and all of them (``slow``) in the full suite; modules that several tests read (the
-Panda, one random arm with and without a tool) are generated once per module.
+Every reference check also compares the Jacobian with finite differences and the
+batch functions with single calls. The random robots of a parametrised test run in
+the inner loop for their first two seeds and all of them (``slow``) in the full
+suite; modules that several tests read (the Panda, one random arm with and without a
+tool) are generated once per module.
 """
 
 from __future__ import annotations
@@ -35,6 +37,7 @@ from tests.helpers.robots import (
 )
 
 TOL = 1e-12
+BATCH_TOL = 1e-14
 
 
 def generate(tmp_path, model, base, tip, name="robot", **kwargs):
@@ -52,10 +55,25 @@ def configurations(mod, seed, count=4):
     return rng.uniform(-2.0, 2.0, size=(count, mod.NJ))
 
 
+def assert_batch_is_single_calls(mod, Q, load=0.0, com=(0.0, 0.0, 0.0)):
+    """The vectorised results for the batch ``Q`` against one call per configuration."""
+    T, J = mod.fk_jacobian(Q)
+    G = mod.gravity(Q, load, com) if hasattr(mod, "gravity") else None
+    for k in range(len(Q)):
+        T1, J1 = mod.fk_jacobian(Q[k])
+        np.testing.assert_allclose(T[k], T1, rtol=0, atol=BATCH_TOL)
+        np.testing.assert_allclose(J[k], J1, rtol=0, atol=BATCH_TOL)
+        if G is not None:
+            np.testing.assert_allclose(G[k], mod.gravity(Q[k], load, com), rtol=0, atol=1e-12)
+
+
 def check_against(mod, refs, seed, count=4):
     """Pose, Jacobian and gravity against each reference; the Jacobian also against
-    finite differences of the module's own pose."""
-    for q in configurations(mod, seed, count):
+    finite differences of the module's own pose; the batch functions against the
+    single calls."""
+    Q = configurations(mod, seed, count)
+    assert_batch_is_single_calls(mod, Q)
+    for q in Q:
         T, J = mod.fk_jacobian(q)
         g = mod.gravity(q)
         np.testing.assert_allclose(J, fd_jacobian(mod.fk, q), rtol=0, atol=1e-8)
@@ -118,7 +136,7 @@ def test_pivots_and_references_against_mujoco(tmp_path, seed):
     check_against(mod, [MujocoRef(model, base, tip, mod.JOINT_NAMES)], seed)
 
 
-@pytest.mark.parametrize("seed", seeds(3, 6))
+@pytest.mark.parametrize("seed", seeds(2, 6))
 def test_random_urdf_files(tmp_path, seed):
     text, base, tip = random_urdf(seed, n_joints=3 + seed % 5, mimic_on_chain=seed % 2 == 1)
     path = write_files(tmp_path, {"robot.urdf": text})
@@ -131,7 +149,7 @@ def test_random_urdf_files(tmp_path, seed):
     check_against(mod, refs, seed)
 
 
-@pytest.mark.parametrize("seed", seeds(3, 8))
+@pytest.mark.parametrize("seed", seeds(2, 8))
 def test_random_mjcf_files(tmp_path, seed):
     text, base, tip = random_mjcf(seed, n_bodies=2 + seed % 5)
     path = write_files(tmp_path, {"robot.xml": text})
@@ -280,16 +298,27 @@ def test_kinmodel_outputs_and_tcp_forms(arm):
 # -- batches, shapes, inputs --------------------------------------------------------------
 
 
-def test_batches_match_single_calls(tmp_path):
+@pytest.fixture(params=["arm", pytest.param("pivots", marks=pytest.mark.slow)])
+def batch_module(request, tmp_path):
+    """The module arm's ``r``; under slow also a 7-joint random tree with pivots."""
+    if request.param == "arm":
+        return request.getfixturevalue("arm")[0]
     model, base, tip = random_model(21, n=7, pivots=True)
-    mod = generate(tmp_path, model, base, tip)
-    Q = configurations(mod, 9, count=5000)  # more than one vectorised pass
+    return generate(tmp_path, model, base, tip)
+
+
+def test_batches_match_single_calls(batch_module):
+    """A batch larger than one vectorised pass (4096): shapes, layout, chunk edges."""
+    mod = batch_module
+    Q = configurations(mod, 9, count=5000)
     T, J = mod.fk_jacobian(Q)
     assert T.shape == (5000, 4, 4) and J.shape == (5000, 6, mod.NJ)
     assert T.flags.c_contiguous and J.flags.c_contiguous
     np.testing.assert_array_equal(mod.fk(Q), T)
     np.testing.assert_array_equal(mod.jacobian(Q), J)
+    assert_batch_is_single_calls(mod, Q[[0, 1, 4095, 4096, 4999]], 0.7, (0.1, 0.0, -0.1))
     G = mod.gravity(Q, 0.7, (0.1, 0.0, -0.1))
+    assert G.shape == (5000, mod.NJ)
     for k in (0, 4095, 4096, 4999):
         np.testing.assert_allclose(T[k], mod.fk(Q[k]), rtol=0, atol=1e-15)
         np.testing.assert_allclose(J[k], mod.jacobian(Q[k]), rtol=0, atol=1e-15)
