@@ -313,7 +313,34 @@ def full_values(model: RobotModel, chain, variables, q) -> dict[str, float]:
     return {j.name: values[j.name] for j in chain if j.movable}
 
 
-class MujocoRef:
+class _ChainReference:
+    """What both references share: the chain, its variables, mimic bookkeeping."""
+
+    def __init__(self, model: RobotModel, base: str, tip: str, variables, gravity) -> None:
+        self.robot = model
+        self.variables = tuple(variables)
+        self.chain = model.path(base, tip)
+        self.gravity = np.asarray(gravity, dtype=float)
+
+    def _dof(self, joint_name: str) -> int:
+        """The reference's velocity index of a joint."""
+        raise NotImplementedError
+
+    def _combine(self, per_dof: np.ndarray) -> np.ndarray:
+        """Sum per-dof columns into the chain variables with the mimic multipliers."""
+        out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
+        index = {v: i for i, v in enumerate(self.variables)}
+        for joint in self.chain:
+            if not joint.movable:
+                continue
+            leader, mult, _ = (
+                self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
+            )
+            out[..., index[leader]] += mult * per_dof[..., self._dof(joint.name)]
+        return out
+
+
+class MujocoRef(_ChainReference):
     """MuJoCo as the reference: pose, Jacobian (at the tip body origin), gravity.
 
     ``xml`` is the description MuJoCo reads (MJCF, or URDF with a <mujoco> tag);
@@ -329,10 +356,8 @@ class MujocoRef:
 
         from tests.helpers.random_files import body_names, joint_names
 
+        super().__init__(model, base, tip, variables, gravity)
         self.mj = mujoco
-        self.robot = model
-        self.variables = tuple(variables)
-        self.chain = model.path(base, tip)
         self.m = mujoco.MjModel.from_xml_string(to_mjcf(model) if xml is None else xml)
         self.d = mujoco.MjData(self.m)
         self.joint_id = {n: j for j, n in enumerate(joint_names(self.m))}
@@ -340,7 +365,6 @@ class MujocoRef:
         bodies.setdefault(model.root, 0)
         self.base = bodies[base]
         self.tip = bodies[tip]
-        self.gravity = np.asarray(gravity, dtype=float)
 
     def _set(self, q) -> None:
         values = full_values(self.robot, self.chain, self.variables, q)
@@ -349,20 +373,8 @@ class MujocoRef:
             self.d.qpos[self.m.jnt_qposadr[self.joint_id[name]]] = v
         self.d.qvel[:] = 0.0
 
-    def _combine(self, per_dof: np.ndarray) -> np.ndarray:
-        """Sum per-dof columns into the chain variables with the mimic multipliers."""
-        out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
-        index = {v: i for i, v in enumerate(self.variables)}
-        for joint in self.chain:
-            if not joint.movable:
-                continue
-            leader, mult, _ = (
-                self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
-            )
-            out[..., index[leader]] += (
-                mult * per_dof[..., self.m.jnt_dofadr[self.joint_id[joint.name]]]
-            )
-        return out
+    def _dof(self, joint_name: str) -> int:
+        return int(self.m.jnt_dofadr[self.joint_id[joint_name]])
 
     def _pose(self, b: int) -> np.ndarray:
         T = np.eye(4)
@@ -399,7 +411,7 @@ class MujocoRef:
     gravity_at = gravity_torques
 
 
-class PinocchioRef:
+class PinocchioRef(_ChainReference):
     """Pinocchio as the reference (URDF models): pose, Jacobian, gravity.
 
     ``xml`` is URDF text (default ``to_urdf(model)``); mimic tags are ignored by
@@ -411,15 +423,12 @@ class PinocchioRef:
     ) -> None:
         import pinocchio as pin
 
+        super().__init__(model, base, tip, variables, gravity)
         self.pin = pin
-        self.robot = model
-        self.variables = tuple(variables)
-        self.chain = model.path(base, tip)
         self.m = pin.buildModelFromXML(to_urdf(model) if xml is None else xml)
         self.d = self.m.createData()
         self.base = self.m.getFrameId(base)
         self.tip = self.m.getFrameId(tip)
-        self.gravity = np.asarray(gravity, dtype=float)
 
     def _q(self, q) -> np.ndarray:
         values = full_values(self.robot, self.chain, self.variables, q)
@@ -432,18 +441,8 @@ class PinocchioRef:
                 out[joint.idx_q] = v
         return out
 
-    def _combine(self, per_dof: np.ndarray) -> np.ndarray:
-        out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
-        index = {v: i for i, v in enumerate(self.variables)}
-        for joint in self.chain:
-            if not joint.movable:
-                continue
-            leader, mult, _ = (
-                self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
-            )
-            idx = self.m.joints[self.m.getJointId(joint.name)].idx_v
-            out[..., index[leader]] += mult * per_dof[..., idx]
-        return out
+    def _dof(self, joint_name: str) -> int:
+        return int(self.m.joints[self.m.getJointId(joint_name)].idx_v)
 
     def fk_jacobian(self, q) -> tuple[np.ndarray, np.ndarray]:
         pin = self.pin
