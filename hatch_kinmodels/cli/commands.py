@@ -16,6 +16,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
@@ -42,11 +43,20 @@ class UsageError(KinModelsError):
 
 
 def load_description(path_text: str) -> RobotModel:
-    """The model of the URDF or MJCF file ``path_text``, named as the user typed it."""
+    """The model of the URDF or MJCF file ``path_text``, named as the user typed it.
+
+    Warnings raised while loading (a non-unit axis, say) are printed as one ``warning:``
+    line each, as ``generate`` prints them, not in Python's warning format.
+    """
     from ..describe import format_of_file
 
     path = Path(path_text)
-    return format_of_file(path, path_text).load_file(path, shown=path_text)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        model = format_of_file(path, path_text).load_file(path, shown=path_text)
+    for message in dict.fromkeys(str(record.message) for record in caught):
+        say_warning(message)
+    return model
 
 
 def cmd_show(args: argparse.Namespace) -> int:

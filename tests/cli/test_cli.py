@@ -186,6 +186,24 @@ def test_show_errors(
     assert snapshot(tmp_path) == before
 
 
+NON_UNIT_AXIS = (
+    "<robot name='x'><link name='base'/><link name='tip'/>"
+    "<joint name='stretched' type='revolute'><parent link='base'/><child link='tip'/>"
+    "<axis xyz='0 0 2'/><limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>"
+)
+
+
+@pytest.mark.parametrize("verb", ["show", "tree"])
+def test_show_and_tree_warn_on_one_line(verb: str, tmp_path: Path, run_cli: RunCli) -> None:
+    """A loader's warning is one ``warning:`` line naming the file and the joint."""
+    write(tmp_path / "long.urdf", NON_UNIT_AXIS)
+    result = run_cli(verb, "long.urdf", cwd=tmp_path)
+    assert result.status == 0, result.stderr
+    assert "stretched" in result.stdout
+    (line,) = result.stderr.splitlines()
+    assert line.startswith("warning: long.urdf: joint 'stretched' has a non-unit axis ")
+
+
 def test_tree_unknown_start(tmp_path: Path, run_cli: RunCli) -> None:
     text, _, _ = random_urdf(4, n_joints=2, branches=0)
     write(tmp_path / "robot.urdf", text)
