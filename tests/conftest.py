@@ -15,12 +15,11 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
-from tests.helpers.cli import CliResult
+from tests.helpers.cli import CliResult, RunCli
 
 ENV_PREFIX = "HATCH_KINMODELS_"
 CACHE_ENV = "HATCH_KINMODELS_CACHE_DIR"
@@ -48,9 +47,6 @@ def fresh_cache(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
     folder = tmp_path / "fresh-cache"
     monkeypatch.setenv(CACHE_ENV, str(folder))
     return folder
-
-
-RunCli = Callable[..., CliResult]
 
 
 @pytest.fixture

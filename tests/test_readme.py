@@ -18,8 +18,8 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import RunCli
 from tests.helpers import REPO
+from tests.helpers.cli import RunCli
 
 ROOT = REPO
 README = (ROOT / "README.md").read_text(encoding="utf-8")

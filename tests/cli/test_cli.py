@@ -22,8 +22,8 @@ from xml.sax.saxutils import quoteattr
 import numpy as np
 import pytest
 
-from tests.conftest import RunCli
 from tests.helpers import snapshot, write
+from tests.helpers.cli import RunCli
 from tests.helpers.random_files import random_mjcf, random_urdf
 from tests.helpers.robots import import_path
 

@@ -7,6 +7,7 @@ what was printed on stdout and stderr, as a subprocess would see them.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 
@@ -31,3 +32,7 @@ class CliResult:
         errors = [line for line in self.stderr.splitlines() if line.startswith("error:")]
         assert len(errors) == 1, self.stderr
         return errors[0]
+
+
+RunCli = Callable[..., CliResult]
+"""The type of the ``run_cli`` fixture: ``run_cli(*argv, cwd=None, env=None)``."""
