@@ -33,11 +33,13 @@ def examples() -> list[tuple[str, list[str]]]:
     """(command, expected output lines) for every ``$ hatch-kinmodels`` line."""
     out: list[tuple[str, list[str]]] = []
     for block in console_blocks(README):
+        current: list[str] | None = None  # a command's output ends with its block
         for line in block:
             if line.startswith("$ "):
                 out.append((line[2:], []))
-            elif out and out[-1][0].startswith("hatch-kinmodels"):
-                out[-1][1].append(line)
+                current = out[-1][1]
+            elif current is not None:
+                current.append(line)
     return [(cmd, lines) for cmd, lines in out if cmd.startswith("hatch-kinmodels ")]
 
 

@@ -1,4 +1,4 @@
-"""The test suite itself: every test file is collected."""
+"""The test suite itself: every test file is collected; the README says how to run it."""
 
 from __future__ import annotations
 
@@ -21,3 +21,26 @@ def test_every_test_folder_is_collected(request: pytest.FixtureRequest) -> None:
         for part in folder.relative_to(REPO).parts:
             matched = [p for p in patterns if fnmatch(part, p)]
             assert not matched, f"{folder.relative_to(REPO)} is not collected: {matched}"
+
+
+def _readme_tests_section() -> str:
+    text = (REPO / "README.md").read_text(encoding="utf-8")
+    return text.split("\n## Tests\n", 1)[1].split("\n## ", 1)[0]
+
+
+def test_readme_inner_loop_is_a_marker_pytest_knows(request: pytest.FixtureRequest) -> None:
+    """The README's inner loop deselects a declared marker; CI deselects nothing."""
+    section = _readme_tests_section()
+    assert 'bash scripts/test.sh -m "not slow"' in section
+    assert '.venv/bin/python -m pytest -m "not slow"' in section
+    markers = [line.split(":")[0] for line in request.config.getini("markers")]
+    assert "slow" in markers
+    ci = (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    runs = [line.split("#")[0].strip() for line in ci if line.startswith("bash scripts/test.sh")]
+    assert runs == ['bash scripts/test.sh --junitxml "$report"']  # every test, slow ones too
+
+
+def test_readme_names_the_golden_update_command() -> None:
+    from tests.helpers.golden import UPDATE
+
+    assert f"`{UPDATE}`" in _readme_tests_section()
