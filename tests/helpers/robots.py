@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import (
@@ -27,6 +28,13 @@ from hatch_kinmodels.model.transforms import (
 )
 
 HALF_PI = math.pi / 2
+
+
+def seeds(inner: int, total: int) -> list:
+    """Seeds ``0 .. total-1`` for a parametrised test of random robots: the first ``inner``
+    run in the inner loop (``-m "not slow"``), the others only in the full suite."""
+    slow = [pytest.param(seed, marks=pytest.mark.slow) for seed in range(inner, total)]
+    return [*range(inner), *slow]
 
 
 def _random_rotation(rng: np.random.Generator) -> np.ndarray:
@@ -305,7 +313,34 @@ def full_values(model: RobotModel, chain, variables, q) -> dict[str, float]:
     return {j.name: values[j.name] for j in chain if j.movable}
 
 
-class MujocoRef:
+class _ChainReference:
+    """What both references share: the chain, its variables, mimic bookkeeping."""
+
+    def __init__(self, model: RobotModel, base: str, tip: str, variables, gravity) -> None:
+        self.robot = model
+        self.variables = tuple(variables)
+        self.chain = model.path(base, tip)
+        self.gravity = np.asarray(gravity, dtype=float)
+
+    def _dof(self, joint_name: str) -> int:
+        """The reference's velocity index of a joint."""
+        raise NotImplementedError
+
+    def _combine(self, per_dof: np.ndarray) -> np.ndarray:
+        """Sum per-dof columns into the chain variables with the mimic multipliers."""
+        out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
+        index = {v: i for i, v in enumerate(self.variables)}
+        for joint in self.chain:
+            if not joint.movable:
+                continue
+            leader, mult, _ = (
+                self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
+            )
+            out[..., index[leader]] += mult * per_dof[..., self._dof(joint.name)]
+        return out
+
+
+class MujocoRef(_ChainReference):
     """MuJoCo as the reference: pose, Jacobian (at the tip body origin), gravity.
 
     ``xml`` is the description MuJoCo reads (MJCF, or URDF with a <mujoco> tag);
@@ -321,10 +356,8 @@ class MujocoRef:
 
         from tests.helpers.random_files import body_names, joint_names
 
+        super().__init__(model, base, tip, variables, gravity)
         self.mj = mujoco
-        self.robot = model
-        self.variables = tuple(variables)
-        self.chain = model.path(base, tip)
         self.m = mujoco.MjModel.from_xml_string(to_mjcf(model) if xml is None else xml)
         self.d = mujoco.MjData(self.m)
         self.joint_id = {n: j for j, n in enumerate(joint_names(self.m))}
@@ -332,7 +365,6 @@ class MujocoRef:
         bodies.setdefault(model.root, 0)
         self.base = bodies[base]
         self.tip = bodies[tip]
-        self.gravity = np.asarray(gravity, dtype=float)
 
     def _set(self, q) -> None:
         values = full_values(self.robot, self.chain, self.variables, q)
@@ -341,20 +373,8 @@ class MujocoRef:
             self.d.qpos[self.m.jnt_qposadr[self.joint_id[name]]] = v
         self.d.qvel[:] = 0.0
 
-    def _combine(self, per_dof: np.ndarray) -> np.ndarray:
-        """Sum per-dof columns into the chain variables with the mimic multipliers."""
-        out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
-        index = {v: i for i, v in enumerate(self.variables)}
-        for joint in self.chain:
-            if not joint.movable:
-                continue
-            leader, mult, _ = (
-                self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
-            )
-            out[..., index[leader]] += (
-                mult * per_dof[..., self.m.jnt_dofadr[self.joint_id[joint.name]]]
-            )
-        return out
+    def _dof(self, joint_name: str) -> int:
+        return int(self.m.jnt_dofadr[self.joint_id[joint_name]])
 
     def _pose(self, b: int) -> np.ndarray:
         T = np.eye(4)
@@ -391,7 +411,7 @@ class MujocoRef:
     gravity_at = gravity_torques
 
 
-class PinocchioRef:
+class PinocchioRef(_ChainReference):
     """Pinocchio as the reference (URDF models): pose, Jacobian, gravity.
 
     ``xml`` is URDF text (default ``to_urdf(model)``); mimic tags are ignored by
@@ -403,15 +423,12 @@ class PinocchioRef:
     ) -> None:
         import pinocchio as pin
 
+        super().__init__(model, base, tip, variables, gravity)
         self.pin = pin
-        self.robot = model
-        self.variables = tuple(variables)
-        self.chain = model.path(base, tip)
         self.m = pin.buildModelFromXML(to_urdf(model) if xml is None else xml)
         self.d = self.m.createData()
         self.base = self.m.getFrameId(base)
         self.tip = self.m.getFrameId(tip)
-        self.gravity = np.asarray(gravity, dtype=float)
 
     def _q(self, q) -> np.ndarray:
         values = full_values(self.robot, self.chain, self.variables, q)
@@ -424,18 +441,8 @@ class PinocchioRef:
                 out[joint.idx_q] = v
         return out
 
-    def _combine(self, per_dof: np.ndarray) -> np.ndarray:
-        out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
-        index = {v: i for i, v in enumerate(self.variables)}
-        for joint in self.chain:
-            if not joint.movable:
-                continue
-            leader, mult, _ = (
-                self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
-            )
-            idx = self.m.joints[self.m.getJointId(joint.name)].idx_v
-            out[..., index[leader]] += mult * per_dof[..., idx]
-        return out
+    def _dof(self, joint_name: str) -> int:
+        return int(self.m.joints[self.m.getJointId(joint_name)].idx_v)
 
     def fk_jacobian(self, q) -> tuple[np.ndarray, np.ndarray]:
         pin = self.pin
@@ -465,6 +472,11 @@ class PinocchioRef:
 def import_source(source: str, path: Path, name: str = "genmod"):
     """Write ``source`` to ``path`` and import it as module ``name``."""
     path.write_text(source, encoding="utf-8")
+    return import_path(path, name)
+
+
+def import_path(path: Path, name: str = "genmod"):
+    """Import the file ``path`` as module ``name`` (not left in ``sys.modules``)."""
     spec = importlib.util.spec_from_file_location(name, path)
     assert spec is not None and spec.loader is not None
     module = importlib.util.module_from_spec(spec)
@@ -487,6 +499,24 @@ def fd_jacobian(fk, q: np.ndarray, h: float = 1e-6) -> np.ndarray:
         W = dR @ T0[:3, :3].T
         J[3:, i] = (W[2, 1], W[0, 2], W[1, 0])
     return J
+
+
+def dh_standard_product(a, alpha, d, theta, q) -> np.ndarray:
+    """The closed-form pose of a standard-DH chain: the product of
+    ``Rz(theta_i + q_i) Tz(d_i) Tx(a_i) Rx(alpha_i)``, written out entry by entry."""
+    T = np.eye(4)
+    for ai, al, di, th, qi in zip(a, alpha, d, theta, q, strict=True):
+        ct, st = math.cos(th + qi), math.sin(th + qi)
+        ca, sa = math.cos(al), math.sin(al)
+        T = T @ np.array(
+            [
+                [ct, -st * ca, st * sa, ai * ct],
+                [st, ct * ca, -ct * sa, ai * st],
+                [0, sa, ca, di],
+                [0, 0, 0, 1],
+            ]
+        )
+    return T
 
 
 def dh_robot(table: dict, *, name: str = "dh", source: str = "<dh>") -> RobotModel:
