@@ -128,14 +128,20 @@ def _clear_sympy_cache() -> None:
 # -- this project -------------------------------------------------------------------
 
 
-def generate_ours(urdf: Path, name: str, base: str, tip: str, dynamics: bool = False) -> str:
-    """Module source for ``urdf`` from base to tip: kinematics and gravity (and dynamics)."""
+def generate_ours(
+    urdf: Path, name: str, base: str, tip: str, dynamics: bool = False, frames: bool = False
+) -> str:
+    """Module source for ``urdf`` from base to tip: kinematics and gravity (and dynamics;
+    with ``frames``, every link below the base is a frame)."""
     from hatch_kinmodels.derive import ModelRequest
     from hatch_kinmodels.describe import get_format
     from hatch_kinmodels.emit import emit_module
 
     model = get_format("urdf").load_file(urdf, shown=urdf.name)
-    request = ModelRequest(name=name, model=model, base=base, tip=tip, dynamics=dynamics)
+    links = tuple(model.subtree(base)[1:]) if frames else ()
+    request = ModelRequest(
+        name=name, model=model, base=base, tip=tip, dynamics=dynamics, frames=links
+    )
     return emit_module(request)
 
 
@@ -555,6 +561,89 @@ def dynamics_table(results: list[DynamicsResult], n_batch: int) -> str:
     return "\n".join([head, rule, *(f"| {k} | " + " | ".join(v) + " |" for k, v in rows)])
 
 
+# -- frames ---------------------------------------------------------------------------
+
+
+def bench_frames(urdf: Path, tmp: Path, big: np.ndarray) -> dict[str, Any]:
+    """The Panda with every link below the base a frame: batched ``fk_frames`` against a
+    Python loop over Pinocchio's forwardKinematics + updateFramePlacements (all frames)."""
+    _clear_sympy_cache()
+    start = time.perf_counter()
+    source = generate_ours(urdf, "pandaf", BASE, TIP, frames=True)
+    out: dict[str, Any] = {"generation": time.perf_counter() - start}
+    path = tmp / "frames_panda.py"
+    path.write_text(source, encoding="utf-8")
+    mod = import_file(path, "frames_panda")
+    out["frames"] = len(mod.FRAMES)
+    out["joints"] = mod.NJ  # the arm and the gripper (its second finger mimics the first)
+    rng = np.random.default_rng(5)
+    qs = np.hstack([big, rng.uniform(0.0, 0.04, (len(big), mod.NJ - big.shape[1]))])
+    out["ours_batch"] = once(lambda: mod.fk_frames(qs)) / len(qs)
+    out["ours_call"] = per_call(lambda: mod.fk_frames(qs[0]))
+    try:
+        import pinocchio as pin
+    except ImportError:
+        out["pin_loop"] = out["pin_call"] = out["diff"] = NA
+        return out
+    model = pin.buildModelFromUrdf(str(urdf))  # every joint: the fingers move too
+    data = model.createData()
+    names = [*list(mod.JOINT_NAMES), "panda_finger_joint2"]
+    order = [model.joints[model.getJointId(n)].idx_q for n in names]
+    full = np.zeros((len(qs), model.nq))
+    full[:, order] = np.hstack([qs, qs[:, -1:]])  # the second finger mimics the first
+
+    def placements(q: np.ndarray) -> None:
+        pin.forwardKinematics(model, data, q)
+        pin.updateFramePlacements(model, data)
+
+    def loop() -> None:
+        for q in full:
+            placements(q)
+
+    out["pin_loop"] = once(loop) / len(full)
+    out["pin_call"] = per_call(lambda: placements(full[0]))
+    placements(full[0])
+    ids = [model.getFrameId(name) for name in mod.FRAMES]
+    T = mod.fk_frames(qs[0])
+    out["diff"] = float(
+        max(np.abs(data.oMf[i].homogeneous - T[k]).max() for k, i in enumerate(ids))
+    )
+    return out
+
+
+def random_tree_urdf(n_links: int, seed: int) -> str:
+    """A random tree of ``n_links`` links: each link hangs on a random earlier one by a
+    revolute joint (axes along x, y or z, random positions, right angles)."""
+    rng = np.random.default_rng(seed)
+    lines = ['<?xml version="1.0"?>', f'<robot name="tree{n_links}">', '<link name="l0"/>']
+    for i in range(1, n_links + 1):
+        parent = int(rng.integers(max(0, i - 4), i))  # bushy but deep
+        xyz = " ".join(f"{v:.4f}" for v in rng.uniform(-0.3, 0.3, 3))
+        rpy = " ".join(repr(float(v)) for v in rng.choice([0.0, math.pi / 2, -math.pi / 2], 3))
+        axis = ["1 0 0", "0 1 0", "0 0 1"][int(rng.integers(3))]
+        com = " ".join(f"{v:.4f}" for v in rng.uniform(-0.1, 0.1, 3))
+        lines += [
+            f'<link name="l{i}"><inertial><origin xyz="{com}"/><mass value="'
+            f'{rng.uniform(0.5, 3):.3f}"/><inertia ixx="0.01" iyy="0.01" izz="0.01" ixy="0" '
+            'ixz="0" iyz="0"/></inertial></link>',
+            f'<joint name="j{i}" type="revolute"><parent link="l{parent}"/><child link="l{i}"/>'
+            f'<origin xyz="{xyz}" rpy="{rpy}"/><axis xyz="{axis}"/>'
+            '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>',
+        ]
+    lines.append("</robot>")
+    return "\n".join(lines) + "\n"
+
+
+def tree_generation(tmp: Path, n_links: int) -> tuple[float, int]:
+    """Seconds to generate a random tree with every link a frame (kinematics + gravity)."""
+    path = tmp / f"tree{n_links}.urdf"
+    path.write_text(random_tree_urdf(n_links, seed=n_links), encoding="utf-8")
+    _clear_sympy_cache()
+    start = time.perf_counter()
+    source = generate_ours(path, f"tree{n_links}", "l0", f"l{n_links}", frames=True)
+    return time.perf_counter() - start, count_ops(source, ("fk_jacobian_frames",))
+
+
 # -- scaling --------------------------------------------------------------------------
 
 
@@ -715,6 +804,9 @@ def main(argv: list[str] | None = None) -> int:
             bench_mujoco(urdf, qs, big, ref),
         ]
         dynamics, dyn_generation, dyn_ops = bench_dynamics(urdf, tmp, qs, big)
+        frames = bench_frames(urdf, tmp, big)
+        tree_links = 10 if args.quick else 30
+        tree_seconds, tree_ops = tree_generation(tmp, tree_links)
         rows = scaling(tmp, sizes)
         dyn_rows = scaling(tmp, dyn_sizes, dynamics=True)
     print(f"Machine: {machine()}\n")
@@ -749,6 +841,23 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"\nGeneration with dynamics (all functions): {dyn_generation:.2f} s; operations in the "
         f"one-configuration functions: {dyn_ops}."
+    )
+    print(
+        f'\nEvery link a frame (frames = "all", {frames["frames"]} frames of the Panda): '
+        f"fk_frames one call {us(frames['ours_call'])} us, batch of {n_batch} "
+        f"{us(frames['ours_batch'])} us per config; Pinocchio forwardKinematics + "
+        f"updateFramePlacements one call {us(frames['pin_call'])} us, Python loop "
+        f"{us(frames['pin_loop'])} us per config"
+        + (
+            f" ({frames['pin_loop'] / frames['ours_batch']:.1f}x); "
+            if isinstance(frames["pin_loop"], float)
+            else "; "
+        )
+        + f"max abs difference {_sci(frames['diff'])}; generation {frames['generation']:.2f} s."
+    )
+    print(
+        f"A random {tree_links}-link tree, every link a frame (kinematics + gravity): "
+        f"generation {tree_seconds:.2f} s, {tree_ops} operations in fk_jacobian_frames."
     )
     print("\nGeneration (load + derive + emit, pose + Jacobian + gravity) by chain length:\n")
     print("| joints | generation (s) | operations (FK+J + gravity) |")

@@ -1,4 +1,4 @@
-"""Use the generated models: pose, Jacobian, gravity and a few Newton steps of IK.
+"""Use the generated models: pose, Jacobian, gravity, frames and a few Newton steps of IK.
 
 Run with ``python -m kinmodels_example`` after ``pip install .``.
 """
@@ -48,6 +48,10 @@ def main() -> None:
         print("Jacobian (6 x n), base frame:\n", model.jacobian(q))
         if hasattr(model, "gravity"):
             print("gravity torques:", model.gravity(q))
+        if model.FRAMES:
+            print(f"positions of its {len(model.FRAMES)} frames (base frame):")
+            for name, T_frame in zip(model.FRAMES, model.fk_frames(q), strict=True):
+                print(f"  {name:16s}", T_frame[:3, 3])
         if model.NJ >= 6:
             q_start = q + rng.normal(0.0, 0.1, model.NJ)
             q_ik, err = solve_ik(model, T, q_start)

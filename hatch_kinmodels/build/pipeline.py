@@ -63,6 +63,16 @@ class Generated:
     def sha256(self) -> str:
         return hashlib.sha256(self.text.encode("utf-8")).hexdigest()
 
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """The module's ``JOINT_NAMES`` (its joint variables), read from its text."""
+        import ast
+
+        for line in self.text.splitlines():
+            if line.startswith("JOINT_NAMES = "):
+                return tuple(ast.literal_eval(line.split(" = ", 1)[1]))
+        return ()
+
 
 def file_sha256(path: Path) -> str:
     digest = hashlib.sha256()
@@ -143,7 +153,7 @@ def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
     return base, tip
 
 
-def resolve_frames(spec: RobotSpec, model: RobotModel, base: str) -> tuple[str, ...]:
+def resolve_frames(spec: RobotSpec, model: RobotModel, base: str, tip: str) -> tuple[str, ...]:
     """The spec's frames checked against the model; ``"all"``: every link below ``base``
     (depth first, in the description's order) but those behind a joint that cannot move
     on a chain (floating, planar, ball, free)."""
@@ -156,7 +166,7 @@ def resolve_frames(spec: RobotSpec, model: RobotModel, base: str) -> tuple[str, 
     for name in spec.frames:
         try:
             model.link(name)
-            model.select(base, name)
+            model.select(base, tip, (name,))
         except DescriptionError as exc:
             raise _key_error(spec, "frames", exc) from None
     return tuple(spec.frames)
@@ -206,7 +216,7 @@ def build_request(
         inputs = hashed_inputs(spec)
     model = load_model(spec)
     base, tip = resolve_chain(spec, model)
-    frames = resolve_frames(spec, model, base)
+    frames = resolve_frames(spec, model, base, tip)
     kinematics, gravity, dynamics = model_kinds(spec, model)
     if gravity:
         _warn_massless(model, base, tip, frames)

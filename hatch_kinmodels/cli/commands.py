@@ -63,21 +63,40 @@ def load_description(path_text: str) -> RobotModel:
     return model
 
 
-def cmd_show(args: argparse.Namespace) -> int:
-    model = load_description(args.path)
-    from ..model.views import format_joint_table
+def _spec_view(path_text: str, root: str | None):
+    """(model, base, tip, frames) of a spec file: what ``show``/``tree`` mark."""
+    from ..build.pipeline import build_request
 
-    print(format_joint_table(model))
+    (spec,) = load_specs([path_text], root)
+    request = build_request(spec)
+    return request.model, request.base, request.tip, request.frames
+
+
+def cmd_show(args: argparse.Namespace) -> int:
+    from ..model.views import format_joint_table, selection_marks
+
+    if args.path.endswith(".toml"):
+        model, base, tip, frames = _spec_view(args.path, args.root)
+        print(format_joint_table(model, selection_marks(model, base, tip, frames)[1]))
+        return 0
+    print(format_joint_table(load_description(args.path)))
     return 0
 
 
 def cmd_tree(args: argparse.Namespace) -> int:
-    model = load_description(args.path)
-    from ..model.views import format_tree
+    from ..model.views import format_tree, selection_marks
 
-    if args.start is not None:
-        model.link(args.start)  # DescriptionError listing the links
-    print(format_tree(model, start=args.start, max_depth=args.max_depth))
+    marks = None
+    start = args.start
+    if args.path.endswith(".toml"):
+        model, base, tip, frames = _spec_view(args.path, args.root)
+        marks = selection_marks(model, base, tip, frames)[0]
+        start = base if start is None else start
+    else:
+        model = load_description(args.path)
+    if start is not None:
+        model.link(start)  # DescriptionError listing the links
+    print(format_tree(model, start=start, max_depth=args.max_depth, marks=marks))
     return 0
 
 
@@ -122,7 +141,11 @@ def load_specs(paths: Sequence[str], root: str | None) -> list[RobotSpec]:
 
 def _report(result: Generated) -> None:
     how = "cached" if result.cached else f"{result.seconds:.2f} s"
-    progress(f"{result.name}: {result.label}, {how}")
+    variables = result.joint_names
+    progress(
+        f"{result.name}: {result.label}, {how}; {len(variables)} joint variable(s): "
+        f"{', '.join(variables) or '(none)'}"
+    )
     for message in result.warnings:
         say_warning(f"{result.label}: {message}" if result.label not in message else message)
 
@@ -242,13 +265,24 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
         verbs[name] = p
         return p
 
-    p = verb("show", "Print the joint table of a URDF or MJCF file.", cmd_show)
-    p.add_argument("path", metavar="PATH", help="a .urdf, .xml (URDF or MJCF) or .mjcf file")
+    path_help = (
+        "a .urdf, .xml (URDF or MJCF) or .mjcf file, or a spec .toml file (then what its "
+        "model covers is marked: joint variables q0.., base, tip and frames)"
+    )
+    root_help = "with a spec: the project root (default: as for generate)"
+    p = verb("show", "Print the joint table of a URDF or MJCF file (or a spec's).", cmd_show)
+    p.add_argument("path", metavar="PATH", help=path_help)
+    p.add_argument("--root", metavar="DIR", help=root_help)
 
-    p = verb("tree", "Print the link (body) tree of a URDF or MJCF file.", cmd_tree)
-    p.add_argument("path", metavar="PATH", help="a .urdf, .xml (URDF or MJCF) or .mjcf file")
-    p.add_argument("--start", metavar="NAME", help="link (body) to start from; default: the root")
+    p = verb("tree", "Print the link (body) tree of a URDF or MJCF file (or a spec's).", cmd_tree)
+    p.add_argument("path", metavar="PATH", help=path_help)
+    p.add_argument(
+        "--start",
+        metavar="NAME",
+        help="link (body) to start from; default: the root (a spec's base)",
+    )
     p.add_argument("--max-depth", metavar="N", type=_non_negative, help="levels to print")
+    p.add_argument("--root", metavar="DIR", help=root_help)
 
     p = verb(
         "generate",

@@ -22,13 +22,18 @@ def joint_kind(joint: Joint) -> str:
     return joint.held or joint.type
 
 
-def format_joint_table(model: RobotModel) -> str:
-    """One row per joint: index, type, name, parent, child (description order)."""
-    header = ("#", "type", "name", "parent", "child")
-    rows = [
+def format_joint_table(model: RobotModel, roles: dict[str, str] | None = None) -> str:
+    """One row per joint: index, type, name, parent, child (description order), and with
+    ``roles`` (joint name -> text, e.g. "q3") a last column saying what a model makes of
+    each joint."""
+    header: tuple[str, ...] = ("#", "type", "name", "parent", "child")
+    rows: list[tuple[str, ...]] = [
         (str(i), joint_kind(j), show_name(j.name), show_name(j.parent), show_name(j.child))
         for i, j in enumerate(model.joints)
     ]
+    if roles is not None:
+        header += ("in the model",)
+        rows = [(*row, roles.get(j.name, "")) for row, j in zip(rows, model.joints, strict=True)]
     widths = [max(len(r[k]) for r in [header, *rows]) for k in range(len(header))]
     lines = [
         "  ".join(
@@ -39,17 +44,29 @@ def format_joint_table(model: RobotModel) -> str:
     return "\n".join(lines)
 
 
-def format_tree(model: RobotModel, start: str | None = None, max_depth: int | None = None) -> str:
+def format_tree(
+    model: RobotModel,
+    start: str | None = None,
+    max_depth: int | None = None,
+    marks: dict[str, str] | None = None,
+) -> str:
     """The link tree below ``start`` (default: the root), ``max_depth`` link levels deep.
 
     Each child line reads ``<joint> (<type>) -> <link>``. ``max_depth=0`` shows
     ``start`` alone; None shows everything. Unknown ``start``: DescriptionError.
+    ``marks`` (joint or link name -> text) are shown in brackets after the names, e.g.
+    ``[q2]`` on a joint variable and ``[frame]`` on a selected link.
     """
+    marks = marks or {}
+
+    def mark(name: str) -> str:
+        return f"  [{marks[name]}]" if marks.get(name) else ""
+
     if max_depth is not None and max_depth < 0:
         raise ValueError(f"max_depth must be None or >= 0, got {max_depth!r}")
     top = model.root if start is None else start
     model.link(top)
-    lines = [show_name(top)]
+    lines = [show_name(top) + mark(top)]
 
     # iterative depth-first walk (a deep chain must not hit the recursion limit);
     # a stack item is a line to emit (str) or a link to expand (link, prefix, depth)
@@ -66,8 +83,33 @@ def format_tree(model: RobotModel, start: str | None = None, max_depth: int | No
         for k in range(len(children) - 1, -1, -1):
             joint, last = children[k], k == len(children) - 1
             stack.append((joint.child, prefix + ("    " if last else "|   "), depth + 1))
+            joint_mark = f" [{marks[joint.name]}]" if marks.get(joint.name) else ""
             stack.append(
                 f"{prefix}{'`-- ' if last else '|-- '}{show_name(joint.name)} "
-                f"({joint_kind(joint)}) -> {show_name(joint.child)}"
+                f"({joint_kind(joint)}){joint_mark} -> {show_name(joint.child)}{mark(joint.child)}"
             )
     return "\n".join(lines)
+
+
+def selection_marks(
+    model: RobotModel, base: str, tip: str, frames: tuple[str, ...]
+) -> tuple[dict[str, str], dict[str, str]]:
+    """What a model of ``base``, ``tip`` and ``frames`` makes of each joint and link:
+    (marks for :func:`format_tree`, roles for :func:`format_joint_table`)."""
+    selection = model.select(base, tip, frames)
+    index = {name: i for i, name in enumerate(selection.variables)}
+    roles: dict[str, str] = {}
+    for joint in selection.moving:
+        if joint.name in index:
+            roles[joint.name] = f"q{index[joint.name]}"
+        else:
+            leader = model.mimic_root(joint)[0]
+            roles[joint.name] = f"follows q{index[leader]}"
+    marks = dict(roles)
+    links: dict[str, list[str]] = {}
+    for name in frames:
+        links.setdefault(name, []).append("frame")
+    links.setdefault(base, []).insert(0, "base")
+    links.setdefault(tip, []).insert(0, "tip")
+    marks.update({name: ", ".join(labels) for name, labels in links.items()})
+    return marks, roles

@@ -14,6 +14,7 @@ and a real ``generate`` whose module is imported in a fresh interpreter.
 from __future__ import annotations
 
 import json
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -306,8 +307,11 @@ def test_generate_progress_says_generated_then_cached(
     first = run_cli("generate", "robot_specs/arm.toml", "-o", tmp_path / "a", cwd=project)
     second = run_cli("generate", "robot_specs/arm.toml", "-o", tmp_path / "b", cwd=project)
     assert first.status == second.status == 0, (first.stderr, second.stderr)
-    assert first.stderr.startswith("arm: descriptions/arm.urdf, ") and first.stderr.endswith(" s\n")
-    assert second.stderr == "arm: descriptions/arm.urdf, cached\n"
+    variables = "; 3 joint variable(s): j1, j2, j3\n"  # the joint variables it chose
+    assert re.fullmatch(
+        r"arm: descriptions/arm.urdf, [0-9.]+ s" + re.escape(variables), first.stderr
+    )
+    assert second.stderr == f"arm: descriptions/arm.urdf, cached{variables}"
     assert snapshot(tmp_path / "a") == snapshot(tmp_path / "b") != {}
     no_cache = run_cli(
         "generate", "robot_specs/arm.toml", "-o", tmp_path / "c", "--no-cache", cwd=project

@@ -47,8 +47,8 @@ def test_header_constants_and_all(panda_source, tmp_path):
     assert __version__ == mod.GENERATOR_VERSION and mod.GRAVITY == (0.0, 0.0, -9.81)
     assert mod.__all__ == sorted(mod.__all__)
     assert set(mod.__all__) == {
-        "BASE", "DESCRIPTION", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES", "NAME", "NJ",
-        "Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP", "fk", "fk_jacobian", "gravity",
+        "BASE", "DESCRIPTION", "FRAMES", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES", "NAME",
+        "NJ", "Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP", "fk", "fk_jacobian", "gravity",
         "gravmodel_panda", "jacobian", "jacobian_dot", "kinmodel_panda",
     }  # fmt: skip
     for name in mod.__all__:

@@ -326,6 +326,7 @@ def test_helper_pastes_what_follows_the_mark(name: str, imports: tuple) -> None:
         n.id for n in ast.walk(tree) if isinstance(n, ast.Name) and isinstance(n.ctx, ast.Store)
     }
     args = {a.arg for node in tree.body for a in node.args.args}
+    args |= {node.args.vararg.arg for node in tree.body if node.args.vararg}
     free = loaded - defined - assigned - args - set(dir(builtins))
     assert free <= {alias for _, alias in imports} | {"NJ"}, free
     # the linting stand-in for the module's NJ stays above the mark

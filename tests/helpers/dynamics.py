@@ -1,8 +1,8 @@
 """Independent references for the dynamics functions: Pinocchio and MuJoCo.
 
-The references run the full description (every joint of it; joints off the chain at
-their reference) and map the chain's variables to their joints with the mimic
-multipliers ``G`` (joint rates = ``G @ qd``), so ``M_ref = G^T M G``, ``bias_ref = G^T
+The references run the full description (every joint of it; joints the variables do
+not move at their reference) and map the variables to the joints they move with the
+mimic multipliers ``G`` (joint rates = ``G @ qd``), so ``M_ref = G^T M G``, ``bias_ref = G^T
 bias(G qd)`` and so on. A payload becomes a point-mass link fixed to the tip.
 """
 
@@ -15,7 +15,7 @@ import numpy as np
 
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, translation
-from tests.helpers.robots import full_values, to_mjcf, to_urdf
+from tests.helpers.robots import full_values, moving_joints, to_mjcf, to_urdf
 
 
 def with_payload(model: RobotModel, tip: str, load: float, com) -> RobotModel:
@@ -47,13 +47,12 @@ def mjcf_with_armature(model: RobotModel) -> str:
     return text
 
 
-def _rate_map(model: RobotModel, chain, variables, index_of) -> np.ndarray:
-    """``G``: dof rates from the variables' rates, mimic multipliers included."""
+def _rate_map(model: RobotModel, variables, base, index_of) -> list[tuple[int, int, float]]:
+    """``G``'s entries: dof rates from the variables' rates, mimic multipliers included,
+    for every joint the variables move."""
     column = {v: i for i, v in enumerate(variables)}
     rows = []
-    for joint in chain:
-        if not joint.movable:
-            continue
+    for joint in moving_joints(model, variables, base):
         leader, mult, _ = model.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
         rows.append((index_of(joint.name), column[leader], mult))
     return rows
@@ -72,7 +71,7 @@ class PinocchioDynamics:
         self.d = self.m.createData()
         self.base, self.tip = self.m.getFrameId(base), self.m.getFrameId(tip)
         self.m.gravity.linear = np.asarray(gravity, dtype=float)  # base = root here
-        rows = _rate_map(model, self.chain, self.variables, self._idx_v)
+        rows = _rate_map(model, self.variables, base, self._idx_v)
         self.G = np.zeros((self.m.nv, len(self.variables)))
         for r, c, mult in rows:
             self.G[r, c] += mult
@@ -95,8 +94,9 @@ class PinocchioDynamics:
         """``aba`` on the model reduced to exactly the chain's joints (the others locked at
         their reference): the joint accelerations. Chains without mimic joints only."""
         pin = self.pin
-        assert not any(j.mimic for j in self.chain), "aba sees mimic joints as free"
-        keep = {j.name for j in self.chain if j.movable}
+        moving = moving_joints(self.robot, self.variables, self.chain[0].parent)
+        assert not any(j.mimic for j in moving), "aba sees mimic joints as free"
+        keep = {j.name for j in moving}
         locked = [i for i in range(1, self.m.njoints) if self.m.names[i] not in keep]
         reduced = pin.buildReducedModel(self.m, locked, self._q(np.zeros(len(self.variables))))
         if armature is not None:
@@ -148,7 +148,7 @@ class MujocoDynamics:
         bodies, joints = mujoco_names(self.m)
         self.joint_id = {n: i for i, n in enumerate(joints)}
         self.tip = bodies.index(tip)
-        rows = _rate_map(model, self.chain, self.variables, self._dof)
+        rows = _rate_map(model, self.variables, base, self._dof)
         self.G = np.zeros((self.m.nv, len(self.variables)))
         for r, c, mult in rows:
             self.G[r, c] += mult

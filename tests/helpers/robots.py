@@ -303,14 +303,28 @@ def to_mjcf(model: RobotModel) -> str:
 # -- references --------------------------------------------------------------------
 
 
-def full_values(model: RobotModel, chain, variables, q) -> dict[str, float]:
-    """Values of the movable chain joints for chain variables ``q`` (mimic applied).
+def moving_joints(model: RobotModel, variables, base: str | None = None) -> list[Joint]:
+    """Every joint the ``variables`` move: the movable joints below ``base`` (default: the
+    root) whose (root) mimic leader is one of them, on a chain or not."""
+    names = set(variables)
+    below = set(model.subtree(model.root if base is None else base)[1:])  # strictly below
+    out = []
+    for joint in model.joints:
+        if joint.movable and joint.child in below:
+            leader = model.mimic_root(joint)[0] if joint.mimic else joint.name
+            if leader in names:
+                out.append(joint)
+    return out
 
-    Every other joint stays at its reference, as the generated models hold them.
+
+def full_values(model: RobotModel, chain, variables, q) -> dict[str, float]:
+    """Values of the joints the variables ``q`` move below the chain's base (mimic
+    applied). Every other joint stays at its reference, as the generated models hold them.
     """
     given = dict(zip(variables, (float(v) for v in q), strict=True))
     values = model.joint_values(given)
-    return {j.name: values[j.name] for j in chain if j.movable}
+    base = chain[0].parent if chain else model.root
+    return {j.name: values[j.name] for j in moving_joints(model, variables, base)}
 
 
 class _ChainReference:
@@ -320,6 +334,7 @@ class _ChainReference:
         self.robot = model
         self.variables = tuple(variables)
         self.chain = model.path(base, tip)
+        self.moving = moving_joints(model, self.variables, base)
         self.gravity = np.asarray(gravity, dtype=float)
 
     def _dof(self, joint_name: str) -> int:
@@ -327,12 +342,11 @@ class _ChainReference:
         raise NotImplementedError
 
     def _combine(self, per_dof: np.ndarray) -> np.ndarray:
-        """Sum per-dof columns into the chain variables with the mimic multipliers."""
+        """Sum per-dof columns into the variables with the mimic multipliers (every joint a
+        variable moves, on the chain or not)."""
         out = np.zeros((*per_dof.shape[:-1], len(self.variables)))
         index = {v: i for i, v in enumerate(self.variables)}
-        for joint in self.chain:
-            if not joint.movable:
-                continue
+        for joint in self.moving:
             leader, mult, _ = (
                 self.robot.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
             )
