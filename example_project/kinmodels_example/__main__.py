@@ -1,4 +1,4 @@
-"""Use the generated models: pose, Jacobian, gravity, frames and a few Newton steps of IK.
+"""Use the generated models: pose, Jacobian, gravity, frames, dynamics and Newton steps of IK.
 
 Run with ``python -m kinmodels_example`` after ``pip install .``.
 """
@@ -35,6 +35,23 @@ def solve_ik(
     return q, float(np.linalg.norm(pose_error(T_goal, model.fk(q))))
 
 
+def simulate(model, q0: np.ndarray, seconds: float = 0.5, dt: float = 1e-4) -> None:
+    """Let the arm fall from q0 with no joint torque (semi-implicit Euler steps of
+    forward dynamics) and check that inverse dynamics gives the torques back."""
+    M = model.mass_matrix(q0)
+    print("mass matrix M(q) diagonal:", np.diag(M))
+    q, qd = np.array(q0, dtype=float), np.zeros(model.NJ)
+    tau = np.zeros(model.NJ)
+    for _ in range(round(seconds / dt)):
+        qdd = model.forward_dynamics(q, qd, tau)
+        qd = qd + dt * qdd
+        q = q + dt * qd
+    qdd = model.forward_dynamics(q, qd, tau)
+    residual = np.abs(model.inverse_dynamics(q, qd, qdd) - tau).max()
+    print(f"after {seconds} s of free fall: q =", q)
+    print(f"  inverse_dynamics(forward_dynamics(tau)) - tau: {residual:.1e} N m")
+
+
 def main() -> None:
     np.set_printoptions(precision=4, suppress=True)
     rng = np.random.default_rng(0)
@@ -48,6 +65,8 @@ def main() -> None:
         print("Jacobian (6 x n), base frame:\n", model.jacobian(q))
         if hasattr(model, "gravity"):
             print("gravity torques:", model.gravity(q))
+        if hasattr(model, "forward_dynamics"):
+            simulate(model, q)
         if model.FRAMES:
             print(f"positions of its {len(model.FRAMES)} frames (base frame):")
             for name, T_frame in zip(model.FRAMES, model.fk_frames(q), strict=True):

@@ -580,6 +580,7 @@ def test_example_project_builds_and_runs(build_env, runtime_python, tmp_path):
     done = pip_wheel(project, tmp_path / "out", build_env, "--no-build-isolation")
     lines = kinmodels_lines(done.stdout + done.stderr)
     assert sorted(x.split()[1] for x in lines if " s, " in x) == [
+        "dual_arm",
         "panda_like",
         "puma560",
         "ur5_like",
@@ -589,10 +590,12 @@ def test_example_project_builds_and_runs(build_env, runtime_python, tmp_path):
         build_env)  # fmt: skip
     result = run([runtime_python, "-m", "kinmodels_example"], build_env, cwd=tmp_path)
     out = result.stdout
-    for name in ("panda_like", "puma560", "ur5_like"):
+    for name in ("dual_arm", "panda_like", "puma560", "ur5_like"):
         assert f"== {name}:" in out
     errors = [float(e) for e in re.findall(r"IK from a perturbed start: pose error (\S+) ", out)]
-    assert len(errors) == 3 and max(errors) < 1e-9
+    assert len(errors) == 4 and max(errors) < 1e-9
+    (residual,) = re.findall(r"inverse_dynamics\(forward_dynamics\(tau\)\) - tau: (\S+) N m", out)
+    assert float(residual) < 1e-9
 
 
 def test_hatch_build_gives_the_same_models_as_pip(built, build_env, wheelhouse, tmp_path):
