@@ -428,8 +428,8 @@ BAD = {
     ),
     "unknown_model_kind": (
         "robot_specs/arm.toml",
-        lambda t: 'models = ["dynamics"]\n' + t,
-        "kinmodels: option `models` in robot_specs/arm.toml has unknown model kind 'dynamics'",
+        lambda t: 'models = ["kinematcs"]\n' + t,
+        "kinmodels: option `models` in robot_specs/arm.toml has unknown model kind 'kinematcs'",
     ),
     "bad_tcp": (
         "robot_specs/arm.toml",
@@ -509,8 +509,8 @@ BAD = {
     "non_finite_origin": (
         "descriptions/arm.urdf",
         lambda t: t.replace('xyz="0.3 0 0"', 'xyz="0.3 0 nan"'),
-        "kinmodels: robot_specs/arm.toml: robot 'arm': descriptions/arm.urdf: joint 'elbow' has "
-        "a non-finite origin",
+        "kinmodels: robot_specs/arm.toml: robot 'arm': descriptions/arm.urdf: joint 'elbow' "
+        "(line 18) has a non-finite origin",
     ),
     "missing_output": (
         "pyproject.toml",
