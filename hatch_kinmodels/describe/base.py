@@ -11,7 +11,7 @@ a robot has.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, ClassVar
 
@@ -24,10 +24,14 @@ from ..options import Where, describe_type
 class Description:
     """Where one robot's description is, as a spec gives it.
 
+    ``format`` is the registry name of its format (``urdf``, ``xacro``, ``mjcf``, ``dh``);
     ``path`` is the main file, POSIX and relative to the project ``root`` (None for a
-    table given inline); ``table`` is a format's own validated inline data (a DH
-    table); ``shown`` is how messages and the model name the description (default: the
-    path). ``root`` only opens files: it never enters a module, manifest or cache key.
+    table given inline; it starts with ``..`` only for a file outside the root, which
+    the command line accepts); ``table`` is a format's own validated inline data (a DH
+    table); ``options`` the format's validated options from the spec (hashable: xacro's
+    arguments and ROS packages); ``shown`` is how messages and the model name the
+    description (default: the path). ``root`` only opens files: it never enters a
+    module, manifest or cache key.
     """
 
     format: str
@@ -35,6 +39,7 @@ class Description:
     root: Path = field(compare=False, repr=False)
     table: Any = None
     shown: str = ""
+    options: Any = None
 
     def __post_init__(self) -> None:
         if not self.shown:
@@ -50,7 +55,7 @@ class DescriptionFormat:
     """Base of the formats; a subclass sets the class attributes and ``load``."""
 
     key: ClassVar[str]
-    """The spec key (``urdf = "arm.urdf"``) and the registry name."""
+    """The spec key (``urdf = "arm.urdf"``)."""
     title: ClassVar[str]
     """The format's name in messages."""
     suffixes: ClassVar[tuple[str, ...]] = ()
@@ -63,14 +68,38 @@ class DescriptionFormat:
     """The chain's tip when a spec gives none (None: the spec must give one)."""
     accepts_table: ClassVar[bool] = False
     """Whether a spec may give the description inline as a table."""
+    option_keys: ClassVar[tuple[str, ...]] = ()
+    """Spec keys besides its own that the format reads (xacro: ``xacro``)."""
+    uses_packages: ClassVar[bool] = False
+    """Whether the format resolves ROS packages (``packages``, ``$(find NAME)``)."""
+
+    @property
+    def name(self) -> str:
+        """The registry name (``Description.format``): the key, unless a variant of a format
+        (xacro, read under the ``urdf`` key) sets its own."""
+        return self.key
 
     def default_base(self, model: RobotModel) -> str:
         """The chain's base when a spec gives none: the root link."""
         return model.root
 
-    def from_file(self, path: str, root: Path) -> Description:
-        """The description of the file ``path`` (relative to ``root``, checked to exist)."""
-        return Description(self.key, path, root)
+    def from_file(
+        self,
+        path: str,
+        root: Path,
+        *,
+        table: Mapping[str, Any] | None = None,
+        where: Where | None = None,
+        packages: tuple[tuple[str, str], ...] = (),
+        shown: str = "",
+    ) -> Description:
+        """The description of the file ``path`` (relative to ``root``, checked to exist).
+
+        ``table`` is the robot's spec table, for the format's ``option_keys`` (named by
+        ``where`` in messages); ``packages`` the ROS packages (name -> folder relative to
+        the root) for formats that use them; ``shown`` how messages name the file.
+        """
+        return Description(self.name, path, root, shown=shown)
 
     def from_table(self, table: Mapping[str, Any], where: Where, root: Path) -> Description:
         """The description given inline as ``table``; formats that take none refuse it."""
@@ -80,15 +109,34 @@ class DescriptionFormat:
         """The RobotModel of ``description`` (DescriptionError naming the file and element)."""
         raise NotImplementedError
 
-    def load_file(self, path: str | Path, *, shown: str | None = None) -> RobotModel:
-        """The RobotModel of a loose file (command line, seed API), named ``shown``."""
+    def load_file(
+        self,
+        path: str | Path,
+        *,
+        shown: str | None = None,
+        table: Mapping[str, Any] | None = None,
+        packages: tuple[tuple[str, str], ...] = (),
+    ) -> RobotModel:
+        """The RobotModel of a loose file (command line, seed API), named ``shown``.
+
+        ``table`` holds the format's options as a spec would (``{"xacro": {"args": ...}}``),
+        ``packages`` ROS packages with folders relative to the file's folder.
+        """
         p = Path(path)
         text = str(path) if shown is None else shown
-        return self.load(Description(self.key, p.name, p.parent, shown=text), name=p.stem)
+        description = self.from_file(
+            p.name, p.parent, table=table, where=Where("the command line"), packages=packages
+        )
+        description = replace(description, shown=text)
+        return self.load(description, name=p.stem)
 
     def input_files(self, description: Description) -> tuple[Path, ...]:
         """Every file the model is made from (absolute paths), the main file first."""
         return () if description.file is None else (description.file,)
+
+    def input_label(self, description: Description, path: Path) -> str:
+        """How messages name an input file that lies outside the project root."""
+        return Path(path).name
 
     def canonical(self, description: Description) -> dict[str, Any]:
         """The spec entries that name the description (JSON-able, no absolute path)."""

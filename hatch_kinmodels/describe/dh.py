@@ -314,9 +314,9 @@ class DHFormat(DescriptionFormat):
             self.key, None, root, table=read_dh_table(table, where), shown=where.file
         )
 
-    def from_file(self, path: str, root: Path) -> Description:
-        table = read_dh_table(read_toml(root / path, path), Where(path))
-        return Description(self.key, path, root, table=table)
+    def from_file(self, path: str, root: Path, *, shown: str = "", **_: Any) -> Description:
+        table = read_dh_table(read_toml(root / path, shown or path), Where(shown or path))
+        return Description(self.key, path, root, table=table, shown=shown)
 
     def load(self, description: Description, *, name: str = "dh") -> RobotModel:
         return dh_model(description.table, name=name, source=description.shown)

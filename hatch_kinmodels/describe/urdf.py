@@ -57,11 +57,16 @@ def load_urdf(path: str | os.PathLike[str], *, source: str | None = None) -> Rob
     ``str(path)`` as given; it is never made absolute).
     """
     src = str(path) if source is None else source
-    data = read_xml_bytes(path, src)
-    root = parse_xml(data, src)
-    _check_tree(root, src)
-    robot = _yourdfpy(data, src)
-    return _to_model(robot, root, src)
+    return load_urdf_bytes(read_xml_bytes(path, src), source=src)
+
+
+def load_urdf_bytes(data: bytes, *, source: str) -> RobotModel:
+    """The RobotModel of a URDF document held in memory (a xacro expansion), named
+    ``source``; the same checks as a file (``parse_xml`` runs the hostile-XML guard)."""
+    root = parse_xml(data, source)
+    _check_tree(root, source)
+    robot = _yourdfpy(data, source)
+    return _to_model(robot, root, source)
 
 
 def _yourdfpy(data: bytes, src: str) -> Any:
