@@ -27,7 +27,15 @@ from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 from typing import Any
 
-from .describe import FORMATS, Description, DescriptionFormat, get_format
+from .describe import (
+    FORMATS,
+    OPTION_KEYS,
+    Description,
+    DescriptionFormat,
+    format_for_path,
+    get_format,
+)
+from .describe.packages import PACKAGE_NAME, Packages, merge_packages
 from .errors import SpecError
 from .model import Frame
 from .options import (
@@ -75,13 +83,15 @@ ROBOT_KEYS: tuple[str, ...] = (
     "name",
     "description",
     *FORMATS,
+    *OPTION_KEYS,
+    "packages",
     "base",
     "tip",
     "models",
     "tcp",
     "gravity",
 )
-HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify")
+HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify", "packages")
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
 VERIFY_REQUIREMENTS: tuple[str, ...] = ("mujoco>=3.1",)
@@ -115,6 +125,9 @@ class RobotSpec:
     models: tuple[str, ...] | None = None
     tcp: Frame | None = None
     gravity: Vector3 = DEFAULT_GRAVITY
+    inside_root: bool = True
+    """Whether every file must lie inside the project root: true for the build hook (the
+    sdist ships them), false on the command line, which reads files anywhere."""
 
     @property
     def format(self) -> DescriptionFormat:
@@ -164,6 +177,8 @@ class HookConfig:
     spec_files: tuple[str, ...] = ()
     robots: tuple[RobotSpec, ...] = ()
     verify: bool = False
+    packages: Packages = ()
+    """The table's ROS ``packages`` (name -> folder relative to the project root)."""
 
     @property
     def requirements(self) -> tuple[str, ...]:
@@ -196,45 +211,106 @@ def _name(value: object, where: Where) -> str:
     return value
 
 
-def _source_path(value: str, what: str, base_dir: Path, root: Path, origin: str) -> str:
-    """``value`` (relative to ``base_dir``) as a POSIX path relative to ``root``."""
-    if os.path.isabs(value) or PurePosixPath(value.replace("\\", "/")).is_absolute():
-        raise SpecError(f"{what} is the absolute path {value!r}; give a path relative to {origin}")
-    full = Path(os.path.normpath(base_dir / value))
-    try:
-        rel = full.relative_to(root)
-        real_rel = full.resolve().relative_to(root.resolve())
-    except ValueError:
+OUTSIDE_HINT = (
+    "the build hook ships every file of a model in the sdist, so copy the file (or the ROS "
+    "package it belongs to, mapped with `packages`) into the project, or build with the "
+    "description inside the root; `hatch-kinmodels generate` and `check` read files anywhere"
+)
+"""What to do about a file outside the project root, for the build hook's messages."""
+
+
+def _project_path(
+    value: str,
+    what: str,
+    base_dir: Path,
+    root: Path,
+    origin: str,
+    *,
+    inside_root: bool = True,
+    kind: str = "description",
+) -> tuple[str, Path]:
+    """``value`` (relative to ``base_dir``, or absolute where allowed) as a POSIX path
+    relative to ``root`` (``..`` only when not ``inside_root``), and the absolute path.
+
+    Inside the root is required unless ``inside_root`` is false (the command line).
+    """
+    absolute = os.path.isabs(value) or PurePosixPath(value.replace("\\", "/")).is_absolute()
+    if absolute and inside_root:
         raise SpecError(
-            f"{what} = {value!r} points outside the project root; keep descriptions inside "
-            "the project so they ship in the sdist"
-        ) from None
-    del real_rel
-    if not full.is_file():
-        raise SpecError(f"{what}: file {rel.as_posix()} does not exist")
-    return rel.as_posix()
-
-
-def _source_path(value: str, what: str, base_dir: Path, root: Path, origin: str) -> str:
-    """``value`` (relative to ``base_dir``) as a POSIX path relative to ``root``."""
-    if os.path.isabs(value) or PurePosixPath(value.replace("\\", "/")).is_absolute():
-        raise SpecError(f"{what} is the absolute path {value!r}; give a path relative to {origin}")
+            f"{what} is the absolute path {value!r}; give a path relative to {origin} inside "
+            f"the project root: {OUTSIDE_HINT}"
+        )
     full = Path(os.path.normpath(base_dir / value))
     try:
-        rel = full.relative_to(root)
+        rel = full.relative_to(root).as_posix()
         full.resolve().relative_to(root.resolve())
     except ValueError:
-        raise SpecError(
-            f"{what} = {value!r} points outside the project root; keep descriptions inside "
-            "the project so they ship in the sdist"
-        ) from None
+        if inside_root:
+            raise SpecError(
+                f"{what} = {value!r} points outside the project root; keep the {kind} inside "
+                f"the project: {OUTSIDE_HINT}"
+            ) from None
+        rel = Path(os.path.relpath(full, root)).as_posix()
+    return rel, full
+
+
+def _source_path(
+    value: str, what: str, base_dir: Path, root: Path, origin: str, *, inside_root: bool = True
+) -> tuple[str, str]:
+    """The description file ``value``: (path relative to ``root``, how messages name it).
+
+    A file outside the root (command line only) is named by its absolute path.
+    """
+    rel, full = _project_path(value, what, base_dir, root, origin, inside_root=inside_root)
+    shown = str(full) if rel.startswith("../") else ""
     if not full.is_file():
-        raise SpecError(f"{what}: file {rel.as_posix()} does not exist")
-    return rel.as_posix()
+        raise SpecError(f"{what}: file {shown or rel} does not exist")
+    return rel, shown
+
+
+def read_packages(
+    table: Mapping[str, Any],
+    where: Where,
+    base_dir: Path,
+    root: Path,
+    origin: str,
+    *,
+    inside_root: bool = True,
+) -> Packages:
+    """A ``packages`` table: ROS package name -> folder (relative to ``base_dir``), as
+    folders relative to ``root``. Folders are checked when a description uses them."""
+    value = read_table(table, "packages", where)
+    inner = where.sub("packages")
+    out: dict[str, str] = {}
+    for name in value:
+        if not PACKAGE_NAME.match(name):
+            raise SpecError(
+                f"{inner.option(name)}: {name!r} is not a ROS package name (letters, digits, "
+                "`_`, `-` and `.`)"
+            )
+        text = read_string(value, name, inner)
+        out[name], _ = _project_path(
+            text,
+            inner.option(name),
+            base_dir,
+            root,
+            origin,
+            inside_root=inside_root,
+            kind="package folder",
+        )
+    return merge_packages(out)
 
 
 def _description(
-    table: Mapping[str, Any], where: Where, base_dir: Path, root: Path, origin: str, name: str
+    table: Mapping[str, Any],
+    where: Where,
+    base_dir: Path,
+    root: Path,
+    origin: str,
+    name: str,
+    *,
+    packages: Packages = (),
+    inside_root: bool = True,
 ) -> Description:
     """The robot's description: exactly one format key, a path or (where allowed) a table."""
     given = [k for k in FORMATS if k in table]
@@ -262,7 +338,35 @@ def _description(
             f"one, not {describe_type(value)}"
         )
     path = read_string(table, fmt.key, where)
-    return fmt.from_file(_source_path(path, where.option(fmt.key), base_dir, root, origin), root)
+    rel, shown = _source_path(
+        path, where.option(fmt.key), base_dir, root, origin, inside_root=inside_root
+    )
+    fmt = format_for_path(fmt.key, rel)
+    for key in OPTION_KEYS:
+        if key in table and key not in fmt.option_keys:
+            raise SpecError(
+                f"{where.option(key)} applies only to {_readers(key)}; `{where.key(fmt.key)}` "
+                f"here is {path!r}"
+            )
+    if not fmt.uses_packages and "packages" in table:
+        raise SpecError(
+            f"{where.option('packages')} applies only to descriptions that find ROS packages "
+            f"(xacro: a `urdf` path ending in .xacro); `{where.key(fmt.key)}` here is {path!r}"
+        )
+    return fmt.from_file(rel, root, table=table, where=where, packages=packages, shown=shown)
+
+
+def _readers(key: str) -> str:
+    """Which descriptions read option ``key``, for messages."""
+    from .describe import VARIANTS
+
+    names = [
+        f"{f.title} descriptions (a `{f.key}` path ending in {' or '.join(f.suffixes)})"
+        for f in VARIANTS
+        if key in f.option_keys
+    ]
+    names += [f"{f.title} descriptions" for f in FORMATS.values() if key in f.option_keys]
+    return " and ".join(names)
 
 
 def parse_robot(
@@ -274,6 +378,9 @@ def parse_robot(
     key: str = "",
     hook: bool = False,
     default_name: str | None = None,
+    packages: Packages = (),
+    package_overrides: Packages = (),
+    inside_root: bool = True,
 ) -> RobotSpec:
     """Validate one robot table (from a spec file or inline) into a RobotSpec.
 
@@ -281,6 +388,9 @@ def parse_robot(
     (the spec file's folder; the root for inline robots), ``origin`` the file named
     in messages, ``key`` the key prefix (``robots[2].``), ``hook`` selects the
     message style of the hook table, ``default_name`` the name when none is given.
+    ROS packages come from ``package_overrides`` (the command line's ``--package``),
+    then the robot's own ``packages`` table, then ``packages`` (the hook table's).
+    ``inside_root`` false lets paths leave the project root (the command line).
     """
     where = Where(origin, key, hook)
     if not isinstance(table, Mapping):
@@ -295,7 +405,19 @@ def parse_robot(
     description = (
         read_string(table, "description", where, empty=True) if "description" in table else ""
     )
-    source = _description(table, where, base_dir, root, origin, name)
+    own: Packages = ()
+    if "packages" in table:
+        own = read_packages(table, where, base_dir, root, origin, inside_root=inside_root)
+    source = _description(
+        table,
+        where,
+        base_dir,
+        root,
+        origin,
+        name,
+        packages=merge_packages(packages, own, package_overrides),
+        inside_root=inside_root,
+    )
     base = read_string(table, "base", where) if "base" in table else None
     tip = read_string(table, "tip", where) if "tip" in table else None
     if tip is None and get_format(source.format).default_tip is None:
@@ -341,6 +463,7 @@ def parse_robot(
         models=models,
         tcp=tcp,
         gravity=gravity,
+        inside_root=inside_root,
     )
 
 
@@ -356,17 +479,26 @@ def display_path(path: Path, root: Path) -> str:
 
 
 def load_spec_file(
-    path: str | os.PathLike[str], *, root: str | os.PathLike[str] | None = None
+    path: str | os.PathLike[str],
+    *,
+    root: str | os.PathLike[str] | None = None,
+    packages: Packages = (),
+    package_overrides: Packages = (),
+    inside_root: bool = True,
 ) -> RobotSpec:
     """Read and validate one spec file.
 
     ``root`` is the project root (default: the spec file's folder); the spec is named
-    relative to it in messages and its description must lie inside it. A missing
-    ``name`` defaults to the file's stem.
+    relative to it in messages and its description must lie inside it (unless
+    ``inside_root`` is false: the command line). A missing ``name`` defaults to the
+    file's stem. ``packages`` (the hook table's) and ``package_overrides`` (the command
+    line's) are merged with the spec's own ``[packages]`` as :func:`parse_robot` says.
     """
     spec_path = Path(os.path.abspath(path))
     root_path = Path(os.path.abspath(root)) if root is not None else spec_path.parent
     shown = display_path(spec_path, root_path)
+    if not inside_root and shown == spec_path.name and spec_path.parent != root_path:
+        shown = str(spec_path)  # a spec outside the root (command line) by its own path
     table = read_toml(spec_path, shown)
     return parse_robot(
         table,
@@ -374,7 +506,21 @@ def load_spec_file(
         base_dir=spec_path.parent,
         origin=shown,
         default_name=spec_path.stem,
+        packages=packages,
+        package_overrides=package_overrides,
+        inside_root=inside_root,
     )
+
+
+def hook_packages(config: Mapping[str, Any], root: str | os.PathLike[str]) -> Packages:
+    """The ``packages`` table of the build hook table ``config`` (paths relative to the
+    project root, inside it); ``()`` when there is none."""
+    table = strip_hatchling_keys(config)
+    if "packages" not in table:
+        return ()
+    root_path = Path(os.path.abspath(root))
+    where = Where("pyproject.toml", "", True)
+    return read_packages(table, where, root_path, root_path, "pyproject.toml")
 
 
 def _globs(config: Mapping[str, Any], where: Where) -> tuple[str, ...]:
@@ -424,12 +570,19 @@ def strip_hatchling_keys(config: Mapping[str, Any]) -> dict[str, Any]:
 
 
 def collect_robots(
-    config: Mapping[str, Any], root: str | os.PathLike[str], errors: list[str]
+    config: Mapping[str, Any],
+    root: str | os.PathLike[str],
+    errors: list[str],
+    *,
+    package_overrides: Packages = (),
+    inside_root: bool = True,
 ) -> list[RobotSpec]:
     """Every robot of the hook table that validates; each problem appended to ``errors``.
 
     The same reading as :func:`load_hook_config`, which stops at the first problem;
     this one goes on, so that ``hatch-kinmodels check`` reports every problem at once.
+    ``package_overrides`` (``--package``) win over every ``packages`` table;
+    ``inside_root`` false accepts files outside the project root (the command line).
     """
     root_path = Path(os.path.abspath(root))
     where = Where("pyproject.toml", "", True)
@@ -450,7 +603,21 @@ def collect_robots(
         errors.append(str(exc))
         globs = ()
     files = _spec_files(table, globs, root_path, where, errors)
-    robots = _read_robots(table, files, root_path, where, errors)
+    packages: Packages = ()
+    try:
+        packages = hook_packages(table, root_path)
+    except SpecError as exc:
+        errors.append(str(exc))
+    robots = _read_robots(
+        table,
+        files,
+        root_path,
+        where,
+        errors,
+        packages=packages,
+        package_overrides=package_overrides,
+        inside_root=inside_root,
+    )
     if not errors:  # "no robots" would only repeat what is already said
         _check_robots(robots, globs, errors)
     return robots
@@ -526,12 +693,21 @@ def _read_robots(
     root_path: Path,
     where: Where,
     errors: list[str] | None,
+    *,
+    packages: Packages = (),
+    package_overrides: Packages = (),
+    inside_root: bool = True,
 ) -> list[RobotSpec]:
     """The robots of the spec files, then the inline ``robots``; errors raised or collected."""
     robots: list[RobotSpec] = []
+    common: dict[str, Any] = {
+        "packages": packages,
+        "package_overrides": package_overrides,
+        "inside_root": inside_root,
+    }
     for f in files:
         try:
-            robots.append(load_spec_file(root_path / f, root=root_path))
+            robots.append(load_spec_file(root_path / f, root=root_path, **common))
         except SpecError as exc:
             _fail(exc, errors)
     inline = table.get("robots", [])
@@ -557,6 +733,7 @@ def _read_robots(
                     origin="pyproject.toml",
                     key=f"robots[{i}].",
                     hook=True,
+                    **common,
                 )
             )
         except SpecError as exc:
@@ -587,7 +764,8 @@ def load_hook_config(config: Mapping[str, Any], root: str | os.PathLike[str]) ->
     globs = _globs(table, where)
     verify = _verify(table, where)
     files = _spec_files(table, globs, root_path, where, None)
-    robots = _read_robots(table, files, root_path, where, None)
+    packages = hook_packages(table, root_path)
+    robots = _read_robots(table, files, root_path, where, None, packages=packages)
     _check_robots(robots, globs, None)
     return HookConfig(
         output=output,
@@ -595,4 +773,5 @@ def load_hook_config(config: Mapping[str, Any], root: str | os.PathLike[str]) ->
         spec_files=tuple(files),
         robots=tuple(robots),
         verify=verify,
+        packages=packages,
     )

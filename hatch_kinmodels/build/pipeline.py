@@ -28,7 +28,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
-from ..spec import RobotSpec
+from ..spec import OUTSIDE_HINT, RobotSpec
 from .cache import Cache, cache_key
 
 if TYPE_CHECKING:
@@ -79,9 +79,11 @@ def input_files(spec: RobotSpec) -> tuple[str, ...]:
     """Every file the robot is made from, relative to the project root, description first.
 
     The format lists them (URDF: the file, since meshes do not change kinematics or the
-    given inertials; MJCF: the file, includes, sub-models and assets; DH: its TOML file).
-    A description given inline in a spec file lives in that file. SpecError when a file
-    lies outside the project root (it could not ship in the sdist).
+    given inertials; xacro: every file xacro read; MJCF: the file, includes, sub-models
+    and assets; DH: its TOML file). A description given inline in a spec file lives in
+    that file. SpecError when a file lies outside the project root and the spec is the
+    build hook's (it could not ship in the sdist); from the command line
+    (``spec.inside_root`` false) such a file is named relative to the root (``../``).
     """
     files = spec.format.input_files(spec.source)
     if not files and spec.source.path is None and spec.origin != "pyproject.toml":
@@ -90,22 +92,28 @@ def input_files(spec: RobotSpec) -> tuple[str, ...]:
     root = spec.root.resolve()
     out: list[str] = []
     for path in files:
+        normal = Path(os.path.normpath(path))
         try:
-            rel = Path(os.path.normpath(path)).relative_to(spec.root)
+            rel = normal.relative_to(spec.root).as_posix()
             path.resolve().relative_to(root)
         except ValueError:
-            raise SpecError(
-                f"{spec.origin}: {spec.source.shown} uses {path.name}, which lies outside the "
-                "project root; keep every file of the description inside the project"
-            ) from None
-        if rel.as_posix() not in out:
-            out.append(rel.as_posix())
+            if spec.inside_root:
+                label = spec.format.input_label(spec.source, normal)
+                raise SpecError(
+                    f"{spec.origin}: {spec.source.shown} uses {label}, which lies outside the "
+                    f"project root; {OUTSIDE_HINT}"
+                ) from None
+            rel = Path(os.path.relpath(normal, spec.root)).as_posix()
+        if rel not in out:
+            out.append(rel)
     return tuple(out)
 
 
 def hashed_inputs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
     """``input_files`` with the sha256 of each."""
-    return tuple((name, file_sha256(spec.root / name)) for name in input_files(spec))
+    return tuple(
+        (name, file_sha256(Path(os.path.normpath(spec.root / name)))) for name in input_files(spec)
+    )
 
 
 # -- model request ----------------------------------------------------------------------
