@@ -70,8 +70,13 @@ INSTALL_HINT = 'pip install "hatch-kinmodels[xacro]" (or pip install "xacro>=2.1
 XACRO_KEYS: tuple[str, ...] = ("args",)
 MAX_FILES = 1000
 """Most file reads (includes and YAML files, repeats counted) in one expansion."""
-MAX_STEPS = 200_000
-"""Most macro calls, block insertions and other node replacements in one expansion."""
+MAX_STEPS = 10_000
+"""Most macro calls, block insertions and other node replacements in one expansion (real
+descriptions make tens to hundreds; xacro's time grows with the square of this for
+expansions that pile up siblings: 10 000 take about 5 s)."""
+MAX_NODES = 500_000
+"""Most XML nodes all replacements together may insert (nested ones counted at each level;
+real descriptions expand to hundreds or thousands)."""
 MAX_YAML_NODES = 1_000_000
 """Largest YAML document, counted with every alias expanded (a "YAML bomb" is refused)."""
 MEMO_SIZE = 64
@@ -270,7 +275,8 @@ _REPLACED = {
         "substitution_args_context",
         "_global_symbols",
         "create_global_symbols",
-        "process_file",
+        "init_stacks",
+        "process_doc",
         "XacroException",
         "verbosity",
     ),
@@ -309,6 +315,14 @@ class _Args(dict):  # type: ignore[type-arg]
         return super().get(key, default)
 
 
+class _Missing(FileNotFoundError):
+    """The missing file of an include (xacro skips an optional one on an OSError); it says
+    nothing itself, the message names the file."""
+
+    def __str__(self) -> str:
+        return ""
+
+
 class _NamedText(io.StringIO):
     """A YAML file's text for xacro, named so PyYAML's messages name the file."""
 
@@ -331,6 +345,7 @@ class _Expansion:
         self.messages: list[str] = []
         self.reads = 0
         self.steps = 0
+        self.nodes = 0
         self.args = _Args(dict(options.args))
 
     # -- naming files ----------------------------------------------------------------
@@ -388,8 +403,7 @@ class _Expansion:
         shown = self.name_of(path)
         if not path.is_file():  # as xacro: an optional include may be missing
             self.xacro.filestack.pop()
-            error = FileNotFoundError(2, "No such file or directory", filename)
-            raise self.xacro.XacroException(f"file {shown} does not exist", exc=error)
+            raise self.xacro.XacroException(f"file {shown} does not exist", exc=_Missing())
         self._count_read(path)
         data = read_xml_bytes(path, shown)
         self._record(path, data)
@@ -497,14 +511,21 @@ class _Expansion:
             )
         return self.original["eval_extension"](s)
 
-    def replace_node(self, *args: Any, **kwargs: Any) -> Any:
+    def replace_node(self, node: Any, by: Any = None, content_only: bool = False) -> Any:
+        """xacro's ``replace_node``, counted: every macro call, block and conditional."""
         self.steps += 1
-        if self.steps > MAX_STEPS:
+        todo = [] if by is None else list(by) if isinstance(by, list) else [by]
+        while todo and self.nodes <= MAX_NODES:
+            item = todo.pop()
+            self.nodes += 1
+            todo.extend(item.childNodes or ())
+        if self.steps > MAX_STEPS or self.nodes > MAX_NODES:
             raise self.fail(
-                f"xacro expanded more than {MAX_STEPS} macros, blocks and conditionals (a "
-                "macro that calls itself, or an expansion that doubles at each level?); refused"
+                f"xacro expanded more than {MAX_STEPS} macros, blocks and conditionals or "
+                f"{MAX_NODES} nodes (a macro that calls itself, or an expansion that doubles "
+                "at each level?); refused"
             )
-        return self.original["replace_node"](*args, **kwargs)
+        return self.original["replace_node"](node, by=by, content_only=content_only)
 
     def message(self, msg: Any, *args: Any, **kwargs: Any) -> None:
         """xacro's message printer: its warnings are kept, to be raised as warnings."""
@@ -588,7 +609,10 @@ class _Expansion:
     def run(self) -> Expansion:
         with self.patched():
             try:
-                doc = self.xacro.process_file(str(self.main), mappings=self.args, verbosity=1)
+                # process_file without its banner, which names the main file's absolute path
+                self.xacro.init_stacks(str(self.main))
+                doc = self.xacro.parse(None, str(self.main))
+                self.xacro.process_doc(doc, mappings=self.args, verbosity=1)
                 document = doc.toxml(encoding="utf-8")
             except KinModelsError as exc:
                 raise self.named(exc) from None
