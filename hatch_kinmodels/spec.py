@@ -141,8 +141,11 @@ class RobotSpec:
 
     @property
     def label(self) -> str:
-        """What progress lines show as the robot's source: the file, or ``dh in <spec>``."""
-        return self.source.path or f"{self.source.format} in {self.origin}"
+        """What progress lines show as the robot's source: the file (as messages name it),
+        or ``dh in <spec>``."""
+        if self.source.path is None:
+            return f"{self.source.format} in {self.origin}"
+        return self.source.shown
 
     def canonical(self) -> dict[str, Any]:
         """A JSON-able dict of everything that decides the module (no absolute paths)."""

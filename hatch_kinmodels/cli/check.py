@@ -134,6 +134,19 @@ def _stale_reason(module: ModuleFile, spec: RobotSpec, generated: Generated) -> 
     )
 
 
+def _warn_outside(spec: RobotSpec) -> None:
+    """A warning when the build hook would refuse a file this check accepted (outside the
+    project root): check reads files anywhere, as generate does, but a build ships them."""
+    from dataclasses import replace
+
+    from ..build.pipeline import input_files
+
+    try:
+        input_files(replace(spec, inside_root=True))
+    except SpecError as exc:
+        say_warning(f"{exc}; the build hook refuses this robot")
+
+
 def cmd_check(args: argparse.Namespace) -> int:
     from ..build.pipeline import build_request, generate_one
     from ..options import read_toml
@@ -152,8 +165,10 @@ def cmd_check(args: argparse.Namespace) -> int:
         )
     errors: list[str] = []
     from ..spec import collect_robots
+    from .commands import package_options, relative_packages
 
-    robots = collect_robots(table, root, errors)
+    overrides = relative_packages(package_options(getattr(args, "package", None)), root)
+    robots = collect_robots(table, root, errors, package_overrides=overrides, inside_root=False)
     modules = find_generated_modules(root)
     by_name: dict[str, list[ModuleFile]] = {}
     for module in modules:
@@ -178,6 +193,7 @@ def cmd_check(args: argparse.Namespace) -> int:
                         )
             else:
                 build_request(spec)
+            _warn_outside(spec)
         except KinModelsError as exc:
             message = str(exc)
             errors.append(message if spec.origin in message else f"{spec.origin}: {message}")

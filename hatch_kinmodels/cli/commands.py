@@ -41,16 +41,60 @@ class UsageError(KinModelsError):
 # -- descriptions (show, tree) --------------------------------------------------------
 
 
-def load_description(path_text: str) -> RobotModel:
-    """The model of the URDF or MJCF file ``path_text``, named as the user typed it."""
+def package_options(values: Sequence[str] | None) -> list[tuple[str, Path]]:
+    """``--package NAME=DIR`` values as (name, absolute folder); UsageError when malformed."""
+    from ..describe.packages import PACKAGE_NAME
+
+    out: dict[str, Path] = {}
+    for text in values or ():
+        name, sep, folder = text.partition("=")
+        if not sep or not PACKAGE_NAME.match(name) or not folder:
+            raise UsageError(
+                f"--package {text!r}: give NAME=DIR, a ROS package name and its folder"
+            )
+        out[name] = Path(os.path.normpath(os.path.abspath(folder)))
+    return list(out.items())
+
+
+def relative_packages(packages: Sequence[tuple[str, Path]], root: Path) -> tuple:
+    """``packages`` with folders relative to ``root`` (POSIX, ``..`` where outside)."""
+    return tuple(sorted((n, Path(os.path.relpath(f, root)).as_posix()) for n, f in packages))
+
+
+def arg_options(values: Sequence[str] | None) -> dict[str, str]:
+    """``--arg NAME=VALUE`` values (xacro arguments); UsageError when malformed."""
+    out: dict[str, str] = {}
+    for text in values or ():
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip() or any(c.isspace() for c in name):
+            raise UsageError(f"--arg {text!r}: give NAME=VALUE, a xacro argument and its value")
+        out[name] = value
+    return out
+
+
+def load_description(
+    path_text: str, args: Sequence[str] | None = None, packages: Sequence[str] | None = None
+) -> RobotModel:
+    """The model of the URDF, xacro or MJCF file ``path_text``, named as the user typed it;
+    ``args`` (``NAME=VALUE``) and ``packages`` (``NAME=DIR``) are given to xacro."""
     from ..describe import format_of_file
 
     path = Path(path_text)
-    return format_of_file(path, path_text).load_file(path, shown=path_text)
+    fmt = format_of_file(path, path_text)
+    xacro_args, folders = arg_options(args), package_options(packages)
+    if (xacro_args and "xacro" not in fmt.option_keys) or (folders and not fmt.uses_packages):
+        raise UsageError(f"{path_text}: --arg and --package apply to xacro files only")
+    table = {"xacro": {"args": xacro_args}} if xacro_args else None
+    return fmt.load_file(
+        path,
+        shown=path_text,
+        table=table,
+        packages=relative_packages(folders, Path(os.path.abspath(path)).parent),
+    )
 
 
 def cmd_show(args: argparse.Namespace) -> int:
-    model = load_description(args.path)
+    model = load_description(args.path, args.arg, args.package)
     from ..model.views import format_joint_table
 
     print(format_joint_table(model))
@@ -58,7 +102,7 @@ def cmd_show(args: argparse.Namespace) -> int:
 
 
 def cmd_tree(args: argparse.Namespace) -> int:
-    model = load_description(args.path)
+    model = load_description(args.path, args.arg, args.package)
     from ..model.views import format_tree
 
     if args.start is not None:
@@ -83,7 +127,28 @@ def project_root(spec_path: Path) -> Path:
     return folder
 
 
-def load_specs(paths: Sequence[str], root: str | None) -> list[RobotSpec]:
+def project_packages(root: Path) -> tuple:
+    """The ``packages`` of the project's kinmodels hook table (``()`` when there is none),
+    so that ``generate`` resolves ROS packages as the build does."""
+    from ..spec import hook_packages
+
+    pyproject = root / "pyproject.toml"
+    if not pyproject.is_file():
+        return ()
+    from ..options import read_toml
+    from .check import hook_table
+
+    table = hook_table(read_toml(pyproject, "pyproject.toml"))
+    return () if table is None else hook_packages(table, root)
+
+
+def load_specs(
+    paths: Sequence[str], root: str | None, packages: Sequence[tuple[str, Path]] = ()
+) -> list[RobotSpec]:
+    """The spec files ``paths``, each with its project root (``--root``, else the nearest
+    pyproject.toml above it). Paths in them may leave the root (the command line makes
+    no sdist); ROS packages come from ``packages`` (``--package``), the spec's own
+    ``[packages]``, then the project's hook table."""
     from ..spec import load_spec_file
 
     specs: list[RobotSpec] = []
@@ -94,7 +159,15 @@ def load_specs(paths: Sequence[str], root: str | None) -> list[RobotSpec]:
                 f"{text}: spec file not found" if not path.exists() else f"{text}: is not a file"
             )
         base = Path(os.path.abspath(root)) if root is not None else project_root(path)
-        specs.append(load_spec_file(path, root=base))
+        specs.append(
+            load_spec_file(
+                path,
+                root=base,
+                packages=project_packages(base),
+                package_overrides=relative_packages(packages, base),
+                inside_root=False,
+            )
+        )
     seen: dict[str, RobotSpec] = {}
     for spec in specs:
         if spec.name in seen:
@@ -132,7 +205,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
     folder = Path(args.output)
     check_output_folder(folder, args.output)
-    specs = load_specs(args.specs, args.root)
+    specs = load_specs(args.specs, args.root, package_options(args.package))
     if len(specs) > 1 or sys.stderr.isatty():  # a terminal sees that work has started
         names = ", ".join(spec.name for spec in specs)
         progress(f"generating {len(specs)} robot(s): {names}")
@@ -191,13 +264,34 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
         verbs[name] = p
         return p
 
-    p = verb("show", "Print the joint table of a URDF or MJCF file.", cmd_show)
-    p.add_argument("path", metavar="PATH", help="a .urdf, .xml (URDF or MJCF) or .mjcf file")
+    def package_option(p: _Parser) -> None:
+        p.add_argument(
+            "--package",
+            metavar="NAME=DIR",
+            action="append",
+            help="folder of ROS package NAME for $(find NAME) in xacro files (repeatable; "
+            "wins over `packages` tables, ROS_PACKAGE_PATH and AMENT_PREFIX_PATH)",
+        )
 
-    p = verb("tree", "Print the link (body) tree of a URDF or MJCF file.", cmd_tree)
-    p.add_argument("path", metavar="PATH", help="a .urdf, .xml (URDF or MJCF) or .mjcf file")
+    def loose_options(p: _Parser) -> None:
+        p.add_argument(
+            "--arg",
+            metavar="NAME=VALUE",
+            action="append",
+            help="xacro argument (xacro's NAME:=VALUE; repeatable)",
+        )
+        package_option(p)
+
+    files = "a .urdf, .xacro, .xml (URDF, xacro or MJCF) or .mjcf file"
+    p = verb("show", "Print the joint table of a URDF, xacro or MJCF file.", cmd_show)
+    p.add_argument("path", metavar="PATH", help=files)
+    loose_options(p)
+
+    p = verb("tree", "Print the link (body) tree of a URDF, xacro or MJCF file.", cmd_tree)
+    p.add_argument("path", metavar="PATH", help=files)
     p.add_argument("--start", metavar="NAME", help="link (body) to start from; default: the root")
     p.add_argument("--max-depth", metavar="N", type=_non_negative, help="levels to print")
+    loose_options(p)
 
     p = verb(
         "generate",
@@ -209,11 +303,13 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
     p.add_argument(
         "--root",
         metavar="DIR",
-        help="project root the spec's paths must stay in (default: the nearest folder above "
-        "the spec with a pyproject.toml, else the spec's folder)",
+        help="project root the spec's paths are named from (default: the nearest folder "
+        "above the spec with a pyproject.toml, else the spec's folder); files outside it "
+        "(or given by absolute paths) are read too",
     )
     p.add_argument("--jobs", "-j", metavar="N", type=_positive, help="worker processes")
     p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+    package_option(p)
 
     p = verb(
         "check",
@@ -228,6 +324,7 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
         help="folder with pyproject.toml (default: the current folder)",
     )
     p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+    package_option(p)
 
     p = verb("help", "Show the help of a verb.", lambda a: 0)
     p.add_argument("topic", metavar="VERB", nargs="?", help="one of: show, tree, generate, check")
