@@ -173,3 +173,73 @@ def copy_ur_package(dest: Path) -> Path:
     """A copy of the UR-style package at ``dest`` (created); returns ``dest``."""
     shutil.copytree(UR_PACKAGE, dest)
     return dest
+
+
+XACRO_PYPROJECT = """[build-system]
+requires = ["hatchling", "hatch-kinmodels"]
+build-backend = "hatchling.build"
+
+[project]
+name = "xacro-robots"
+version = "1.0.0"
+requires-python = ">=3.10"
+dependencies = ["numpy"]
+
+[tool.hatch.build.targets.wheel]
+packages = ["xacro_robots"]
+
+[tool.hatch.build.targets.sdist]
+include = ["xacro_robots"]
+
+[tool.hatch.build.hooks.kinmodels]
+output = "xacro_robots/models"
+
+[tool.hatch.build.hooks.kinmodels.packages]
+ur_style_description = "vendor/ur_style_description"
+{packages}
+"""
+
+UR5E_SPEC = """name = "ur5e"
+urdf = "../vendor/ur_style_description/urdf/ur.urdf.xacro"
+tip = "tool0"
+
+[xacro]
+args = { ur_type = "ur5e", name = "ur5e" }
+"""
+
+KR6_SPEC = """name = "kr6"
+urdf = "../vendor/kuka_description/kuka_kr6/urdf/kr6r700sixx.xacro"
+tip = "tool0"
+
+[packages]
+kuka_kr6_support = "../vendor/kuka_description/kuka_kr6"
+"""
+
+
+def write_xacro_project(root: Path, *, kuka: bool = False) -> Path:
+    """A downstream project with a xacro robot (``ur5e``, the UR-style package mapped in the
+    hook table's ``packages``); with ``kuka``, also the published KUKA KR6 R700 copied from
+    rtb-data at test time (``kuka_kr6_support`` mapped in its spec, ``kuka_resources`` in
+    the hook table). Returns ``root``."""
+    copy_ur_package(root / "vendor" / "ur_style_description")
+    files = {
+        "xacro_robots/__init__.py": '"""Robots from xacro descriptions."""\n',
+        "robot_specs/ur5e.toml": UR5E_SPEC,
+    }
+    extra = ""
+    if kuka:
+        data = rtbdata() / KUKA
+        for package in ("kuka_kr6", "kuka_resources"):
+            shutil.copytree(
+                data / package,
+                root / "vendor" / "kuka_description" / package,
+                ignore=shutil.ignore_patterns("meshes"),
+            )
+        files["robot_specs/kr6.toml"] = KR6_SPEC
+        extra = 'kuka_resources = "vendor/kuka_description/kuka_resources"\n'
+    files["pyproject.toml"] = XACRO_PYPROJECT.format(packages=extra)
+    for name, text in files.items():
+        path = root / name
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(text)
+    return root
