@@ -193,3 +193,15 @@ def test_the_command_line_reads_outside_files(project, tmp_path_factory):
         elsewhere / "urdf/ur.urdf.xacro"
     )
     assert robot.canonical()["packages"]["ur_style_description"].startswith("../")
+
+
+def test_readme_xacro_example_is_the_robot_spec():
+    """The README's xacro spec stands, line by line, in robot_specs/ur5e.toml."""
+    from tests.helpers import REPO
+
+    readme = (REPO / "README.md").read_text(encoding="utf-8")
+    section = readme.split("## xacro descriptions and ROS packages", 1)[1].split("\n## ", 1)[0]
+    (block,) = re.findall(r"```toml\n(.*?)```", section, re.S)
+    spec_text = (REPO / "robot_specs" / "ur5e.toml").read_text(encoding="utf-8")
+    for line in block.splitlines():
+        assert line in spec_text.splitlines(), line
