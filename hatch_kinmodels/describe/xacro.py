@@ -60,7 +60,7 @@ from ..options import Where, check_keys, describe_type, read_table
 from .base import Description
 from .packages import Packages, find_package, search_path_text
 from .urdf import URDFFormat, load_urdf_bytes, urdf_for_mujoco
-from .xml import MAX_XML_BYTES, check_xml_bytes, read_xml_bytes
+from .xml import MAX_XML_BYTES, check_xml_bytes, read_file_bytes, read_xml_bytes
 
 REQUIREMENT = "xacro>=2.1,<2.2"
 """The xacro versions this module is written against (2.1.0 and 2.1.1 share the internals
@@ -424,7 +424,7 @@ class _Expansion:
         if not path.is_file():
             raise self.fail(f"xacro.load_yaml: file {shown} does not exist")
         self._count_read(path)
-        data = read_limited(path, shown)
+        data = read_file_bytes(path, shown)
         text = decode_text(data, shown)
         check_yaml(text, shown)
         self._record(path, data)
@@ -728,24 +728,6 @@ def check_expression(text: str, fail: Callable[[str], Exception]) -> None:
             f"expression `{shown[:120]}` uses the {what}, which a description may not use: "
             "it reaches beyond values (files, frames, Python internals); refused"
         )
-
-
-def read_limited(path: Path, shown: str) -> bytes:
-    """A non-XML file xacro reads, at most ``MAX_XML_BYTES``."""
-    try:
-        size = path.stat().st_size
-        if size > MAX_XML_BYTES:
-            raise DescriptionError(
-                f"{shown}: file is {size} bytes; files larger than {MAX_XML_BYTES} bytes are "
-                "refused"
-            )
-        with path.open("rb") as handle:
-            data = handle.read(MAX_XML_BYTES + 1)
-    except OSError as exc:
-        raise DescriptionError(f"{shown}: cannot read the file ({exc.strerror or exc})") from None
-    if len(data) > MAX_XML_BYTES:
-        raise DescriptionError(f"{shown}: file is larger than {MAX_XML_BYTES} bytes; refused")
-    return data
 
 
 def decode_text(data: bytes, shown: str) -> str:

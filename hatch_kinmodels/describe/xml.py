@@ -34,6 +34,15 @@ _ELEMENT = re.compile(rb"<(?![?!])")
 
 def read_xml_bytes(path: str | os.PathLike[str], source: str) -> bytes:
     """The bytes of ``path`` after the size and DOCTYPE checks; DescriptionError otherwise."""
+    data = read_file_bytes(path, source)
+    check_xml_bytes(data, source)
+    return data
+
+
+def read_file_bytes(path: str | os.PathLike[str], source: str) -> bytes:
+    """The bytes of ``path``, at most ``MAX_XML_BYTES`` (checked with ``stat`` first, and
+    while reading); DescriptionError naming ``source`` otherwise. Any file a description
+    reads (XML, or the YAML files xacro loads) is read through here."""
     p = Path(path)
     try:
         size = p.stat().st_size
@@ -55,7 +64,6 @@ def read_xml_bytes(path: str | os.PathLike[str], source: str) -> bytes:
         raise DescriptionError(f"{source}: cannot read the file ({exc.strerror})") from None
     if len(data) > MAX_XML_BYTES:
         raise DescriptionError(f"{source}: file is larger than {MAX_XML_BYTES} bytes; refused")
-    check_xml_bytes(data, source)
     return data
 
 

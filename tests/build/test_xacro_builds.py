@@ -207,3 +207,14 @@ def test_editable_warns_when_a_yaml_file_changes(project, cache_env, tmp_path):
     assert out[0] == "6 1"
     assert out[1].startswith("StaleModelWarning kinmodels: model xacro_robots.models.ur5e is stale")
     assert f"{limits} changed" in out[1]
+
+
+def test_verify_compiles_the_expansion_with_mujoco(project):
+    """``verify = true``: MuJoCo's model of the expanded document is the reference."""
+    from hatch_kinmodels.build.verify import verify_all
+
+    specs = list(robots(project).values())
+    for spec, result in zip(specs, generate_all(specs), strict=True):
+        shown: list[str] = []
+        verify_all(spec, result.text, display=shown.append)
+        assert shown, spec.name
