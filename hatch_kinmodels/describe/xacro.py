@@ -30,8 +30,9 @@ internal (``gi_frame``, ``f_globals``, ...), ``vars``, ``getattr`` and the like;
 ``$(eval ...)`` then runs with xacro's own short list of builtins. ``$(env)``,
 ``$(optenv)`` and ``$(cwd)`` are refused: a model must not depend on the machine that
 builds it (give the value as an argument instead). The expansion is bounded
-(``MAX_FILES`` file reads, ``MAX_STEPS`` macro and block expansions), so a description
-that includes or calls itself endlessly stops with one line.
+(``MAX_FILES`` file reads, ``MAX_STEPS`` macro and block expansions, ``MAX_NODES``
+inserted nodes; Python's recursion limit for an include or macro that calls itself), so
+a description that expands endlessly stops with one line.
 
 xacro's warnings become KinModelsWarnings; every failure is one DescriptionError line
 naming the main file, the file where it happened and, for an argument that is not

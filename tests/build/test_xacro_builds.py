@@ -164,6 +164,7 @@ def test_the_hook_refuses_packages_outside_the_root_saying_what_to_do(
 def test_an_unknown_package_names_it_and_the_spec(project, cache_env, monkeypatch):
     monkeypatch.delenv("ROS_PACKAGE_PATH", raising=False)
     monkeypatch.delenv("AMENT_PREFIX_PATH", raising=False)
+    (project / "robot_specs" / "kr6.toml").unlink()  # one robot: the first error is its own
     hook, app = make_hook(project, {"output": "xacro_robots/models"})
     message = error_of(hook, app)
     assert message.startswith(
