@@ -46,8 +46,42 @@ class UsageError(KinModelsError):
 # -- descriptions (show, tree) --------------------------------------------------------
 
 
-def load_description(path_text: str) -> RobotModel:
-    """The model of the URDF or MJCF file ``path_text``, named as the user typed it.
+def package_options(values: Sequence[str] | None) -> list[tuple[str, Path]]:
+    """``--package NAME=DIR`` values as (name, absolute folder); UsageError when malformed."""
+    from ..describe.packages import PACKAGE_NAME
+
+    out: dict[str, Path] = {}
+    for text in values or ():
+        name, sep, folder = text.partition("=")
+        if not sep or not PACKAGE_NAME.match(name) or not folder:
+            raise UsageError(
+                f"--package {text!r}: give NAME=DIR, a ROS package name and its folder"
+            )
+        out[name] = Path(os.path.normpath(os.path.abspath(folder)))
+    return list(out.items())
+
+
+def relative_packages(packages: Sequence[tuple[str, Path]], root: Path) -> tuple:
+    """``packages`` with folders relative to ``root`` (POSIX, ``..`` where outside)."""
+    return tuple(sorted((n, Path(os.path.relpath(f, root)).as_posix()) for n, f in packages))
+
+
+def arg_options(values: Sequence[str] | None) -> dict[str, str]:
+    """``--arg NAME=VALUE`` values (xacro arguments); UsageError when malformed."""
+    out: dict[str, str] = {}
+    for text in values or ():
+        name, sep, value = text.partition("=")
+        if not sep or not name.strip() or any(c.isspace() for c in name):
+            raise UsageError(f"--arg {text!r}: give NAME=VALUE, a xacro argument and its value")
+        out[name] = value
+    return out
+
+
+def load_description(
+    path_text: str, args: Sequence[str] | None = None, packages: Sequence[str] | None = None
+) -> RobotModel:
+    """The model of the URDF, xacro or MJCF file ``path_text``, named as the user typed it;
+    ``args`` (``NAME=VALUE``) and ``packages`` (``NAME=DIR``) are given to xacro.
 
     Warnings raised while loading (a non-unit axis, say) are printed as one ``warning:``
     line each, as ``generate`` prints them, not in Python's warning format.
@@ -55,19 +89,32 @@ def load_description(path_text: str) -> RobotModel:
     from ..describe import format_of_file
 
     path = Path(path_text)
+    fmt = format_of_file(path, path_text)
+    xacro_args, folders = arg_options(args), package_options(packages)
+    if (xacro_args and "xacro" not in fmt.option_keys) or (folders and not fmt.uses_packages):
+        raise UsageError(f"{path_text}: --arg and --package apply to xacro files only")
+    table = {"xacro": {"args": xacro_args}} if xacro_args else None
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        model = format_of_file(path, path_text).load_file(path, shown=path_text)
+        model = fmt.load_file(
+            path,
+            shown=path_text,
+            table=table,
+            packages=relative_packages(folders, Path(os.path.abspath(path)).parent),
+        )
     for message in dict.fromkeys(str(record.message) for record in caught):
         say_warning(message)
     return model
 
 
-def _spec_view(path_text: str, root: str | None):
-    """(model, base, tip, frames) of a spec file: what ``show``/``tree`` mark."""
+def _spec_view(args: argparse.Namespace):
+    """(model, base, tip, frames) of the spec file ``args.path``: what ``show``/``tree``
+    mark. Its xacro arguments are the spec's own, so ``--arg`` is refused."""
     from ..build.pipeline import build_request
 
-    (spec,) = load_specs([path_text], root)
+    if args.arg:
+        raise UsageError(f"{args.path}: --arg applies to xacro files; a spec gives [xacro] args")
+    (spec,) = load_specs([args.path], args.root, package_options(args.package))
     request = build_request(spec)
     return request.model, request.base, request.tip, request.frames
 
@@ -76,10 +123,10 @@ def cmd_show(args: argparse.Namespace) -> int:
     from ..model.views import format_joint_table, selection_marks
 
     if args.path.endswith(".toml"):
-        model, base, tip, frames = _spec_view(args.path, args.root)
+        model, base, tip, frames = _spec_view(args)
         print(format_joint_table(model, selection_marks(model, base, tip, frames)[1]))
         return 0
-    print(format_joint_table(load_description(args.path)))
+    print(format_joint_table(load_description(args.path, args.arg, args.package)))
     return 0
 
 
@@ -89,11 +136,11 @@ def cmd_tree(args: argparse.Namespace) -> int:
     marks = None
     start = args.start
     if args.path.endswith(".toml"):
-        model, base, tip, frames = _spec_view(args.path, args.root)
+        model, base, tip, frames = _spec_view(args)
         marks = selection_marks(model, base, tip, frames)[0]
         start = base if start is None else start
     else:
-        model = load_description(args.path)
+        model = load_description(args.path, args.arg, args.package)
     if start is not None:
         model.link(start)  # DescriptionError listing the links
     print(format_tree(model, start=start, max_depth=args.max_depth, marks=marks))
@@ -116,7 +163,28 @@ def project_root(spec_path: Path) -> Path:
     return folder
 
 
-def load_specs(paths: Sequence[str], root: str | None) -> list[RobotSpec]:
+def project_packages(root: Path) -> tuple:
+    """The ``packages`` of the project's kinmodels hook table (``()`` when there is none),
+    so that ``generate`` resolves ROS packages as the build does."""
+    from ..spec import hook_packages
+
+    pyproject = root / "pyproject.toml"
+    if not pyproject.is_file():
+        return ()
+    from ..options import read_toml
+    from .check import hook_table
+
+    table = hook_table(read_toml(pyproject, "pyproject.toml"))
+    return () if table is None else hook_packages(table, root)
+
+
+def load_specs(
+    paths: Sequence[str], root: str | None, packages: Sequence[tuple[str, Path]] = ()
+) -> list[RobotSpec]:
+    """The spec files ``paths``, each with its project root (``--root``, else the nearest
+    pyproject.toml above it). Paths in them may leave the root (the command line makes
+    no sdist); ROS packages come from ``packages`` (``--package``), the spec's own
+    ``[packages]``, then the project's hook table."""
     from ..spec import load_spec_file
 
     specs: list[RobotSpec] = []
@@ -127,7 +195,15 @@ def load_specs(paths: Sequence[str], root: str | None) -> list[RobotSpec]:
                 f"{text}: spec file not found" if not path.exists() else f"{text}: is not a file"
             )
         base = Path(os.path.abspath(root)) if root is not None else project_root(path)
-        specs.append(load_spec_file(path, root=base))
+        specs.append(
+            load_spec_file(
+                path,
+                root=base,
+                packages=project_packages(base),
+                package_overrides=relative_packages(packages, base),
+                inside_root=False,
+            )
+        )
     seen: dict[str, RobotSpec] = {}
     for spec in specs:
         if spec.name in seen:
@@ -169,7 +245,7 @@ def cmd_generate(args: argparse.Namespace) -> int:
 
     folder = Path(args.output)
     check_output_folder(folder, args.output)
-    specs = load_specs(args.specs, args.root)
+    specs = load_specs(args.specs, args.root, package_options(args.package))
     if len(specs) > 1 or sys.stderr.isatty():  # a terminal sees that work has started
         names = ", ".join(spec.name for spec in specs)
         progress(f"generating {len(specs)} robot(s): {names}")
@@ -265,16 +341,37 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
         verbs[name] = p
         return p
 
+    def package_option(p: _Parser) -> None:
+        p.add_argument(
+            "--package",
+            metavar="NAME=DIR",
+            action="append",
+            help="folder of ROS package NAME for $(find NAME) in xacro files (repeatable; "
+            "wins over `packages` tables, ROS_PACKAGE_PATH and AMENT_PREFIX_PATH)",
+        )
+
+    def loose_options(p: _Parser) -> None:
+        p.add_argument(
+            "--arg",
+            metavar="NAME=VALUE",
+            action="append",
+            help="xacro argument (xacro's NAME:=VALUE; repeatable)",
+        )
+        package_option(p)
+
     path_help = (
-        "a .urdf, .xml (URDF or MJCF) or .mjcf file, or a spec .toml file (then what its "
-        "model covers is marked: joint variables q0.., base, tip and frames)"
+        "a .urdf, .xacro, .xml (URDF, xacro or MJCF) or .mjcf file, or a spec .toml file (then "
+        "what its model covers is marked: joint variables q0.., base, tip and frames)"
     )
     root_help = "with a spec: the project root (default: as for generate)"
-    p = verb("show", "Print the joint table of a URDF or MJCF file (or a spec's).", cmd_show)
+    p = verb("show", "Print the joint table of a URDF, xacro or MJCF file (or a spec's).", cmd_show)
     p.add_argument("path", metavar="PATH", help=path_help)
     p.add_argument("--root", metavar="DIR", help=root_help)
+    loose_options(p)
 
-    p = verb("tree", "Print the link (body) tree of a URDF or MJCF file (or a spec's).", cmd_tree)
+    p = verb(
+        "tree", "Print the link (body) tree of a URDF, xacro or MJCF file (or a spec's).", cmd_tree
+    )
     p.add_argument("path", metavar="PATH", help=path_help)
     p.add_argument(
         "--start",
@@ -283,6 +380,7 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
     )
     p.add_argument("--max-depth", metavar="N", type=_non_negative, help="levels to print")
     p.add_argument("--root", metavar="DIR", help=root_help)
+    loose_options(p)
 
     p = verb(
         "generate",
@@ -294,11 +392,13 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
     p.add_argument(
         "--root",
         metavar="DIR",
-        help="project root the spec's paths must stay in (default: the nearest folder above "
-        "the spec with a pyproject.toml, else the spec's folder)",
+        help="project root the spec's paths are named from (default: the nearest folder "
+        "above the spec with a pyproject.toml, else the spec's folder); files outside it "
+        "(or given by absolute paths) are read too",
     )
     p.add_argument("--jobs", "-j", metavar="N", type=_positive, help="worker processes")
     p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+    package_option(p)
 
     p = verb(
         "check",
@@ -313,6 +413,7 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
         help="folder with pyproject.toml (default: the current folder)",
     )
     p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+    package_option(p)
 
     p = verb(
         "cache",

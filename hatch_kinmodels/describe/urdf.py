@@ -46,7 +46,7 @@ from ..errors import DescriptionError, KinModelsWarning
 from ..model import Joint, Link, Mimic, RobotModel
 from ..model.transforms import as_matrix4, as_vector3, make_transform, rpy_to_matrix, snap
 from .base import Description, DescriptionFormat
-from .xml import load_xml
+from .xml import load_xml, parse_xml, read_xml_bytes
 
 URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 HELD_TYPES = ("floating", "planar")
@@ -65,9 +65,15 @@ def load_urdf(path: str | os.PathLike[str], *, source: str | None = None) -> Rob
     ``str(path)`` as given; it is never made absolute).
     """
     src = str(path) if source is None else source
-    root = load_xml(path, src)
-    _check_tree(root, src)
-    return _read_robot(root, src)
+    return load_urdf_bytes(read_xml_bytes(path, src), source=src)
+
+
+def load_urdf_bytes(data: bytes, *, source: str) -> RobotModel:
+    """The RobotModel of a URDF document held in memory (a xacro expansion), named
+    ``source``; the same checks as a file (``parse_xml`` runs the hostile-XML guard)."""
+    root = parse_xml(data, source)
+    _check_tree(root, source)
+    return _read_robot(root, source)
 
 
 # -- checks on the XML tree: every element and number a model reads, before reading it --
