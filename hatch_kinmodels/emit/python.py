@@ -84,6 +84,8 @@ class PythonModulePrinter(Printer):
     """Prints ModelModules (and their functions) as Python source over numpy and math."""
 
     printmethod = "_kinmodels_python"
+    backend = "python"
+    """The module's ``BACKEND``: what runs its functions."""
 
     def __init__(self, settings: dict | None = None) -> None:
         super().__init__(settings)
@@ -98,14 +100,12 @@ class PythonModulePrinter(Printer):
         return self._print(node)
 
     def _print_ModelModule(self, module: ModelModule) -> str:
-        self.helpers = [helper("arguments")]
-        if module.gravity or module.dynamics:
-            self.helpers.append(helper("payload"))
-        if module.kinematics:
-            self.helpers.append(helper("tool"))
+        self.helpers = self._helpers(module)
         functions = [self._print(f) for f in module.functions]
         constants = [self._print(c) for c in module.constants]
-        constants.append("__all__ = [" + ", ".join(ascii(n) for n in module.exports) + "]")
+        constants.append(self._print(Constant("BACKEND", self.backend)))
+        exports = sorted([*module.exports, "BACKEND"])
+        constants.append("__all__ = [" + ", ".join(ascii(n) for n in exports) + "]")
         top = [*self._header(module.digests), f'"""{module.doc}"""', "", *self._imports(), ""]
         code = [
             "\n".join(self._prelude()),
@@ -113,6 +113,15 @@ class PythonModulePrinter(Printer):
             *(f.strip("\n") for f in functions),
         ]
         return "\n".join([*top, *constants]) + "\n\n\n" + "\n\n\n".join(code) + "\n"
+
+    def _helpers(self, module: ModelModule) -> list[Helper]:
+        """The runtime helpers the module's functions use (``emit/runtime``)."""
+        helpers = [helper("arguments")]
+        if module.gravity or module.dynamics:
+            helpers.append(helper("payload"))
+        if module.kinematics:
+            helpers.append(helper("tool"))
+        return helpers
 
     def _header(self, digests: Sequence[str]) -> list[str]:
         lines = [
@@ -230,26 +239,37 @@ class PythonModulePrinter(Printer):
             check,
             "    if q.ndim == 2:",
             f"        return _{single.name}_batch({', '.join(call)})",
+            *self._single_body(single),
         ]
-        rest: list[str] = []
-        if single.zero_load is not None:
-            zero = single.zero_load
-            rest += ["if not load:  # no payload (0 or None)"]
-            rest += indent([*self._scalar_lines(zero), *self._scalar_return(zero.outputs)])
-        # vector arguments are unpacked first, then scalar ones converted
-        for a in sorted(shared, key=lambda a: a.size == 1):
-            names = ", ".join(str(s) for s in a.symbols)
-            rest.append(
-                f"{names} = _com3({a.name})" if a.size == 3 else f"{names} = float({a.name})"
-            )
-        rest += [*self._scalar_lines(single), *self._scalar_return(single.outputs)]
-        body += self._unpack_q(single, single.used_symbols()) + rest
         lines = [
             self._signature(single),
             *indent(self._print(single.doc).split("\n")),
             *indent(body),
         ]
         return "\n".join(lines) + "\n\n\n" + self._batch_function(batch)
+
+    def _shared_conversions(self, routine: Routine) -> list[str]:
+        """``com0, com1, com2 = _com3(com)`` then ``load = float(load)``: vector arguments
+        are unpacked first, then scalar ones converted."""
+        shared = [a for a in routine.arguments if not a.per_configuration]
+        rest = []
+        for a in sorted(shared, key=lambda a: a.size == 1):
+            names = ", ".join(str(s) for s in a.symbols)
+            rest.append(
+                f"{names} = _com3({a.name})" if a.size == 3 else f"{names} = float({a.name})"
+            )
+        return rest
+
+    def _single_body(self, single: Routine) -> list[str]:
+        """The lines computing one configuration, after the argument checks."""
+        rest: list[str] = []
+        if single.zero_load is not None:
+            zero = single.zero_load
+            rest += ["if not load:  # no payload (0 or None)"]
+            rest += indent([*self._scalar_lines(zero), *self._scalar_return(zero.outputs)])
+        rest += self._shared_conversions(single)
+        rest += [*self._scalar_lines(single), *self._scalar_return(single.outputs)]
+        return self._unpack_q(single, single.used_symbols()) + rest
 
     # -- a batch ------------------------------------------------------------------------------
     def _batch_function(self, routine: Routine) -> str:
@@ -291,11 +311,15 @@ class PythonModulePrinter(Printer):
     def _vector_call(self, nj: int) -> str:
         return "_vector(q)"
 
+    def _seed_pose_values(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
+        """The lines that set ``p, R, J`` of the tip for the checked ``q``."""
+        rest = [*self._scalar_lines(routine), *self._scalar_return(routine.outputs, "p, R, J =")]
+        return self._unpack_q(routine, routine.used_symbols()) + list(extra) + rest
+
     def _seed_pose_body(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
         nj = routine.argument("q").size
         body = [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
-        rest = [*self._scalar_lines(routine), *self._scalar_return(routine.outputs, "p, R, J =")]
-        body += self._unpack_q(routine, routine.used_symbols()) + list(extra) + rest
+        body += self._seed_pose_values(routine, extra)
         body += [
             'if tcp is None and out == "pR":',
             "    return p, R, J",
@@ -316,9 +340,18 @@ class PythonModulePrinter(Printer):
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         routine = function.routine
         nj = routine.argument("q").size
+        body = [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
+        body += self._seed_gravity_body(routine)
+        lines = [
+            f"def {routine.name}(q, load=None, COM=None):",
+            *indent(self._print(routine.doc).split("\n")),
+        ]
+        return "\n".join(lines + indent(body))
+
+    def _seed_gravity_body(self, routine: Routine) -> list[str]:
+        """The lines computing the torques for the checked ``q``, ``load`` and ``COM``."""
         zero = routine.zero_load
         assert zero is not None
-        body = [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
         rest = ["if not load:  # no payload (0 or None)"]
         rest += indent([*self._scalar_lines(zero), *self._scalar_return(zero.outputs)])
         rest += [
@@ -327,12 +360,7 @@ class PythonModulePrinter(Printer):
             *self._scalar_lines(routine),
             *self._scalar_return(routine.outputs),
         ]
-        body += self._unpack_q(routine, routine.used_symbols()) + rest
-        lines = [
-            f"def {routine.name}(q, load=None, COM=None):",
-            *indent(self._print(routine.doc).split("\n")),
-        ]
-        return "\n".join(lines + indent(body))
+        return self._unpack_q(routine, routine.used_symbols()) + rest
 
 
 def literal_default(value: Any) -> str:

@@ -38,3 +38,28 @@ def helper(name: str, package: str = __name__) -> Helper:
         if isinstance(node, ast.Import):
             imports += [(alias.name, alias.asname or alias.name) for alias in node.names]
     return Helper(name=name, imports=tuple(imports), text=text.strip("\n") + "\n")
+
+
+C_PASTE_MARK = "/* -- pasted into generated extensions below this line -- */"
+
+
+@dataclass(frozen=True)
+class CHelper:
+    """A C runtime file split at ``C_PASTE_MARK``: ``head`` (its includes, up to the first
+    ``#define KM_NJ``, which each extension defines itself) and the pasted ``text``."""
+
+    name: str
+    head: str
+    text: str
+
+
+@cache
+def c_helper(name: str, package: str = __name__) -> CHelper:
+    """The C runtime file ``<package>/<name>.c``: its includes and the text to paste."""
+    source = resources.files(package).joinpath(f"{name}.c").read_text(encoding="utf-8")
+    head, mark, text = source.partition(C_PASTE_MARK + "\n")
+    if not mark:
+        raise ValueError(f"runtime file {name}.c has no paste mark")
+    head = head.split("#define KM_NJ", 1)[0]
+    head = head[head.index("#define PY_SSIZE_T_CLEAN") :]
+    return CHelper(name=name, head=head, text=text.strip("\n") + "\n")

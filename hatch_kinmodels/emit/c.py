@@ -1,0 +1,244 @@
+"""The C printer: a ModelModule (``routines``) becomes the source of a CPython extension.
+
+``CExtensionPrinter().doprint(module)`` returns the text of one C file; the build stage
+compiles it (``build/compile.py``). It prints the same routines as the Python printer
+(no second derivation): each public function's one-configuration routine (and its
+payload-free variant) becomes a kernel, straight-line C over doubles, and the pasted
+runtime (``emit/runtime/extension.c``) runs it for one configuration or loops it over a
+batch with the GIL released. The Python wrapper module that keeps the public API,
+docstrings and argument checks is printed by ``emit/wrapper.py``.
+
+Expressions are printed by :class:`CExpressionPrinter`: strict (only ``cos``, ``sin``,
+``sqrt``, ``atan2``), every float as the shortest text that round-trips (``repr``),
+integers and rationals as double literals (``2.0``, ``(1.0/3.0)``), small powers as
+products, in the same operation order as the Python printer, so that with
+``-ffp-contract=off`` the compiled code rounds as the Python module does.
+
+Output is deterministic and ASCII; identifiers are the printer's own (``k_fk``,
+``q0``, ``x12``) or come from the validated robot name (ASCII letters, digits, ``_``).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from sympy.printing.c import C99CodePrinter
+from sympy.printing.precedence import PRECEDENCE
+from sympy.printing.printer import Printer
+
+from .. import __version__
+from ..routines.model import ModelFunction, ModelModule, SeedGravity, SeedPose
+from ..routines.routine import Output, Routine
+from .python import HEADER
+from .runtime import c_helper
+
+__all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+
+
+def extension_name(robot: str) -> str:
+    """The extension module of robot ``robot``: ``_kinmodels_<robot>`` (next to its module)."""
+    return f"_kinmodels_{robot}"
+
+
+class CExpressionPrinter(C99CodePrinter):
+    """C99 over doubles for one configuration; refuses what it cannot print exactly."""
+
+    printmethod = "_kinmodels_c"
+    _functions = ("cos", "sin", "sqrt", "atan2")
+
+    def __init__(self, settings: dict | None = None) -> None:
+        # order "none": sympy's canonical argument order, as the Python printer prints
+        super().__init__({"strict": True, "order": "none", **(settings or {})})
+        self.known_functions = {name: name for name in self._functions}
+        self._printed: dict = {}
+
+    def doprint(self, expr, assign_to=None) -> str:  # type: ignore[override]
+        """The text of ``expr``, remembered (one module prints the same bindings often)."""
+        if assign_to is not None:
+            return super().doprint(expr, assign_to)
+        text = self._printed.get(expr)
+        if text is None:
+            text = self._printed[expr] = super().doprint(expr)
+        return text
+
+    # -- numbers -------------------------------------------------------------
+    def _print_Float(self, expr) -> str:
+        v = float(expr)
+        if not math.isfinite(v):
+            return self._print_not_supported(expr)
+        return repr(v)
+
+    def _print_Integer(self, expr) -> str:
+        return f"{int(expr)}.0"
+
+    def _print_Rational(self, expr) -> str:
+        return f"({int(expr.p)}.0/{int(expr.q)}.0)"
+
+    _print_Half = _print_Rational
+
+    def _print_Zero(self, expr) -> str:
+        return "0.0"
+
+    def _print_One(self, expr) -> str:
+        return "1.0"
+
+    def _print_NegativeOne(self, expr) -> str:
+        return "-1.0"
+
+    # -- powers (the Python printer's rules) ------------------------------------
+    def _print_Pow(self, expr) -> str:
+        base, exp = expr.args
+        if exp.is_Integer and 2 <= int(exp) <= 4:
+            b = self.parenthesize(base, PRECEDENCE["Mul"], strict=True)
+            return "*".join([b] * int(exp))
+        if exp == -1:
+            return f"1.0/{self.parenthesize(base, PRECEDENCE['Pow'], strict=True)}"
+        if exp.is_Rational and exp.q == 2 and exp.p == 1:
+            return f"sqrt({self._print(base)})"
+        if exp.is_Rational and exp.q == 2 and exp.p == -1:
+            return f"1.0/sqrt({self._print(base)})"
+        return f"pow({self._print(base)}, {self._print(exp)})"
+
+    # -- functions: only the listed ones ------------------------------------------
+    def _print_Function(self, expr) -> str:
+        name = type(expr).__name__
+        if name not in self._functions:
+            return self._print_not_supported(expr)
+        return f"{name}({', '.join(self._print(a) for a in expr.args)})"
+
+    _print_cos = _print_sin = _print_atan2 = _print_Function
+
+    def _print_Symbol(self, expr) -> str:
+        return expr.name
+
+
+class CExtensionPrinter(Printer):
+    """Prints a ModelModule as the C source of its extension module."""
+
+    printmethod = "_kinmodels_cext"
+
+    def __init__(self, settings: dict | None = None) -> None:
+        super().__init__(settings)
+        self.expr = CExpressionPrinter()
+        self.entries: list[str] = []
+        """``{"name", (PyCFunction)..., METH_FASTCALL, NULL}`` lines of the method table."""
+
+    def doprint(self, node: Any) -> str:  # type: ignore[override]
+        return self._print(node)
+
+    # -- the module -------------------------------------------------------------------
+    def _print_ModelModule(self, module: ModelModule) -> str:
+        self.entries = []
+        name = extension_name(module.name)
+        runtime = c_helper("extension")
+        functions = [self._print(f) for f in module.functions]
+        header = [
+            f"/* {HEADER.format(version=__version__)}",
+            f"   The compiled functions of robot {module.name} (called by {module.name}.py).",
+            "   Inputs (sha256):",
+            *(f"     {digest}" for digest in module.digests),
+            "*/",
+            "",
+            runtime.head.rstrip("\n"),
+            "",
+            f"#define KM_NJ {module.nj}",
+            "",
+            runtime.text.rstrip("\n"),
+        ]
+        table = [
+            "static PyMethodDef km_methods[] = {",
+            *(f"    {entry}" for entry in self.entries),
+            "    {NULL, NULL, 0, NULL},",
+            "};",
+            "",
+            "static PyModuleDef_Slot km_slots[] = {{0, NULL}};",
+            "",
+            "static struct PyModuleDef km_module = {",
+            f'    PyModuleDef_HEAD_INIT, "{name}", NULL, 0, km_methods, km_slots,',
+            "    NULL, NULL, NULL,",
+            "};",
+            "",
+            f"PyMODINIT_FUNC PyInit_{name}(void) {{ return PyModuleDef_Init(&km_module); }}",
+        ]
+        return "\n\n".join(["\n".join(header), *functions, "\n".join(table)]) + "\n"
+
+    # -- kernels ------------------------------------------------------------------------
+    def kernel(self, cname: str, routine: Routine) -> str:
+        """``static void k_<cname>(a, s, o)``: the routine's outputs for one configuration."""
+        used = routine.used_symbols()
+        lines = [
+            f"static void k_{cname}(const double *const *a, const double *s, double *const *o) {{",
+            "    (void)a;",
+            "    (void)s;",
+        ]
+        arrays = [arg for arg in routine.arguments if arg.per_configuration]
+        shared = [s for arg in routine.arguments if not arg.per_configuration for s in arg.symbols]
+        for k, argument in enumerate(arrays):
+            for i, symbol in enumerate(argument.symbols):
+                if symbol in used:
+                    lines.append(f"    const double {symbol} = a[{k}][{i}];")
+        for i, symbol in enumerate(shared):
+            if symbol in used:
+                lines.append(f"    const double {symbol} = s[{i}];")
+        for symbol, expr in routine.bindings:
+            lines.append(f"    const double {symbol} = {self.expr.doprint(expr)};")
+        for k, output in enumerate(routine.outputs):
+            for i, entry in enumerate(output.entries):
+                lines.append(f"    o[{k}][{i}] = {self.expr.doprint(entry)};")
+        lines.append("}")
+        return "\n".join(lines)
+
+    def descriptor(self, cname: str, routine: Routine, outputs: Sequence[Output]) -> str:
+        """The km_function of kernel ``k_<cname>`` and its output sizes."""
+        arrays = sum(1 for a in routine.arguments if a.per_configuration)
+        shared = sum(a.size for a in routine.arguments if not a.per_configuration)
+        sizes = ", ".join(str(len(o.entries)) for o in outputs)
+        return "\n".join(
+            [
+                f"static const Py_ssize_t z_{cname}[] = {{{sizes}}};",
+                f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
+                f"{shared}, {len(outputs)}, z_{cname}}};",
+            ]
+        )
+
+    def entry_point(self, cname: str, method: str, runner: str) -> str:
+        """A METH_FASTCALL function ``py_<method>`` running ``f_<cname>`` with ``runner``."""
+        self.entries.append(
+            f'{{"{method}", (PyCFunction)(void (*)(void))py_{method}, METH_FASTCALL, NULL}},'
+        )
+        return "\n".join(
+            [
+                f"static PyObject *py_{method}(PyObject *self, PyObject *const *args, "
+                "Py_ssize_t nargs) {",
+                "    (void)self;",
+                f"    return {runner}(&f_{cname}, args, nargs);",
+                "}",
+            ]
+        )
+
+    def _function(self, routine: Routine, batch: bool) -> str:
+        """Kernel, descriptor and entry points of one routine (and of its payload-free
+        variant, ``<name>_zero``); ``<name>_batch`` loops the kernel over N."""
+        name = routine.name
+        parts = [self.kernel(name, routine), self.descriptor(name, routine, routine.outputs)]
+        parts.append(self.entry_point(name, name, "km_call"))
+        if batch:
+            parts.append(self.entry_point(name, f"{name}_batch", "km_batch"))
+        zero = routine.zero_load
+        if zero is not None:
+            cname = f"{name}_zero"
+            parts += [self.kernel(cname, zero), self.descriptor(cname, zero, zero.outputs)]
+            parts.append(self.entry_point(cname, cname, "km_call"))
+        return "\n\n".join(parts)
+
+    def _print_ModelFunction(self, function: ModelFunction) -> str:
+        # the batch runs the one-configuration kernel for each row: batch equals scalar
+        return self._function(function.single, batch=True)
+
+    def _print_SeedPose(self, function: SeedPose) -> str:
+        return self._function(function.routine, batch=False)
+
+    def _print_SeedGravity(self, function: SeedGravity) -> str:
+        return self._function(function.routine, batch=False)
