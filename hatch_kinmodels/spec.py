@@ -82,8 +82,11 @@ ROBOT_KEYS: tuple[str, ...] = (
     "tcp",
     "gravity",
     "dynamics",
+    "backend",
 )
-HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify")
+HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify", "backend")
+BACKENDS: tuple[str, ...] = ("python", "c")
+"""What runs a robot's functions: plain Python over numpy, or a compiled C extension."""
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
 DYNAMICS_KEYS: tuple[str, ...] = ("armature",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
@@ -107,7 +110,8 @@ class RobotSpec:
     ``tip`` are None where the format's default applies; ``models`` is None for the
     default (kinematics, plus gravity when the description has masses); "dynamics"
     brings gravity with it. ``armature`` is ``[dynamics] armature``: one rotor inertia
-    per joint variable (None: none given).
+    per joint variable (None: none given). ``backend`` is "python" or "c" (the module's
+    functions run a compiled extension).
     """
 
     name: str
@@ -121,6 +125,7 @@ class RobotSpec:
     tcp: Frame | None = None
     gravity: Vector3 = DEFAULT_GRAVITY
     armature: tuple[float, ...] | None = None
+    backend: str = "python"
 
     @property
     def format(self) -> DescriptionFormat:
@@ -154,6 +159,8 @@ class RobotSpec:
             out["tcp"] = self.tcp.canonical()
         if self.armature is not None:
             out["dynamics"] = {"armature": list(self.armature)}
+        if self.backend != "python":  # the default leaves the canonical spec as it was
+            out["backend"] = self.backend
         return out
 
 
@@ -172,6 +179,7 @@ class HookConfig:
     spec_files: tuple[str, ...] = ()
     robots: tuple[RobotSpec, ...] = ()
     verify: bool = False
+    backend: str = "python"
 
     @property
     def requirements(self) -> tuple[str, ...]:
@@ -282,13 +290,15 @@ def parse_robot(
     key: str = "",
     hook: bool = False,
     default_name: str | None = None,
+    default_backend: str = "python",
 ) -> RobotSpec:
     """Validate one robot table (from a spec file or inline) into a RobotSpec.
 
     ``root`` is the project root, ``base_dir`` the folder relative paths start from
     (the spec file's folder; the root for inline robots), ``origin`` the file named
     in messages, ``key`` the key prefix (``robots[2].``), ``hook`` selects the
-    message style of the hook table, ``default_name`` the name when none is given.
+    message style of the hook table, ``default_name`` the name when none is given,
+    ``default_backend`` the backend when none is given (the hook table's).
     """
     where = Where(origin, key, hook)
     if not isinstance(table, Mapping):
@@ -339,6 +349,7 @@ def parse_robot(
         if "vector" in sub:
             gravity = read_vector3(sub, "vector", inner)
     armature = _armature(table, where, source, models)
+    backend = _backend(table, where) if "backend" in table else default_backend
     return RobotSpec(
         name=name,
         origin=origin,
@@ -351,7 +362,21 @@ def parse_robot(
         tcp=tcp,
         gravity=gravity,
         armature=armature,
+        backend=backend,
     )
+
+
+def _backend(table: Mapping[str, Any], where: Where) -> str:
+    """``backend``: "python" or "c"."""
+    value = read_string(table, "backend", where)
+    if value not in BACKENDS:
+        close = difflib.get_close_matches(value, BACKENDS, n=1)
+        hint = f"did you mean {close[0]!r}? " if close else ""
+        raise SpecError(
+            f"{where.option('backend')} is {value!r}; {hint}valid backends are: "
+            f"{', '.join(repr(b) for b in BACKENDS)}"
+        )
+    return value
 
 
 def _armature(
@@ -395,13 +420,16 @@ def display_path(path: Path, root: Path) -> str:
 
 
 def load_spec_file(
-    path: str | os.PathLike[str], *, root: str | os.PathLike[str] | None = None
+    path: str | os.PathLike[str],
+    *,
+    root: str | os.PathLike[str] | None = None,
+    default_backend: str = "python",
 ) -> RobotSpec:
     """Read and validate one spec file.
 
     ``root`` is the project root (default: the spec file's folder); the spec is named
     relative to it in messages and its description must lie inside it. A missing
-    ``name`` defaults to the file's stem.
+    ``name`` defaults to the file's stem, a missing ``backend`` to ``default_backend``.
     """
     spec_path = Path(os.path.abspath(path))
     root_path = Path(os.path.abspath(root)) if root is not None else spec_path.parent
@@ -413,6 +441,7 @@ def load_spec_file(
         base_dir=spec_path.parent,
         origin=shown,
         default_name=spec_path.stem,
+        default_backend=default_backend,
     )
 
 
@@ -477,6 +506,7 @@ def collect_robots(
         lambda: check_keys(table, HOOK_KEYS, where),
         lambda: _output(table, where),
         lambda: _verify(table, where),
+        lambda: _hook_backend(table, where),
     )
     for check in checks:
         try:
@@ -489,7 +519,11 @@ def collect_robots(
         errors.append(str(exc))
         globs = ()
     files = _spec_files(table, globs, root_path, where, errors)
-    robots = _read_robots(table, files, root_path, where, errors)
+    try:
+        backend = _hook_backend(table, where)
+    except SpecError:
+        backend = "python"  # said above
+    robots = _read_robots(table, files, root_path, where, errors, backend)
     if not errors:  # "no robots" would only repeat what is already said
         _check_robots(robots, globs, errors)
     return robots
@@ -519,6 +553,11 @@ def _check_robots(
                 errors,
             )
         seen.setdefault(robot.name, robot)
+
+
+def _hook_backend(table: Mapping[str, Any], where: Where) -> str:
+    """The hook table's ``backend``: the default of every robot that names none."""
+    return _backend(table, where) if "backend" in table else "python"
 
 
 def _verify(table: Mapping[str, Any], where: Where) -> bool:
@@ -565,12 +604,14 @@ def _read_robots(
     root_path: Path,
     where: Where,
     errors: list[str] | None,
+    backend: str = "python",
 ) -> list[RobotSpec]:
-    """The robots of the spec files, then the inline ``robots``; errors raised or collected."""
+    """The robots of the spec files, then the inline ``robots``; errors raised or collected.
+    ``backend`` is the default of robots that name none."""
     robots: list[RobotSpec] = []
     for f in files:
         try:
-            robots.append(load_spec_file(root_path / f, root=root_path))
+            robots.append(load_spec_file(root_path / f, root=root_path, default_backend=backend))
         except SpecError as exc:
             _fail(exc, errors)
     inline = table.get("robots", [])
@@ -596,6 +637,7 @@ def _read_robots(
                     origin="pyproject.toml",
                     key=f"robots[{i}].",
                     hook=True,
+                    default_backend=backend,
                 )
             )
         except SpecError as exc:
@@ -625,8 +667,9 @@ def load_hook_config(config: Mapping[str, Any], root: str | os.PathLike[str]) ->
     output = _output(table, where)
     globs = _globs(table, where)
     verify = _verify(table, where)
+    backend = _hook_backend(table, where)
     files = _spec_files(table, globs, root_path, where, None)
-    robots = _read_robots(table, files, root_path, where, None)
+    robots = _read_robots(table, files, root_path, where, None, backend)
     _check_robots(robots, globs, None)
     return HookConfig(
         output=output,
@@ -634,4 +677,5 @@ def load_hook_config(config: Mapping[str, Any], root: str | os.PathLike[str]) ->
         spec_files=tuple(files),
         robots=tuple(robots),
         verify=verify,
+        backend=backend,
     )

@@ -4,7 +4,9 @@ In an editable install hatchling puts the project's packages on ``sys.path`` fro
 source tree, while force-included files land in site-packages, where the source-tree
 package shadows them. So an editable wheel gets, instead of ``<output>/...``:
 
-- ``_kinmodels_<dist>/models/``: the generated modules, manifest and ``__init__.py``;
+- ``_kinmodels_<dist>/models/``: the generated modules (and the compiled extensions of
+  ``backend = "c"`` robots, which their modules load from beside them), manifest and
+  ``__init__.py``;
 - ``_kinmodels_<dist>/__init__.py``: a small import hook (stdlib only) that serves the
   dotted names ``<output>`` and ``<output>.<robot>`` from that folder, ahead of the
   source tree, and warns once per module (``StaleModelWarning``) when a description it
@@ -42,13 +44,14 @@ def editable_files(
     *,
     distribution: str,
     package: str,
-    files: dict[str, str],
+    files: dict[str, str | bytes],
     inputs: dict[str, list[tuple[str, str]]],
     init: bool,
     source_dirs: list[str],
     regenerate: str,
-) -> dict[str, str]:
-    """Wheel path -> text of every file of the editable support (see the module docstring).
+) -> dict[str, str | bytes]:
+    """Wheel path -> text (bytes: a compiled extension) of every file of the editable
+    support (see the module docstring).
 
     ``package`` is the dotted output package, ``files`` the output folder's files
     (name -> text), ``inputs`` robot name -> [(absolute path, sha256)], ``init``
@@ -66,7 +69,7 @@ def editable_files(
         "regenerate": regenerate,
         "source_dirs": source_dirs,
     }
-    out = {f"{name}/models/{file}": text for file, text in files.items()}
+    out: dict[str, str | bytes] = {f"{name}/models/{file}": data for file, data in files.items()}
     out[f"{name}/__init__.py"] = finder_source()
     out[f"{name}/_editable.json"] = json.dumps(config, sort_keys=True, indent=2) + "\n"
     out[f"{name}.pth"] = f"import {name}\n"

@@ -1,11 +1,13 @@
 """The output folder of a build: the modules, a manifest and an ``__init__.py``.
 
-Pure functions from the generated results to file texts (sorted, deterministic, no
-absolute paths); :func:`write_output` writes them all or none.
+Pure functions from the generated results to file contents (sorted, deterministic, no
+absolute paths): texts, and the compiled extension of each ``backend = "c"`` robot
+(bytes), beside its module; :func:`write_output` writes them all or none.
 """
 
 from __future__ import annotations
 
+import hashlib
 import json
 import os
 from collections.abc import Sequence
@@ -20,10 +22,12 @@ MANIFEST_NAME = "_kinmodels.json"
 
 
 def manifest(results: Sequence[Generated], extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The manifest: per robot its spec, inputs with sha256, module sha256 and versions."""
+    """The manifest: per robot its spec, inputs with sha256, module sha256, versions and
+    backend (for "c" also the extension's file and sha256, the compiler and flags)."""
     robots: dict[str, Any] = {}
     for result in results:
         entry: dict[str, Any] = {
+            "backend": result.backend,
             "generator_version": generator_fingerprint().split("+")[0],
             "inputs": [{"path": p, "sha256": h} for p, h in result.inputs],
             "module": f"{result.name}.py",
@@ -32,6 +36,12 @@ def manifest(results: Sequence[Generated], extra: dict[str, Any] | None = None) 
             "spec_origin": result.origin,
             "sympy_version": sympy_version(),
         }
+        if result.extension is not None:
+            entry["extension"] = {
+                "file": result.extension_file,
+                "sha256": hashlib.sha256(result.extension).hexdigest(),
+                **(result.build or {}),
+            }
         if extra and result.name in extra:
             entry.update(extra[result.name])
         robots[result.name] = entry
@@ -74,17 +84,26 @@ def init_text(results: Sequence[Generated]) -> str:
 
 def output_files(
     results: Sequence[Generated], *, init: bool = True, extra: dict[str, Any] | None = None
-) -> dict[str, str]:
-    """File name -> text of the output folder: modules, manifest, and ``__init__.py``."""
-    files = {f"{r.name}.py": r.text for r in results}
+) -> dict[str, str | bytes]:
+    """File name -> text (or bytes) of the output folder: modules, compiled extensions,
+    manifest, and ``__init__.py``."""
+    files: dict[str, str | bytes] = {f"{r.name}.py": r.text for r in results}
+    for r in results:
+        if r.extension is not None:
+            files[r.extension_file] = r.extension
     files[MANIFEST_NAME] = manifest_text(results, extra)
     if init:
         files["__init__.py"] = init_text(results)
     return dict(sorted(files.items()))
 
 
-def write_output(folder: str | os.PathLike[str], files: dict[str, str]) -> list[Path]:
+def write_output(
+    folder: str | os.PathLike[str], files: dict[str, str] | dict[str, str | bytes]
+) -> list[Path]:
     """Write ``files`` (from :func:`output_files`) into ``folder``: all of them or none."""
-    staged = {Path(folder) / name: text.encode("utf-8") for name, text in files.items()}
+    staged = {
+        Path(folder) / name: data if isinstance(data, bytes) else data.encode("utf-8")
+        for name, data in files.items()
+    }
     write_files_atomic(staged)
     return list(staged)

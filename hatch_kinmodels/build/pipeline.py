@@ -1,7 +1,8 @@
 """The pipeline from a validated spec to module text, shared by the build hook and the CLI.
 
     RobotSpec -> input files (+ sha256) -> cache lookup
-              -> the format's loader -> ModelRequest -> emit_module -> text
+              -> the format's loader -> ModelRequest -> emit_sources -> text
+              (backend "c": -> C source -> compile_extension -> extension bytes)
 
 Only ``output.write_output`` (and the cache) write files, always atomically, and only
 after every robot generated, so a failed build leaves the output folder as it was.
@@ -34,6 +35,7 @@ from .cache import Cache, cache_key
 if TYPE_CHECKING:
     from ..derive import ModelRequest
     from ..model import RobotModel
+    from .compile import Toolchain
 
 JOBS_ENV = "HATCH_KINMODELS_JOBS"
 
@@ -46,7 +48,10 @@ class Generated:
     the description first; ``spec`` the canonical spec (JSON-able); ``cached`` says
     whether the text came from the cache; ``warnings`` the messages of warnings
     raised while generating; ``origin`` where the robot was declared (a spec file
-    relative to the project root, or ``pyproject.toml``).
+    relative to the project root, or ``pyproject.toml``). For ``backend = "c"``:
+    ``extension`` is the compiled extension's bytes, ``extension_file`` its file name
+    beside the module, ``build`` what the manifest records of the toolchain, and
+    ``compile_seconds`` the compiler's share of ``seconds``.
     """
 
     name: str
@@ -58,10 +63,21 @@ class Generated:
     cached: bool = False
     warnings: tuple[str, ...] = ()
     origin: str = ""
+    backend: str = "python"
+    extension: bytes | None = field(default=None, repr=False)
+    extension_file: str = ""
+    build: dict[str, Any] | None = field(default=None, compare=False)
+    compile_seconds: float = 0.0
+    build_key: dict[str, Any] | None = field(default=None, compare=False)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.text.encode("utf-8")).hexdigest()
+
+    @property
+    def key(self) -> str:
+        """The cache key of this result."""
+        return cache_key(self.spec, self.inputs, self.build_key)
 
 
 def file_sha256(path: Path) -> str:
@@ -224,39 +240,68 @@ def _with_origin(spec: RobotSpec, exc: KinModelsError) -> KinModelsError:
     return exc if message == str(exc) else type(exc)(message)
 
 
-def generate_one(spec: RobotSpec, cache: Cache | None = None, *, store: bool = True) -> Generated:
+def generate_one(
+    spec: RobotSpec,
+    cache: Cache | None = None,
+    *,
+    store: bool = True,
+    toolchain: Toolchain | None = None,
+) -> Generated:
     """The module of one robot, from the cache when the same inputs made it before.
 
     A new module goes into the cache when ``store`` (``generate_all`` stores only once
-    every robot has generated, so a failed build leaves the cache as it was).
+    every robot has generated, so a failed build leaves the cache as it was). A
+    ``backend = "c"`` robot is compiled with ``toolchain`` (found here when None).
 
     Raises DescriptionError / SpecError (one line naming the spec file and the
-    description's link, joint or key).
+    description's link, joint or key), CompilerError when the extension cannot be built.
     """
     start = time.perf_counter()
     caught: list[str] = []
+    extension: bytes | None = None
+    compile_seconds = 0.0
     try:
+        if spec.backend == "c" and toolchain is None:
+            from .compile import find_toolchain
+
+            toolchain = find_toolchain()
+        build_key = toolchain.key() if spec.backend == "c" and toolchain is not None else None
         with warnings.catch_warnings(record=True) as records:
             warnings.simplefilter("always")
             inputs = hashed_inputs(spec)
             canonical = spec.canonical()
-            key = cache_key(canonical, inputs)
-            entry = cache.get_entry(key) if cache is not None else None
+            key = cache_key(canonical, inputs, build_key)
+            entry = cache.get_build(key) if cache is not None else None
+            if entry is not None and (entry[2] is None) != (build_key is None):
+                entry = None  # cannot happen short of a hash collision: regenerate
             cached = entry is not None
             if entry is not None:
-                text, caught = entry[0], list(entry[1])
+                text, caught, extension = entry[0], list(entry[1]), entry[2]
             else:
-                from ..emit import emit_module
+                from ..emit import emit_sources
 
-                text = emit_module(build_request(spec, inputs))
+                text, c_source = emit_sources(build_request(spec, inputs), spec.backend)
+                if c_source is not None:
+                    assert toolchain is not None
+                    from ..emit.c import extension_name
+                    from .compile import compile_extension
+
+                    compiled = time.perf_counter()
+                    extension = compile_extension(toolchain, extension_name(spec.name), c_source)
+                    compile_seconds = time.perf_counter() - compiled
         for record in records:
             message = str(record.message)
             if message not in caught:
                 caught.append(message)
         if cache is not None and store and not cached:
-            cache.put(key, text, tuple(caught))
+            cache.put(key, text, tuple(caught), extension)
     except KinModelsError as exc:
         raise _with_origin(spec, exc) from None
+    extension_file = ""
+    if toolchain is not None and spec.backend == "c":
+        from ..emit.c import extension_name
+
+        extension_file = extension_name(spec.name) + toolchain.suffix
     return Generated(
         name=spec.name,
         label=spec.label,
@@ -267,6 +312,12 @@ def generate_one(spec: RobotSpec, cache: Cache | None = None, *, store: bool = T
         cached=cached,
         warnings=tuple(caught),
         origin=spec.origin,
+        backend=spec.backend,
+        extension=extension,
+        extension_file=extension_file,
+        build=toolchain.manifest() if extension_file and toolchain is not None else None,
+        compile_seconds=compile_seconds,
+        build_key=build_key,
     )
 
 
@@ -296,13 +347,23 @@ def generate_all(
     """Generate every robot, in parallel processes when there are several; spec order.
 
     ``on_done`` is called for each robot as it finishes (in finishing order). The
-    first error stops the rest and is raised.
+    first error stops the rest and is raised. The C compiler is looked for first, when
+    a robot has ``backend = "c"``, so a missing one stops the build before any work.
     """
-    results = _generate_each(specs, cache, jobs, on_done)
+    toolchain = None
+    compiled = [spec for spec in specs if spec.backend == "c"]
+    if compiled:
+        from .compile import find_toolchain
+
+        try:
+            toolchain = find_toolchain()
+        except KinModelsError as exc:
+            raise _with_origin(compiled[0], exc) from None
+    results = _generate_each(specs, cache, jobs, on_done, toolchain)
     if cache is not None:  # only now: a failed robot leaves the cache as it was
         for result in results:
             if not result.cached:
-                cache.put(cache_key(result.spec, result.inputs), result.text, result.warnings)
+                cache.put(result.key, result.text, result.warnings, result.extension)
     return results
 
 
@@ -311,13 +372,14 @@ def _generate_each(
     cache: Cache | None,
     jobs: int | None,
     on_done: Callable[[Generated], None] | None,
+    toolchain: Toolchain | None = None,
 ) -> tuple[Generated, ...]:
     """The modules of ``specs`` in spec order, none stored in the cache yet."""
     jobs = default_jobs(len(specs)) if jobs is None else max(1, min(jobs, len(specs)))
     if jobs <= 1 or len(specs) <= 1:
         out = []
         for spec in specs:
-            result = generate_one(spec, cache, store=False)
+            result = generate_one(spec, cache, store=False, toolchain=toolchain)
             if on_done is not None:
                 on_done(result)
             out.append(result)
@@ -327,7 +389,8 @@ def _generate_each(
         # the workers only run this module's pure code, so that is safe here.
         warnings.filterwarnings("ignore", message=r".*fork\(\)", category=DeprecationWarning)
         futures: dict[Future[Generated], int] = {
-            pool.submit(generate_one, spec, cache, store=False): i for i, spec in enumerate(specs)
+            pool.submit(generate_one, spec, cache, store=False, toolchain=toolchain): i
+            for i, spec in enumerate(specs)
         }
         results: list[Generated | None] = [None] * len(specs)
         pending = set(futures)

@@ -9,9 +9,14 @@ Wheel (editable): the same modules, served by a small import hook (``editable_fi
 because the source-tree package would shadow force-included files; a model whose
 description changed since the install warns once at import.
 
-sdist: the spec files and every input file are force-included, so a wheel built from the
-sdist generates byte-identical models even when the project's sdist ``include`` leaves
-them out.
+Robots with ``backend = "c"`` also get their compiled extension beside the module, and
+the wheel becomes a platform wheel (``build_data["pure_python"] = False`` and an explicit
+tag: ``cp311-abi3-<platform>`` on Python >= 3.11, ``cp310-cp310-<platform>`` on 3.10;
+see ``compile.py``). An editable install builds the extension into its generated folder.
+
+sdist: the spec files and every input file are force-included (sources only: no
+generated module, no extension), so a wheel built from the sdist generates the same
+models even when the project's sdist ``include`` leaves them out.
 
 Errors end the build with one line (``self.app.abort``): nothing half-written, the
 temporary folder removed. Set ``HATCH_KINMODELS_DEBUG=1`` to get the traceback of an
@@ -135,8 +140,9 @@ class KinModelsBuildHook(BuildHookInterface):
     # -- wheel -------------------------------------------------------------------------
     def _progress(self, result: Generated) -> None:
         state = "cached" if result.cached else "generated"
+        compiled = f" (C compiler {result.compile_seconds:.2f} s)" if result.compile_seconds else ""
         self.app.display_info(
-            f"kinmodels: {result.name} ({result.label}) {result.seconds:.2f} s, {state}"
+            f"kinmodels: {result.name} ({result.label}) {result.seconds:.2f} s{compiled}, {state}"
         )
         for message in result.warnings:
             self.app.display_warning(f"kinmodels: {result.name}: {message}")
@@ -163,7 +169,7 @@ class KinModelsBuildHook(BuildHookInterface):
             from .verify import verify_all
 
             for robot, result in zip(settings.robots, results, strict=True):
-                verify_all(robot, result.text, display=self.app.display_info)
+                verify_all(robot, result, display=self.app.display_info)
         source_dirs = self._own_init(settings.output)
         has_init = any((d / "__init__.py").is_file() for d in source_dirs)
         temp = self._make_temp()
@@ -173,10 +179,23 @@ class KinModelsBuildHook(BuildHookInterface):
             files = output_files(results, init=not has_init)
             for path in write_output(temp, files):
                 build_data["force_include"][str(path)] = f"{settings.output}/{path.name}"
+            self._platform_wheel(build_data, results)
         self.app.display_info(
             f"kinmodels: {len(results)} model(s) in {settings.output}/ "
             f"({time.perf_counter() - start:.2f} s)"
         )
+
+    def _platform_wheel(self, build_data: dict[str, Any], results: tuple[Generated, ...]) -> None:
+        """A platform wheel when a robot ships a compiled extension (hatchling's tag data)."""
+        if not any(r.extension is not None for r in results):
+            return
+        from .compile import find_toolchain, wheel_tag
+
+        build_data["pure_python"] = False
+        build_data["tag"] = wheel_tag(
+            find_toolchain(), getattr(self.build_config, "macos_max_compat", False)
+        )
+        self.app.display_info(f"kinmodels: platform wheel {build_data['tag']}")
 
     def _editable_inputs(self, result: Generated) -> list[tuple[str, str]]:
         """(absolute path, sha256) of what the model came from: its inputs and spec file."""
@@ -202,7 +221,7 @@ class KinModelsBuildHook(BuildHookInterface):
         has_init: bool,
         source_dirs: list[Path],
     ) -> None:
-        from .atomic import write_text_atomic
+        from .atomic import write_bytes_atomic, write_text_atomic
         from .editable import editable_files
         from .output import output_files
 
@@ -221,8 +240,11 @@ class KinModelsBuildHook(BuildHookInterface):
         targets = [build_data["force_include"]]
         if build_data.get("force_include_editable"):
             targets.append(build_data["force_include_editable"])
-        for rel, text in files.items():
+        for rel, data in files.items():
             path = temp / rel
-            write_text_atomic(path, text)
+            if isinstance(data, bytes):
+                write_bytes_atomic(path, data)
+            else:
+                write_text_atomic(path, data)
             for target in targets:
                 target[str(path)] = rel

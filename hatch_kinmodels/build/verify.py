@@ -33,6 +33,7 @@ import numpy as np
 
 from ..errors import DescriptionError, KinModelsWarning
 from ..spec import RobotSpec
+from .pipeline import Generated
 
 TOLERANCE = 1e-9
 SAMPLES = 5
@@ -42,6 +43,26 @@ def load_module_text(name: str, text: str) -> types.ModuleType:
     """Execute generated module text in a fresh module object (not put in sys.modules)."""
     module = types.ModuleType(f"_kinmodels_verify_{name}")
     exec(compile(text, f"<kinmodels {name}>", "exec"), module.__dict__)
+    return module
+
+
+def load_generated(result: Generated) -> types.ModuleType:
+    """The generated module of ``result``, with its compiled extension when it has one
+    (loaded from a temporary folder, then removed; not put in sys.modules)."""
+    if result.extension is None:
+        return load_module_text(result.name, result.text)
+    import importlib.util
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory(prefix="hatch-kinmodels-verify-") as folder:
+        path = Path(folder, f"{result.name}.py")
+        path.write_text(result.text, encoding="utf-8")
+        Path(folder, result.extension_file).write_bytes(result.extension)
+        spec = importlib.util.spec_from_file_location(f"_kinmodels_verify_{result.name}", path)
+        assert spec is not None and spec.loader is not None
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
     return module
 
 
@@ -341,9 +362,16 @@ def verify_dh(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES)
     return samples
 
 
-def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None = None) -> None:
-    """Verify one generated module (DescriptionError when it differs from the reference)."""
-    module = load_module_text(spec.name, text)
+def verify_all(
+    spec: RobotSpec, generated: str | Generated, display: Callable[[str], None] | None = None
+) -> None:
+    """Verify one generated module: its text, or a pipeline result (whose compiled
+    functions are checked for ``backend = "c"``). DescriptionError when it differs from
+    the reference."""
+    if isinstance(generated, str):
+        module = load_module_text(spec.name, generated)
+    else:
+        module = load_generated(generated)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", KinModelsWarning)  # said when it was generated
         m = _mujoco_model(spec)
@@ -353,7 +381,8 @@ def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None
             count, reference = verify_mujoco(spec, module, m), "MuJoCo"
     if display is not None:
         checked = "pose, Jacobian, gravity" + (", dynamics" if hasattr(module, "bias") else "")
+        compiled = ", compiled C" if getattr(module, "BACKEND", "python") == "c" else ""
         display(
-            f"kinmodels: verified {spec.name} against {reference} at {count} configurations "
-            f"({checked} within {TOLERANCE:g})"
+            f"kinmodels: verified {spec.name}{compiled} against {reference} at {count} "
+            f"configurations ({checked} within {TOLERANCE:g})"
         )

@@ -133,11 +133,18 @@ def cmd_generate(args: argparse.Namespace) -> int:
     folder = Path(args.output)
     check_output_folder(folder, args.output)
     specs = load_specs(args.specs, args.root)
+    if args.backend is not None:
+        from dataclasses import replace
+
+        specs = [replace(spec, backend=args.backend) for spec in specs]
     if len(specs) > 1 or sys.stderr.isatty():  # a terminal sees that work has started
         names = ", ".join(spec.name for spec in specs)
         progress(f"generating {len(specs)} robot(s): {names}")
     results = generate_all(specs, cache=cache_for(args.no_cache), jobs=args.jobs, on_done=_report)
-    files = {f"{result.name}.py": result.text for result in results}
+    files: dict[str, str | bytes] = {f"{result.name}.py": result.text for result in results}
+    for result in results:
+        if result.extension is not None:
+            files[result.extension_file] = result.extension
     try:
         written = write_output(folder, files)
     except OSError as exc:
@@ -201,7 +208,8 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
 
     p = verb(
         "generate",
-        "Write DIR/<name>.py for each spec file; nothing is written unless all succeed.",
+        "Write DIR/<name>.py (and its compiled extension for backend c) for each spec file; "
+        "nothing is written unless all succeed.",
         cmd_generate,
     )
     p.add_argument("specs", metavar="SPEC.toml", nargs="+", help="robot spec files")
@@ -214,6 +222,12 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
     )
     p.add_argument("--jobs", "-j", metavar="N", type=_positive, help="worker processes")
     p.add_argument("--no-cache", action="store_true", help="do not read or fill the cache")
+    p.add_argument(
+        "--backend",
+        choices=("python", "c"),
+        help="what runs the functions, for every spec (default: each spec's `backend`, else "
+        '"python"); "c" also writes the compiled extension _kinmodels_<name>.*',
+    )
 
     p = verb(
         "check",
