@@ -226,9 +226,10 @@ def compile_extension(toolchain: Toolchain, name: str, source: str) -> bytes:
                 f"{done.returncode}): {first.strip()}; please report it"
             )
         if messages:
+            first = next((m for m in messages if "warning" in m), messages[0])
             warnings.warn(
                 f"the C compiler {toolchain.command[0]} warned on extension {name}: "
-                f"{messages[0].strip()} (please report it)",
+                f"{first.strip()} (please report it)",
                 KinModelsWarning,
                 stacklevel=2,
             )

@@ -10,7 +10,7 @@ docstrings and argument checks is printed by ``emit/wrapper.py``.
 
 Expressions are printed by :class:`CExpressionPrinter`: strict (only ``cos``, ``sin``,
 ``sqrt``, ``atan2``), every float as the shortest text that round-trips (``repr``),
-integers and rationals as double literals (``2.0``, ``(1.0/3.0)``), small powers as
+integers and rationals as double literals (``2.0``, ``1.0/3.0``), small powers as
 products, in the same operation order as the Python printer, so that with
 ``-ffp-contract=off`` the compiled code rounds as the Python module does.
 
@@ -24,7 +24,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
-from sympy.printing.c import C99CodePrinter
+from sympy.printing.c import C99CodePrinter, known_functions_C99
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.printer import Printer
 
@@ -74,7 +74,7 @@ class CExpressionPrinter(C99CodePrinter):
         return f"{int(expr)}.0"
 
     def _print_Rational(self, expr) -> str:
-        return f"({int(expr.p)}.0/{int(expr.q)}.0)"
+        return f"{int(expr.p)}.0/{int(expr.q)}.0"
 
     _print_Half = _print_Rational
 
@@ -112,6 +112,34 @@ class CExpressionPrinter(C99CodePrinter):
 
     def _print_Symbol(self, expr) -> str:
         return expr.name
+
+
+# C99CodePrinter has its own printers for many functions (exp, log, ...); only the listed
+# functions print, every other one is refused by name
+for _name in dir(C99CodePrinter):
+    if _name.startswith("_print_") and _name[7:] in known_functions_C99:
+        setattr(CExpressionPrinter, _name, CExpressionPrinter._print_Function)
+
+
+def _refuse(self, expr) -> str:
+    return self._print_not_supported(expr)
+
+
+# no infinities, NaN or named constants (M_PI, ...): the routines hold only finite floats
+for _name in (
+    "Infinity",
+    "NegativeInfinity",
+    "NaN",
+    "ComplexInfinity",
+    "NumberSymbol",
+    "Pi",
+    "Exp1",
+    "EulerGamma",
+    "GoldenRatio",
+    "Catalan",
+    "ImaginaryUnit",
+):
+    setattr(CExpressionPrinter, f"_print_{_name}", _refuse)
 
 
 class CExtensionPrinter(Printer):
@@ -190,16 +218,20 @@ class CExtensionPrinter(Printer):
         lines.append("}")
         return "\n".join(lines)
 
-    def descriptor(self, cname: str, routine: Routine, outputs: Sequence[Output]) -> str:
-        """The km_function of kernel ``k_<cname>`` and its output sizes."""
+    def descriptor(
+        self, cname: str, routine: Routine, outputs: Sequence[Output], zero: str | None = None
+    ) -> str:
+        """The km_function of kernel ``k_<cname>`` and its output sizes (``zero``: the
+        descriptor of its payload-free variant)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         shared = sum(a.size for a in routine.arguments if not a.per_configuration)
         sizes = ", ".join(str(len(o.entries)) for o in outputs)
+        variant = f"&f_{zero}" if zero else "NULL"
         return "\n".join(
             [
                 f"static const Py_ssize_t z_{cname}[] = {{{sizes}}};",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
-                f"{shared}, {len(outputs)}, z_{cname}}};",
+                f"{shared}, {len(outputs)}, z_{cname}, {variant}}};",
             ]
         )
 
@@ -220,17 +252,23 @@ class CExtensionPrinter(Printer):
 
     def _function(self, routine: Routine, batch: bool) -> str:
         """Kernel, descriptor and entry points of one routine (and of its payload-free
-        variant, ``<name>_zero``); ``<name>_batch`` loops the kernel over N."""
+        variant, ``<name>_zero``); ``<name>_batch`` loops the kernel over N (the
+        payload-free one when the mass is 0, as one configuration does)."""
         name = routine.name
-        parts = [self.kernel(name, routine), self.descriptor(name, routine, routine.outputs)]
-        parts.append(self.entry_point(name, name, "km_call"))
-        if batch:
-            parts.append(self.entry_point(name, f"{name}_batch", "km_batch"))
+        parts = []
         zero = routine.zero_load
         if zero is not None:
             cname = f"{name}_zero"
             parts += [self.kernel(cname, zero), self.descriptor(cname, zero, zero.outputs)]
             parts.append(self.entry_point(cname, cname, "km_call"))
+        variant = f"{name}_zero" if zero is not None else None
+        parts += [
+            self.kernel(name, routine),
+            self.descriptor(name, routine, routine.outputs, variant),
+        ]
+        parts.append(self.entry_point(name, name, "km_call"))
+        if batch:
+            parts.append(self.entry_point(name, f"{name}_batch", "km_batch"))
         return "\n\n".join(parts)
 
     def _print_ModelFunction(self, function: ModelFunction) -> str:

@@ -260,8 +260,10 @@ def _entries(M: Any, rows: range, cols: range) -> tuple[Any, ...]:
 
 
 def _single(routine: Routine) -> Routine:
-    """The one-configuration form: single-use values inlined (zero-load variant too)."""
+    """The one-configuration form: single-use values inlined (zero-load variant too), then
+    pruned (an inlined value can cancel the last use of another)."""
     bindings, entries = inline_single_use(routine.bindings, list(routine.entries))
+    bindings = prune(bindings, entries)
     single = routine.with_outputs(entries, bindings)
     if routine.zero_load is not None:
         from dataclasses import replace

@@ -13,7 +13,8 @@
      every output, row-major, which the wrapper views with numpy.
    - a batch: C-contiguous float64 arrays of shape (N, KM_NJ); the result is one
      bytearray holding each output for all N configurations after the other (so each
-     is a C-contiguous (N, ...) array). The loop runs with the GIL released, split
+     is a C-contiguous (N, ...) array); a payload mass of 0 runs the payload-free
+     kernel, as one configuration does, so a batch equals its rows. The loop runs with the GIL released, split
      into contiguous ranges over HATCH_KINMODELS_THREADS threads (unset or 1: the
      calling thread only; an integer k: at most k threads; "auto": one per online
      CPU; a thread gets at least KM_MIN_CHUNK configurations). Every configuration
@@ -45,13 +46,14 @@
 
 typedef void (*km_kernel)(const double *const *a, const double *s, double *const *o);
 
-typedef struct {
+typedef struct km_function {
     const char *name;
     km_kernel kernel;
     int arrays;             /* per-configuration arguments, KM_NJ numbers each */
-    int shared;             /* shared numbers (payload), after the arrays */
+    int shared;             /* shared numbers (payload mass first), after the arrays */
     int outputs;            /* outputs, each `sizes[k]` numbers per configuration */
     const Py_ssize_t *sizes;
+    const struct km_function *zero; /* the payload-free variant, run when the mass is 0 */
 } km_function;
 
 static Py_ssize_t km_total(const km_function *f) {
@@ -217,9 +219,10 @@ static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_
     Py_buffer views[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED];
     km_range all;
-    Py_ssize_t n = -1;
+    Py_ssize_t n = -1, total;
     int held = 0;
     PyObject *out = NULL;
+    double *buf;
     if (km_arity(f, "_batch", nargs) < 0) return NULL;
     long threads = km_threads_wanted();
     if (threads < 0) {
@@ -232,14 +235,15 @@ static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_
         all.a[held] = (const double *)views[held].buf;
     }
     if (km_shared(f, args, s) < 0) goto done;
-    Py_ssize_t total = km_total(f);
+    if (f->zero != NULL && s[0] == 0.0) f = f->zero; /* as one configuration does */
+    total = km_total(f);
     if (n > PY_SSIZE_T_MAX / (Py_ssize_t)sizeof(double) / total) {
         PyErr_NoMemory();
         goto done;
     }
     out = PyByteArray_FromStringAndSize(NULL, n * total * (Py_ssize_t)sizeof(double));
     if (out == NULL) goto done;
-    double *buf = (double *)PyByteArray_AsString(out);
+    buf = (double *)PyByteArray_AsString(out);
     for (int k = 0; k < f->outputs; k++) {
         all.o[k] = buf;
         buf += n * f->sizes[k];

@@ -1,0 +1,311 @@
+"""The C backend: compiled modules against the Python modules of the same routines.
+
+For kinematics, gravity and dynamics robots (the Panda, random trees with prismatic and
+mimic joints, a DH arm, a tool frame): every public function agrees with the Python
+module to 1e-12 (relative to the value's size, at least 1) on random configurations, a
+batch equals the one-configuration calls exactly, whatever the thread count, the
+public API (names, signatures, docstrings, constants) is the Python module's, and bad
+arguments raise the Python module's errors. The C source compiles without a warning
+under the fixed flags (-Wall -Wextra; warnings are errors in this suite).
+"""
+
+from __future__ import annotations
+
+import inspect
+import re
+
+import numpy as np
+import pytest
+
+from hatch_kinmodels.derive import ModelRequest
+from hatch_kinmodels.emit import emit_sources
+from hatch_kinmodels.emit.c import CExpressionPrinter, extension_name
+from hatch_kinmodels.model.transforms import as_matrix4, make_transform
+from tests.helpers.compiled import both
+from tests.helpers.robots import dh_robot, panda_model, random_model
+
+TOL = 1e-12
+DYNAMICS = ("mass_matrix", "coriolis_matrix", "bias", "inverse_dynamics", "forward_dynamics")
+POSE = ("fk", "jacobian", "fk_jacobian", "jacobian_dot")
+
+DH_TABLE = {
+    "joints": "RRP",
+    "a": [0.1, 0.3, 0.0],
+    "alpha": [1.5707963267948966, 0.0, -1.5707963267948966],
+    "d": [0.2, 0.0, 0.05],
+    "masses": [1.0, 0.8, 0.4],
+    "coms": [[-0.05, 0.0, 0.0], [-0.15, 0.0, 0.01], [0.0, 0.0, -0.02]],
+}
+
+
+def _requests() -> dict[str, ModelRequest]:
+    panda, base, tip = panda_model()
+    tree, tbase, ttip = random_model(3, n=5, branches=2)
+    tree2, t2base, t2tip = random_model(11, n=4, branches=1, mimic=False)
+    tool = as_matrix4(make_transform((0.01, -0.02, 0.1), (0.3, -0.2, 0.1)))
+    return {
+        "panda": ModelRequest("panda", panda, base, tip, dynamics=True),
+        "tree": ModelRequest("tree", tree, tbase, ttip, dynamics=True, tcp=tool),
+        "tree2": ModelRequest("tree2", tree2, t2base, t2tip, armature=(0.1, 0.2, 0.0, 0.3),
+                              dynamics=True),
+        "dh": ModelRequest("dh", dh_robot(DH_TABLE), "base", "tool", dynamics=True),
+        "kin": ModelRequest("kin", panda, base, tip, gravity=False),
+        "grav": ModelRequest("grav", tree, tbase, ttip, kinematics=False),
+    }  # fmt: skip
+
+
+REQUESTS = _requests()
+
+
+@pytest.fixture(scope="module", params=sorted(REQUESTS))
+def modules(request, tmp_path_factory):
+    """(Python module, C module) of one robot."""
+    return both(REQUESTS[request.param], tmp_path_factory.mktemp(request.param))
+
+
+def close(c, p) -> None:
+    c, p = np.asarray(c), np.asarray(p)
+    assert c.shape == p.shape and c.dtype == p.dtype == np.float64
+    assert np.all(np.abs(c - p) <= TOL * np.maximum(1.0, np.abs(p))), np.abs(c - p).max()
+
+
+def tuples(x) -> tuple:
+    return x if isinstance(x, tuple) else (x,)
+
+
+def arrays_of(fn) -> list[str]:
+    """The per-configuration parameters (no default) of a public function."""
+    return [p.name for p in inspect.signature(fn).parameters.values() if p.default is p.empty]
+
+
+def model_functions(mod) -> list[str]:
+    return [n for n in (*POSE, "gravity", *DYNAMICS) if hasattr(mod, n)]
+
+
+def random_inputs(mod, n: int | None, seed: int = 0) -> dict[str, np.ndarray]:
+    rng = np.random.default_rng(seed)
+    shape = (mod.NJ,) if n is None else (n, mod.NJ)
+    return {name: rng.uniform(-2, 2, shape) for name in ("q", "qd", "qdd", "tau")}
+
+
+PAYLOADS = ({}, {"load": 1.3, "com": (0.01, -0.02, 0.05)}, {"load": 0.0, "com": [1.0, 2.0, 3.0]})
+
+
+# -- the same numbers ----------------------------------------------------------------------
+
+
+def test_one_configuration_agrees_with_python(modules):
+    py, c = modules
+    for name in model_functions(py):
+        fp, fc = getattr(py, name), getattr(c, name)
+        payloads = PAYLOADS if "load" in inspect.signature(fp).parameters else ({},)
+        for seed in range(6):
+            inputs = random_inputs(py, None, seed)
+            args = [inputs[a] for a in arrays_of(fp)]
+            for payload in payloads:
+                for x, y in zip(
+                    tuples(fc(*args, **payload)), tuples(fp(*args, **payload)), strict=True
+                ):
+                    close(x, y)
+
+
+def test_batch_equals_one_configuration_and_agrees_with_python(modules):
+    py, c = modules
+    for name in model_functions(py):
+        fp, fc = getattr(py, name), getattr(c, name)
+        payloads = PAYLOADS[:2] if "load" in inspect.signature(fp).parameters else ({},)
+        inputs = random_inputs(py, 7, seed=5)
+        args = [inputs[a] for a in arrays_of(fp)]
+        for payload in payloads:
+            batch = tuples(fc(*args, **payload))
+            for x, y in zip(batch, tuples(fp(*args, **payload)), strict=True):
+                close(x, y)
+                assert x.flags.c_contiguous and x.flags.writeable
+            for i in range(7):
+                one = tuples(fc(*[a[i] for a in args], **payload))
+                for x, y in zip(batch, one, strict=True):
+                    assert np.array_equal(x[i], y)
+
+
+def test_seed_functions_agree_with_python(modules):
+    py, c = modules
+    kin = [n for n in py.__all__ if n.startswith("kinmodel_")]
+    grav = [n for n in py.__all__ if n.startswith("gravmodel_")]
+    q = random_inputs(py, None, 3)["q"]
+    for name in kin:
+        for tcp in (None, (0.0, 0.0, 0.1), (0.1, 0.0, 0.0, 0.0, 0.2, 0.3)):
+            for out in ("x", "pR", "T", "p", "R"):
+                got = getattr(c, name)(q, tcp=tcp, out=out)
+                for x, y in zip(got, getattr(py, name)(q, tcp=tcp, out=out), strict=True):
+                    close(x, y)
+    for name in grav:
+        for load, com in ((None, None), (2.0, None), (2.0, [0.0, 0.1, 0.2]), (0, [9, 9, 9])):
+            close(getattr(c, name)(q, load, com), getattr(py, name)(q, load, com))
+
+
+def test_any_array_like_is_accepted(modules):
+    py, c = modules
+    name = model_functions(py)[0]
+    fp, fc = getattr(py, name), getattr(c, name)
+    q = random_inputs(py, 4, 8)["q"]
+    others = [random_inputs(py, 4, 9)[a] for a in arrays_of(fp)[1:]]
+    strided = np.zeros((4, 2 * py.NJ))
+    strided[:, ::2] = q
+    variants = [
+        q[0].tolist(),
+        np.round(q[0] * 3).astype(int),
+        q[0].astype(np.float32),
+        strided[0, ::2],
+        q[0].astype(">f8"),
+        q.tolist(),
+        np.asfortranarray(q),
+        strided[:, ::2],
+        q[::-1],
+    ]
+    for v in variants:
+        rows = len(v) if np.ndim(v) == 2 else None
+        rest = [o if rows else o[0] for o in others]
+        if rows == 4 and np.ndim(v) == 2 and v is q[::-1]:
+            rest = [o[::-1] for o in others]
+        for x, y in zip(tuples(fc(v, *rest)), tuples(fp(v, *rest)), strict=True):
+            close(x, y)
+    readonly = q[0].copy()
+    readonly.flags.writeable = False
+    for x, y in zip(tuples(fc(readonly, *[o[0] for o in others])),
+                    tuples(fp(readonly, *[o[0] for o in others])), strict=True):  # fmt: skip
+        close(x, y)
+
+
+def test_nan_propagates_as_in_python(modules):
+    py, c = modules
+    for name in model_functions(py):
+        fp, fc = getattr(py, name), getattr(c, name)
+        inputs = random_inputs(py, None, 4)
+        args = [inputs[a].copy() for a in arrays_of(fp)]
+        args[0][0] = np.nan
+        for x, y in zip(tuples(fc(*args)), tuples(fp(*args)), strict=True):
+            assert np.array_equal(np.isnan(x), np.isnan(y))
+            close(np.nan_to_num(x), np.nan_to_num(y))
+
+
+def test_empty_batch(modules):
+    py, c = modules
+    for name in model_functions(py):
+        fp, fc = getattr(py, name), getattr(c, name)
+        args = [np.zeros((0, py.NJ)) for _ in arrays_of(fp)]
+        for x, y in zip(tuples(fc(*args)), tuples(fp(*args)), strict=True):
+            assert x.shape == y.shape
+
+
+@pytest.mark.parametrize("threads", ["2", "3", "auto", "64"])
+def test_threads_do_not_change_results(modules, threads, monkeypatch):
+    py, c = modules
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    fn = getattr(c, name)
+    q = random_inputs(py, 5000, 12)["q"]
+    monkeypatch.delenv("HATCH_KINMODELS_THREADS", raising=False)
+    one = tuples(fn(q))
+    monkeypatch.setenv("HATCH_KINMODELS_THREADS", threads)
+    for x, y in zip(tuples(fn(q)), one, strict=True):
+        assert np.array_equal(x, y)
+
+
+def test_bad_thread_setting_is_one_clear_error(modules, monkeypatch):
+    py, c = modules
+    name = model_functions(py)[0]
+    monkeypatch.setenv("HATCH_KINMODELS_THREADS", "many")
+    args = [np.zeros((3, py.NJ)) for _ in arrays_of(getattr(py, name))]
+    with pytest.raises(ValueError, match="HATCH_KINMODELS_THREADS must be a positive integer"):
+        getattr(c, name)(*args)
+
+
+# -- the same API and errors --------------------------------------------------------------------
+
+
+def test_same_public_api(modules):
+    py, c = modules
+    assert py.BACKEND == "python" and c.BACKEND == "c"
+    assert py.__all__ == c.__all__ and "BACKEND" in c.__all__
+    assert py.__doc__ == c.__doc__
+    for name in py.__all__:
+        a, b = getattr(py, name), getattr(c, name)
+        if callable(a):
+            assert a.__doc__ == b.__doc__ and inspect.signature(a) == inspect.signature(b)
+        elif name != "BACKEND":
+            assert a == b
+
+
+def _error(fn, *args, **kwargs) -> tuple[type, str]:
+    with pytest.raises(Exception) as info:
+        fn(*args, **kwargs)
+    return info.type, str(info.value)
+
+
+def test_bad_arguments_raise_the_python_errors(modules):
+    py, c = modules
+    nj = py.NJ
+    for name in model_functions(py):
+        fp, fc = getattr(py, name), getattr(c, name)
+        arrays = arrays_of(fp)
+        good = [np.zeros(nj) for _ in arrays]
+        cases = [
+            ([np.zeros(nj + 1), *good[1:]], {}),
+            ([np.zeros((2, nj + 1)), *good[1:]], {}),
+            ([np.zeros((2, 2, nj)), *good[1:]], {}),
+            ([[1.0] * (nj - 1), *good[1:]], {}),
+            (["abc", *good[1:]], {}),
+        ]
+        if len(arrays) > 1:
+            cases.append(([np.zeros((3, nj)), np.zeros((2, nj)), *good[2:]], {}))
+            cases.append(([np.zeros(nj), np.zeros((2, nj)), *good[2:]], {}))
+        if "load" in inspect.signature(fp).parameters:
+            cases += [(good, {"load": 1.0, "com": (1.0, 2.0)}), (good, {"load": "x"})]
+            cases += [([np.zeros((2, nj)), *good[1:]], {"com": [[1, 2, 3]]})]
+        for args, kwargs in cases:
+            assert _error(fc, *args, **kwargs) == _error(fp, *args, **kwargs), (name, args)
+    for name in (n for n in py.__all__ if n.startswith(("kinmodel_", "gravmodel_"))):
+        fp, fc = getattr(py, name), getattr(c, name)
+        for args in ((np.zeros(nj + 1),), (np.zeros((2, nj)),), ([0.0] * (nj - 1),)):
+            assert _error(fc, *args) == _error(fp, *args)
+        if name.startswith("kinmodel_"):
+            assert _error(fc, np.zeros(nj), out="bad") == _error(fp, np.zeros(nj), out="bad")
+            assert _error(fc, np.zeros(nj), tcp=[1, 2]) == _error(fp, np.zeros(nj), tcp=[1, 2])
+        else:
+            assert _error(fc, np.zeros(nj), 1.0, [1, 2]) == _error(fp, np.zeros(nj), 1.0, [1, 2])
+
+
+# -- the printers ---------------------------------------------------------------------------------
+
+
+def test_c_source_is_deterministic_ascii_and_names_no_path():
+    request = REQUESTS["dh"]
+    _, first = emit_sources(request, "c")
+    _, second = emit_sources(request, "c")
+    assert first == second and first.isascii()
+    assert f"PyInit_{extension_name('dh')}(void)" in first
+    assert "/tmp" not in first and "/work" not in first
+
+
+def test_wrapper_has_no_arithmetic_in_python():
+    text, _ = emit_sources(REQUESTS["panda"], "c")
+    assert "_math." not in text.split("def fk(", 1)[1]
+    assert not re.search(r"\bx\d+ = ", text)
+    assert "_c = _load_extension(" in text and "BACKEND = 'c'" in text
+
+
+def test_expression_printer_is_exact_and_strict():
+    import sympy as sp
+
+    x, y = sp.symbols("x y")
+    p = CExpressionPrinter()
+    assert p.doprint(sp.Rational(1, 3) * x) == "(1.0/3.0)*x"
+    assert p.doprint(x**2) == "x*x" and p.doprint(1 / x) == "1.0/x"
+    assert p.doprint(sp.Float(0.1) * x + 2) in ("2.0 + 0.1*x", "0.1*x + 2.0")
+    assert p.doprint(1 / sp.sqrt(x)) == "1.0/sqrt(x)"
+    assert p.doprint(sp.atan2(x, y)) == "atan2(x, y)"
+    with pytest.raises(Exception, match=r"[Uu]nsupported"):
+        p.doprint(sp.exp(x))
+    with pytest.raises(Exception, match=r"[Uu]nsupported"):
+        p.doprint(sp.Float(float("inf")) * x)
+    with pytest.raises(Exception, match=r"[Uu]nsupported"):
+        p.doprint(sp.pi * x)
