@@ -181,7 +181,10 @@ class CExtensionPrinter(Printer):
             "    {NULL, NULL, 0, NULL},",
             "};",
             "",
-            "static PyModuleDef_Slot km_slots[] = {{0, NULL}};",
+            "static PyModuleDef_Slot km_slots[] = {",
+            "    {Py_mod_exec, (void *)km_exec},",
+            "    {0, NULL},",
+            "};",
             "",
             "static struct PyModuleDef km_module = {",
             f'    PyModuleDef_HEAD_INIT, "{name}", NULL, 0, km_methods, km_slots,',
@@ -224,14 +227,20 @@ class CExtensionPrinter(Printer):
         """The km_function of kernel ``k_<cname>`` and its output sizes (``zero``: the
         descriptor of its payload-free variant)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
-        shared = sum(a.size for a in routine.arguments if not a.per_configuration)
+        shared = [a.size for a in routine.arguments if not a.per_configuration]
+        if shared not in ([], [1, 3]):  # the runtime reads a mass and a centre of mass
+            raise ValueError(f"{routine.name}: shared arguments of sizes {shared}")
+        shared = sum(shared)
         sizes = ", ".join(str(len(o.entries)) for o in outputs)
+        dims = ", ".join(str(k) for o in outputs for k in (len(o.shape), *o.shape))
         variant = f"&f_{zero}" if zero else "NULL"
         return "\n".join(
             [
                 f"static const Py_ssize_t z_{cname}[] = {{{sizes}}};",
+                f"static const Py_ssize_t d_{cname}[] = {{{dims}}};",
+                f"static PyObject *h_{cname}[{len(outputs)}];",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
-                f"{shared}, {len(outputs)}, z_{cname}, {variant}}};",
+                f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, h_{cname}}};",
             ]
         )
 
@@ -251,16 +260,15 @@ class CExtensionPrinter(Printer):
         )
 
     def _function(self, routine: Routine, batch: bool) -> str:
-        """Kernel, descriptor and entry points of one routine (and of its payload-free
-        variant, ``<name>_zero``); ``<name>_batch`` loops the kernel over N (the
-        payload-free one when the mass is 0, as one configuration does)."""
+        """Kernel, descriptor and entry points of one routine (and the kernel of its
+        payload-free variant, run when the mass is 0); ``<name>_batch`` loops the
+        kernel over N."""
         name = routine.name
         parts = []
         zero = routine.zero_load
         if zero is not None:
             cname = f"{name}_zero"
             parts += [self.kernel(cname, zero), self.descriptor(cname, zero, zero.outputs)]
-            parts.append(self.entry_point(cname, cname, "km_call"))
         variant = f"{name}_zero" if zero is not None else None
         parts += [
             self.kernel(name, routine),

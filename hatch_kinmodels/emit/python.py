@@ -224,8 +224,9 @@ class PythonModulePrinter(Printer):
                 params.append(f"{argument.name}={literal_default(argument.default)}")
         return f"def {routine.name}({', '.join(params)}):"
 
-    def _print_ModelFunction(self, function: ModelFunction) -> str:
-        single, batch = function.single, function.batch
+    def _checks(self, single: Routine) -> list[str]:
+        """The argument checks: the fast path's test, then (for anything else) the checked
+        conversion and the dispatch of a batch."""
         arrays = [a.name for a in single.arguments if a.per_configuration]
         shared = [a for a in single.arguments if not a.per_configuration]
         call = arrays + [f"*_com3({a.name})" if a.size == 3 else f"float({a.name})" for a in shared]
@@ -234,13 +235,16 @@ class PythonModulePrinter(Printer):
         else:
             names = ", ".join(ascii(a) for a in arrays)
             check = f"    {', '.join(arrays)} = _arrays(({names}), {', '.join(arrays)})"
-        body = [
+        return [
             self._fast_path(single),
             check,
             "    if q.ndim == 2:",
             f"        return _{single.name}_batch({', '.join(call)})",
-            *self._single_body(single),
         ]
+
+    def _print_ModelFunction(self, function: ModelFunction) -> str:
+        single, batch = function.single, function.batch
+        body = [*self._checks(single), *self._single_body(single)]
         lines = [
             self._signature(single),
             *indent(self._print(single.doc).split("\n")),

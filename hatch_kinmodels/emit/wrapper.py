@@ -5,17 +5,20 @@ same public API, docstrings, constants, argument checks and error messages as th
 Python printer's module (it is a subclass that only replaces the lines that compute),
 with ``BACKEND = 'c'``. Where the Python module computes, it calls the extension
 ``_kinmodels_<name>`` (``emit/c.py``), loaded from the file beside it
-(``emit/runtime/extension.py``), and views the bytearray it returns with numpy, as the
-Python module views its packed buffer: one configuration is one C call and no
-arithmetic in Python; a batch is one C call over C-contiguous float64 arrays.
+(``emit/runtime/extension.py``), which returns new numpy arrays. One configuration is
+one C call: the extension
+returns None unless every argument is already in its fast form (a C-contiguous float64
+vector, a float mass, a tuple of 3 floats), and only then does the wrapper run the
+Python module's checks, in its order and with its errors, and call again; no
+arithmetic runs in Python. A batch is one C call over C-contiguous float64 arrays.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..routines.model import ModelModule
-from ..routines.routine import Output, Routine
+from ..routines.model import ModelFunction, ModelModule, SeedGravity
+from ..routines.routine import Routine
 from .c import extension_name
 from .python import PythonModulePrinter, indent
 from .runtime import Helper, helper
@@ -34,75 +37,111 @@ class CWrapperPrinter(PythonModulePrinter):
         load = Helper(name="extension-load", imports=(), text=f'_c = _load_extension("{name}")\n')
         return [*super()._helpers(module), helper("extension"), load]
 
-    # -- results ----------------------------------------------------------------------
     @staticmethod
-    def _views(
-        outputs: Sequence[Output], call: str, target: str = "return", n: str = ""
-    ) -> list[str]:
-        """Lines that call the extension and view its bytearray as the outputs.
-
-        ``n``: the batch size's name (each output then holds N configurations, one
-        output after the other).
-        """
-
-        def shape(output: Output) -> str:
-            dims = [n] if n else []
-            dims += [str(k) for k in output.shape]
-            return "(" + ", ".join(dims) + ("," if len(dims) == 1 else "") + ")"
-
-        if len(outputs) == 1:
-            return [f"{target} _nd({shape(outputs[0])}, _F8, {call}, 0)"]
-        views, offset = [], 0
-        for output in outputs:
-            start = f"{offset} * {n}" if n and offset else str(offset)
-            views.append(f"_nd({shape(output)}, _F8, buf, {start})")
-            offset += 8 * len(output.entries)
-        return [f"buf = {call}", f"{target} {', '.join(views)}"]
+    def _call(routine: Routine, arrays: Sequence[str] | None = None) -> str:
+        """``_c.<name>(q, ..., load, com)``: the arrays (or ``arrays``), then the payload."""
+        names = [a.name for a in routine.arguments if a.per_configuration]
+        shared = [a.name for a in routine.arguments if not a.per_configuration]
+        return f"_c.{routine.name}({', '.join([*(arrays or names), *shared])})"
 
     @staticmethod
-    def _arguments(routine: Routine) -> list[str]:
-        """The extension's arguments: per-configuration arrays, then shared numbers."""
-        arrays = [a.name for a in routine.arguments if a.per_configuration]
-        shared = [str(s) for a in routine.arguments if not a.per_configuration for s in a.symbols]
-        return arrays + shared
+    def _contiguous(routine: Routine) -> list[str]:
+        return [
+            f"_np.ascontiguousarray({a.name}, dtype=_F8)"
+            for a in routine.arguments
+            if a.per_configuration
+        ]
+
+    def _payload_conversion(self, routine: Routine) -> list[str]:
+        """The Python module's payload conversions for the extension: none without a
+        payload (0 or None) when the routine has a payload-free variant."""
+        shared = [a for a in routine.arguments if not a.per_configuration]
+        if not shared:
+            return []
+        load, com = (a.name for a in sorted(shared, key=lambda a: a.size))
+        default = "None" if load == "load" and com == "COM" else ""
+        convert = [
+            f"{com} = (0.0, 0.0, 0.0) if {com} is None else _com3({com})"
+            if default
+            else f"{com} = _com3({com})",
+            f"{load} = float({load})",
+        ]
+        if default:
+            convert.reverse()  # the seed converts the mass first
+        if routine.zero_load is None:
+            return convert
+        return [
+            f"if not {load}:  # no payload (0 or None)",
+            f"    {load}, {com} = 0.0, None",
+            "else:",
+            *indent(convert),
+        ]
+
+    def _slow_path(self, routine: Routine, checks: list[str]) -> list[str]:
+        """``if res is None:`` the Python module's checks and conversions, then the call
+        again with arguments the extension takes."""
+        return [
+            "if res is None:  # not one float64 configuration: checked as in the Python module",
+            *indent(checks),
+            *indent(self._payload_conversion(routine)),
+            f"    res = {self._call(routine, self._contiguous(routine))}",
+        ]
 
     # -- one configuration ------------------------------------------------------------
-    def _single_body(self, single: Routine) -> list[str]:
-        name = single.name
-        rest: list[str] = []
-        if single.zero_load is not None:
-            call = f"_c.{name}_zero({', '.join(self._arguments(single.zero_load))})"
-            rest += ["if not load:  # no payload (0 or None)"]
-            rest += indent(self._views(single.zero_load.outputs, call))
-        rest += self._shared_conversions(single)
-        call = f"_c.{name}({', '.join(self._arguments(single))})"
-        return rest + self._views(single.outputs, call)
+    def _print_ModelFunction(self, function: ModelFunction) -> str:
+        single = function.single
+        body = [
+            f"res = {self._call(single)}",
+            *self._slow_path(single, self._checks(single)),
+            "return res",
+        ]
+        lines = [
+            self._signature(single),
+            *indent(self._print(single.doc).split("\n")),
+            *indent(body),
+        ]
+        return "\n".join(lines) + "\n\n\n" + self._batch_function(function.batch)
 
     def _batch_function(self, routine: Routine) -> str:
         arrays = [a.name for a in routine.arguments if a.per_configuration]
         shared = [str(s) for a in routine.arguments if not a.per_configuration for s in a.symbols]
         contiguous = [f"_np.ascontiguousarray({a})" for a in arrays]
-        call = f"_c.{routine.name}_batch({', '.join(contiguous + shared)})"
-        lines = [
-            f"def _{routine.name}_batch({', '.join(arrays + shared)}):",
-            "    n = q.shape[0]",
-            *indent(self._views(routine.outputs, call, n="n")),
-        ]
-        return "\n".join(lines)
+        return "\n".join(
+            [
+                f"def _{routine.name}_batch({', '.join(arrays + shared)}):",
+                f"    return _c.{routine.name}_batch({', '.join(contiguous + shared)})",
+            ]
+        )
 
     # -- the seed's functions ---------------------------------------------------------
-    def _seed_pose_values(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
-        call = f"_c.{routine.name}(q)"
-        return [*extra, *self._views(routine.outputs, call, "p, R, J =")]
+    def _seed_checks(self, routine: Routine) -> list[str]:
+        nj = routine.argument("q").size
+        return [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
 
-    def _seed_gravity_body(self, routine: Routine) -> list[str]:
-        zero = routine.zero_load
-        assert zero is not None
-        rest = ["if not load:  # no payload (0 or None)"]
-        rest += indent(self._views(zero.outputs, f"_c.{routine.name}_zero(q)"))
-        rest += [
-            "load = float(load)",
-            "com0, com1, com2 = (0.0, 0.0, 0.0) if COM is None else _com3(COM)",
+    def _seed_pose_body(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
+        return [
+            f"res = {self._call(routine)}",
+            *self._slow_path(routine, self._seed_checks(routine)),
+            "p, R, J = res",
+            'if tcp is None and out == "pR":',
+            "    return p, R, J",
+            "if tcp is not None:",
+            "    p, R, J = _with_tool(p, R, J, tcp)",
+            "return _select(p, R, J, out)",
         ]
-        call = f"_c.{routine.name}({', '.join(self._arguments(routine))})"
-        return rest + self._views(routine.outputs, call)
+
+    def _print_SeedGravity(self, function: SeedGravity) -> str:
+        routine = function.routine
+        body = [
+            f"res = {self._call(routine)}",
+            *self._slow_path(routine, self._seed_checks(routine)),
+            "return res",
+        ]
+        lines = [
+            f"def {routine.name}(q, load=None, COM=None):",
+            *indent(self._print(routine.doc).split("\n")),
+        ]
+        return "\n".join(lines + indent(body))
+
+    def _prelude(self) -> list[str]:
+        return ["_F8 = _np.dtype(_np.float64)"]
