@@ -370,7 +370,7 @@ def _backend(table: Mapping[str, Any], where: Where) -> str:
     """``backend``: "python" or "c"."""
     value = read_string(table, "backend", where)
     if value not in BACKENDS:
-        close = difflib.get_close_matches(value, BACKENDS, n=1)
+        close = difflib.get_close_matches(value.lower(), BACKENDS, n=1)
         hint = f"did you mean {close[0]!r}? " if close else ""
         raise SpecError(
             f"{where.option('backend')} is {value!r}; {hint}valid backends are: "
