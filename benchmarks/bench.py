@@ -2,9 +2,11 @@
 
 Run ``python benchmarks/bench.py`` (``--quick`` for a short run, ``--help`` for the
 options). It prints one Markdown report: the machine, a side-by-side table for a
-7-joint Franka Panda (panda_link0 -> panda_link8), per call and over a batch, the
-largest difference of each competitor from this project's numbers (so a fast wrong
-answer shows), then generation time and operation counts by number of joints.
+7-joint Franka Panda (panda_link0 -> panda_link8), per call and over a batch, with
+this project's two backends as their own columns (``backend = "python"`` and ``"c"``,
+generated from the same routines in the same run), the largest difference of each
+competitor from this project's numbers (so a fast wrong answer shows), then
+generation time and operation counts by number of joints.
 
 Competitors that are not installed are shown as "not installed". The seed is
 robotblockset's ``gen_models`` (``pip install robotblockset``).
@@ -103,12 +105,14 @@ class Result:
     name: str
     fk_call: float | str = NA
     grav_call: float | str = NA
+    mass_call: float | str = NA
     fk_batch: float | str = NA
     grav_batch: float | str = NA
     generation: float | str = "-"
     ops: str = "-"
     kin_diff: float | str = "-"
     grav_diff: float | str = "-"
+    mass_diff: float | str = "-"
 
 
 def warm_up_urdf(tmp: Path) -> Path:
@@ -128,54 +132,89 @@ def _clear_sympy_cache() -> None:
 # -- this project -------------------------------------------------------------------
 
 
-def generate_ours(urdf: Path, name: str, base: str, tip: str) -> str:
-    """Module source for ``urdf`` from base to tip: kinematics and gravity."""
-    from hatch_kinmodels.load_urdf import load_urdf
-    from hatch_kinmodels.request import ModelRequest
-
-    from hatch_kinmodels.emit import emit_module
+def generate_ours(
+    urdf: Path, name: str, base: str, tip: str, backend: str = "python", dynamics: bool = False
+) -> tuple[str, Path]:
+    """(module source, module path) for ``urdf`` from base to tip: kinematics and gravity
+    (and dynamics), for ``backend``; the C backend's extension is compiled beside it."""
+    from hatch_kinmodels.derive import ModelRequest
+    from hatch_kinmodels.describe.urdf import load_urdf
+    from hatch_kinmodels.emit import emit_sources
 
     model = load_urdf(urdf, source=urdf.name)
-    return emit_module(ModelRequest(name=name, model=model, base=base, tip=tip))
+    request = ModelRequest(name=name, model=model, base=base, tip=tip, dynamics=dynamics)
+    text, c_source = emit_sources(request, backend)
+    folder = urdf.parent / f"{name}-{backend}"
+    folder.mkdir(exist_ok=True)
+    if c_source is not None:
+        from hatch_kinmodels.build.compile import compile_extension, find_toolchain
+        from hatch_kinmodels.emit.c import extension_name
+
+        toolchain = find_toolchain()
+        binary = compile_extension(toolchain, extension_name(name), c_source)
+        (folder / f"{extension_name(name)}{toolchain.suffix}").write_bytes(binary)
+    path = folder / f"{name}.py"
+    path.write_text(text, encoding="utf-8")
+    return text, path
 
 
-def bench_ours(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) -> tuple[Result, Any]:
-    res = Result("hatch-kinmodels")
+BACKEND_NAMES = {"python": "hatch-kinmodels (Python)", "c": "hatch-kinmodels (C)"}
+
+
+def bench_ours(
+    urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray, backend: str = "python"
+) -> tuple[Result, Any]:
+    res = Result(BACKEND_NAMES[backend])
     warm = warm_up_urdf(tmp)
-    generate_ours(warm, "warm", "l0", "l2")  # imports (sympy, yourdfpy) are not timed
+    generate_ours(warm, "warm", "l0", "l2", backend)  # imports (sympy, compiler) not timed
     _clear_sympy_cache()
+    local = tmp / backend
+    local.mkdir(exist_ok=True)
+    copy = local / urdf.name
+    copy.write_bytes(urdf.read_bytes())
     start = time.perf_counter()
-    source = generate_ours(urdf, "panda", BASE, TIP)
+    source, path = generate_ours(copy, "panda", BASE, TIP, backend, dynamics=True)
     res.generation = time.perf_counter() - start
-    res.ops = f"{count_ops(source, ('kinmodel_',))} + {count_ops(source, ('gravmodel_',))}"
-    path = tmp / "kin_panda.py"
-    path.write_text(source, encoding="utf-8")
-    mod = import_file(path, "kin_panda")
+    res.ops = (
+        f"{count_ops(source, ('kinmodel_',))} + {count_ops(source, ('gravmodel_',))}"
+        if backend == "python"
+        else "(compiled)"
+    )
+    mod = import_file(path, f"kin_panda_{backend}")
     q = qs[0]
     res.fk_call = per_call(lambda: mod.kinmodel_panda(q, out="pR"))
-    res.grav_call = per_call(lambda: mod.gravmodel_panda(q))
+    res.grav_call = per_call(lambda: mod.gravity(q))
+    res.mass_call = per_call(lambda: mod.mass_matrix(q))
     res.fk_batch = once(lambda: mod.fk_jacobian(big)) / len(big)
-    if hasattr(mod, "gravity"):
-        res.grav_batch = once(lambda: mod.gravity(big)) / len(big)
-    else:
-        res.grav_batch = "-"
+    res.grav_batch = once(lambda: mod.gravity(big)) / len(big)
 
-    def reference(q: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    def reference(q: np.ndarray) -> tuple[np.ndarray, ...]:
         p, r, j = mod.kinmodel_panda(q, out="pR")
-        return np.asarray(p), np.asarray(r), np.asarray(j), np.asarray(mod.gravmodel_panda(q))
+        g, m = mod.gravmodel_panda(q), mod.mass_matrix(q)
+        return np.asarray(p), np.asarray(r), np.asarray(j), np.asarray(g), np.asarray(m)
 
     # the batch must give the scalar path's numbers
     p_b, r_b, j_b = (np.asarray(x) for x in _fk_parts(mod.fk_jacobian(big[:5])))
-    g_b = np.asarray(mod.gravity(big[:5])) if hasattr(mod, "gravity") else None
-    kin, grav = [], []
+    g_b, m_b = np.asarray(mod.gravity(big[:5])), np.asarray(mod.mass_matrix(big[:5]))
+    kin, grav, mass = [], [], []
     for i in range(5):
-        p, r, j, g = reference(big[i])
+        p, r, j, g, m = reference(big[i])
         kin += [np.abs(p_b[i] - p).max(), np.abs(r_b[i] - r).max(), np.abs(j_b[i] - j).max()]
-        if g_b is not None:
-            grav.append(np.abs(g_b[i] - g).max())
-    res.kin_diff = max(kin)
-    res.grav_diff = max(grav) if grav else "-"
+        grav.append(np.abs(g_b[i] - g).max())
+        mass.append(np.abs(m_b[i] - m).max())
+    res.kin_diff, res.grav_diff, res.mass_diff = max(kin), max(grav), max(mass)
     return res, reference
+
+
+def against(res: Result, ref: Any, other: Any, qs: np.ndarray) -> None:
+    """The largest differences of ``other`` (a reference function) from ``ref``."""
+    kin, grav, mass = [], [], []
+    for q in qs:
+        theirs, ours = other(q), ref(q)
+        kin += [np.abs(a - b).max() for a, b in zip(theirs[:3], ours[:3], strict=True)]
+        grav.append(np.abs(theirs[3] - ours[3]).max())
+        mass.append(np.abs(theirs[4] - ours[4]).max())
+    res.kin_diff, res.grav_diff, res.mass_diff = max(kin), max(grav), max(mass)
 
 
 def _fk_parts(out: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -230,11 +269,12 @@ def bench_seed(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray, ref: Any)
 
     res.fk_batch = once(loop_fk, 1) / len(some)
     res.grav_batch = once(loop_grav, 1) / len(some)
+    res.mass_call = "-"
     if ref is not None:
         kin, grav = [], []
         for qi in qs:
             p, r, j = mod.kinmodel_panda(qi, out="pR")
-            p0, r0, j0, g0 = ref(qi)
+            p0, r0, j0, g0, _ = ref(qi)
             kin += [np.abs(np.asarray(x) - y).max() for x, y in ((p, p0), (r, r0), (j, j0))]
             grav.append(np.abs(np.asarray(mod.gravmodel_panda(qi)) - g0).max())
         res.kin_diff, res.grav_diff = max(kin), max(grav)
@@ -265,9 +305,11 @@ def bench_pinocchio(urdf: Path, qs: np.ndarray, big: np.ndarray, ref: Any) -> Re
         upd(model, data, fid)
         return jac(model, data, q, fid, frame)
 
+    crba = pin.crba
     q = qs[0]
     res.fk_call = per_call(lambda: pose_jac(q))
     res.grav_call = per_call(lambda: grav(model, data, q))
+    res.mass_call = per_call(lambda: crba(model, data, q))
 
     def loop_fk() -> None:
         for qi in big:
@@ -279,16 +321,17 @@ def bench_pinocchio(urdf: Path, qs: np.ndarray, big: np.ndarray, ref: Any) -> Re
 
     res.fk_batch = once(loop_fk) / len(big)
     res.grav_batch = once(loop_grav) / len(big)
+
+    def theirs(qi: np.ndarray) -> tuple[np.ndarray, ...]:
+        j = pose_jac(qi)
+        m = data.oMf[fid]
+        upper = np.triu(crba(model, data, qi))  # crba fills the upper triangle
+        mass = upper + np.triu(upper, 1).T
+        g = grav(model, data, qi)
+        return m.translation.copy(), m.rotation.copy(), j.copy(), g.copy(), mass
+
     if ref is not None:
-        kin, gravs = [], []
-        for qi in qs:
-            j = pose_jac(qi)
-            m = data.oMf[fid]
-            p0, r0, j0, g0 = ref(qi)
-            kin += [np.abs(m.translation - p0).max(), np.abs(m.rotation - r0).max()]
-            kin.append(np.abs(j - j0).max())
-            gravs.append(np.abs(grav(model, data, qi) - g0).max())
-        res.kin_diff, res.grav_diff = max(kin), max(gravs)
+        against(res, ref, theirs, qs)
     return res
 
 
@@ -326,9 +369,18 @@ def bench_mujoco(urdf: Path, qs: np.ndarray, big: np.ndarray, ref: Any) -> Resul
         com(model, data)
         rne(model, data, 0, bias)
 
+    full = np.zeros((model.nv, model.nv))
+
+    def mass_matrix(q: np.ndarray) -> None:
+        data.qpos[qadr] = q
+        kin(model, data)
+        com(model, data)
+        mujoco.mj_crb(model, data)
+
     q = qs[0]
     res.fk_call = per_call(lambda: pose_jac(q))
     res.grav_call = per_call(lambda: gravity(q))
+    res.mass_call = per_call(lambda: mass_matrix(q))
 
     def loop_fk() -> None:
         for qi in big:
@@ -340,17 +392,19 @@ def bench_mujoco(urdf: Path, qs: np.ndarray, big: np.ndarray, ref: Any) -> Resul
 
     res.fk_batch = once(loop_fk) / len(big)
     res.grav_batch = once(loop_grav) / len(big)
+
+    def theirs(qi: np.ndarray) -> tuple[np.ndarray, ...]:
+        pose_jac(qi)
+        p, r = data.xpos[body].copy(), data.xmat[body].reshape(3, 3).copy()
+        j = np.vstack([jacp, jacr])[:, dofs]
+        gravity(qi)
+        g = bias[dofs].copy()
+        mass_matrix(qi)
+        mujoco.mj_fullM(model, full, data.qM)
+        return p, r, j, g, full[np.ix_(dofs, dofs)].copy()
+
     if ref is not None:
-        kin_d, grav_d = [], []
-        for qi in qs:
-            pose_jac(qi)
-            p0, r0, j0, g0 = ref(qi)
-            p, r = data.xpos[body], data.xmat[body].reshape(3, 3)
-            kin_d += [np.abs(p - p0).max(), np.abs(r - r0).max()]
-            kin_d.append(np.abs(np.vstack([jacp, jacr])[:, dofs] - j0).max())
-            gravity(qi)
-            grav_d.append(np.abs(bias[dofs] - g0).max())
-        res.kin_diff, res.grav_diff = max(kin_d), max(grav_d)
+        against(res, ref, theirs, qs)
     return res
 
 
@@ -398,7 +452,7 @@ def scaling(tmp: Path, sizes: list[int]) -> list[tuple[int, str, str]]:
         _clear_sympy_cache()
         start = time.perf_counter()
         try:
-            source = generate_ours(path, f"chain{n}", "l0", f"l{n}")
+            source, _ = generate_ours(path, f"chain{n}", "l0", f"l{n}")
         except ImportError:
             rows.append((n, NA, NA))
             continue
@@ -444,10 +498,11 @@ def table(results: list[Result], n_batch: int) -> str:
     rows = [
         ("pose + Jacobian, one call (us)", [us(r.fk_call) for r in results]),
         ("gravity, one call (us)", [us(r.grav_call) for r in results]),
+        ("mass matrix, one call (us)", [us(r.mass_call) for r in results]),
         (f"pose + Jacobian, batch of {n_batch} (us per config)", [us(r.fk_batch) for r in results]),
         (f"gravity, batch of {n_batch} (us per config)", [us(r.grav_batch) for r in results]),
         (
-            "generation, pose + Jacobian + gravity (s)",
+            "generation (+ compilation), pose + Jacobian + gravity + dynamics (s)",
             [
                 r.generation if isinstance(r.generation, str) else f"{r.generation:.2f}"
                 for r in results
@@ -456,25 +511,31 @@ def table(results: list[Result], n_batch: int) -> str:
         ("operations in generated code (FK+J + gravity)", [r.ops for r in results]),
         ("max abs difference, pose + Jacobian", [_sci(r.kin_diff) for r in results]),
         ("max abs difference, gravity (N m)", [_sci(r.grav_diff) for r in results]),
+        ("max abs difference, mass matrix", [_sci(r.mass_diff) for r in results]),
     ]
     return "\n".join([head, rule, *(f"| {k} | " + " | ".join(v) + " |" for k, v in rows)])
 
 
 def ratios(results: list[Result]) -> str:
-    by = {r.name: r for r in results}
-    ours = by["hatch-kinmodels"]
+    """Each competitor's time divided by each backend's (above 1: the backend is faster)."""
     lines = []
 
     def ratio(a: float | str, b: float | str) -> str:
         return f"{a / b:.1f}x" if isinstance(a, float) and isinstance(b, float) else "-"
 
-    for other in results[1:]:
-        lines.append(
-            f"- {other.name} / hatch-kinmodels: pose + Jacobian "
-            f"{ratio(other.fk_call, ours.fk_call)}"
-            f", gravity {ratio(other.grav_call, ours.grav_call)}, batch "
-            f"{ratio(other.fk_batch, ours.fk_batch)}"
-        )
+    ours = [r for r in results if r.name in BACKEND_NAMES.values()]
+    for mine in ours:
+        for other in results:
+            if other is mine or (other in ours and mine.name == BACKEND_NAMES["python"]):
+                continue
+            lines.append(
+                f"- {other.name} / {mine.name}: pose + Jacobian "
+                f"{ratio(other.fk_call, mine.fk_call)}, gravity "
+                f"{ratio(other.grav_call, mine.grav_call)}, mass matrix "
+                f"{ratio(other.mass_call, mine.mass_call)}, batch "
+                f"{ratio(other.fk_batch, mine.fk_batch)}, generation "
+                f"{ratio(other.generation, mine.generation)}"
+            )
     return "\n".join(lines)
 
 
@@ -499,12 +560,14 @@ def main(argv: list[str] | None = None) -> int:
         qs = rng.uniform(-1.5, 1.5, (5, 7))
         big = rng.uniform(-1.5, 1.5, (n_batch, 7))
         print(f"benchmarking {urdf.name} ...", file=sys.stderr)
+        ours, ref = bench_ours(urdf, tmp, qs, big, "python")
         try:
-            ours, ref = bench_ours(urdf, tmp, qs, big)
-        except ImportError as exc:  # the emitter is not there yet
-            ours, ref = Result("hatch-kinmodels", generation=f"unavailable ({exc})"), None
+            compiled, _ = bench_ours(urdf, tmp, qs, big, "c")
+        except Exception as exc:  # no C compiler here: the column says why
+            compiled = Result(BACKEND_NAMES["c"], generation=f"unavailable ({exc})")
         results = [
             ours,
+            compiled,
             bench_seed(urdf, tmp, qs, big, ref),
             bench_pinocchio(urdf, qs, big, ref),
             bench_mujoco(urdf, qs, big, ref),
@@ -514,15 +577,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"Franka Panda, {BASE} -> {TIP}, 7 joints ({urdf.name}); best of repeated runs.\n")
     print(table(results, n_batch))
     print()
-    print(
-        "Each competitor's time divided by hatch-kinmodels' (above 1: hatch-kinmodels is faster):\n"
-    )
+    print("Each competitor's time divided by a backend's (above 1: the backend is faster):\n")
     print(ratios(results))
     print(
         "\nDifferences are from this project's scalar functions on 5 random configurations (its "
         "own column: its batched functions against its scalar ones)."
     )
-    seed = results[1]
+    seed = results[2]
     if isinstance(seed.grav_diff, float) and seed.grav_diff > 1e-9:
         print(
             "The seed's gravity model leaves out the bodies past the tip link (here the hand and "

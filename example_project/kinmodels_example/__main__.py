@@ -42,7 +42,10 @@ def main() -> None:
         model = getattr(models, name)
         q = rng.uniform(-1.0, 1.0, model.NJ)
         chain = f"{model.BASE} -> {model.TIP}"
-        print(f"== {model.NAME}: {model.NJ} joints {model.JOINT_NAMES}, {chain}")
+        print(
+            f"== {model.NAME}: {model.NJ} joints {model.JOINT_NAMES}, {chain}, "
+            f"backend {model.BACKEND}"
+        )
         T = model.fk(q)
         print("pose T_base_tip at q =", q, "\n", T)
         print("Jacobian (6 x n), base frame:\n", model.jacobian(q))

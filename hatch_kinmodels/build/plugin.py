@@ -140,9 +140,9 @@ class KinModelsBuildHook(BuildHookInterface):
     # -- wheel -------------------------------------------------------------------------
     def _progress(self, result: Generated) -> None:
         state = "cached" if result.cached else "generated"
-        compiled = f" (C compiler {result.compile_seconds:.2f} s)" if result.compile_seconds else ""
+        compiled = f", C compiler {result.compile_seconds:.2f} s" if result.compile_seconds else ""
         self.app.display_info(
-            f"kinmodels: {result.name} ({result.label}) {result.seconds:.2f} s{compiled}, {state}"
+            f"kinmodels: {result.name} ({result.label}) {result.seconds:.2f} s, {state}{compiled}"
         )
         for message in result.warnings:
             self.app.display_warning(f"kinmodels: {result.name}: {message}")
