@@ -400,7 +400,7 @@ def bench_mujoco(urdf: Path, qs: np.ndarray, big: np.ndarray, ref: Any) -> Resul
         gravity(qi)
         g = bias[dofs].copy()
         mass_matrix(qi)
-        mujoco.mj_fullM(model, full, data.qM)
+        mujoco.mj_fullM(model, data, full)
         return p, r, j, g, full[np.ix_(dofs, dofs)].copy()
 
     if ref is not None:
