@@ -93,8 +93,11 @@ ROBOT_KEYS: tuple[str, ...] = (
     "tcp",
     "gravity",
     "dynamics",
+    "backend",
 )
-HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify", "packages")
+HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify", "packages", "backend")
+BACKENDS: tuple[str, ...] = ("python", "c")
+"""What runs a robot's functions: plain Python over numpy, or a compiled C extension."""
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
 DYNAMICS_KEYS: tuple[str, ...] = ("armature",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
@@ -120,7 +123,8 @@ class RobotSpec:
     brings gravity with it. ``armature`` is ``[dynamics] armature``: one rotor inertia
     per joint variable (None: none given). ``frames`` are the links whose poses and
     Jacobians the module reports too: names, or ``"all"`` (every link below the base);
-    without a ``tip`` the first frame is the tip.
+    without a ``tip`` the first frame is the tip; ``backend`` is
+    "python" or "c" (the module's functions run a compiled extension).
     """
 
     name: str
@@ -138,6 +142,7 @@ class RobotSpec:
     inside_root: bool = True
     """Whether every file must lie inside the project root: true for the build hook (the
     sdist ships them), false on the command line, which reads files anywhere."""
+    backend: str = "python"
 
     @property
     def format(self) -> DescriptionFormat:
@@ -176,6 +181,8 @@ class RobotSpec:
             out["dynamics"] = {"armature": list(self.armature)}
         if self.frames:
             out["frames"] = self.frames if isinstance(self.frames, str) else list(self.frames)
+        if self.backend != "python":  # the default leaves the canonical spec as it was
+            out["backend"] = self.backend
         return out
 
 
@@ -196,6 +203,7 @@ class HookConfig:
     verify: bool = False
     packages: Packages = ()
     """The table's ROS ``packages`` (name -> folder relative to the project root)."""
+    backend: str = "python"
 
     @property
     def requirements(self) -> tuple[str, ...]:
@@ -398,6 +406,7 @@ def parse_robot(
     packages: Packages = (),
     package_overrides: Packages = (),
     inside_root: bool = True,
+    default_backend: str = "python",
 ) -> RobotSpec:
     """Validate one robot table (from a spec file or inline) into a RobotSpec.
 
@@ -408,6 +417,7 @@ def parse_robot(
     ROS packages come from ``package_overrides`` (the command line's ``--package``),
     then the robot's own ``packages`` table, then ``packages`` (the hook table's).
     ``inside_root`` false lets paths leave the project root (the command line).
+    ``default_backend`` is the backend when none is given (the hook table's).
     """
     where = Where(origin, key, hook)
     if not isinstance(table, Mapping):
@@ -478,6 +488,7 @@ def parse_robot(
         if "vector" in sub:
             gravity = read_vector3(sub, "vector", inner)
     armature = _armature(table, where, source, models)
+    backend = _backend(table, where) if "backend" in table else default_backend
     return RobotSpec(
         name=name,
         origin=origin,
@@ -492,6 +503,7 @@ def parse_robot(
         armature=armature,
         frames=frames,
         inside_root=inside_root,
+        backend=backend,
     )
 
 
@@ -515,6 +527,19 @@ def _frames(table: Mapping[str, Any], where: Where) -> tuple[str, ...] | str:
             raise SpecError(f"{what} lists frame {name!r} twice")
         seen.add(name)
     return tuple(value)
+
+
+def _backend(table: Mapping[str, Any], where: Where) -> str:
+    """``backend``: "python" or "c"."""
+    value = read_string(table, "backend", where)
+    if value not in BACKENDS:
+        close = difflib.get_close_matches(value.lower(), BACKENDS, n=1)
+        hint = f"did you mean {close[0]!r}? " if close else ""
+        raise SpecError(
+            f"{where.option('backend')} is {value!r}; {hint}valid backends are: "
+            f"{', '.join(repr(b) for b in BACKENDS)}"
+        )
+    return value
 
 
 def _armature(
@@ -564,6 +589,7 @@ def load_spec_file(
     packages: Packages = (),
     package_overrides: Packages = (),
     inside_root: bool = True,
+    default_backend: str = "python",
 ) -> RobotSpec:
     """Read and validate one spec file.
 
@@ -571,7 +597,8 @@ def load_spec_file(
     relative to it in messages and its description must lie inside it (unless
     ``inside_root`` is false: the command line). A missing ``name`` defaults to the
     file's stem. ``packages`` (the hook table's) and ``package_overrides`` (the command
-    line's) are merged with the spec's own ``[packages]`` as :func:`parse_robot` says.
+    line's) are merged with the spec's own ``[packages]`` as :func:`parse_robot` says. A missing
+    ``backend`` defaults to ``default_backend``.
     """
     spec_path = Path(os.path.abspath(path))
     root_path = Path(os.path.abspath(root)) if root is not None else spec_path.parent
@@ -588,6 +615,7 @@ def load_spec_file(
         packages=packages,
         package_overrides=package_overrides,
         inside_root=inside_root,
+        default_backend=default_backend,
     )
 
 
@@ -670,6 +698,7 @@ def collect_robots(
         lambda: check_keys(table, HOOK_KEYS, where),
         lambda: _output(table, where),
         lambda: _verify(table, where),
+        lambda: _hook_backend(table, where),
     )
     for check in checks:
         try:
@@ -687,6 +716,10 @@ def collect_robots(
         packages = hook_packages(table, root_path)
     except SpecError as exc:
         errors.append(str(exc))
+    try:
+        backend = _hook_backend(table, where)
+    except SpecError:
+        backend = "python"  # said above
     robots = _read_robots(
         table,
         files,
@@ -696,6 +729,7 @@ def collect_robots(
         packages=packages,
         package_overrides=package_overrides,
         inside_root=inside_root,
+        backend=backend,
     )
     if not errors:  # "no robots" would only repeat what is already said
         _check_robots(robots, globs, errors)
@@ -726,6 +760,11 @@ def _check_robots(
                 errors,
             )
         seen.setdefault(robot.name, robot)
+
+
+def _hook_backend(table: Mapping[str, Any], where: Where) -> str:
+    """The hook table's ``backend``: the default of every robot that names none."""
+    return _backend(table, where) if "backend" in table else "python"
 
 
 def _verify(table: Mapping[str, Any], where: Where) -> bool:
@@ -776,8 +815,10 @@ def _read_robots(
     packages: Packages = (),
     package_overrides: Packages = (),
     inside_root: bool = True,
+    backend: str = "python",
 ) -> list[RobotSpec]:
-    """The robots of the spec files, then the inline ``robots``; errors raised or collected."""
+    """The robots of the spec files, then the inline ``robots``; errors raised or collected.
+    ``backend`` is the default of robots that name none."""
     robots: list[RobotSpec] = []
     common: dict[str, Any] = {
         "packages": packages,
@@ -786,7 +827,9 @@ def _read_robots(
     }
     for f in files:
         try:
-            robots.append(load_spec_file(root_path / f, root=root_path, **common))
+            robots.append(
+                load_spec_file(root_path / f, root=root_path, default_backend=backend, **common)
+            )
         except SpecError as exc:
             _fail(exc, errors)
     inline = table.get("robots", [])
@@ -812,6 +855,7 @@ def _read_robots(
                     origin="pyproject.toml",
                     key=f"robots[{i}].",
                     hook=True,
+                    default_backend=backend,
                     **common,
                 )
             )
@@ -842,9 +886,10 @@ def load_hook_config(config: Mapping[str, Any], root: str | os.PathLike[str]) ->
     output = _output(table, where)
     globs = _globs(table, where)
     verify = _verify(table, where)
+    backend = _hook_backend(table, where)
     files = _spec_files(table, globs, root_path, where, None)
     packages = hook_packages(table, root_path)
-    robots = _read_robots(table, files, root_path, where, None, packages=packages)
+    robots = _read_robots(table, files, root_path, where, None, packages=packages, backend=backend)
     _check_robots(robots, globs, None)
     return HookConfig(
         output=output,
@@ -853,4 +898,5 @@ def load_hook_config(config: Mapping[str, Any], root: str | os.PathLike[str]) ->
         robots=tuple(robots),
         verify=verify,
         packages=packages,
+        backend=backend,
     )

@@ -33,6 +33,7 @@ import numpy as np
 
 from ..errors import DescriptionError, KinModelsWarning
 from ..spec import RobotSpec
+from .pipeline import Generated
 
 TOLERANCE = 1e-9
 SAMPLES = 5
@@ -42,6 +43,26 @@ def load_module_text(name: str, text: str) -> types.ModuleType:
     """Execute generated module text in a fresh module object (not put in sys.modules)."""
     module = types.ModuleType(f"_kinmodels_verify_{name}")
     exec(compile(text, f"<kinmodels {name}>", "exec"), module.__dict__)
+    return module
+
+
+def load_generated(result: Generated) -> types.ModuleType:
+    """The generated module of ``result``, with its compiled extension when it has one
+    (loaded from a temporary folder, then removed; not put in sys.modules)."""
+    if result.extension is None:
+        return load_module_text(result.name, result.text)
+    import importlib.util
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory(prefix="hatch-kinmodels-verify-") as folder:
+        path = Path(folder, f"{result.name}.py")
+        path.write_text(result.text, encoding="utf-8")
+        Path(folder, result.extension_file).write_bytes(result.extension)
+        spec = importlib.util.spec_from_file_location(f"_kinmodels_verify_{result.name}", path)
+        assert spec is not None and spec.loader is not None
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
     return module
 
 
@@ -269,17 +290,18 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
             mujoco.mj_jacDot(m, d, jacp, jacr, T_w_tool[:3, 3], tip_id)
             Jdot_ref = np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G
         mujoco.mj_crb(m, d)  # the joint-space inertia, armature included
-        full = _full_inertia(mujoco, m, d)
+        full = full_inertia(mujoco, m, d)
         mujoco.mj_rne(m, d, 0, bias)  # qfrc_bias at this velocity
         M_ref = G.T @ full @ G + armature
         _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref)
     return samples
 
 
-def _full_inertia(mujoco: Any, m: Any, d: Any) -> np.ndarray:
-    """MuJoCo's joint-space inertia as a dense matrix (``mj_fullM`` changed its arguments
-    in MuJoCo 4)."""
-    full = np.zeros((m.nv, m.nv))
+def full_inertia(mujoco: Any, m: Any, d: Any, full: np.ndarray | None = None) -> np.ndarray:
+    """MuJoCo's joint-space inertia as a dense matrix, written into ``full`` when given
+    (``mj_fullM`` changed its arguments in MuJoCo 4)."""
+    if full is None:
+        full = np.zeros((m.nv, m.nv))
     try:
         mujoco.mj_fullM(m, d, full)  # MuJoCo >= 4
     except TypeError:
@@ -361,9 +383,16 @@ def verify_dh(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES)
     return samples
 
 
-def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None = None) -> None:
-    """Verify one generated module (DescriptionError when it differs from the reference)."""
-    module = load_module_text(spec.name, text)
+def verify_all(
+    spec: RobotSpec, generated: str | Generated, display: Callable[[str], None] | None = None
+) -> None:
+    """Verify one generated module: its text, or a pipeline result (whose compiled
+    functions are checked for ``backend = "c"``). DescriptionError when it differs from
+    the reference."""
+    if isinstance(generated, str):
+        module = load_module_text(spec.name, generated)
+    else:
+        module = load_generated(generated)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", KinModelsWarning)  # said when it was generated
         m = _mujoco_model(spec)
@@ -374,7 +403,8 @@ def verify_all(spec: RobotSpec, text: str, display: Callable[[str], None] | None
     if display is not None:
         checked = "pose, Jacobian, gravity" + (", frames" if getattr(module, "FRAMES", ()) else "")
         checked += ", dynamics" if hasattr(module, "bias") else ""
+        compiled = ", compiled C" if getattr(module, "BACKEND", "python") == "c" else ""
         display(
-            f"kinmodels: verified {spec.name} against {reference} at {count} configurations "
-            f"({checked} within {TOLERANCE:g})"
+            f"kinmodels: verified {spec.name}{compiled} against {reference} at {count} "
+            f"configurations ({checked} within {TOLERANCE:g})"
         )

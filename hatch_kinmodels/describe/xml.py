@@ -124,9 +124,12 @@ def check_xml_bytes(data: bytes, source: str) -> None:
 
 class XmlElement(ET.Element):
     """An ElementTree element that knows where it is: ``sourceline`` is the line its
-    start tag begins on (None for an element made in code)."""
+    start tag begins on (None for an element made in code); ``nsmap`` maps the namespace
+    prefixes in scope at it to their URIs (the default namespace under ``None``), as lxml's
+    does."""
 
     sourceline: int | None = None
+    nsmap: dict[str | None, str] | None = None
 
 
 class _Refused(Exception):
@@ -147,10 +150,17 @@ def parse_xml(data: bytes, source: str) -> XmlElement:
     parser.SetParamEntityParsing(expat.XML_PARAM_ENTITY_PARSING_NEVER)
     stack: list[XmlElement] = []
     roots: list[XmlElement] = []
+    declared: dict[str | None, str] = {}
+
+    def namespace(prefix: str | None, uri: str) -> None:
+        declared[prefix or None] = uri
 
     def start(tag: str, attrs: dict[str, str]) -> None:
         element = XmlElement(_name(tag), {_name(k): v for k, v in attrs.items()})
         element.sourceline = parser.CurrentLineNumber
+        inherited = stack[-1].nsmap if stack else {}
+        element.nsmap = {**inherited, **declared} if declared else inherited
+        declared.clear()
         if stack:
             stack[-1].append(element)
         else:
@@ -177,6 +187,7 @@ def parse_xml(data: bytes, source: str) -> XmlElement:
     def refuse(*args: object) -> None:
         raise _Refused
 
+    parser.StartNamespaceDeclHandler = namespace
     parser.StartElementHandler = start
     parser.EndElementHandler = end
     parser.CharacterDataHandler = text

@@ -13,6 +13,7 @@ import re
 
 import numpy as np
 
+from hatch_kinmodels.build.verify import full_inertia
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, translation
 from tests.helpers.robots import full_values, moving_joints, to_mjcf, to_urdf
@@ -167,11 +168,7 @@ class MujocoDynamics:
         mj.mj_comPos(m, d)
         mj.mj_comVel(m, d)
         mj.mj_crb(m, d)
-        full = np.zeros((m.nv, m.nv))
-        try:
-            mj.mj_fullM(m, d, full)
-        except TypeError:  # MuJoCo 3
-            mj.mj_fullM(m, full, d.qM)
+        full = full_inertia(mj, m, d)
         bias = np.zeros(m.nv)
         mj.mj_rne(m, d, 0, bias)
         jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
