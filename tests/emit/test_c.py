@@ -1,12 +1,13 @@
 """The C backend: compiled modules against the Python modules of the same routines.
 
 For kinematics, gravity and dynamics robots (the Panda, random trees with prismatic and
-mimic joints, a DH arm, a tool frame): every public function agrees with the Python
-module to 1e-12 (relative to the value's size, at least 1) on random configurations, a
-batch equals the one-configuration calls exactly, whatever the thread count, the
-public API (names, signatures, docstrings, constants) is the Python module's, and bad
-arguments raise the Python module's errors. The C source compiles without a warning
-under the fixed flags (-Wall -Wextra; warnings are errors in this suite).
+mimic joints, a DH arm, a tool frame, a tree with every link a frame): every public
+function agrees with the Python module to 1e-12 (relative to the value's size, at least
+1) on random configurations, a batch equals the one-configuration calls exactly,
+whatever the thread count, the public API (names, signatures, docstrings, constants) is
+the Python module's, and bad arguments raise the Python module's errors. The C source
+compiles without a warning under the fixed flags (-Wall -Wextra; warnings are errors in
+this suite).
 """
 
 from __future__ import annotations
@@ -27,6 +28,7 @@ from tests.helpers.robots import dh_robot, panda_model, random_model
 TOL = 1e-12
 DYNAMICS = ("mass_matrix", "coriolis_matrix", "bias", "inverse_dynamics", "forward_dynamics")
 POSE = ("fk", "jacobian", "fk_jacobian", "jacobian_dot")
+FRAMES = ("fk_frames", "jacobian_frames", "fk_jacobian_frames")
 
 DH_TABLE = {
     "joints": "RRP",
@@ -42,12 +44,15 @@ def _requests() -> dict[str, ModelRequest]:
     panda, base, tip = panda_model()
     tree, tbase, ttip = random_model(3, n=5, branches=2)
     tree2, t2base, t2tip = random_model(11, n=4, branches=1, mimic=False)
+    bush, bbase, btip = random_model(7, n=5, branches=3)
+    every = tuple(bush.subtree(bbase)[1:])  # every link below the base a frame
     tool = as_matrix4(make_transform((0.01, -0.02, 0.1), (0.3, -0.2, 0.1)))
     return {
         "panda": ModelRequest("panda", panda, base, tip, dynamics=True),
         "tree": ModelRequest("tree", tree, tbase, ttip, dynamics=True, tcp=tool),
         "tree2": ModelRequest("tree2", tree2, t2base, t2tip, armature=(0.1, 0.2, 0.0, 0.3),
                               dynamics=True),
+        "frames": ModelRequest("frames", bush, bbase, btip, dynamics=True, frames=every),
         "dh": ModelRequest("dh", dh_robot(DH_TABLE), "base", "tool", dynamics=True),
         "kin": ModelRequest("kin", panda, base, tip, gravity=False),
         "grav": ModelRequest("grav", tree, tbase, ttip, kinematics=False),
@@ -79,7 +84,7 @@ def arrays_of(fn) -> list[str]:
 
 
 def model_functions(mod) -> list[str]:
-    return [n for n in (*POSE, "gravity", *DYNAMICS) if hasattr(mod, n)]
+    return [n for n in (*POSE, *FRAMES, "gravity", *DYNAMICS) if hasattr(mod, n)]
 
 
 def random_inputs(mod, n: int | None, seed: int = 0) -> dict[str, np.ndarray]:
