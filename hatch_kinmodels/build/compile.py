@@ -69,7 +69,8 @@ DARWIN_FLAGS: tuple[str, ...] = ("-undefined", "dynamic_lookup", "-Wl,-S,-x")
 
 INSTALL_HINT = (
     "install one (Debian/Ubuntu: apt install gcc; Fedora: dnf install gcc; macOS: "
-    'xcode-select --install), set CC to it, or use backend = "python"'
+    "xcode-select --install; or from PyPI: pip install ziglang, then "
+    'CC="/that/python -m ziglang cc"), set CC to it, or use backend = "python"'
 )
 
 

@@ -84,6 +84,7 @@ def test_missing_compiler_is_one_line_saying_what_to_install(cc, monkeypatch):
         find_toolchain()
     message = str(info.value)
     assert "\n" not in message and cc in message and "apt install gcc" in message
+    assert "pip install ziglang" in message  # a compiler from PyPI (see the README)
 
 
 def test_a_compiler_that_does_not_run_is_one_line(tmp_path, monkeypatch):
