@@ -1,8 +1,8 @@
 """A real pip build of a downstream package with xacro robots and a ``packages`` table.
 
 The project holds the UR-style package (mapped in the hook table) and the published KUKA
-KR6 R700 (copied from rtb-data at test time; one package mapped in its spec, one in the
-hook table). pip builds it in an isolated environment, which has xacro only through the
+KR6 R700 (copied from tests/data/xacro at test time; one package mapped in its spec, one in
+the hook table). pip builds it in an isolated environment, which has xacro only through the
 hook's ``dependencies()`` (the plugin does not depend on it); the sdist of the project
 builds the same models byte for byte; the models equal Pinocchio's on the ``xacro``
 command line's expansion of the same files.

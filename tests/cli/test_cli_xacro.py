@@ -11,9 +11,9 @@ from hatch_kinmodels.spec import load_hook_config
 from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import (
     UR_PACKAGE,
+    VENDOR_DATA,
     VENDORS,
     assert_matches_pinocchio,
-    rtbdata,
     vendor_packages,
     write_xacro_project,
     xacro_command,
@@ -42,7 +42,7 @@ def error_line(err: str) -> str:
 
 def test_generate_a_spec_naming_a_description_by_absolute_path(tmp_path, capsys):
     """A vendor description installed elsewhere, named by absolute paths: works first time."""
-    data = rtbdata()
+    data = VENDOR_DATA
     project = tmp_path / "proj"
     (project / "specs").mkdir(parents=True)
     (project / "pyproject.toml").write_text("[project]\nname = 'p'\n")
@@ -64,7 +64,7 @@ def test_generate_a_spec_naming_a_description_by_absolute_path(tmp_path, capsys)
 
 
 def test_generate_with_package_options(tmp_path, capsys):
-    data = rtbdata()
+    data = VENDOR_DATA
     spec = tmp_path / "kr16.toml"
     spec.write_text(f'name = "kr16"\nurdf = "{data / KR16.main}"\ntip = "tool0"\n')
     status, _, err = cli(capsys, "generate", spec, "-o", tmp_path / "out")

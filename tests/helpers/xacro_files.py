@@ -1,9 +1,10 @@
 """xacro test material: real vendor descriptions, an independent expansion, a UR-style package.
 
-- ``VENDORS``: published arm descriptions that PyPI's ``rtb-data`` (Robotics Toolbox data,
-  MIT; a test dependency, not copied into this repository) ships as xacro files:
-  ROS-Industrial KUKA (``$(find kuka_resources)`` includes across packages), Trossen
-  Robotics / Interbotix (arguments), UFactory xArm (macro parameters with defaults), ABB.
+- ``VENDORS``: published arm descriptions, their xacro files vendored under ``VENDOR_DATA``
+  (tests/data/xacro: only the files xacro reads, no meshes; origins and licenses in its
+  README.md): ROS-Industrial KUKA (``$(find kuka_resources)`` includes across packages),
+  Trossen Robotics / Interbotix (arguments), UFactory xArm (macro parameters with
+  defaults), ABB.
 - :func:`xacro_command`: the same file expanded by the ``xacro`` command-line tool in a
   subprocess, ``$(find NAME)`` answered by a stand-in ``ament_index_python`` put on its
   ``PYTHONPATH`` (PyPI's xacro asks ament, which PyPI lacks), independently of the
@@ -15,7 +16,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import os
 import shutil
@@ -26,20 +26,21 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import pytest
 
 from hatch_kinmodels.describe.urdf import load_urdf
 from tests.helpers import REPO
 from tests.helpers.robots import PinocchioRef
 
 UR_PACKAGE = REPO / "robot_specs" / "ur_style_description"
+VENDOR_DATA = REPO / "tests" / "data" / "xacro"
+"""The vendored descriptions (copied from rtb-data 2.0.0, see its README.md)."""
 TOL = 1e-9
 
 
 @dataclass(frozen=True)
 class Vendor:
-    """A vendor description in rtb-data: its main file, ROS packages (folders relative to
-    the rtbdata package), arguments and chain."""
+    """A vendored description: its main file, ROS packages (folders relative to
+    ``VENDOR_DATA``), arguments and chain."""
 
     name: str
     main: str
@@ -50,7 +51,7 @@ class Vendor:
     gravity: bool = True
 
 
-KUKA = "xacro/kuka_description"
+KUKA = "kuka_description"
 VENDORS: tuple[Vendor, ...] = (
     Vendor(
         "kr6r700sixx",
@@ -72,32 +73,25 @@ VENDORS: tuple[Vendor, ...] = (
     ),
     Vendor(
         "wx250s",
-        "xacro/trossen_descriptions/urdf/wx250s.urdf.xacro",
+        "trossen_descriptions/urdf/wx250s.urdf.xacro",
         "wx250s/base_link",
         "wx250s/ee_gripper_link",
         args={"robot_name": "wx250s"},
     ),
     Vendor("xarm6", "armer_xarm/data/xacro/robots/xarm6/xarm6.xacro", "link_base", "link_eef"),
+    # rtb-data's "irb140" is ROS-Industrial's IRB 2400 description renamed (the README)
     Vendor(
         "irb140",
-        "xacro/abb_irb140_description/urdf/irb140.xacro",
+        "abb_irb140_description/urdf/irb140.xacro",
         "base_link",
         "tool0",
-        packages={"abb_irb140": "xacro/abb_irb140_description"},
+        packages={"abb_irb140": "abb_irb140_description"},
         gravity=False,
     ),
 )
 
 
-def rtbdata() -> Path:
-    """The installed rtbdata package folder (the test is skipped without it)."""
-    spec = importlib.util.find_spec("rtbdata")
-    if spec is None or spec.origin is None:
-        pytest.skip("rtb-data is not installed (pip install -e '.[test]')")
-    return Path(spec.origin).parent
-
-
-def vendor_packages(vendor: Vendor, data: Path) -> dict[str, Path]:
+def vendor_packages(vendor: Vendor, data: Path = VENDOR_DATA) -> dict[str, Path]:
     return {name: data / folder for name, folder in vendor.packages.items()}
 
 
@@ -219,8 +213,8 @@ kuka_kr6_support = "../vendor/kuka_description/kuka_kr6"
 def write_xacro_project(root: Path, *, kuka: bool = False) -> Path:
     """A downstream project with a xacro robot (``ur5e``, the UR-style package mapped in the
     hook table's ``packages``); with ``kuka``, also the published KUKA KR6 R700 copied from
-    rtb-data at test time (``kuka_kr6_support`` mapped in its spec, ``kuka_resources`` in
-    the hook table). Returns ``root``."""
+    ``VENDOR_DATA`` (``kuka_kr6_support`` mapped in its spec, ``kuka_resources`` in the
+    hook table). Returns ``root``."""
     copy_ur_package(root / "vendor" / "ur_style_description")
     files = {
         "xacro_robots/__init__.py": '"""Robots from xacro descriptions."""\n',
@@ -228,12 +222,9 @@ def write_xacro_project(root: Path, *, kuka: bool = False) -> Path:
     }
     extra = ""
     if kuka:
-        data = rtbdata() / KUKA
         for package in ("kuka_kr6", "kuka_resources"):
             shutil.copytree(
-                data / package,
-                root / "vendor" / "kuka_description" / package,
-                ignore=shutil.ignore_patterns("meshes"),
+                VENDOR_DATA / KUKA / package, root / "vendor" / "kuka_description" / package
             )
         files["robot_specs/kr6.toml"] = KR6_SPEC
         extra = 'kuka_resources = "vendor/kuka_description/kuka_resources"\n'

@@ -1,9 +1,10 @@
 """Real vendor xacro descriptions: generated models against Pinocchio on xacro's own expansion.
 
-Each description (KUKA, Trossen/Interbotix, UFactory, ABB, from rtb-data; and the UR-style
-package of robot_specs/ with two sets of arguments) is generated through the pipeline as a
-build does, and expanded independently by the ``xacro`` command line; Pinocchio reads that
-expansion. Pose, Jacobian and gravity agree to 1e-9 (measured: about 1e-15).
+Each description (KUKA, Trossen/Interbotix, UFactory, ABB, vendored under tests/data/xacro;
+and the UR-style package of robot_specs/ with two sets of arguments) is generated through
+the pipeline as a build does, and expanded independently by the ``xacro`` command line;
+Pinocchio reads that expansion. Pose, Jacobian and gravity agree to 1e-9 (measured: about
+1e-15).
 """
 
 from __future__ import annotations
@@ -16,17 +17,17 @@ from tests.helpers import REPO
 from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import (
     UR_PACKAGE,
+    VENDOR_DATA,
     VENDORS,
     Vendor,
     assert_matches_pinocchio,
-    rtbdata,
     vendor_packages,
     xacro_command,
 )
 
 
 def vendor_spec(vendor: Vendor):
-    data = rtbdata()
+    data = VENDOR_DATA
     table = {"name": vendor.name, "urdf": vendor.main, "base": vendor.base, "tip": vendor.tip}
     if vendor.args:
         table["xacro"] = {"args": dict(vendor.args)}
@@ -37,13 +38,12 @@ def vendor_spec(vendor: Vendor):
 
 @pytest.mark.parametrize("vendor", VENDORS, ids=lambda v: v.name)
 def test_vendor_model_matches_pinocchio_on_xacro_expansion(vendor: Vendor, tmp_path) -> None:
-    data = rtbdata()
     spec = vendor_spec(vendor)
     result = generate_one(spec)
     module = import_source(result.text, tmp_path / f"{vendor.name}.py", name=f"xv_{vendor.name}")
     assert hasattr(module, "gravity") == vendor.gravity
     expanded = xacro_command(
-        data / vendor.main, tmp_path, args=vendor.args, packages=vendor_packages(vendor, data)
+        VENDOR_DATA / vendor.main, tmp_path, args=vendor.args, packages=vendor_packages(vendor)
     )
     assert assert_matches_pinocchio(module, expanded, tmp_path) < 1e-12
     # every file xacro read is a source, the main file first
@@ -55,16 +55,16 @@ def test_kuka_inputs_cross_packages() -> None:
     """The KR6 reads its macro and kuka_resources' constants, materials and colours."""
     spec = vendor_spec(VENDORS[0])
     assert input_files(spec) == (
-        "xacro/kuka_description/kuka_kr6/urdf/kr6r700sixx.xacro",
-        "xacro/kuka_description/kuka_kr6/urdf/kr6r700sixx_macro.xacro",
-        "xacro/kuka_description/kuka_resources/urdf/common_constants.xacro",
-        "xacro/kuka_description/kuka_resources/urdf/common_materials.xacro",
-        "xacro/kuka_description/kuka_resources/urdf/common_colours.xacro",
+        "kuka_description/kuka_kr6/urdf/kr6r700sixx.xacro",
+        "kuka_description/kuka_kr6/urdf/kr6r700sixx_macro.xacro",
+        "kuka_description/kuka_resources/urdf/common_constants.xacro",
+        "kuka_description/kuka_resources/urdf/common_materials.xacro",
+        "kuka_description/kuka_resources/urdf/common_colours.xacro",
     )
     canonical = spec.canonical()
     assert canonical["packages"] == {
-        "kuka_kr6_support": "xacro/kuka_description/kuka_kr6",
-        "kuka_resources": "xacro/kuka_description/kuka_resources",
+        "kuka_kr6_support": "kuka_description/kuka_kr6",
+        "kuka_resources": "kuka_description/kuka_resources",
     }
 
 
