@@ -142,10 +142,13 @@ def generate_ours(
     backend: str = "python",
     dynamics: bool = False,
     frames: bool = False,
+    *,
+    out: Path,
 ) -> tuple[str, Path]:
     """(module source, module path) for ``urdf`` from base to tip: kinematics and gravity
-    (and dynamics; with ``frames``, every link below the base is a frame), for ``backend``;
-    the C backend's extension is compiled beside it."""
+    (and dynamics; with ``frames``, every link below the base is a frame), for ``backend``,
+    written below the scratch folder ``out``; the C backend's extension is compiled beside
+    it."""
     from hatch_kinmodels.derive import ModelRequest
     from hatch_kinmodels.describe import get_format
     from hatch_kinmodels.emit import emit_sources
@@ -156,7 +159,7 @@ def generate_ours(
         name=name, model=model, base=base, tip=tip, dynamics=dynamics, frames=links
     )
     text, c_source = emit_sources(request, backend)
-    folder = urdf.parent / f"{name}-{backend}"
+    folder = out / f"{name}-{backend}"
     folder.mkdir(exist_ok=True)
     if c_source is not None:
         from hatch_kinmodels.build.compile import compile_extension, find_toolchain
@@ -178,14 +181,14 @@ def bench_ours(
 ) -> tuple[Result, Any]:
     res = Result(BACKEND_NAMES[backend])
     warm = warm_up_urdf(tmp)
-    generate_ours(warm, "warm", "l0", "l2", backend)  # imports (sympy, compiler) not timed
+    generate_ours(warm, "warm", "l0", "l2", backend, out=tmp)  # imports (sympy, compiler) not timed
     _clear_sympy_cache()
     local = tmp / backend
     local.mkdir(exist_ok=True)
     copy = local / urdf.name
     copy.write_bytes(urdf.read_bytes())
     start = time.perf_counter()
-    source, path = generate_ours(copy, "panda", BASE, TIP, backend, dynamics=True)
+    source, path = generate_ours(copy, "panda", BASE, TIP, backend, dynamics=True, out=local)
     res.generation = time.perf_counter() - start
     res.ops = (
         f"{count_ops(source, ('kinmodel_',))} + {count_ops(source, ('gravmodel_',))}"
@@ -464,7 +467,7 @@ def bench_dynamics(
     big_qd, big_x = rng.uniform(-1, 1, big.shape), rng.uniform(-1, 1, big.shape)
     _clear_sympy_cache()
     start = time.perf_counter()
-    source, path = generate_ours(urdf, "pandad", BASE, TIP, dynamics=True)
+    source, path = generate_ours(urdf, "pandad", BASE, TIP, dynamics=True, out=tmp)
     generation = time.perf_counter() - start
     ops = ", ".join(
         f"{name} {count_ops(source, (name,))}"
@@ -473,7 +476,7 @@ def bench_dynamics(
     mod = import_file(path, "dyn_panda")
     results = [_ours_dynamics(BACKEND_NAMES["python"], mod, qs, qds, qdds, big, big_qd, big_x)]
     try:
-        _, c_path = generate_ours(urdf, "pandadc", BASE, TIP, "c", dynamics=True)
+        _, c_path = generate_ours(urdf, "pandadc", BASE, TIP, "c", dynamics=True, out=tmp)
         c_mod = import_file(c_path, "dyn_panda_c")
         results.append(_ours_dynamics(BACKEND_NAMES["c"], c_mod, qs, qds, qdds, big, big_qd, big_x))
     except Exception as exc:  # no C compiler here: the row says so
@@ -637,7 +640,7 @@ def bench_frames(urdf: Path, tmp: Path, big: np.ndarray) -> dict[str, Any]:
     Python loop over Pinocchio's forwardKinematics + updateFramePlacements (all frames)."""
     _clear_sympy_cache()
     start = time.perf_counter()
-    _, path = generate_ours(urdf, "pandaf", BASE, TIP, frames=True)
+    _, path = generate_ours(urdf, "pandaf", BASE, TIP, frames=True, out=tmp)
     out: dict[str, Any] = {"generation": time.perf_counter() - start}
     mod = import_file(path, "frames_panda")
     out["frames"] = len(mod.FRAMES)
@@ -647,7 +650,7 @@ def bench_frames(urdf: Path, tmp: Path, big: np.ndarray) -> dict[str, Any]:
     out["ours_batch"] = once(lambda: mod.fk_frames(qs)) / len(qs)
     out["ours_call"] = per_call(lambda: mod.fk_frames(qs[0]))
     try:
-        _, c_path = generate_ours(urdf, "pandafc", BASE, TIP, "c", frames=True)
+        _, c_path = generate_ours(urdf, "pandafc", BASE, TIP, "c", frames=True, out=tmp)
         c_mod = import_file(c_path, "frames_panda_c")
         out["c_batch"] = once(lambda: c_mod.fk_frames(qs)) / len(qs)
         out["c_call"] = per_call(lambda: c_mod.fk_frames(qs[0]))
@@ -715,7 +718,7 @@ def tree_generation(tmp: Path, n_links: int) -> tuple[float, int]:
     path.write_text(random_tree_urdf(n_links, seed=n_links), encoding="utf-8")
     _clear_sympy_cache()
     start = time.perf_counter()
-    source, _ = generate_ours(path, f"tree{n_links}", "l0", f"l{n_links}", frames=True)
+    source, _ = generate_ours(path, f"tree{n_links}", "l0", f"l{n_links}", frames=True, out=tmp)
     return time.perf_counter() - start, count_ops(source, ("fk_jacobian_frames",))
 
 
@@ -755,7 +758,7 @@ def scaling(tmp: Path, sizes: list[int], dynamics: bool = False) -> list[tuple[i
         path.write_text(random_chain_urdf(n, seed=n), encoding="utf-8")
         _clear_sympy_cache()
         start = time.perf_counter()
-        source, _ = generate_ours(path, f"chain{n}", "l0", f"l{n}", dynamics=dynamics)
+        source, _ = generate_ours(path, f"chain{n}", "l0", f"l{n}", dynamics=dynamics, out=tmp)
         seconds = time.perf_counter() - start
         if dynamics:
             ops = " / ".join(
