@@ -16,7 +16,7 @@ import numpy as np
 from hatch_kinmodels.build.verify import full_inertia
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, translation
-from tests.helpers.robots import full_values, moving_joints, to_mjcf, to_urdf
+from tests.helpers.robots import full_values, moving_joints, pinocchio_q, to_mjcf, to_urdf
 
 
 def with_payload(model: RobotModel, tip: str, load: float, com) -> RobotModel:
@@ -81,15 +81,7 @@ class PinocchioDynamics:
         return self.m.joints[self.m.getJointId(name)].idx_v
 
     def _q(self, q) -> np.ndarray:
-        values = full_values(self.robot, self.chain, self.variables, q)
-        out = self.pin.neutral(self.m)
-        for name, v in values.items():
-            joint = self.m.joints[self.m.getJointId(name)]
-            if joint.nq == 2:  # continuous joint: (cos, sin)
-                out[joint.idx_q : joint.idx_q + 2] = (math.cos(v), math.sin(v))
-            else:
-                out[joint.idx_q] = v
-        return out
+        return pinocchio_q(self.pin, self.m, full_values(self.robot, self.chain, self.variables, q))
 
     def forward(self, q, qd, tau, armature=None) -> np.ndarray:
         """``aba`` on the model reduced to exactly the chain's joints (the others locked at

@@ -425,6 +425,19 @@ class MujocoRef(_ChainReference):
     gravity_at = gravity_torques
 
 
+def pinocchio_q(pin, m, values) -> np.ndarray:
+    """Pinocchio's configuration vector of model ``m`` holding joint ``values`` (name ->
+    value; a continuous joint is (cos, sin) in Pinocchio), neutral elsewhere."""
+    out = pin.neutral(m)
+    for name, v in values.items():
+        joint = m.joints[m.getJointId(name)]
+        if joint.nq == 2:  # continuous joint: (cos, sin)
+            out[joint.idx_q : joint.idx_q + 2] = (math.cos(v), math.sin(v))
+        else:
+            out[joint.idx_q] = v
+    return out
+
+
 class PinocchioRef(_ChainReference):
     """Pinocchio as the reference (URDF models): pose, Jacobian, gravity.
 
@@ -445,15 +458,7 @@ class PinocchioRef(_ChainReference):
         self.tip = self.m.getFrameId(tip)
 
     def _q(self, q) -> np.ndarray:
-        values = full_values(self.robot, self.chain, self.variables, q)
-        out = self.pin.neutral(self.m)
-        for name, v in values.items():
-            joint = self.m.joints[self.m.getJointId(name)]
-            if joint.nq == 2:  # continuous joint: (cos, sin)
-                out[joint.idx_q : joint.idx_q + 2] = (math.cos(v), math.sin(v))
-            else:
-                out[joint.idx_q] = v
-        return out
+        return pinocchio_q(self.pin, self.m, full_values(self.robot, self.chain, self.variables, q))
 
     def _dof(self, joint_name: str) -> int:
         return int(self.m.joints[self.m.getJointId(joint_name)].idx_v)
