@@ -235,61 +235,54 @@ def _masses(table: Mapping[str, Any], where: Where, n: int) -> tuple[float, ...]
     return masses
 
 
-def _coms(table: Mapping[str, Any], where: Where, n: int) -> tuple[Vector3, ...] | None:
-    if table.get("coms") is None:
+def _link_rows(
+    table: Mapping[str, Any], key: str, where: Where, n: int, form: str
+) -> list[tuple[float, ...]] | None:
+    """``key``: one row of ``len(form)`` numbers per link (``form`` names them, e.g.
+    ``("x", "y", "z")``), given only together with ``masses``; None when absent."""
+    if table.get(key) is None:
         return None
-    raw = table["coms"]
-    what = where.option("coms")
+    raw = table[key]
+    what = where.option(key)
+    shape = f"[{', '.join(form)}]"
     if not is_array(raw) or not all(is_array(c) for c in as_list(raw)):
-        raise SpecError(f"{what} must be an array of [x, y, z] arrays, one per link")
+        raise SpecError(f"{what} must be an array of {shape} arrays, one per link")
     rows = as_list(raw)
     if len(rows) != n:
         raise SpecError(
             f"{what} has {len(rows)} entries but the table has {n} joints; give one "
-            "[x, y, z] per link"
-        )
-    out = []
-    for i, c in enumerate(rows):
-        values = as_list(c)
-        if len(values) != 3:
-            raise SpecError(f"{what} item {i} must hold exactly 3 numbers, not {len(values)}")
-        x, y, z = (number(v, f"{what} item {i}") for v in values)
-        out.append((x, y, z))
-    if table.get("masses") is None:
-        raise SpecError(f"{what} is given without `masses`; give both or neither")
-    return tuple(out)
-
-
-def _inertias(table: Mapping[str, Any], where: Where, n: int):
-    if table.get("inertias") is None:
-        return None
-    raw = table["inertias"]
-    what = where.option("inertias")
-    if not is_array(raw) or not all(is_array(c) for c in as_list(raw)):
-        raise SpecError(
-            f"{what} must be an array of [ixx, iyy, izz, ixy, ixz, iyz] arrays, one per link"
-        )
-    rows = as_list(raw)
-    if len(rows) != n:
-        raise SpecError(
-            f"{what} has {len(rows)} entries but the table has {n} joints; give one "
-            "[ixx, iyy, izz, ixy, ixz, iyz] per link"
+            f"{shape} per link"
         )
     out = []
     for i, row in enumerate(rows):
         values = as_list(row)
-        if len(values) != 6:
-            raise SpecError(f"{what} item {i} must hold exactly 6 numbers, not {len(values)}")
-        ixx, iyy, izz, ixy, ixz, iyz = (number(v, f"{what} item {i}") for v in values)
+        if len(values) != len(form):
+            raise SpecError(
+                f"{what} item {i} must hold exactly {len(form)} numbers, not {len(values)}"
+            )
+        out.append(tuple(number(v, f"{what} item {i}") for v in values))
+    if table.get("masses") is None:
+        raise SpecError(f"{what} is given without `masses`; give both or neither")
+    return out
+
+
+def _coms(table: Mapping[str, Any], where: Where, n: int) -> tuple[Vector3, ...] | None:
+    rows = _link_rows(table, "coms", where, n, ("x", "y", "z"))
+    return None if rows is None else tuple(rows)  # type: ignore[arg-type]
+
+
+def _inertias(table: Mapping[str, Any], where: Where, n: int):
+    rows = _link_rows(table, "inertias", where, n, ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
+    if rows is None:
+        return None
+    what = where.option("inertias")
+    for i, (ixx, iyy, izz, ixy, ixz, iyz) in enumerate(rows):
         inertia = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
         if np.linalg.eigvalsh(inertia).min() < -1e-12 * max(1.0, abs(inertia).max()):
             raise SpecError(
                 f"{what} item {i} is not a physical inertia (it has a negative principal moment)"
             )
-        out.append((ixx, iyy, izz, ixy, ixz, iyz))
-    if table.get("masses") is None:
-        raise SpecError(f"{what} is given without `masses`; give both or neither")
-    return tuple(out)
+    return tuple(rows)
 
 
 # -- the model -------------------------------------------------------------------------

@@ -179,6 +179,20 @@ BAD = [
     (dict(a=[1], alpha=[0], d=[0], masses=[1, 2]), r"masses` .* has 2 entries"),
     (dict(a=[1], alpha=[0], d=[0], coms=[[0, 0]]), r"coms` .* item 0 must hold exactly 3"),
     (dict(a=[1], alpha=[0], d=[0], coms=[[0, 0, 0]]), r"coms` .* without `masses`"),
+    (dict(a=[1], alpha=[0], d=[0], coms=[0, 0, 0]), r"coms` .* array of \[x, y, z\] arrays"),
+    (dict(a=[1], alpha=[0], d=[0], masses=[1], coms=[]), r"coms` .* has 0 entries .* \[x, y, z\]"),
+    (
+        dict(a=[1], alpha=[0], d=[0], masses=[1], inertias=[[1, 1, 1]]),
+        r"inertias` .* item 0 must hold exactly 6 numbers, not 3",
+    ),
+    (
+        dict(a=[1], alpha=[0], d=[0], masses=[1], inertias=[[1, 1, -5, 0, 0, 0]]),
+        r"inertias` .* item 0 is not a physical inertia",
+    ),
+    (
+        dict(a=[1], alpha=[0], d=[0], inertias=[[1, 1, 1, 0, 0, 0]]),
+        r"inertias` .* without `masses`",
+    ),
     (dict(a=[1], alpha=[0], d=[0], base=[[1, 0, 0]]), r"base` .* must be a table with `xyz`"),
     (dict(a=[1], alpha=[0], d=[0], tool=(2 * np.eye(4)).tolist()), r"tool` .* 4x4 rigid"),
     (
