@@ -1,9 +1,11 @@
 """Real pip builds of a downstream project whose robots have ``backend = "c"``.
 
 The demo project with ``backend = "c"`` in its hook table (every robot compiled): an
-isolated ``pip wheel`` (twice, with fresh caches: byte-identical), its sdist (sources
-only) and a wheel from it (the same models), an editable install, and a build with no
-compiler. The wheel is a platform wheel (``cp311-abi3-<platform>`` on Python >= 3.11,
+isolated ``pip wheel`` and an isolated editable install (the compiler and numpy found
+from pip's build environment); two more wheels (fresh caches: byte-identical) and a
+wheel from the sdist (sources only: the same models) built with
+``--no-build-isolation``, since what they check is the build's output; and a build
+with no compiler. The wheel is a platform wheel (``cp311-abi3-<platform>`` on Python >= 3.11,
 checked through its name and WHEEL file); its models, imported in a numpy-only venv,
 match Pinocchio, MuJoCo and the closed-form DH product as the Python backend's do.
 """
@@ -39,6 +41,9 @@ from tests.helpers.projects import write_project
 pytestmark = pytest.mark.slow
 
 EXTRA = 'backend = "c"\n'
+NO_ISOLATION = "--no-build-isolation"
+"""The rebuilds (byte-identity, sdist -> wheel) test what is built, not the environment:
+they run in this test environment, whose sympy and numpy the wheelhouse pins."""
 ROBOTS = ("arm", "mj", "rp")
 
 
@@ -65,21 +70,21 @@ def c_built(build_env, tmp_path_factory) -> dict:
     log1, _, _ = (finish(job) for job in jobs)
     (sdist,) = (root / "sdist").glob("*.tar.gz")
     numpy = start([python, "-m", "pip", "install", "-q", "numpy"], build_env)
-    jobs = [
-        start(pip_wheel_cmd(project, root / "out2"), env("2")),
-        start(pip_wheel_cmd(sdist, root / "from-sdist"), env("3")),
-    ]
     finish(numpy)
     install = [python, "-m", "pip", "install", "-v", "--no-deps", "-e", editable]
-    jobs.append(start(install, env("editable")))
-    _, _, log_editable = (finish(job) for job in jobs)
+    jobs = [start(install, env("editable"))]
+    for name, source in (("out2", project), ("out3", project), ("from-sdist", sdist)):
+        jobs.append(start(pip_wheel_cmd(source, root / name, NO_ISOLATION), env(name)))
+    log_editable, *_ = (finish(job) for job in jobs)
     (wheel1,) = (root / "out1").glob("*.whl")
     (wheel2,) = (root / "out2").glob("*.whl")
+    (wheel3,) = (root / "out3").glob("*.whl")
     (from_sdist,) = (root / "from-sdist").glob("*.whl")
     return {
         "project": project,
         "wheel": wheel1,
         "wheel2": wheel2,
+        "wheel3": wheel3,
         "sdist": sdist,
         "from_sdist": from_sdist,
         "log1": log1,
@@ -120,7 +125,7 @@ def test_platform_wheel_with_the_extensions(c_built):
 
 
 def test_two_builds_give_byte_identical_extensions(c_built):
-    first, second = members(c_built["wheel"]), members(c_built["wheel2"])
+    first, second = members(c_built["wheel2"]), members(c_built["wheel3"])
     models = [n for n in first if n.startswith("demo_robots/models/")]
     assert len(models) == 8  # 3 modules, 3 extensions, manifest, __init__
     for name in models:
@@ -135,7 +140,7 @@ def test_sdist_carries_sources_only_and_rebuilds_the_same_models(c_built):
         names = archive.getnames()
     assert not any(n.endswith((".so", ".c")) or "/models/" in n for n in names)
     assert any(n.endswith("descriptions/arm.urdf") for n in names)
-    first, again = members(c_built["wheel"]), members(c_built["from_sdist"])
+    first, again = members(c_built["wheel2"]), members(c_built["from_sdist"])
     for name in (n for n in first if n.startswith("demo_robots/models/")):
         assert first[name] == again[name], name
 

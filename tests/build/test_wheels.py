@@ -21,6 +21,7 @@ import sys
 import tarfile
 import venv
 import zipfile
+from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -70,6 +71,10 @@ def wheelhouse(tmp_path_factory) -> Path:
             "hatchling",
             "editables",
             "mujoco",
+            # the versions of this test environment, so an isolated build and one
+            # --no-build-isolation build generate and compile with the same sympy and numpy
+            f"sympy=={metadata.version('sympy')}",
+            f"numpy=={metadata.version('numpy')}",
         ],
         env,
     )

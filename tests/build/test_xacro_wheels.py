@@ -4,7 +4,8 @@ The project holds the UR-style package (mapped in the hook table) and the publis
 KR6 R700 (copied from tests/data/xacro at test time; one package mapped in its spec, one in
 the hook table). pip builds it in an isolated environment, which has xacro only through the
 hook's ``dependencies()`` (the plugin does not depend on it); the sdist of the project
-builds the same models byte for byte; the models equal Pinocchio's on the ``xacro``
+builds the same models byte for byte (with ``--no-build-isolation``: the sdist's contents
+are what it checks); the models equal Pinocchio's on the ``xacro``
 command line's expansion of the same files.
 """
 
@@ -59,7 +60,10 @@ def xacro_built(xacro_build_env: dict[str, str], tmp_path_factory) -> dict:
     ]
     log, _ = (finish(job) for job in jobs)
     (sdist,) = (root / "sdist").glob("*.tar.gz")
-    log_sdist = finish(start(pip_wheel_cmd(sdist, root / "from-sdist"), xacro_build_env))
+    # the sdist's wheel checks what the sdist holds, not pip's build environment (the
+    # first wheel showed that one gets xacro): this test environment builds it
+    from_sdist = pip_wheel_cmd(sdist, root / "from-sdist", "--no-build-isolation")
+    log_sdist = finish(start(from_sdist, xacro_build_env))
     (wheel,) = (root / "wheel").glob("*.whl")
     (from_sdist,) = (root / "from-sdist").glob("*.whl")
     return {
