@@ -105,6 +105,7 @@ def test_cc_words_are_kept(monkeypatch):
 # -- the extension -------------------------------------------------------------------------
 
 
+@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
 def test_two_builds_are_byte_identical_and_hold_no_path(source, monkeypatch):
     monkeypatch.delenv("CC", raising=False)
     toolchain = find_toolchain()
@@ -148,6 +149,7 @@ def test_cache_keys_on_the_toolchain(source):
     assert len(keys) == 7
 
 
+@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
 def test_cached_extension_is_reused_and_a_corrupt_one_rebuilt(project, tmp_path):
     cache = Cache(tmp_path / "cache")
     spec = dataclasses.replace(
@@ -211,6 +213,7 @@ def test_python_robots_keep_a_pure_wheel(project, cache_env):
     hook.finalize("standard", build_data, "")
 
 
+@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
 def test_editable_puts_the_extension_in_the_generated_folder(project, cache_env):
     hook, _ = make_hook(project, C_CONFIG)
     build_data = run_initialize(hook, "editable")
@@ -315,6 +318,7 @@ def test_spec_file_backend_typo(project):
         load_spec_file(path, root=project)
 
 
+@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
 def test_cli_generate_backend_c(project, tmp_path, monkeypatch):
     monkeypatch.setenv("HATCH_KINMODELS_CACHE_DIR", str(tmp_path / "cache"))
     out = tmp_path / "out"

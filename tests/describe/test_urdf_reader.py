@@ -108,7 +108,9 @@ def test_urdfs_of_the_tests(name, write):
     read_both(write(TEST_URDFS[name]))
 
 
-@pytest.mark.parametrize("seed", range(60))
+@pytest.mark.parametrize(
+    "seed", [*range(20), *(pytest.param(s, marks=pytest.mark.slow) for s in range(20, 60))]
+)
 def test_random_urdfs(seed, write):
     text, _, _ = random_urdf(
         seed,
@@ -333,7 +335,11 @@ def test_urdf_specs_are_found():
     assert "example_project/robot_specs/ur5_like.toml" in URDF_SPECS
 
 
-@pytest.mark.parametrize("relative", URDF_SPECS)
+@pytest.mark.parametrize(
+    "relative",
+    [r if r == "robot_specs/panda.toml" else pytest.param(r, marks=pytest.mark.slow)
+     for r in URDF_SPECS],
+)  # fmt: skip
 def test_generated_module_is_the_same_with_yourdfpy(relative, monkeypatch):
     path = REPO / relative
     root = REPO / "example_project" if relative.startswith("example_project/") else REPO
@@ -354,7 +360,7 @@ def _generate_both(folder: Path, text: str, base: str, tip: str, monkeypatch) ->
     return ours, theirs
 
 
-@pytest.mark.parametrize("seed", range(4))
+@pytest.mark.parametrize("seed", [1, *(pytest.param(s, marks=pytest.mark.slow) for s in (0, 2, 3))])
 def test_generated_module_of_random_robots_is_the_same_with_yourdfpy(seed, tmp_path, monkeypatch):
     text, base, tip = random_urdf(seed, n_joints=3 + seed, mimic_on_chain=seed % 2 == 1)
     ours, theirs = _generate_both(tmp_path, text, base, tip, monkeypatch)

@@ -52,7 +52,7 @@ def _requests() -> dict[str, ModelRequest]:
         "tree": ModelRequest("tree", tree, tbase, ttip, dynamics=True, tcp=tool),
         "tree2": ModelRequest("tree2", tree2, t2base, t2tip, armature=(0.1, 0.2, 0.0, 0.3),
                               dynamics=True),
-        "frames": ModelRequest("frames", bush, bbase, btip, dynamics=True, frames=every),
+        "frames": ModelRequest("frames", bush, bbase, btip, frames=every),  # (tree: dynamics)
         "dh": ModelRequest("dh", dh_robot(DH_TABLE), "base", "tool", dynamics=True),
         "kin": ModelRequest("kin", panda, base, tip, gravity=False),
         "grav": ModelRequest("grav", tree, tbase, ttip, kinematics=False),
@@ -62,7 +62,18 @@ def _requests() -> dict[str, ModelRequest]:
 REQUESTS = _requests()
 
 
-@pytest.fixture(scope="module", params=sorted(REQUESTS))
+SLOW_REQUESTS = frozenset({"panda", "tree2", "grav"})
+"""Compiled only in the full run (the Panda with dynamics alone compiles for ~10 s); the
+inner loop keeps a tree with dynamics, the frames tree, DH and kinematics-only."""
+
+
+@pytest.fixture(
+    scope="module",
+    params=[
+        pytest.param(name, marks=pytest.mark.slow) if name in SLOW_REQUESTS else name
+        for name in sorted(REQUESTS)
+    ],
+)
 def modules(request, tmp_path_factory):
     """(Python module, C module) of one robot."""
     return both(REQUESTS[request.param], tmp_path_factory.mktemp(request.param))

@@ -134,7 +134,9 @@ def test_mimic_leader_off_the_chain_moves(tmp_path):
     np.testing.assert_allclose(mod.gravity(q)[3], 2 * 0.15 * 9.81 * math.sin(0.5), atol=1e-12)
 
 
-@pytest.mark.parametrize("seed", [0, 5, pytest.param(9, marks=pytest.mark.slow)])
+@pytest.mark.parametrize(
+    "seed", [0, pytest.param(5, marks=pytest.mark.slow), pytest.param(9, marks=pytest.mark.slow)]
+)
 def test_random_trees_all_frames_against_mujoco(tmp_path, seed):
     """Random trees, every link a frame: poses, Jacobians and dynamics against MuJoCo."""
     pytest.importorskip("mujoco")
