@@ -8,6 +8,7 @@ the CLI's ``--backend``.
 
 from __future__ import annotations
 
+import base64
 import dataclasses
 import json
 import subprocess
@@ -159,7 +160,9 @@ def test_cached_extension_is_reused_and_a_corrupt_one_rebuilt(project, tmp_path)
     assert again.cached and again.extension == first.extension and again.text == first.text
     (entry,) = (tmp_path / "cache").rglob("*.json")
     data = json.loads(entry.read_text())
-    data["extension"] = data["extension"][:-8] + "AAAAAAAA"
+    binary = bytearray(base64.b64decode(data["extension"]))
+    binary[len(binary) // 2] ^= 0xFF  # (its last bytes may be zeros: change one inside)
+    data["extension"] = base64.b64encode(bytes(binary)).decode("ascii")
     entry.write_text(json.dumps(data))
     rebuilt = generate_one(spec, cache)
     assert not rebuilt.cached and rebuilt.extension == first.extension
