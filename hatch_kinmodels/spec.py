@@ -103,6 +103,9 @@ DYNAMICS_KEYS: tuple[str, ...] = ("armature",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
 VERIFY_REQUIREMENTS: tuple[str, ...] = ("mujoco>=3.1",)
 """What ``verify = true`` needs in the build environment (MuJoCo is the reference)."""
+C_REQUIREMENTS: tuple[str, ...] = ("numpy>=2",)
+"""What a ``backend = "c"`` robot needs in the build environment: the headers of NumPy >= 2
+(an extension compiled against NumPy 1's does not import on NumPy 2; see build/compile.py)."""
 
 Vector3 = tuple[float, float, float]
 
@@ -208,10 +211,12 @@ class HookConfig:
     @property
     def requirements(self) -> tuple[str, ...]:
         """What a wheel build needs besides this plugin: each robot format's requirements,
-        and MuJoCo for ``verify``; sorted, each once."""
+        MuJoCo for ``verify``, NumPy >= 2 for a ``backend = "c"`` robot; sorted, each once."""
         needed = {req for robot in self.robots for req in robot.format.requirements}
         if self.verify:
             needed.update(VERIFY_REQUIREMENTS)
+        if any(robot.backend == "c" for robot in self.robots):
+            needed.update(C_REQUIREMENTS)
         return tuple(sorted(needed))
 
 

@@ -15,17 +15,26 @@ code is a bug: it is passed on as a KinModelsWarning), stripped, and on ELF plat
 no build id. The source is compiled in a temporary folder under a fixed relative file
 name, so two builds of the same source with the same compiler give the same bytes.
 
-Python >= 3.11 compiles against the stable ABI (``Py_LIMITED_API`` = 3.11, the first
-with the buffer protocol in it): one ``.abi3.so`` and a ``cp311-abi3-<platform>``
-wheel for every later Python. Python 3.10 compiles against its own API
-(``cp310-cp310-<platform>``). The cache keys on :meth:`Toolchain.key`: the compiler's
-command and ``--version`` text, its target, the flags, the platform and the ABI.
+The extension uses NumPy's C API (:data:`NUMPY_DEFINES`), compiled against the headers
+of the numpy in the build environment (``numpy.get_include()``), which must be NumPy >= 2
+(a wheel build's ``dependencies()`` asks for it; an older one is one CompilerError line):
+an extension compiled against NumPy 1's headers does not import on NumPy 2, one compiled
+against NumPy 2's with ``NPY_TARGET_VERSION`` = 1.24 imports on every NumPy from 1.24 on,
+what the plugin itself requires.
+
+Python >= 3.11 compiles against the stable ABI (``Py_LIMITED_API`` = 3.11; NumPy's
+headers support it): one ``.abi3.so`` and a ``cp311-abi3-<platform>`` wheel for every
+later Python. Python 3.10 compiles against its own API (``cp310-cp310-<platform>``).
+The cache keys on :meth:`Toolchain.key`: the compiler's command and ``--version`` text,
+its target, the flags, the platform, the ABI, and numpy's version and the sha256 of its
+headers (never their folder's path).
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import re
 import shlex
 import shutil
 import subprocess
@@ -61,6 +70,15 @@ FLAGS: tuple[str, ...] = (
 )
 """Compile flags of every extension, on every platform."""
 
+NUMPY_DEFINES: tuple[str, ...] = (
+    "-DNPY_NO_DEPRECATED_API=NPY_1_7_API_VERSION",
+    "-DNPY_TARGET_VERSION=NPY_1_24_API_VERSION",
+)
+"""NumPy's C API without its deprecated parts, for every NumPy from 1.24 on at run time."""
+
+NUMPY_MIN_HEADERS = 2
+"""The oldest NumPy major version whose headers an extension is compiled against."""
+
 ELF_FLAGS: tuple[str, ...] = ("-s", "-Wl,--build-id=none")
 """Linux and other ELF platforms: stripped, no build id."""
 
@@ -85,7 +103,9 @@ class Toolchain:
     ``command`` runs the compiler; ``version`` is the first line of its ``--version``
     and ``version_sha256`` the hash of all of it; ``target`` its ``-dumpmachine``;
     ``limited_api`` the stable ABI version (None: this Python's own ABI); ``suffix``
-    the extension's file suffix; ``include`` Python's header folder.
+    the extension's file suffix; ``include`` Python's header folder; ``numpy`` the
+    version of the numpy whose headers are in ``numpy_include``, ``numpy_sha256`` the
+    hash of those headers (names and bytes).
     """
 
     command: tuple[str, ...]
@@ -97,6 +117,9 @@ class Toolchain:
     suffix: str
     include: str
     platform: str
+    numpy: str
+    numpy_include: str
+    numpy_sha256: str
 
     @property
     def abi(self) -> str:
@@ -104,12 +127,15 @@ class Toolchain:
         return "abi3" if self.limited_api is not None else sys.implementation.cache_tag
 
     def key(self) -> dict[str, Any]:
-        """What the cache keys an extension on: compiler, flags, platform, Python ABI."""
+        """What the cache keys an extension on: compiler, flags, platform, Python ABI,
+        numpy's headers (version and hash; not their folder)."""
         return {
             "abi": self.abi,
             "command": list(self.command),
             "flags": list(self.flags),
             "limited_api": self.limited_api,
+            "numpy": self.numpy,
+            "numpy_sha256": self.numpy_sha256,
             "platform": self.platform,
             "python": sys.implementation.cache_tag if self.limited_api is None else "",
             "suffix": self.suffix,
@@ -118,18 +144,21 @@ class Toolchain:
         }
 
     def manifest(self) -> dict[str, Any]:
-        """What the manifest records of the build: compiler, flags, ABI."""
+        """What the manifest records of the build: compiler, flags, ABI, numpy's headers."""
         return {
             "abi": self.abi,
             "compiler": self.version,
             "flags": list(self.flags),
+            "numpy": self.numpy,
             "target": self.target,
         }
 
     def arguments(self, source: str, output: str) -> list[str]:
-        """The compiler's command line for ``source`` -> ``output`` (names relative)."""
+        """The compiler's command line for ``source`` -> ``output`` (names relative; the
+        header folders are absolute, and reach no binary)."""
         defines = [] if self.limited_api is None else [f"-DPy_LIMITED_API=0x{self.limited_api:08X}"]
-        return [*self.command, *self.flags, *defines, f"-I{self.include}", "-o", output, source]
+        includes = [f"-I{self.include}", f"-I{self.numpy_include}"]
+        return [*self.command, *self.flags, *defines, *includes, "-o", output, source]
 
 
 def _platform_flags() -> tuple[str, ...]:
@@ -155,6 +184,39 @@ def _run(command: list[str], timeout: float = 60.0) -> str:
     return done.stdout
 
 
+def _numpy_headers() -> tuple[str, str]:
+    """The version of the numpy in this environment and its header folder."""
+    import numpy
+
+    return numpy.__version__, numpy.get_include()
+
+
+def _headers_sha256(include: str) -> str:
+    """The sha256 of the headers under ``include`` (relative names and bytes, sorted)."""
+    digest = hashlib.sha256()
+    root = Path(include)
+    for path in sorted(root.rglob("*.h")):
+        digest.update(path.relative_to(root).as_posix().encode() + b"\0")
+        digest.update(path.read_bytes() + b"\0")
+    return digest.hexdigest()
+
+
+def _numpy_for_headers() -> tuple[str, str, str]:
+    """(version, header folder, headers' sha256) of this environment's numpy; a
+    CompilerError line when it is older than NumPy 2."""
+    version, include = _numpy_headers()
+    major = re.match(r"\d+", version)
+    if major is None or int(major.group()) < NUMPY_MIN_HEADERS:
+        raise CompilerError(
+            f'backend = "c" compiles against the headers of NumPy >= {NUMPY_MIN_HEADERS} (an '
+            "extension compiled against NumPy 1's does not import on NumPy 2; one compiled "
+            f"against NumPy 2's runs on NumPy >= 1.24), and the build environment has numpy "
+            f"{version}; install numpy>={NUMPY_MIN_HEADERS} there (a wheel build's "
+            'environment gets it by itself) or use backend = "python"'
+        )
+    return version, include, _headers_sha256(include)
+
+
 @lru_cache(maxsize=8)
 def _find_toolchain(cc: str | None) -> Toolchain:
     env = {CC_ENV: cc} if cc is not None else {}
@@ -175,6 +237,7 @@ def _find_toolchain(cc: str | None) -> Toolchain:
         raise CompilerError(
             f'backend = "c": the C compiler {chosen} does not run ({exc}); {INSTALL_HINT}'
         ) from None
+    numpy_version, numpy_include, numpy_sha256 = _numpy_for_headers()
     limited = LIMITED_API if sys.version_info >= (3, 11) else None
     suffix = ".abi3.so" if limited is not None else str(sysconfig.get_config_var("EXT_SUFFIX"))
     return Toolchain(
@@ -182,11 +245,14 @@ def _find_toolchain(cc: str | None) -> Toolchain:
         version=(version_text.strip().splitlines() or [command[0]])[0],
         version_sha256=hashlib.sha256(version_text.encode()).hexdigest(),
         target=target,
-        flags=FLAGS + _platform_flags(),
+        flags=FLAGS + NUMPY_DEFINES + _platform_flags(),
         limited_api=limited,
         suffix=suffix,
         include=sysconfig.get_paths()["include"],
         platform=sysconfig.get_platform(),
+        numpy=numpy_version,
+        numpy_include=numpy_include,
+        numpy_sha256=numpy_sha256,
     )
 
 

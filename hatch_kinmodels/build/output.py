@@ -23,7 +23,8 @@ MANIFEST_NAME = "_kinmodels.json"
 
 def manifest(results: Sequence[Generated], extra: dict[str, Any] | None = None) -> dict[str, Any]:
     """The manifest: per robot its spec, inputs with sha256, module sha256, versions and
-    backend (for "c" also the extension's file and sha256, the compiler and flags)."""
+    backend (for "c" also the extension's file and sha256, the compiler, the flags and the
+    version of the numpy whose headers it was compiled against)."""
     robots: dict[str, Any] = {}
     for result in results:
         entry: dict[str, Any] = {

@@ -69,7 +69,8 @@ class KinModelsBuildHook(BuildHookInterface):
         raise SystemExit(1)  # abort exits; this is for apps that do not
 
     def dependencies(self) -> list[str]:
-        """What the robots' formats need for a wheel (MuJoCo for MJCF), and ``verify``'s.
+        """What the robots' formats need for a wheel (MuJoCo for MJCF), ``verify``'s, and
+        NumPy >= 2 for a ``backend = "c"`` robot (its extension compiles against those headers).
 
         An sdist only lists files (the MJCF includes are read with the standard library), so it
         needs none.

@@ -19,9 +19,12 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from hatch_kinmodels.build import compile as compile_module
 from hatch_kinmodels.build.cache import Cache, cache_key
 from hatch_kinmodels.build.compile import (
     FLAGS,
+    NUMPY_DEFINES,
+    NUMPY_MIN_HEADERS,
     CompilerError,
     compile_extension,
     find_toolchain,
@@ -33,7 +36,7 @@ from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.emit import emit_sources
 from hatch_kinmodels.emit.c import extension_name
 from hatch_kinmodels.errors import DescriptionError, SpecError
-from hatch_kinmodels.spec import load_hook_config, load_spec_file
+from hatch_kinmodels.spec import C_REQUIREMENTS, load_hook_config, load_spec_file
 from tests.build.test_hook import error_of, make_hook, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, write_project
 from tests.helpers.robots import random_model
@@ -103,6 +106,49 @@ def test_cc_words_are_kept(monkeypatch):
     assert find_toolchain().command == ("env", "gcc")
 
 
+def test_numpy_headers_are_the_environments_and_keyed_by_version_and_hash(monkeypatch):
+    monkeypatch.delenv("CC", raising=False)
+    toolchain = find_toolchain()
+    assert toolchain.numpy == np.__version__ and toolchain.numpy_include == np.get_include()
+    assert set(NUMPY_DEFINES) <= set(toolchain.flags)
+    assert "-DNPY_TARGET_VERSION=NPY_1_24_API_VERSION" in NUMPY_DEFINES  # the plugin's numpy
+    arguments = toolchain.arguments("a.c", "a.so")
+    assert f"-I{np.get_include()}" in arguments
+    key, manifest = toolchain.key(), toolchain.manifest()
+    assert key["numpy"] == manifest["numpy"] == np.__version__
+    assert len(key["numpy_sha256"]) == 64
+    for record in (key, manifest):  # the headers' identity, never their folder
+        assert np.get_include() not in json.dumps(record)
+    assert (f"numpy>={NUMPY_MIN_HEADERS}",) == C_REQUIREMENTS  # what dependencies() asks for
+
+
+@pytest.mark.parametrize("version", ["1.26.4", "1.24.0", "1.99.0rc1", "unknown"])
+def test_numpy_older_than_2_is_one_line(version, monkeypatch):
+    include = np.get_include()
+    monkeypatch.setattr(compile_module, "_numpy_headers", lambda: (version, include))
+    monkeypatch.delenv("CC", raising=False)
+    compile_module._find_toolchain.cache_clear()
+    try:
+        with pytest.raises(CompilerError) as info:
+            find_toolchain()
+    finally:
+        compile_module._find_toolchain.cache_clear()
+    message = str(info.value)
+    assert "\n" not in message and f"numpy {version}" in message
+    assert "NumPy >= 2" in message and "numpy>=2" in message and 'backend = "python"' in message
+
+
+def test_numpy_2_or_later_is_taken(monkeypatch):
+    include = np.get_include()
+    monkeypatch.setattr(compile_module, "_numpy_headers", lambda: ("2.0.0rc1", include))
+    monkeypatch.delenv("CC", raising=False)
+    compile_module._find_toolchain.cache_clear()
+    try:
+        assert find_toolchain().numpy == "2.0.0rc1"
+    finally:
+        compile_module._find_toolchain.cache_clear()
+
+
 # -- the extension -------------------------------------------------------------------------
 
 
@@ -114,6 +160,8 @@ def test_two_builds_are_byte_identical_and_hold_no_path(source, monkeypatch):
     assert first == second
     for text in (b"/tmp", b"hatch-kinmodels-cc", str(Path.cwd()).encode(), b"r3.c"):
         assert text not in first
+    for folder in (toolchain.include, toolchain.numpy_include, sys.prefix, sys.base_prefix):
+        assert folder.encode() not in first  # the header folders reach no binary
 
 
 def test_generated_code_compiles_without_a_warning(source, tmp_path):
@@ -145,8 +193,12 @@ def test_cache_keys_on_the_toolchain(source):
         cache_key(spec, inputs, dataclasses.replace(toolchain, platform="other").key()),
         cache_key(spec, inputs, dataclasses.replace(toolchain, limited_api=None).key()),
         cache_key(spec, inputs, dataclasses.replace(toolchain, command=("clang",)).key()),
+        cache_key(spec, inputs, dataclasses.replace(toolchain, numpy="2.0.0").key()),
+        cache_key(spec, inputs, dataclasses.replace(toolchain, numpy_sha256="2" * 64).key()),
     }
-    assert len(keys) == 7
+    assert len(keys) == 9
+    elsewhere = dataclasses.replace(toolchain, numpy_include="/elsewhere/numpy/include")
+    assert cache_key(spec, inputs, elsewhere.key()) == cache_key(spec, inputs, toolchain.key())
 
 
 def test_cached_extension_is_reused_and_a_corrupt_one_rebuilt(project, tmp_path):
@@ -189,7 +241,7 @@ def test_hook_makes_a_platform_wheel_with_extensions_beside_the_modules(project,
         ext = entry["extension"]
         assert ext["file"] == f"{extension_name(name)}{toolchain.suffix}"
         assert ext["compiler"] == toolchain.version and ext["flags"] == list(toolchain.flags)
-        assert ext["abi"] == toolchain.abi
+        assert ext["abi"] == toolchain.abi and ext["numpy"] == np.__version__
     assert any("C compiler" in line for line in app.info)
     assert any(f"platform wheel {build_data['tag']}" in line for line in app.info)
     folder = files["demo_robots/models/arm.py"].parent

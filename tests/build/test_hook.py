@@ -199,6 +199,15 @@ class TestDependencies:
         hook, _ = make_hook(project, {**HOOK_CONFIG, "verify": True})
         assert hook.dependencies() == [MUJOCO_REQUIREMENT]
 
+    def test_c_robots_need_numpy_2_headers(self, project):
+        (project / "robot_specs" / "mj.toml").unlink()
+        hook, _ = make_hook(project, {**HOOK_CONFIG, "backend": "c"})
+        assert hook.dependencies() == ["numpy>=2"]
+        one = {**HOOK_CONFIG, "robots": [{**HOOK_CONFIG["robots"][0], "backend": "c"}]}
+        assert make_hook(project, one)[0].dependencies() == ["numpy>=2"]
+        sdist, _ = make_hook(project, {**HOOK_CONFIG, "backend": "c"}, target="sdist")
+        assert sdist.dependencies() == []
+
     def test_sdist_needs_nothing(self, project):
         hook, _ = make_hook(project, {**HOOK_CONFIG, "verify": True}, target="sdist")
         assert hook.dependencies() == []

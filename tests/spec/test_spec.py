@@ -558,6 +558,10 @@ class TestHatchlingKeys:
         assert inline(project, ROBOT, verify=True).requirements == ("mujoco>=3.1",)
         mjcf = {"name": "m", "mjcf": "descriptions/arm.xml", "tip": "b"}
         assert inline(project, mjcf).requirements == ("mujoco>=3.1",)
+        compiled = {**ROBOT, "backend": "c"}
+        assert inline(project, ROBOT, compiled | {"name": "b"}).requirements == ("numpy>=2",)
+        assert inline(project, ROBOT, backend="c").requirements == ("numpy>=2",)
+        assert inline(project, mjcf, backend="c").requirements == ("mujoco>=3.1", "numpy>=2")
 
 
 class TestCollectRobots:
