@@ -36,6 +36,9 @@ from .runtime import c_helper
 
 __all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
 
+MAX_DIMS = 8
+"""The runtime's KM_MAX_DIMS: dimensions of an output, its batch axis included."""
+
 
 def extension_name(robot: str) -> str:
     """The extension module of robot ``robot``: ``_kinmodels_<robot>`` (next to its module)."""
@@ -224,23 +227,24 @@ class CExtensionPrinter(Printer):
     def descriptor(
         self, cname: str, routine: Routine, outputs: Sequence[Output], zero: str | None = None
     ) -> str:
-        """The km_function of kernel ``k_<cname>`` and its output sizes (``zero``: the
-        descriptor of its payload-free variant)."""
+        """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
+        (``zero``: the descriptor of its payload-free variant)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         shared = [a.size for a in routine.arguments if not a.per_configuration]
         if shared not in ([], [1, 3]):  # the runtime reads a mass and a centre of mass
             raise ValueError(f"{routine.name}: shared arguments of sizes {shared}")
+        if any(len(o.shape) >= MAX_DIMS for o in outputs):  # the batch axis comes first
+            raise ValueError(f"{routine.name}: an output of more than {MAX_DIMS - 1} dimensions")
         shared = sum(shared)
         sizes = ", ".join(str(len(o.entries)) for o in outputs)
         dims = ", ".join(str(k) for o in outputs for k in (len(o.shape), *o.shape))
         variant = f"&f_{zero}" if zero else "NULL"
         return "\n".join(
             [
-                f"static const Py_ssize_t z_{cname}[] = {{{sizes}}};",
-                f"static const Py_ssize_t d_{cname}[] = {{{dims}}};",
-                f"static PyObject *h_{cname}[{len(outputs)}];",
+                f"static const npy_intp z_{cname}[] = {{{sizes}}};",
+                f"static const npy_intp d_{cname}[] = {{{dims}}};",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
-                f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, h_{cname}}};",
+                f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}}};",
             ]
         )
 

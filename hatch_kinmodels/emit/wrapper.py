@@ -6,11 +6,11 @@ Python printer's module (it is a subclass that only replaces the lines that comp
 with ``BACKEND = 'c'``. Where the Python module computes, it calls the extension
 ``_kinmodels_<name>`` (``emit/c.py``), loaded from the file beside it
 (``emit/runtime/extension.py``), which returns new numpy arrays. One configuration is
-one C call: the extension
-returns None unless every argument is already in its fast form (a C-contiguous float64
-vector, a float mass, a tuple of 3 floats), and only then does the wrapper run the
-Python module's checks, in its order and with its errors, and call again; no
-arithmetic runs in Python. A batch is one C call over C-contiguous float64 arrays.
+one C call: the extension returns None unless every argument is already in its fast
+form (a C-contiguous float64 ndarray of one configuration, a float mass, a tuple of 3
+floats), and only then does the wrapper run the Python module's checks, in its order
+and with its errors, and call again; no arithmetic runs in Python. A batch is one C
+call (the extension makes its arrays C-contiguous float64 itself).
 """
 
 from __future__ import annotations
@@ -105,13 +105,9 @@ class CWrapperPrinter(PythonModulePrinter):
     def _batch_function(self, routine: Routine) -> str:
         arrays = [a.name for a in routine.arguments if a.per_configuration]
         shared = [str(s) for a in routine.arguments if not a.per_configuration for s in a.symbols]
-        contiguous = [f"_np.ascontiguousarray({a})" for a in arrays]
-        return "\n".join(
-            [
-                f"def _{routine.name}_batch({', '.join(arrays + shared)}):",
-                f"    return _c.{routine.name}_batch({', '.join(contiguous + shared)})",
-            ]
-        )
+        params = ", ".join(arrays + shared)
+        call = f"_c.{routine.name}_batch({params})"
+        return f"def _{routine.name}_batch({params}):\n    return {call}"
 
     # -- the seed's functions ---------------------------------------------------------
     def _seed_checks(self, routine: Routine) -> list[str]:

@@ -4,30 +4,37 @@
    over one configuration) and a km_function describing it, then calls km_call (one
    configuration) or km_batch (N configurations) from METH_FASTCALL entry points. The
    Python wrapper module has already checked the arguments (and raised the Python
-   module's errors); these functions only read memory and write results:
+   module's errors) or is about to; these functions only read memory and write results,
+   through NumPy's C API:
 
-   - one configuration: each per-configuration argument must be a C-contiguous float64
-     vector of KM_NJ numbers (read through the buffer protocol), the payload mass a
-     float or int and the centre of mass a tuple or list of 3 floats or ints. Then each
-     output is a new float64 numpy array (made by numpy.empty, called from here, and
-     written through the buffer protocol), returned alone or as a tuple; a payload mass
-     of 0 runs the payload-free kernel (the centre of mass is not read). Anything else returns None, and the wrapper checks and converts the
-     arguments as the Python module does (its errors, its order) and calls again: the
-     common call costs no Python-level check.
-   - a batch: C-contiguous float64 arrays of shape (N, KM_NJ); each output is a new
-     C-contiguous (N, ...) array; a payload mass of 0 runs the payload-free
-     kernel, as one configuration does, so a batch equals its rows. The loop runs with the GIL released, split
-     into contiguous ranges over HATCH_KINMODELS_THREADS threads (unset or 1: the
-     calling thread only; an integer k: at most k threads; "auto": one per online
-     CPU; a thread gets at least KM_MIN_CHUNK configurations). Every configuration
-     is computed alone, so results do not depend on the number of threads.
+   - one configuration: each per-configuration argument must be an ndarray (exactly,
+     no subclass) of float64 in native byte order, of shape (KM_NJ,), C-contiguous (its
+     KM_NJ numbers are copied out, so it need not be aligned), the payload mass a float
+     or int and the centre of mass a tuple or list of 3 floats or ints. Then each
+     output is a new C-contiguous float64 array (PyArray_SimpleNew, written through
+     PyArray_DATA), returned alone or as a tuple; a payload mass of 0 runs the
+     payload-free kernel (the centre of mass is not read). Anything else returns None,
+     and the wrapper checks and converts the arguments as the Python module does (its
+     errors, its order) and calls again: the common call costs no Python-level check.
+   - a batch: arrays of shape (N, KM_NJ), used as they are when C-contiguous, aligned,
+     native float64 ndarrays, else converted (PyArray_FROMANY); each output is a new
+     C-contiguous (N, ...) array; a payload mass of 0 runs the payload-free kernel, as
+     one configuration does, so a batch equals its rows. The loop runs with the GIL
+     released, split into contiguous ranges over HATCH_KINMODELS_THREADS threads (unset
+     or 1: the calling thread only; an integer k: at most k threads; "auto": one per
+     online CPU; a thread gets at least KM_MIN_CHUNK configurations). Every
+     configuration is computed alone, so results do not depend on the number of
+     threads.
 
-   Only Python's own headers are needed (no numpy C API: numpy is used through its
-   Python API only); on Python >= 3.11 the build defines Py_LIMITED_API (the buffer
-   protocol is in the stable ABI from 3.11). */
+   Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
+   import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
+   the build defines), with NPY_NO_DEPRECATED_API; the C API is imported in the
+   module's exec slot. On Python >= 3.11 the build defines Py_LIMITED_API (the stable
+   ABI, which NumPy's headers support). */
 
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
+#include <numpy/arrayobject.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -43,6 +50,7 @@
 #define KM_MAX_ARRAYS 4
 #define KM_MAX_SHARED 4
 #define KM_MAX_OUTPUTS 4
+#define KM_MAX_DIMS 8 /* of an output, the batch axis included */
 #define KM_MIN_CHUNK 1024
 #define KM_MAX_THREADS 256
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
@@ -55,94 +63,55 @@ typedef struct km_function {
     int arrays;             /* per-configuration arguments, KM_NJ numbers each */
     int shared;             /* shared numbers after the arrays: 0, or 4 (mass, com) */
     int outputs;            /* outputs, each `sizes[k]` numbers per configuration */
-    const Py_ssize_t *sizes;
+    const npy_intp *sizes;
     const struct km_function *zero; /* the payload-free variant, run when the mass is 0 */
-    const Py_ssize_t *dims; /* per output: its number of dimensions, then its shape */
-    PyObject **shapes;      /* per output: the argument tuple (shape,) of numpy.empty */
+    const npy_intp *dims;   /* per output: its number of dimensions, then its shape */
 } km_function;
-
-static PyObject *km_empty = NULL; /* numpy.empty */
 
 static int km_exec(PyObject *module) {
     (void)module;
-    if (km_empty != NULL) return 0;
-    PyObject *numpy = PyImport_ImportModule("numpy");
-    if (numpy == NULL) return -1;
-    km_empty = PyObject_GetAttrString(numpy, "empty");
-    Py_DECREF(numpy);
-    return km_empty == NULL ? -1 : 0;
+    return PyArray_ImportNumPyAPI(); /* once per process: 0, or -1 with the error set */
 }
 
-/* The argument tuple ((n, *shape),) of output k (n < 0: no leading axis, cached). */
-static PyObject *km_shape(const km_function *f, int k, Py_ssize_t n) {
-    const Py_ssize_t *d = f->dims;
-    for (int j = 0; j < k; j++) d += 1 + d[0];
-    if (n < 0 && f->shapes[k] != NULL) {
-        Py_INCREF(f->shapes[k]);
-        return f->shapes[k];
+/* A new float64 array of shape (n, *shape) (n < 0: shape) for the output dims `d`. */
+static PyObject *km_new(const npy_intp *d, npy_intp n) {
+    npy_intp shape[KM_MAX_DIMS];
+    int nd = 0;
+    if (n >= 0) shape[nd++] = n;
+    for (npy_intp j = 0; j < d[0]; j++) shape[nd++] = d[1 + j];
+    return PyArray_SimpleNew(nd, shape, NPY_DOUBLE);
+}
+
+static double *km_data(PyObject *array) {
+    return (double *)PyArray_DATA((PyArrayObject *)array);
+}
+
+/* A tuple of `count` new references (stolen, also on error). */
+static PyObject *km_tuple(PyObject *const *items, int count) {
+    PyObject *tuple = PyTuple_New(count);
+    for (int k = 0; k < count; k++) {
+        if (tuple == NULL)
+            Py_DECREF(items[k]);
+        else
+            PyTuple_SetItem(tuple, k, items[k]);
     }
-    Py_ssize_t lead = n < 0 ? 0 : 1;
-    PyObject *shape = PyTuple_New(lead + d[0]);
-    if (shape == NULL) return NULL;
-    for (Py_ssize_t j = 0; j < lead + d[0]; j++) {
-        PyObject *v = PyLong_FromSsize_t(j < lead ? n : d[1 + j - lead]);
-        if (v == NULL || PyTuple_SetItem(shape, j, v) < 0) {
-            Py_DECREF(shape);
+    return tuple;
+}
+
+/* New arrays for the outputs (n < 0: one configuration), o[k] their data; the result
+   alone or as a tuple. NULL on error (nothing held). */
+static PyObject *km_outputs(const km_function *f, npy_intp n, double **o) {
+    PyObject *arrays[KM_MAX_OUTPUTS];
+    const npy_intp *d = f->dims;
+    for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) {
+        arrays[k] = km_new(d, n);
+        if (arrays[k] == NULL) {
+            while (k > 0) Py_DECREF(arrays[--k]);
             return NULL;
         }
+        o[k] = km_data(arrays[k]);
     }
-    PyObject *args = PyTuple_Pack(1, shape);
-    Py_DECREF(shape);
-    if (args != NULL && n < 0) {
-        Py_INCREF(args);
-        f->shapes[k] = args;
-    }
-    return args;
-}
-
-/* New float64 arrays for the outputs (n < 0: one configuration), each written through
-   views[k]; the result alone or as a tuple. NULL on error (nothing held). */
-static PyObject *km_outputs(const km_function *f, Py_ssize_t n, Py_buffer *views, double **o) {
-    PyObject *arrays[KM_MAX_OUTPUTS];
-    int made = 0;
-    for (; made < f->outputs; made++) {
-        PyObject *args = km_shape(f, made, n);
-        arrays[made] = args == NULL ? NULL : PyObject_Call(km_empty, args, NULL);
-        Py_XDECREF(args);
-        if (arrays[made] == NULL) break;
-        if (PyObject_GetBuffer(arrays[made], &views[made], PyBUF_WRITABLE) < 0) {
-            Py_DECREF(arrays[made]);
-            break;
-        }
-        o[made] = (double *)views[made].buf;
-    }
-    PyObject *out = NULL;
-    if (made == f->outputs) {
-        if (made == 1) {
-            out = arrays[0];
-            Py_INCREF(out);
-        } else {
-            out = PyTuple_New(made);
-            for (int k = 0; out != NULL && k < made; k++) {
-                Py_INCREF(arrays[k]);
-                PyTuple_SetItem(out, k, arrays[k]);
-            }
-        }
-    }
-    if (out == NULL) {
-        while (made > 0) {
-            made--;
-            PyBuffer_Release(&views[made]);
-            Py_DECREF(arrays[made]);
-        }
-        return NULL;
-    }
-    for (int k = 0; k < made; k++) Py_DECREF(arrays[k]); /* `out` holds them */
-    return out;
-}
-
-static void km_release(const km_function *f, Py_buffer *views) {
-    for (int k = 0; k < f->outputs; k++) PyBuffer_Release(&views[k]);
+    return f->outputs == 1 ? arrays[0] : km_tuple(arrays, f->outputs);
 }
 
 static int km_arity(const km_function *f, const char *suffix, Py_ssize_t nargs,
@@ -153,22 +122,22 @@ static int km_arity(const km_function *f, const char *suffix, Py_ssize_t nargs,
     return -1;
 }
 
-static int km_is_float64(const Py_buffer *view) {
-    return view->itemsize == 8 && view->format != NULL &&
-           (strcmp(view->format, "d") == 0 || strcmp(view->format, "=d") == 0);
+/* An ndarray (exactly) of native float64 with `nd` dimensions, the last KM_NJ (and the
+   first n when nd is 2 and n >= 0), C-contiguous, and aligned when `aligned`. */
+static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned) {
+    if (!PyArray_CheckExact(obj)) return 0;
+    PyArrayObject *a = (PyArrayObject *)obj;
+    int flags = NPY_ARRAY_C_CONTIGUOUS | (aligned ? NPY_ARRAY_ALIGNED : 0);
+    return PyArray_NDIM(a) == nd && PyArray_DIM(a, nd - 1) == KM_NJ &&
+           (nd == 1 || n < 0 || PyArray_DIM(a, 0) == n) && PyArray_TYPE(a) == NPY_DOUBLE &&
+           PyArray_CHKFLAGS(a, flags) && PyArray_ISNOTSWAPPED(a);
 }
 
-/* KM_NJ numbers of `obj` into `dst` when it is a C-contiguous float64 vector: 1, else 0. */
+/* KM_NJ numbers of `obj` into `dst` when it is one configuration in the fast form: 1, else 0. */
 static int km_vector(PyObject *obj, double *dst) {
-    Py_buffer view;
-    if (PyObject_GetBuffer(obj, &view, PyBUF_ND | PyBUF_FORMAT) < 0) {
-        PyErr_Clear();
-        return 0;
-    }
-    int fits = km_is_float64(&view) && view.ndim == 1 && view.shape[0] == KM_NJ;
-    if (fits) memcpy(dst, view.buf, KM_NJ * sizeof(double));
-    PyBuffer_Release(&view);
-    return fits;
+    if (!km_fits(obj, 1, -1, 0)) return 0;
+    memcpy(dst, PyArray_DATA((PyArrayObject *)obj), KM_NJ * sizeof(double));
+    return 1;
 }
 
 /* A float or int as a double into `dst`: 1, else 0 (no error set). */
@@ -210,7 +179,6 @@ static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t
     const double *a[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     double *o[KM_MAX_OUTPUTS];
-    Py_buffer views[KM_MAX_OUTPUTS];
     if (km_arity(f, "", nargs, f->arrays + (f->shared ? 2 : 0)) < 0) return NULL;
     for (int k = 0; k < f->arrays; k++) {
         if (!km_vector(args[k], in[k])) Py_RETURN_NONE;
@@ -223,10 +191,9 @@ static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t
         else if (!km_point(args[f->arrays + 1], &s[1]))
             Py_RETURN_NONE;
     }
-    PyObject *out = km_outputs(f, -1, views, o);
+    PyObject *out = km_outputs(f, -1, o);
     if (out == NULL) return NULL;
     f->kernel(a, s, o);
-    km_release(f, views);
     return out;
 }
 
@@ -300,25 +267,33 @@ static void km_split(const km_range *all, Py_ssize_t n, long threads) {
 #endif
 }
 
-static int km_batch_array(PyObject *obj, Py_buffer *view, Py_ssize_t *n) {
-    if (PyObject_GetBuffer(obj, view, PyBUF_C_CONTIGUOUS | PyBUF_FORMAT) < 0) return -1;
-    if (!km_is_float64(view) || view->ndim != 2 || view->shape[1] != KM_NJ ||
-        (*n >= 0 && view->shape[0] != *n)) {
-        PyBuffer_Release(view);
-        PyErr_Format(PyExc_ValueError, "expected C-contiguous float64 arrays of shape (N, %d)",
-                     KM_NJ);
-        return -1;
+/* `obj` as a C-contiguous, aligned float64 array of shape (N, KM_NJ) (a new reference: `obj`
+   itself when it is one, else a converted copy), N the first array's; NULL on error. */
+static PyObject *km_batch_array(PyObject *obj, npy_intp *n) {
+    PyObject *array;
+    if (km_fits(obj, 2, *n, 1)) {
+        Py_INCREF(obj);
+        array = obj;
+    } else {
+        array = PyArray_FROMANY(obj, NPY_DOUBLE, 2, 2, NPY_ARRAY_IN_ARRAY | NPY_ARRAY_ENSUREARRAY);
+        if (array == NULL) return NULL;
+        if (!km_fits(array, 2, *n, 1)) {
+            Py_DECREF(array);
+            PyErr_Format(PyExc_ValueError, "expected float64 arrays of one shape (N, %d)",
+                         KM_NJ);
+            return NULL;
+        }
     }
-    *n = view->shape[0];
-    return 0;
+    *n = PyArray_DIM((PyArrayObject *)array, 0);
+    return array;
 }
 
 /* N configurations: each output for all N, a C-contiguous (N, ...) array. */
 static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    Py_buffer inputs[KM_MAX_ARRAYS], views[KM_MAX_OUTPUTS];
+    PyObject *inputs[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED];
     km_range all;
-    Py_ssize_t n = -1;
+    npy_intp n = -1;
     int held = 0;
     PyObject *out = NULL;
     if (km_arity(f, "_batch", nargs, f->arrays + f->shared) < 0) return NULL;
@@ -329,12 +304,13 @@ static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_
         return NULL;
     }
     for (; held < f->arrays; held++) {
-        if (km_batch_array(args[held], &inputs[held], &n) < 0) goto done;
-        all.a[held] = (const double *)inputs[held].buf;
+        inputs[held] = km_batch_array(args[held], &n);
+        if (inputs[held] == NULL) goto done;
+        all.a[held] = km_data(inputs[held]);
     }
     if (km_shared(f, args, s) < 0) goto done;
     if (f->zero != NULL && s[0] == 0.0) f = f->zero; /* as one configuration does */
-    out = km_outputs(f, n, views, all.o);
+    out = km_outputs(f, n, all.o);
     if (out == NULL) goto done;
     all.f = f;
     all.s = s;
@@ -349,8 +325,7 @@ static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_
     else
         km_split(&all, n, threads);
     Py_END_ALLOW_THREADS
-    km_release(f, views);
 done:
-    while (held > 0) PyBuffer_Release(&inputs[--held]);
+    while (held > 0) Py_DECREF(inputs[--held]);
     return out;
 }
