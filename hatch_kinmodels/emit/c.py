@@ -164,6 +164,7 @@ class CExtensionPrinter(Printer):
         self.entries = []
         name = extension_name(module.name)
         runtime = c_helper("extension")
+        pose = any(isinstance(f, SeedPose) for f in module.functions)  # km_pose is used
         functions = [self._print(f) for f in module.functions]
         header = [
             f"/* {HEADER.format(version=__version__)}",
@@ -175,6 +176,7 @@ class CExtensionPrinter(Printer):
             runtime.head.rstrip("\n"),
             "",
             f"#define KM_NJ {module.nj}",
+            *(["#define KM_POSE"] if pose else []),
             "",
             runtime.text.rstrip("\n"),
         ]
@@ -225,10 +227,16 @@ class CExtensionPrinter(Printer):
         return "\n".join(lines)
 
     def descriptor(
-        self, cname: str, routine: Routine, outputs: Sequence[Output], zero: str | None = None
+        self,
+        cname: str,
+        routine: Routine,
+        outputs: Sequence[Output],
+        zero: str | None = None,
+        none_is_zero: bool = False,
     ) -> str:
         """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
-        (``zero``: the descriptor of its payload-free variant)."""
+        (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
+        None runs it too, as the seed's gravity function has it)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         shared = [a.size for a in routine.arguments if not a.per_configuration]
         if shared not in ([], [1, 3]):  # the runtime reads a mass and a centre of mass
@@ -244,7 +252,8 @@ class CExtensionPrinter(Printer):
                 f"static const npy_intp z_{cname}[] = {{{sizes}}};",
                 f"static const npy_intp d_{cname}[] = {{{dims}}};",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
-                f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}}};",
+                f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
+                f"{int(none_is_zero)}}};",
             ]
         )
 
@@ -263,10 +272,12 @@ class CExtensionPrinter(Printer):
             ]
         )
 
-    def _function(self, routine: Routine, batch: bool) -> str:
+    def _function(
+        self, routine: Routine, batch: bool, runner: str = "km_call", none_is_zero: bool = False
+    ) -> str:
         """Kernel, descriptor and entry points of one routine (and the kernel of its
-        payload-free variant, run when the mass is 0); ``<name>_batch`` loops the
-        kernel over N."""
+        payload-free variant, run when the mass is 0); ``<name>`` runs it with
+        ``runner``, ``<name>_batch`` loops the kernel over N."""
         name = routine.name
         parts = []
         zero = routine.zero_load
@@ -276,9 +287,9 @@ class CExtensionPrinter(Printer):
         variant = f"{name}_zero" if zero is not None else None
         parts += [
             self.kernel(name, routine),
-            self.descriptor(name, routine, routine.outputs, variant),
+            self.descriptor(name, routine, routine.outputs, variant, none_is_zero),
         ]
-        parts.append(self.entry_point(name, name, "km_call"))
+        parts.append(self.entry_point(name, name, runner))
         if batch:
             parts.append(self.entry_point(name, f"{name}_batch", "km_batch"))
         return "\n\n".join(parts)
@@ -288,7 +299,11 @@ class CExtensionPrinter(Printer):
         return self._function(function.single, batch=True)
 
     def _print_SeedPose(self, function: SeedPose) -> str:
-        return self._function(function.routine, batch=False)
+        # km_pose(q, tcp, out): the whole result when there is no tool
+        if [o.shape for o in function.routine.outputs][:2] != [(3,), (3, 3)]:
+            raise ValueError(f"{function.routine.name}: the outputs are not p, R, J")
+        return self._function(function.routine, batch=False, runner="km_pose")
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
-        return self._function(function.routine, batch=False)
+        # the seed's load=None is no payload, as 0 is
+        return self._function(function.routine, batch=False, none_is_zero=True)

@@ -9,8 +9,10 @@ with ``BACKEND = 'c'``. Where the Python module computes, it calls the extension
 one C call: the extension returns None unless every argument is already in its fast
 form (a C-contiguous float64 ndarray of one configuration, a float mass, a tuple of 3
 floats), and only then does the wrapper run the Python module's checks, in its order
-and with its errors, and call again; no arithmetic runs in Python. A batch is one C
-call (the extension makes its arrays C-contiguous float64 itself).
+and with its errors, and call again; no arithmetic runs in Python. The seed's pose
+function hands ``tcp`` and ``out`` to C too: without a tool, the whole result comes
+from that one call. A batch is one C call (the extension makes its arrays C-contiguous
+float64 itself).
 """
 
 from __future__ import annotations
@@ -115,12 +117,15 @@ class CWrapperPrinter(PythonModulePrinter):
         return [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
 
     def _seed_pose_body(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
+        """One C call does it all without a tool (C returns None otherwise); else the
+        Python module's check of q, the pose from C, then its tool and ``out``."""
+        (q,) = self._contiguous(routine)
         return [
-            f"res = {self._call(routine)}",
-            *self._slow_path(routine, self._seed_checks(routine)),
-            "p, R, J = res",
-            'if tcp is None and out == "pR":',
-            "    return p, R, J",
+            f"res = _c.{routine.name}(q, tcp, out)",
+            "if res is not None:  # one float64 configuration, no tool, a valid out",
+            "    return res",
+            *self._seed_checks(routine),
+            f'p, R, J = _c.{routine.name}({q}, None, "pR")',
             "if tcp is not None:",
             "    p, R, J = _with_tool(p, R, J, tcp)",
             "return _select(p, R, J, out)",

@@ -148,6 +148,48 @@ def test_seed_functions_agree_with_python(modules):
             close(getattr(c, name)(q, load, com), getattr(py, name)(q, load, com))
 
 
+def test_seed_pose_without_a_tool_is_one_c_call_equal_to_the_wrappers_python(modules):
+    """kinmodel_<name>(q, None, out) in C gives what the wrapper's _select gives for the same
+    p, R, J, to the bit (the quaternion's four branches, NaN too); anything else is None."""
+    py, c = modules
+    kin = [n for n in py.__all__ if n.startswith("kinmodel_")]
+    rng = np.random.default_rng(21)
+    qs = [*rng.uniform(-np.pi, np.pi, (300, py.NJ)), np.full(py.NJ, np.nan)]
+    for name in kin:
+        fc, ext = getattr(c, name), getattr(c._c, name)
+        branches = set()
+        for q in qs:
+            p, R, J = ext(q, None, "pR")
+            tr = np.trace(R)
+            d = np.diag(R)
+            branches.add(0 if tr > 0 else 1 if d[0] > d[1] and d[0] > d[2] else 2 + (d[1] <= d[2]))
+            for out in ("x", "pR", "T", "p", "R"):
+                got = ext(q, None, out)
+                assert got is not None and fc(q, out=out) is not None
+                want = c._select(p, R, J, out)
+                for x, y in zip(got, want, strict=True):
+                    assert x.dtype == np.float64 and x.flags.c_contiguous and x.flags.writeable
+                    assert np.array_equal(x, y, equal_nan=True), (name, out, q)
+        assert branches == {0, 1, 2, 3} or py.NAME != "panda"  # (others may turn less)
+        q = qs[0]
+        assert ext(q, (0.0, 0.0, 0.1), "pR") is None  # a tool: the wrapper applies it
+        assert ext(q, None, "bad") is None and ext(q, None, np.str_("pR")) is None
+        assert ext(q, None, 3) is None and ext(q.tolist(), None, "pR") is None
+        with pytest.raises(TypeError, match="takes 3 arguments"):
+            ext(q)
+
+
+def test_seed_gravity_without_a_payload_is_one_c_call(modules):
+    py, c = modules
+    for name in (n for n in py.__all__ if n.startswith("gravmodel_")):
+        ext = getattr(c._c, name)
+        q = random_inputs(py, None, 2)["q"]
+        for load, com in ((None, None), (0.0, None), (0, "not read")):
+            assert np.array_equal(ext(q, load, com), getattr(c, name)(q, load, com))
+        assert ext(q, 2.0, None) is None  # the wrapper converts COM=None to the origin
+        assert ext(q, "x", None) is None
+
+
 def test_any_array_like_is_accepted(modules):
     py, c = modules
     name = model_functions(py)[0]

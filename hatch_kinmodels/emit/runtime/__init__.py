@@ -46,7 +46,8 @@ C_PASTE_MARK = "/* -- pasted into generated extensions below this line -- */"
 @dataclass(frozen=True)
 class CHelper:
     """A C runtime file split at ``C_PASTE_MARK``: ``head`` (its includes, up to the first
-    ``#define KM_NJ``, which each extension defines itself) and the pasted ``text``."""
+    ``#define KM_NJ``: each extension defines that and ``KM_POSE`` itself) and the pasted
+    ``text``."""
 
     name: str
     head: str

@@ -2,20 +2,27 @@
 
    A generated extension defines, for each public function, a kernel (straight-line C
    over one configuration) and a km_function describing it, then calls km_call (one
-   configuration) or km_batch (N configurations) from METH_FASTCALL entry points. The
-   Python wrapper module has already checked the arguments (and raised the Python
-   module's errors) or is about to; these functions only read memory and write results,
-   through NumPy's C API:
+   configuration), km_pose (the seed's pose function) or km_batch (N configurations)
+   from METH_FASTCALL entry points. The Python wrapper module has already checked the
+   arguments (and raised the Python module's errors) or is about to; these functions
+   only read memory and write results, through NumPy's C API:
 
    - one configuration: each per-configuration argument must be an ndarray (exactly,
      no subclass) of float64 in native byte order, of shape (KM_NJ,), C-contiguous (its
      KM_NJ numbers are copied out, so it need not be aligned), the payload mass a float
-     or int and the centre of mass a tuple or list of 3 floats or ints. Then each
+     or int (None too for the seed's gravity function, as the Python module's "no
+     payload") and the centre of mass a tuple or list of 3 floats or ints. Then each
      output is a new C-contiguous float64 array (PyArray_SimpleNew, written through
      PyArray_DATA), returned alone or as a tuple; a payload mass of 0 runs the
      payload-free kernel (the centre of mass is not read). Anything else returns None,
      and the wrapper checks and converts the arguments as the Python module does (its
      errors, its order) and calls again: the common call costs no Python-level check.
+   - the seed's pose function, km_pose(q, tcp, out): with q in the form above, no tool
+     (tcp None) and out one of "pR", "T", "x", "p", "R" (an exact str), the whole
+     result: (p, R, J), (T, J), (x, J) with x the position and the unit quaternion
+     (w, x, y, z), w >= 0, computed as the wrapper's _quaternion does (the same
+     operations in the same order, so the same numbers), (p, J) or (R, J). Anything
+     else returns None (the wrapper applies the tool and `out` itself, and raises).
    - a batch: arrays of shape (N, KM_NJ), used as they are when C-contiguous, aligned,
      native float64 ndarrays, else converted (PyArray_FROMANY); each output is a new
      C-contiguous (N, ...) array; a payload mass of 0 runs the payload-free kernel, as
@@ -44,6 +51,7 @@
 #endif
 
 #define KM_NJ 1 /* each generated extension defines its own (not pasted) */
+#define KM_POSE /* as an extension with the seed's pose function does (not pasted) */
 
 /* -- pasted into generated extensions below this line -- */
 
@@ -66,6 +74,7 @@ typedef struct km_function {
     const npy_intp *sizes;
     const struct km_function *zero; /* the payload-free variant, run when the mass is 0 */
     const npy_intp *dims;   /* per output: its number of dimensions, then its shape */
+    int none_is_zero;       /* a mass of None is no payload (the seed's gravity function) */
 } km_function;
 
 static int km_exec(PyObject *module) {
@@ -185,7 +194,11 @@ static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t
         a[k] = in[k];
     }
     if (f->shared) {
-        if (!km_number(args[f->arrays], &s[0])) Py_RETURN_NONE;
+        PyObject *mass = args[f->arrays];
+        if (f->none_is_zero && mass == Py_None)
+            s[0] = 0.0;
+        else if (!km_number(mass, &s[0]))
+            Py_RETURN_NONE;
         if (f->zero != NULL && s[0] == 0.0)
             f = f->zero; /* no payload: the centre of mass is not read */
         else if (!km_point(args[f->arrays + 1], &s[1]))
@@ -196,6 +209,109 @@ static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t
     f->kernel(a, s, o);
     return out;
 }
+
+#ifdef KM_POSE /* defined by an extension with the seed's pose function */
+
+/* The wrapper's _quaternion(R) (R row-major) into wxyz: the same operations in the same
+   order. 0 when Python's math.sqrt would raise (a negative argument): the wrapper
+   computes it then. */
+static int km_quaternion(const double *R, double *wxyz) {
+    const double r00 = R[0], r01 = R[1], r02 = R[2];
+    const double r10 = R[3], r11 = R[4], r12 = R[5];
+    const double r20 = R[6], r21 = R[7], r22 = R[8];
+    const double tr = r00 + r11 + r22;
+    double t, s, w, x, y, z;
+    if (tr > 0.0) {
+        t = tr + 1.0;
+    } else if (r00 > r11 && r00 > r22) {
+        t = 1.0 + r00 - r11 - r22;
+    } else if (r11 > r22) {
+        t = 1.0 + r11 - r00 - r22;
+    } else {
+        t = 1.0 + r22 - r00 - r11;
+    }
+    if (t < 0.0) return 0;
+    s = 2.0 * sqrt(t);
+    if (tr > 0.0) {
+        w = 0.25 * s, x = (r21 - r12) / s, y = (r02 - r20) / s, z = (r10 - r01) / s;
+    } else if (r00 > r11 && r00 > r22) {
+        w = (r21 - r12) / s, x = 0.25 * s, y = (r01 + r10) / s, z = (r02 + r20) / s;
+    } else if (r11 > r22) {
+        w = (r02 - r20) / s, x = (r01 + r10) / s, y = 0.25 * s, z = (r12 + r21) / s;
+    } else {
+        w = (r10 - r01) / s, x = (r02 + r20) / s, y = (r12 + r21) / s, z = 0.25 * s;
+    }
+    if (w < 0.0) w = -w, x = -x, y = -y, z = -z;
+    wxyz[0] = w, wxyz[1] = x, wxyz[2] = y, wxyz[3] = z;
+    return 1;
+}
+
+/* The seed's pose function (outputs p (3,), R (3, 3), J) with its `tcp` and `out`: the
+   result when tcp is None and out is one of "pR", "T", "x", "p", "R", else None. */
+static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
+    double q[KM_NJ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
+    const double *a[1] = {q};
+    double *o[3] = {p, R, NULL};
+    PyObject *items[3];
+    Py_ssize_t len = 0;
+    if (km_arity(f, "", nargs, 3) < 0) return NULL;
+    if (!km_vector(args[0], q) || args[1] != Py_None || !PyUnicode_CheckExact(args[2]))
+        Py_RETURN_NONE;
+    const char *out = PyUnicode_AsUTF8AndSize(args[2], &len);
+    if (out == NULL) {
+        PyErr_Clear();
+        Py_RETURN_NONE;
+    }
+    char kind = len == 2 && memcmp(out, "pR", 2) == 0 ? 'B' : len == 1 ? out[0] : '\0';
+    if (kind != 'B' && kind != 'T' && kind != 'x' && kind != 'p' && kind != 'R')
+        Py_RETURN_NONE; /* the wrapper raises the Python module's error */
+    const npy_intp *dp = f->dims, *dR = dp + 1 + dp[0], *dJ = dR + 1 + dR[0];
+    npy_intp four[3] = {2, 4, 4}, seven[2] = {1, 7};
+    int n = kind == 'B' ? 3 : 2;
+    items[n - 1] = km_new(dJ, -1);
+    if (items[n - 1] == NULL) return NULL;
+    o[2] = km_data(items[n - 1]);
+    f->kernel(a, s, o);
+    double x[7];
+    if (kind == 'x') {
+        memcpy(x, p, sizeof p);
+        if (!km_quaternion(R, x + 3)) {
+            Py_DECREF(items[n - 1]);
+            Py_RETURN_NONE;
+        }
+    }
+    const npy_intp *first = kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp;
+    items[0] = km_new(first, -1);
+    if (kind == 'B' && items[0] != NULL) {
+        items[1] = km_new(dR, -1);
+        if (items[1] == NULL) Py_CLEAR(items[0]);
+    }
+    if (items[0] == NULL) {
+        Py_DECREF(items[n - 1]);
+        return NULL;
+    }
+    double *d = km_data(items[0]);
+    if (kind == 'B') {
+        memcpy(d, p, sizeof p);
+        memcpy(km_data(items[1]), R, sizeof R);
+    } else if (kind == 'p') {
+        memcpy(d, p, sizeof p);
+    } else if (kind == 'R') {
+        memcpy(d, R, sizeof R);
+    } else if (kind == 'x') {
+        memcpy(d, x, sizeof x);
+    } else { /* 'T': [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
+        for (int i = 0; i < 3; i++) {
+            memcpy(d + 4 * i, R + 3 * i, 3 * sizeof(double));
+            d[4 * i + 3] = p[i];
+        }
+        d[12] = d[13] = d[14] = 0.0;
+        d[15] = 1.0;
+    }
+    return km_tuple(items, n);
+}
+
+#endif /* KM_POSE */
 
 typedef struct {
     const km_function *f;
