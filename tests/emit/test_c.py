@@ -198,16 +198,28 @@ def test_any_array_like_is_accepted(modules):
     others = [random_inputs(py, 4, 9)[a] for a in arrays_of(fp)[1:]]
     strided = np.zeros((4, 2 * py.NJ))
     strided[:, ::2] = q
+
+    class Sub(np.ndarray):
+        pass
+
+    unaligned = np.zeros(8 * q.size + 1, np.uint8)[1:].view(np.float64).reshape(q.shape)
+    unaligned[...] = q
+    assert not unaligned.flags.aligned and unaligned.flags.c_contiguous
     variants = [
         q[0].tolist(),
         np.round(q[0] * 3).astype(int),
         q[0].astype(np.float32),
         strided[0, ::2],
         q[0].astype(">f8"),
+        q[0].view(Sub),
+        unaligned[0],
         q.tolist(),
         np.asfortranarray(q),
         strided[:, ::2],
         q[::-1],
+        q.view(Sub),
+        unaligned,
+        q.astype(">f8"),
     ]
     for v in variants:
         rows = len(v) if np.ndim(v) == 2 else None
