@@ -22,7 +22,7 @@ from hatch_kinmodels.describe.mjcf import MJCF
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.spec import load_hook_config
 from tests.helpers import hooks, snapshot
-from tests.helpers.hooks import Aborted, run_initialize
+from tests.helpers.hooks import Aborted, install_editable, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, MODEL_FILES, write_project
 
 MUJOCO_REQUIREMENT = MJCF.requirements[0]
@@ -447,15 +447,7 @@ class TestEditable:
             + [f"{support}/models/{name}" for name in MODEL_FILES]
         )
         site = tmp_path / "site"
-        for source, target in build_data["force_include"].items():
-            (site / target).parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy(source, site / target)
-        hook.finalize("editable", build_data, "")
-        script = (
-            "import site, sys, warnings\n"
-            f"site.addsitedir({str(site)!r})\n"
-            f"sys.path.append({str(project)!r})\n"
-            "warnings.simplefilter('always')\n"
+        script = install_editable(hook, build_data, site) + (
             "with warnings.catch_warnings(record=True) as w:\n"
             "    from demo_robots.models import arm, ROBOTS\n"
             "    import demo_robots.models.mj as mj\n"

@@ -16,6 +16,7 @@ from hatch_kinmodels.build.cache import Cache
 from hatch_kinmodels.build.pipeline import generate_all, input_files
 from hatch_kinmodels.spec import load_hook_config
 from tests.build.test_hook import error_of, make_hook, run_initialize
+from tests.helpers.hooks import install_editable
 from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import write_xacro_project
 
@@ -177,16 +178,7 @@ def test_an_unknown_package_names_it_and_the_spec(project, cache_env, monkeypatc
 def test_editable_warns_when_a_yaml_file_changes(project, cache_env, tmp_path):
     hook, _ = make_hook(project, CONFIG)
     build_data = run_initialize(hook, "editable")
-    site = tmp_path / "site"
-    for source, target in build_data["force_include"].items():
-        (site / target).parent.mkdir(parents=True, exist_ok=True)
-        shutil.copy(source, site / target)
-    hook.finalize("editable", build_data, "")
-    script = (
-        "import site, sys, warnings\n"
-        f"site.addsitedir({str(site)!r})\n"
-        f"sys.path.append({str(project)!r})\n"
-        "warnings.simplefilter('always')\n"
+    script = install_editable(hook, build_data, tmp_path / "site") + (
         "with warnings.catch_warnings(record=True) as w:\n"
         "    from xacro_robots.models import ur5e\n"
         "print(ur5e.NJ, len(w))\n"

@@ -57,3 +57,20 @@ def run_initialize(hook: KinModelsBuildHook, version: str = "standard") -> dict[
     build_data: dict[str, Any] = {"force_include": {}}
     hook.initialize(version, build_data)
     return build_data
+
+
+def install_editable(hook: KinModelsBuildHook, build_data: dict[str, Any], site: Path) -> str:
+    """Put an editable build's files into the folder ``site`` as pip would and finalize;
+    returns the lines a script starts with to use it (``site`` added, warnings kept)."""
+    import shutil
+
+    for source, target in build_data["force_include"].items():
+        (site / target).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy(source, site / target)
+    hook.finalize("editable", build_data, "")
+    return (
+        "import site, sys, warnings\n"
+        f"site.addsitedir({str(site)!r})\n"
+        f"sys.path.append({hook.root!r})\n"
+        "warnings.simplefilter('always')\n"
+    )
