@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import inspect
 import re
+import sys
 
 import numpy as np
 import pytest
@@ -188,6 +189,29 @@ def test_seed_gravity_without_a_payload_is_one_c_call(modules):
             assert np.array_equal(ext(q, load, com), getattr(c, name)(q, load, com))
         assert ext(q, 2.0, None) is None  # the wrapper converts COM=None to the origin
         assert ext(q, "x", None) is None
+
+
+def test_outputs_of_one_call_are_views_into_one_block(modules):
+    """As the Python module's are into one bytearray; the block (unlike a bytearray) can
+    neither be resized nor made from Python, and lives as long as one of its arrays."""
+    py, c = modules
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    q = random_inputs(py, None, 6)["q"]
+    outputs = tuples(getattr(c, name)(q))
+    block = outputs[0].base
+    assert all(x.base is block for x in outputs)
+    for x in outputs:
+        assert x.flags.c_contiguous and x.flags.aligned and x.flags.writeable
+        assert not x.flags.owndata
+    assert type(block).__name__ == "block" and not hasattr(block, "clear")
+    with pytest.raises(TypeError):
+        type(block)()
+    del x
+    before = sys.getrefcount(block)
+    first = outputs[0].copy()
+    outputs = outputs[0]  # the other arrays go: the block stays with this one
+    assert sys.getrefcount(block) == before - (len(tuples(getattr(c, name)(q))) - 1)
+    assert np.array_equal(outputs, first)
 
 
 def test_any_array_like_is_accepted(modules):

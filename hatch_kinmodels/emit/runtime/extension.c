@@ -10,13 +10,16 @@
    - one configuration: each per-configuration argument must be an ndarray (exactly,
      no subclass) of float64 in native byte order, of shape (KM_NJ,), C-contiguous (its
      KM_NJ numbers are copied out, so it need not be aligned), the payload mass a float
-     or int (None too for the seed's gravity function, as the Python module's "no
-     payload") and the centre of mass a tuple or list of 3 floats or ints. Then each
-     output is a new C-contiguous float64 array (PyArray_SimpleNew, written through
-     PyArray_DATA), returned alone or as a tuple; a payload mass of 0 runs the
-     payload-free kernel (the centre of mass is not read). Anything else returns None,
-     and the wrapper checks and converts the arguments as the Python module does (its
-     errors, its order) and calls again: the common call costs no Python-level check.
+     or int (None too for the seed's gravity function, the Python module's "no
+     payload") and the centre of mass a tuple or list of 3 floats or ints; a payload
+     mass of 0 runs the payload-free kernel (the centre of mass is not read). Then each
+     output is a new C-contiguous, writable float64 array, returned alone or as a
+     tuple: the outputs of one call are views, one after the other, into one new block
+     (a small object of this runtime, never resized), as the Python module's are into
+     one bytearray (an array that owns its data costs more to make and free), written
+     through PyArray_DATA. Anything else returns None, and the wrapper checks and
+     converts the arguments as the Python module does (its errors, its order) and
+     calls again: the common call costs no Python-level check.
    - the seed's pose function, km_pose(q, tcp, out): with q in the form above, no tool
      (tcp None) and out one of "pR", "T", "x", "p", "R" (an exact str), the whole
      result: (p, R, J), (T, J), (x, J) with x the position and the unit quaternion
@@ -25,13 +28,13 @@
      else returns None (the wrapper applies the tool and `out` itself, and raises).
    - a batch: arrays of shape (N, KM_NJ), used as they are when C-contiguous, aligned,
      native float64 ndarrays, else converted (PyArray_FROMANY); each output is a new
-     C-contiguous (N, ...) array; a payload mass of 0 runs the payload-free kernel, as
-     one configuration does, so a batch equals its rows. The loop runs with the GIL
-     released, split into contiguous ranges over HATCH_KINMODELS_THREADS threads (unset
-     or 1: the calling thread only; an integer k: at most k threads; "auto": one per
-     online CPU; a thread gets at least KM_MIN_CHUNK configurations). Every
-     configuration is computed alone, so results do not depend on the number of
-     threads.
+     C-contiguous (N, ...) array that owns its data (PyArray_SimpleNew); a payload mass
+     of 0 runs the payload-free kernel, as one configuration does, so a batch equals
+     its rows. The loop runs with the GIL released, split into contiguous ranges over
+     HATCH_KINMODELS_THREADS threads (unset or 1: the calling thread only; an integer
+     k: at most k threads; "auto": one per online CPU; a thread gets at least
+     KM_MIN_CHUNK configurations). Every configuration is computed alone, so results
+     do not depend on the number of threads.
 
    Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
    import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
@@ -77,16 +80,43 @@ typedef struct km_function {
     int none_is_zero;       /* a mass of None is no payload (the seed's gravity function) */
 } km_function;
 
-static int km_exec(PyObject *module) {
-    (void)module;
-    return PyArray_ImportNumPyAPI(); /* once per process: 0, or -1 with the error set */
+/* The memory of the arrays one call returns, their base: ob_size doubles after a header
+   of KM_BLOCK_HEAD bytes (a multiple of 16, as PyObject_Malloc's alignment is), never
+   resized (a bytearray could be, under the arrays). */
+#define KM_BLOCK_HEAD ((int)((sizeof(PyVarObject) + 15) / 16 * 16))
+
+static PyTypeObject *km_block = NULL;
+
+static void km_block_dealloc(PyObject *self) {
+    PyTypeObject *type = Py_TYPE(self);
+    PyObject_Free(self); /* made by PyObject_Malloc (km_views) */
+    Py_DECREF(type);
 }
 
-/* A new float64 array of shape (n, *shape) (n < 0: shape) for the output dims `d`. */
+static PyType_Slot km_block_slots[] = {
+    {Py_tp_dealloc, (void *)km_block_dealloc},
+    {Py_tp_free, (void *)PyObject_Free},
+    {Py_tp_doc, (void *)"The memory of the arrays one call of a compiled model returned."},
+    {0, NULL},
+};
+
+static PyType_Spec km_block_spec = {
+    "_kinmodels.block", KM_BLOCK_HEAD, sizeof(double),
+    Py_TPFLAGS_DEFAULT | Py_TPFLAGS_DISALLOW_INSTANTIATION, km_block_slots,
+};
+
+static int km_exec(PyObject *module) {
+    (void)module;
+    if (PyArray_ImportNumPyAPI() < 0) return -1; /* once per process */
+    if (km_block == NULL) km_block = (PyTypeObject *)PyType_FromSpec(&km_block_spec);
+    return km_block == NULL ? -1 : 0;
+}
+
+/* A new float64 array of shape (n, *shape) for the output dims `d` (a batch's output). */
 static PyObject *km_new(const npy_intp *d, npy_intp n) {
     npy_intp shape[KM_MAX_DIMS];
     int nd = 0;
-    if (n >= 0) shape[nd++] = n;
+    shape[nd++] = n;
     for (npy_intp j = 0; j < d[0]; j++) shape[nd++] = d[1 + j];
     return PyArray_SimpleNew(nd, shape, NPY_DOUBLE);
 }
@@ -107,18 +137,66 @@ static PyObject *km_tuple(PyObject *const *items, int count) {
     return tuple;
 }
 
-/* New arrays for the outputs (n < 0: one configuration), o[k] their data; the result
-   alone or as a tuple. NULL on error (nothing held). */
+/* New float64 arrays of the shapes dims[k] (each: its number of dimensions, then its
+   shape) into arrays[k], o[k] their data: C-contiguous, writable views, one after the
+   other, into one new block (as the Python module's outputs are views into one
+   bytearray; cheaper than arrays that own their data). -1 on error (nothing held). */
+static int km_views(const npy_intp *const *dims, int count, PyObject **arrays, double **o) {
+    npy_intp sizes[KM_MAX_OUTPUTS], total = 0;
+    for (int k = 0; k < count; k++) {
+        sizes[k] = 1;
+        for (npy_intp j = 0; j < dims[k][0]; j++) sizes[k] *= dims[k][1 + j];
+        total += sizes[k];
+    }
+    /* not PyType_GenericAlloc, which zeroes the numbers (all of them get written) */
+    size_t bytes = (size_t)KM_BLOCK_HEAD + (size_t)total * sizeof(double);
+    PyObject *buffer = (PyObject *)PyObject_Malloc(bytes);
+    if (buffer == NULL) {
+        PyErr_NoMemory();
+        return -1;
+    }
+    PyObject_InitVar((PyVarObject *)buffer, km_block, total); /* holds a reference to km_block */
+    double *data = (double *)((char *)buffer + KM_BLOCK_HEAD);
+    int made = 0;
+    for (; made < count; made++) {
+        PyArray_Descr *f8 = PyArray_DescrFromType(NPY_DOUBLE); /* stolen by the array */
+        arrays[made] = f8 == NULL ? NULL
+                                  : PyArray_NewFromDescr(&PyArray_Type, f8, (int)dims[made][0],
+                                                         (npy_intp *)dims[made] + 1, NULL, data,
+                                                         NPY_ARRAY_CARRAY, NULL);
+        if (arrays[made] == NULL) break;
+        Py_INCREF(buffer); /* stolen by the array, also on error */
+        if (PyArray_SetBaseObject((PyArrayObject *)arrays[made], buffer) < 0) {
+            Py_DECREF(arrays[made]);
+            break;
+        }
+        o[made] = data;
+        data += sizes[made];
+    }
+    Py_DECREF(buffer);
+    if (made == count) return 0;
+    while (made > 0) Py_DECREF(arrays[--made]);
+    return -1;
+}
+
+/* The outputs of f (n < 0: one configuration, as views; else each a new (n, ...) array),
+   o[k] their data; the result alone or as a tuple. NULL on error (nothing held). */
 static PyObject *km_outputs(const km_function *f, npy_intp n, double **o) {
     PyObject *arrays[KM_MAX_OUTPUTS];
+    const npy_intp *dims[KM_MAX_OUTPUTS];
     const npy_intp *d = f->dims;
-    for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) {
-        arrays[k] = km_new(d, n);
-        if (arrays[k] == NULL) {
-            while (k > 0) Py_DECREF(arrays[--k]);
-            return NULL;
+    for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) dims[k] = d;
+    if (n < 0) {
+        if (km_views(dims, f->outputs, arrays, o) < 0) return NULL;
+    } else {
+        for (int k = 0; k < f->outputs; k++) {
+            arrays[k] = km_new(dims[k], n);
+            if (arrays[k] == NULL) {
+                while (k > 0) Py_DECREF(arrays[--k]);
+                return NULL;
+            }
+            o[k] = km_data(arrays[k]);
         }
-        o[k] = km_data(arrays[k]);
     }
     return f->outputs == 1 ? arrays[0] : km_tuple(arrays, f->outputs);
 }
@@ -251,7 +329,7 @@ static int km_quaternion(const double *R, double *wxyz) {
 static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
     double q[KM_NJ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     const double *a[1] = {q};
-    double *o[3] = {p, R, NULL};
+    double *o[3] = {p, R, NULL}, *data[3];
     PyObject *items[3];
     Py_ssize_t len = 0;
     if (km_arity(f, "", nargs, 3) < 0) return NULL;
@@ -266,41 +344,24 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t
     if (kind != 'B' && kind != 'T' && kind != 'x' && kind != 'p' && kind != 'R')
         Py_RETURN_NONE; /* the wrapper raises the Python module's error */
     const npy_intp *dp = f->dims, *dR = dp + 1 + dp[0], *dJ = dR + 1 + dR[0];
-    npy_intp four[3] = {2, 4, 4}, seven[2] = {1, 7};
+    static const npy_intp four[3] = {2, 4, 4}, seven[2] = {1, 7};
+    const npy_intp *dims[3] = {kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp,
+                               kind == 'B' ? dR : dJ, dJ};
     int n = kind == 'B' ? 3 : 2;
-    items[n - 1] = km_new(dJ, -1);
-    if (items[n - 1] == NULL) return NULL;
-    o[2] = km_data(items[n - 1]);
+    if (km_views(dims, n, items, data) < 0) return NULL;
+    if (kind == 'B' || kind == 'p') o[0] = data[0];
+    if (kind == 'B') o[1] = data[1];
+    if (kind == 'R') o[1] = data[0];
+    o[2] = data[n - 1];
     f->kernel(a, s, o);
-    double x[7];
+    double *d = data[0];
     if (kind == 'x') {
-        memcpy(x, p, sizeof p);
-        if (!km_quaternion(R, x + 3)) {
-            Py_DECREF(items[n - 1]);
+        memcpy(d, p, sizeof p);
+        if (!km_quaternion(R, d + 3)) {
+            for (int k = 0; k < n; k++) Py_DECREF(items[k]);
             Py_RETURN_NONE;
         }
-    }
-    const npy_intp *first = kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp;
-    items[0] = km_new(first, -1);
-    if (kind == 'B' && items[0] != NULL) {
-        items[1] = km_new(dR, -1);
-        if (items[1] == NULL) Py_CLEAR(items[0]);
-    }
-    if (items[0] == NULL) {
-        Py_DECREF(items[n - 1]);
-        return NULL;
-    }
-    double *d = km_data(items[0]);
-    if (kind == 'B') {
-        memcpy(d, p, sizeof p);
-        memcpy(km_data(items[1]), R, sizeof R);
-    } else if (kind == 'p') {
-        memcpy(d, p, sizeof p);
-    } else if (kind == 'R') {
-        memcpy(d, R, sizeof R);
-    } else if (kind == 'x') {
-        memcpy(d, x, sizeof x);
-    } else { /* 'T': [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
+    } else if (kind == 'T') { /* [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
         for (int i = 0; i < 3; i++) {
             memcpy(d + 4 * i, R + 3 * i, 3 * sizeof(double));
             d[4 * i + 3] = p[i];
