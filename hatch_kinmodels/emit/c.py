@@ -4,8 +4,9 @@
 compiles it (``build/compile.py``). It prints the same routines as the Python printer
 (no second derivation): each public function's one-configuration routine (and its
 payload-free variant) becomes a kernel, straight-line C over doubles, and the pasted
-runtime (``emit/runtime/extension.c``) runs it for one configuration or loops it over a
-batch with the GIL released. The Python wrapper module that keeps the public API,
+runtime (``emit/runtime/extension.c``, over NumPy's C API) runs it for one configuration
+or loops it over a batch with the GIL released; the seed's pose function also applies
+its ``out`` there when it has no tool. The Python wrapper module that keeps the public API,
 docstrings and argument checks is printed by ``emit/wrapper.py``.
 
 Expressions are printed by :class:`CExpressionPrinter`: strict (only ``cos``, ``sin``,
