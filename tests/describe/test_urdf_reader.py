@@ -139,9 +139,11 @@ EXAMPLE_ROBOT_DATA = _example_robot_data()
 @pytest.mark.skipif(not EXAMPLE_ROBOT_DATA, reason="example-robot-data is not installed")
 @pytest.mark.parametrize(
     "path",
-    EXAMPLE_ROBOT_DATA,
+    # every 4th robot in the inner loop, all 69 in the full run
+    [p if i % 4 == 0 else pytest.param(p, marks=pytest.mark.slow)
+     for i, p in enumerate(EXAMPLE_ROBOT_DATA)],
     ids=[p.name for p in EXAMPLE_ROBOT_DATA] or None,
-)
+)  # fmt: skip
 def test_example_robot_data(path):
     read_both(path)
 
