@@ -41,7 +41,7 @@ sys.path.insert(0, str(HERE))
 
 from panda_dh import write_panda_urdf  # noqa: E402
 
-from hatch_kinmodels.build.verify import full_inertia  # noqa: E402
+from hatch_kinmodels.verify.checks import full_inertia  # noqa: E402
 
 BASE, TIP = "panda_link0", "panda_link8"
 JOINTS = tuple(f"panda_joint{i}" for i in range(1, 8))
@@ -162,8 +162,8 @@ def generate_ours(
     folder = out / f"{name}-{backend}"
     folder.mkdir(exist_ok=True)
     if c_source is not None:
-        from hatch_kinmodels.build.compile import compile_extension, find_toolchain
         from hatch_kinmodels.emit.c import extension_name
+        from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
 
         toolchain = find_toolchain()
         binary = compile_extension(toolchain, extension_name(name), c_source)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from hatchling.plugin import hookimpl
 
-from .build.plugin import KinModelsBuildHook
+from .hatch.plugin import KinModelsBuildHook
 
 
 @hookimpl

@@ -105,7 +105,7 @@ VERIFY_REQUIREMENTS: tuple[str, ...] = ("mujoco>=3.1",)
 """What ``verify = true`` needs in the build environment (MuJoCo is the reference)."""
 C_REQUIREMENTS: tuple[str, ...] = ("numpy>=2",)
 """What a ``backend = "c"`` robot needs in the build environment: the headers of NumPy >= 2
-(an extension compiled against NumPy 1's does not import on NumPy 2; see build/compile.py)."""
+(an extension compiled against NumPy 1's does not import on NumPy 2; see pipeline/toolchain.py)."""
 
 Vector3 = tuple[float, float, float]
 

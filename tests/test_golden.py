@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import pytest
 
-from hatch_kinmodels.build.cache import sympy_version
+from hatch_kinmodels.pipeline.cache import sympy_version
 from tests.helpers.golden import GOLDEN, UPDATE, generate_golden, golden_robots, read_golden
 
 RECORDED = read_golden()

@@ -4,8 +4,9 @@ Every module's imports (at the top and inside functions) are read from its sourc
 checked against the stages it may use; the stages are the package's folders (and a
 few single modules), in the order data flows:
 
-    errors, model, options -> describe -> spec -> ... -> build -> cli, seed, hooks
-                      \\-> derive -> routines -> emit -/
+    errors, model, options -> describe -> spec ------------------\\
+                      \\-> derive -> routines -> emit -> pipeline -> verify -> hatch
+                                                                  \\-> cli, seed, hooks
 """
 
 from __future__ import annotations
@@ -30,11 +31,13 @@ ALLOWED: dict[str, set[str]] = {
     "derive": BASE | {"model"},
     "routines": BASE | {"model", "derive"},
     "emit": BASE | {"model", "derive", "routines"},
-    "build": BASE | {"model", "options", "describe", "spec", "derive", "routines", "emit"},
-    "cli": BASE | {"model", "options", "describe", "spec", "derive", "emit", "build"},
-    "seed": BASE | {"model", "options", "describe", "derive", "routines", "emit", "build"},
+    "pipeline": BASE | {"model", "options", "describe", "spec", "derive", "routines", "emit"},
+    "verify": BASE | {"model", "options", "describe", "spec", "derive", "emit", "pipeline"},
+    "hatch": BASE | {"model", "options", "describe", "spec", "emit", "pipeline", "verify"},
+    "cli": BASE | {"model", "options", "describe", "spec", "derive", "emit", "pipeline", "verify"},
+    "seed": BASE | {"model", "options", "describe", "derive", "routines", "emit", "pipeline"},
     "gen_models": BASE | {"seed"},
-    "hooks": BASE | {"build"},
+    "hooks": BASE | {"hatch"},
     "__main__": BASE | {"cli"},
 }
 
@@ -87,7 +90,7 @@ def test_the_check_sees_relative_and_lazy_imports() -> None:
     source = PACKAGE / "model" / "robot.py"
     found = {m for _, m in imports_of(source)}
     assert "hatch_kinmodels.errors" in found
-    lazy = [m for _, m in imports_of(PACKAGE / "build" / "pipeline.py")]
+    lazy = [m for _, m in imports_of(PACKAGE / "pipeline" / "generate.py")]
     assert "hatch_kinmodels.emit" in lazy  # imported inside generate_one
     assert "hatch_kinmodels.emit" not in {
         m for _, m in imports_of(PACKAGE / "derive" / "derivation.py")

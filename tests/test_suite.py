@@ -12,15 +12,24 @@ TESTS = REPO / "tests"
 
 
 def test_every_test_folder_is_collected(request: pytest.FixtureRequest) -> None:
-    """No folder of a test file matches ``norecursedirs`` (pytest's default holds
-    ``build``, which once skipped tests/build/ without a word)."""
+    """No folder of a test file matches ``norecursedirs``: pytest's default, which holds
+    ``build`` and ``dist`` (a tests/build/ folder was once skipped without a word)."""
     patterns = request.config.getini("norecursedirs")
+    assert "build" in patterns  # the default list: pyproject.toml does not work around it
     folders = sorted({path.parent for path in TESTS.rglob("test_*.py")})
-    assert TESTS / "build" in folders
+    assert TESTS / "hatch" in folders
     for folder in folders:
         for part in folder.relative_to(REPO).parts:
             matched = [p for p in patterns if fnmatch(part, p)]
             assert not matched, f"{folder.relative_to(REPO)} is not collected: {matched}"
+
+
+def test_no_source_folder_is_named_like_build_output() -> None:
+    """No folder of the package or the tests is named ``build`` or ``dist``: tools (pytest,
+    the standard .gitignore, linters) treat such folders as output."""
+    for top in (REPO / "hatch_kinmodels", TESTS):
+        named = [p for p in top.rglob("*") if p.is_dir() and p.name in {"build", "dist"}]
+        assert not named, named
 
 
 def _readme_tests_section() -> str:

@@ -22,7 +22,7 @@ from ..errors import KinModelsError, SpecError
 from .output import PROG, cache_for, say_error, say_warning
 
 if TYPE_CHECKING:
-    from ..build.pipeline import Generated
+    from ..pipeline.generate import Generated
     from ..spec import RobotSpec
 
 GENERATED_MARK = "hatch-kinmodels"
@@ -139,7 +139,7 @@ def _warn_outside(spec: RobotSpec) -> None:
     project root): check reads files anywhere, as generate does, but a build ships them."""
     from dataclasses import replace
 
-    from ..build.pipeline import input_files
+    from ..pipeline.generate import input_files
 
     try:
         input_files(replace(spec, inside_root=True))
@@ -148,8 +148,8 @@ def _warn_outside(spec: RobotSpec) -> None:
 
 
 def cmd_check(args: argparse.Namespace) -> int:
-    from ..build.pipeline import build_request, generate_one
     from ..options import read_toml
+    from ..pipeline.generate import build_request, generate_one
 
     root = Path(os.path.abspath(args.project))
     if not root.is_dir():

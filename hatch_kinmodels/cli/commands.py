@@ -28,8 +28,8 @@ from .check import cmd_check
 from .output import DEBUG_ENV, PROG, cache_for, progress, say_error, say_warning
 
 if TYPE_CHECKING:
-    from ..build.pipeline import Generated
     from ..model import RobotModel
+    from ..pipeline.generate import Generated
     from ..spec import RobotSpec
 
 
@@ -110,7 +110,7 @@ def load_description(
 def _spec_view(args: argparse.Namespace):
     """(model, base, tip, frames) of the spec file ``args.path``: what ``show``/``tree``
     mark. Its xacro arguments are the spec's own, so ``--arg`` is refused."""
-    from ..build.pipeline import build_request
+    from ..pipeline.generate import build_request
 
     if args.arg:
         raise UsageError(f"{args.path}: --arg applies to xacro files; a spec gives [xacro] args")
@@ -240,8 +240,8 @@ def check_output_folder(folder: Path, shown: str) -> None:
 
 
 def cmd_generate(args: argparse.Namespace) -> int:
-    from ..build.output import write_output
-    from ..build.pipeline import generate_all
+    from ..pipeline.generate import generate_all
+    from ..pipeline.output import write_output
 
     folder = Path(args.output)
     check_output_folder(folder, args.output)
@@ -279,7 +279,7 @@ def _size(count: int) -> str:
 
 
 def cmd_cache(args: argparse.Namespace) -> int:
-    from ..build.cache import DAYS_ENV, default_cache
+    from ..pipeline.cache import DAYS_ENV, default_cache
 
     cache = default_cache()
     if cache.folder.exists() and not cache.folder.is_dir():

@@ -30,6 +30,6 @@ def cache_for(disabled: bool) -> Any:
     """The user's cache, or None with ``--no-cache``."""
     if disabled:
         return None
-    from ..build.cache import default_cache
+    from ..pipeline.cache import default_cache
 
     return default_cache()

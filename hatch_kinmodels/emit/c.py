@@ -1,7 +1,7 @@
 """The C printer: a ModelModule (``routines``) becomes the source of a CPython extension.
 
 ``CExtensionPrinter().doprint(module)`` returns the text of one C file; the build stage
-compiles it (``build/compile.py``). It prints the same routines as the Python printer
+compiles it (``pipeline/toolchain.py``). It prints the same routines as the Python printer
 (no second derivation): each public function's one-configuration routine (and its
 payload-free variant) becomes a kernel, straight-line C over doubles, and the pasted
 runtime (``emit/runtime/extension.c``, over NumPy's C API) runs it for one configuration

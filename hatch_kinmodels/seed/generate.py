@@ -75,7 +75,7 @@ def render_file(sections: dict[str, str]) -> str:
 
 def write_model_section(filename: str | os.PathLike[str], name: str, code: str) -> Path:
     """Put section ``name`` into ``filename``, keeping the file's other sections."""
-    from ..build.atomic import write_text_atomic
+    from ..pipeline.atomic import write_text_atomic
 
     path = Path(filename)
     sections: dict[str, str] = {}

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from hatch_kinmodels.build.cache import Cache
 from hatch_kinmodels.cli import main
+from hatch_kinmodels.pipeline.cache import Cache
 
 DH_SPEC = """name = "two"
 models = ["kinematics"]

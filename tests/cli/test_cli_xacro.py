@@ -5,8 +5,8 @@ from __future__ import annotations
 
 import pytest
 
-from hatch_kinmodels.build.pipeline import generate_all
 from hatch_kinmodels.cli import main
+from hatch_kinmodels.pipeline.generate import generate_all
 from hatch_kinmodels.spec import load_hook_config
 from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import (

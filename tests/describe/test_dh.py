@@ -251,7 +251,7 @@ def test_spec_and_seed_accept_the_same_tables(tmp_path):
         gen_models.gen_kinmodel_dh({**table, "name": f"r{i}", "nj": len(table["a"])}, str(out))
         seed = load_module(out)
         q = np.linspace(0.1, 0.7, len(table["a"]))
-        from hatch_kinmodels.build.verify import dh_reference
+        from hatch_kinmodels.verify.checks import dh_reference
 
         T, J, _ = dh_reference(robot, q)
         x, J_seed = getattr(seed, f"kinmodel_r{i}")(q, out="T")
@@ -270,7 +270,7 @@ def load_module(path):
 
 def test_spec_puma560_toml():
     """The repository's Puma 560 spec (its table in a TOML file of its own), read as users do."""
-    from hatch_kinmodels.build.pipeline import load_model
+    from hatch_kinmodels.pipeline.generate import load_model
     from hatch_kinmodels.spec import load_spec_file
 
     root = REPO

@@ -14,11 +14,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hatch_kinmodels.build.cache import Cache
-from hatch_kinmodels.build.pipeline import generate_one, input_files
-from hatch_kinmodels.build.plugin import KinModelsBuildHook
-from hatch_kinmodels.build.verify import load_module_text
+from hatch_kinmodels.hatch.plugin import KinModelsBuildHook
+from hatch_kinmodels.pipeline.cache import Cache
+from hatch_kinmodels.pipeline.generate import generate_one, input_files
 from hatch_kinmodels.spec import load_hook_config
+from hatch_kinmodels.verify.checks import load_module_text
 from tests.helpers.hooks import make_hook, run_initialize
 
 pytest.importorskip("mujoco")

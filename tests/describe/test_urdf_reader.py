@@ -17,9 +17,9 @@ from pathlib import Path
 import pytest
 
 import hatch_kinmodels.describe.urdf as urdf_module
-from hatch_kinmodels.build.pipeline import generate_one
 from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
+from hatch_kinmodels.pipeline.generate import generate_one
 from hatch_kinmodels.spec import load_spec_file
 from tests.helpers import REPO
 from tests.helpers.projects import ARM_URDF
@@ -83,7 +83,7 @@ def test_repository_urdf(relative):
 
 def _test_module_urdfs() -> dict[str, str]:
     """URDF texts that other test modules and helpers write (imported, not copied)."""
-    from tests.build.test_pipeline import URDF as PIPELINE_URDF
+    from tests.pipeline.test_pipeline import URDF as PIPELINE_URDF
     from tests.seed.test_inspect import URDF as INSPECT_URDF
     from tests.spec.test_spec import URDF as SPEC_URDF
 

@@ -12,10 +12,10 @@ import warnings
 from pathlib import Path
 from types import ModuleType
 
-from hatch_kinmodels.build.compile import compile_extension, find_toolchain
 from hatch_kinmodels.derive import ModelRequest, derive
 from hatch_kinmodels.emit import emit_sources
 from hatch_kinmodels.emit.c import extension_name
+from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
 
 
 def import_file(path: Path, name: str) -> ModuleType:

@@ -13,9 +13,9 @@ import re
 
 import numpy as np
 
-from hatch_kinmodels.build.verify import full_inertia
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, translation
+from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers.robots import full_values, moving_joints, pinocchio_q, to_mjcf, to_urdf
 
 

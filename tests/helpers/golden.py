@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from hatch_kinmodels.build.cache import sympy_version
+from hatch_kinmodels.pipeline.cache import sympy_version
 from tests.helpers import REPO
 
 GOLDEN = REPO / "tests" / "golden_modules.json"
@@ -41,7 +41,7 @@ def golden_robots() -> dict[str, Any]:
 
 def generate_golden(jobs: int = 2) -> dict[str, str]:
     """Golden key -> sha256 of the module generated now (no cache)."""
-    from hatch_kinmodels.build.pipeline import generate_all
+    from hatch_kinmodels.pipeline.generate import generate_all
 
     robots = golden_robots()
     results = generate_all(list(robots.values()), cache=None, jobs=jobs)

@@ -11,7 +11,7 @@ import types
 from pathlib import Path
 from typing import Any
 
-from hatch_kinmodels.build.plugin import KinModelsBuildHook
+from hatch_kinmodels.hatch.plugin import KinModelsBuildHook
 
 
 class Aborted(Exception):

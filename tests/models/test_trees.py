@@ -196,7 +196,7 @@ def write_project(tmp_path: Path, frames_toml: str, tip: str | None = "left_hand
 
 
 def load(tmp_path, frames_toml, tip="left_hand"):
-    from hatch_kinmodels.build.pipeline import build_request
+    from hatch_kinmodels.pipeline.generate import build_request
     from hatch_kinmodels.spec import load_spec_file
 
     spec = load_spec_file(write_project(tmp_path, frames_toml, tip), root=tmp_path)
@@ -238,7 +238,7 @@ def test_all_frames_need_a_tip(tmp_path):
 
 
 def test_frame_behind_a_floating_joint_is_refused(tmp_path):
-    from hatch_kinmodels.build.pipeline import build_request
+    from hatch_kinmodels.pipeline.generate import build_request
     from hatch_kinmodels.spec import load_spec_file
 
     urdf = (

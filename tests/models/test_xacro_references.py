@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import pytest
 
-from hatch_kinmodels.build.pipeline import generate_one, input_files
+from hatch_kinmodels.pipeline.generate import generate_one, input_files
 from hatch_kinmodels.spec import parse_robot
 from tests.helpers import REPO
 from tests.helpers.robots import import_source

@@ -12,10 +12,10 @@ from pathlib import Path
 
 import pytest
 
-from hatch_kinmodels.build.cache import Cache
-from hatch_kinmodels.build.pipeline import generate_all, input_files
+from hatch_kinmodels.pipeline.cache import Cache
+from hatch_kinmodels.pipeline.generate import generate_all, input_files
 from hatch_kinmodels.spec import load_hook_config
-from tests.build.test_hook import error_of, make_hook, run_initialize
+from tests.hatch.test_hook import error_of, make_hook, run_initialize
 from tests.helpers.hooks import install_editable
 from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import write_xacro_project
@@ -204,7 +204,7 @@ def test_editable_warns_when_a_yaml_file_changes(project, cache_env, tmp_path):
 
 def test_verify_compiles_the_expansion_with_mujoco(project):
     """``verify = true``: MuJoCo's model of the expanded document is the reference."""
-    from hatch_kinmodels.build.verify import verify_all
+    from hatch_kinmodels.verify.checks import verify_all
 
     specs = list(robots(project).values())
     for spec, result in zip(specs, generate_all(specs), strict=True):

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from hatch_kinmodels.build.pipeline import generate_one
+from hatch_kinmodels.pipeline.generate import generate_one
 from hatch_kinmodels.spec import load_spec_file
 
 URDF = """<robot name="two">
@@ -52,7 +52,7 @@ def test_every_joint_carrying_mass_gives_no_warning(tmp_path: Path) -> None:
 
 
 def test_write_output_writes_all_files_or_none(tmp_path: Path) -> None:
-    from hatch_kinmodels.build.output import write_output
+    from hatch_kinmodels.pipeline.output import write_output
 
     out = tmp_path / "out"
     out.mkdir()

@@ -35,7 +35,7 @@ from .cache import Cache, cache_key
 if TYPE_CHECKING:
     from ..derive import ModelRequest
     from ..model import RobotModel
-    from .compile import Toolchain
+    from .toolchain import Toolchain
 
 JOBS_ENV = "HATCH_KINMODELS_JOBS"
 
@@ -301,7 +301,7 @@ def generate_one(
     compile_seconds = 0.0
     try:
         if spec.backend == "c" and toolchain is None:
-            from .compile import find_toolchain
+            from .toolchain import find_toolchain
 
             toolchain = find_toolchain()
         build_key = toolchain.key() if spec.backend == "c" and toolchain is not None else None
@@ -323,7 +323,7 @@ def generate_one(
                 if c_source is not None:
                     assert toolchain is not None
                     from ..emit.c import extension_name
-                    from .compile import compile_extension
+                    from .toolchain import compile_extension
 
                     compiled = time.perf_counter()
                     extension = compile_extension(toolchain, extension_name(spec.name), c_source)
@@ -394,7 +394,7 @@ def generate_all(
     toolchain = None
     compiled = [spec for spec in specs if spec.backend == "c"]
     if compiled:
-        from .compile import find_toolchain
+        from .toolchain import find_toolchain
 
         try:
             toolchain = find_toolchain()

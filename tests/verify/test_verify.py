@@ -7,15 +7,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hatch_kinmodels.build.pipeline import generate_one
-from hatch_kinmodels.build.verify import (
+from hatch_kinmodels.errors import DescriptionError
+from hatch_kinmodels.pipeline.generate import generate_one
+from hatch_kinmodels.spec import load_hook_config
+from hatch_kinmodels.verify.checks import (
     TOLERANCE,
     load_module_text,
     sample_configurations,
     verify_all,
 )
-from hatch_kinmodels.errors import DescriptionError
-from hatch_kinmodels.spec import load_hook_config
 from tests.helpers.random_files import random_mjcf, random_urdf, write_files
 
 

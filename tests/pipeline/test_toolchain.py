@@ -19,9 +19,14 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hatch_kinmodels.build import compile as compile_module
-from hatch_kinmodels.build.cache import Cache, cache_key
-from hatch_kinmodels.build.compile import (
+from hatch_kinmodels.derive import ModelRequest
+from hatch_kinmodels.emit import emit_sources
+from hatch_kinmodels.emit.c import extension_name
+from hatch_kinmodels.errors import DescriptionError, SpecError
+from hatch_kinmodels.pipeline import toolchain as compile_module
+from hatch_kinmodels.pipeline.cache import Cache, cache_key
+from hatch_kinmodels.pipeline.generate import generate_all, generate_one
+from hatch_kinmodels.pipeline.toolchain import (
     FLAGS,
     NUMPY_DEFINES,
     NUMPY_MIN_HEADERS,
@@ -30,14 +35,9 @@ from hatch_kinmodels.build.compile import (
     find_toolchain,
     wheel_tag,
 )
-from hatch_kinmodels.build.pipeline import generate_all, generate_one
-from hatch_kinmodels.build.verify import load_generated, verify_all
-from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.emit import emit_sources
-from hatch_kinmodels.emit.c import extension_name
-from hatch_kinmodels.errors import DescriptionError, SpecError
 from hatch_kinmodels.spec import C_REQUIREMENTS, load_hook_config, load_spec_file
-from tests.build.test_hook import error_of, make_hook, run_initialize
+from hatch_kinmodels.verify.checks import load_generated, verify_all
+from tests.hatch.test_hook import error_of, make_hook, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, write_project
 from tests.helpers.robots import random_model
 
@@ -309,7 +309,7 @@ def test_generate_all_finds_the_compiler_before_any_work(project, monkeypatch):
     monkeypatch.setenv("CC", "/nonexistent/cc")
     called = []
     monkeypatch.setattr(
-        "hatch_kinmodels.build.pipeline.generate_one", lambda *a, **k: called.append(a)
+        "hatch_kinmodels.pipeline.generate.generate_one", lambda *a, **k: called.append(a)
     )
     config = load_hook_config(C_CONFIG, project)
     with pytest.raises(CompilerError, match=r"robot_specs/arm\.toml"):

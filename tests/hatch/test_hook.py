@@ -12,15 +12,15 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hatch_kinmodels.build import pipeline as generate_mod
-from hatch_kinmodels.build.atomic import write_text_atomic
-from hatch_kinmodels.build.cache import Cache, cache_key
-from hatch_kinmodels.build.output import output_files, write_output
-from hatch_kinmodels.build.pipeline import generate_all
-from hatch_kinmodels.build.verify import load_module_text, verify_all
 from hatch_kinmodels.describe.mjcf import MJCF
 from hatch_kinmodels.errors import DescriptionError
+from hatch_kinmodels.pipeline import generate as generate_mod
+from hatch_kinmodels.pipeline.atomic import write_text_atomic
+from hatch_kinmodels.pipeline.cache import Cache, cache_key
+from hatch_kinmodels.pipeline.generate import generate_all
+from hatch_kinmodels.pipeline.output import output_files, write_output
 from hatch_kinmodels.spec import load_hook_config
+from hatch_kinmodels.verify.checks import load_module_text, verify_all
 from tests.helpers import hooks, snapshot
 from tests.helpers.hooks import Aborted, install_editable, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, MODEL_FILES, write_project
@@ -416,8 +416,8 @@ class TestVerify:
 
     def test_dh_reference_matches_numeric_model(self, project):
         """The closed-form DH reference agrees with RobotModel's numeric FK (two codes)."""
-        from hatch_kinmodels.build.pipeline import load_model
-        from hatch_kinmodels.build.verify import dh_reference
+        from hatch_kinmodels.pipeline.generate import load_model
+        from hatch_kinmodels.verify.checks import dh_reference
 
         (rp,) = [r for r in load_hook_config(HOOK_CONFIG, project).robots if r.name == "rp"]
         model = load_model(rp)

@@ -12,7 +12,7 @@ description changed since the install warns once at import.
 Robots with ``backend = "c"`` also get their compiled extension beside the module, and
 the wheel becomes a platform wheel (``build_data["pure_python"] = False`` and an explicit
 tag: ``cp311-abi3-<platform>`` on Python >= 3.11, ``cp310-cp310-<platform>`` on 3.10;
-see ``compile.py``). An editable install builds the extension into its generated folder.
+see ``pipeline/toolchain.py``). An editable install builds the extension into its generated folder.
 
 sdist: the spec files and every input file are force-included (sources only: no
 generated module, no extension), so a wheel built from the sdist generates the same
@@ -40,8 +40,8 @@ from ..errors import KinModelsError
 from ..options import PLUGIN_NAME
 
 if TYPE_CHECKING:
+    from ..pipeline.generate import Generated
     from ..spec import HookConfig
-    from .pipeline import Generated
 
 DEBUG_ENV = "HATCH_KINMODELS_DEBUG"
 
@@ -126,7 +126,7 @@ class KinModelsBuildHook(BuildHookInterface):
     # -- sdist -------------------------------------------------------------------------
     def _include_sources(self, build_data: dict[str, Any]) -> None:
         """Force the spec files and every input into the sdist at their own paths."""
-        from .pipeline import input_files
+        from ..pipeline.generate import input_files
 
         settings = self.settings
         files = list(settings.spec_files)
@@ -160,15 +160,15 @@ class KinModelsBuildHook(BuildHookInterface):
         return [c for c in dict.fromkeys(candidates) if c.is_dir()]
 
     def _build_models(self, version: str, build_data: dict[str, Any]) -> None:
-        from .cache import default_cache
-        from .output import output_files, write_output
-        from .pipeline import generate_all
+        from ..pipeline.cache import default_cache
+        from ..pipeline.generate import generate_all
+        from ..pipeline.output import output_files, write_output
 
         settings = self.settings
         start = time.perf_counter()
         results = generate_all(settings.robots, cache=default_cache(), on_done=self._progress)
         if settings.verify:
-            from .verify import verify_all
+            from ..verify.checks import verify_all
 
             for robot, result in zip(settings.robots, results, strict=True):
                 verify_all(robot, result, display=self.app.display_info)
@@ -191,7 +191,7 @@ class KinModelsBuildHook(BuildHookInterface):
         """A platform wheel when a robot ships a compiled extension (hatchling's tag data)."""
         if not any(r.extension is not None for r in results):
             return
-        from .compile import find_toolchain, wheel_tag
+        from ..pipeline.toolchain import find_toolchain, wheel_tag
 
         build_data["pure_python"] = False
         build_data["tag"] = wheel_tag(
@@ -201,7 +201,7 @@ class KinModelsBuildHook(BuildHookInterface):
 
     def _editable_inputs(self, result: Generated) -> list[tuple[str, str]]:
         """(absolute path, sha256) of what the model came from: its inputs and spec file."""
-        from .pipeline import file_sha256
+        from ..pipeline.generate import file_sha256
 
         root = Path(self.root)
         files = [(str(root / path), sha) for path, sha in result.inputs]
@@ -223,9 +223,9 @@ class KinModelsBuildHook(BuildHookInterface):
         has_init: bool,
         source_dirs: list[Path],
     ) -> None:
-        from .atomic import write_bytes_atomic, write_text_atomic
+        from ..pipeline.atomic import write_bytes_atomic, write_text_atomic
+        from ..pipeline.output import output_files
         from .editable import editable_files
-        from .output import output_files
 
         settings = self.settings
         root = Path(self.root)

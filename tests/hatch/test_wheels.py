@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.build.test_bad_configurations import bad_project
+from tests.hatch.test_bad_configurations import bad_project
 from tests.helpers import REPO
 from tests.helpers.projects import MODEL_FILES, write_project
 
@@ -259,8 +259,8 @@ def mujoco_mj(xml: Path, q: list[float]):
 
 
 def dh_rp(project: Path, q: list[float]):
-    from hatch_kinmodels.build.verify import dh_reference
     from hatch_kinmodels.spec import load_hook_config
+    from hatch_kinmodels.verify.checks import dh_reference
     from tests.helpers.projects import HOOK_CONFIG
 
     (rp,) = [r for r in load_hook_config(HOOK_CONFIG, project).robots if r.name == "rp"]
@@ -377,7 +377,7 @@ def test_editable_install_is_current_and_warns_when_stale(built, build_env, tmp_
 # -- bad configurations ---------------------------------------------------------------------
 
 PIP_CASES = ("unknown_key", "wrong_type", "bad_xml", "outside_root", "non_finite_origin")
-"""A few of tests/build/test_bad_configurations.py's cases (all run there, in process),
+"""A few of tests/hatch/test_bad_configurations.py's cases (all run there, in process),
 through a real pip build: non-zero exit, one line, no traceback, no wheel."""
 
 
@@ -417,7 +417,7 @@ def test_plugin_installs_only_what_generation_needs(wheelhouse, build_env, tmp_p
     out = tmp_path / "models"
     run([python, "-m", "hatch_kinmodels", "generate", spec, "--output", out, "--no-cache"],
         build_env)  # fmt: skip
-    from hatch_kinmodels.build.pipeline import generate_one
+    from hatch_kinmodels.pipeline.generate import generate_one
     from hatch_kinmodels.spec import load_spec_file
 
     sympy = run([python, "-c", "import sympy; print(sympy.__version__)"], build_env).stdout

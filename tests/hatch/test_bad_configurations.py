@@ -2,7 +2,7 @@
 
 The same cases as a user's build meets them (the demo project with one file edited):
 the hook aborts with exactly one ``kinmodels:`` line naming the file, the key or the
-joint, writes nothing, and names no absolute path. tests/build/test_wheels.py runs a
+joint, writes nothing, and names no absolute path. tests/hatch/test_wheels.py runs a
 few of them through a real ``pip wheel`` too (exit status, no traceback, no wheel).
 """
 

@@ -16,7 +16,7 @@ from typing import Any
 
 from .atomic import write_files_atomic
 from .cache import generator_fingerprint, sympy_version
-from .pipeline import Generated
+from .generate import Generated
 
 MANIFEST_NAME = "_kinmodels.json"
 

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import pytest
 
-from hatch_kinmodels.build.compile import find_toolchain, wheel_tag
-from tests.build.test_wheels import (  # noqa: F401 (session fixtures)
+from hatch_kinmodels.pipeline.toolchain import find_toolchain, wheel_tag
+from tests.hatch.test_wheels import (  # noqa: F401 (session fixtures)
     PY,
     build_env,
     check_against_references,

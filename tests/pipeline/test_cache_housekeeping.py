@@ -17,7 +17,8 @@ from pathlib import Path
 
 import pytest
 
-from hatch_kinmodels.build.cache import (
+from hatch_kinmodels.errors import KinModelsError
+from hatch_kinmodels.pipeline.cache import (
     DAYS_ENV,
     TOUCH_AFTER,
     Cache,
@@ -25,8 +26,7 @@ from hatch_kinmodels.build.cache import (
     cache_days,
     default_cache,
 )
-from hatch_kinmodels.build.pipeline import generate_all
-from hatch_kinmodels.errors import KinModelsError
+from hatch_kinmodels.pipeline.generate import generate_all
 from hatch_kinmodels.spec import load_spec_file
 
 DAY = 24 * 3600.0

@@ -18,7 +18,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.build.test_wheels import (  # noqa: F401 - session fixtures shared with test_wheels
+from tests.hatch.test_wheels import (  # noqa: F401 - session fixtures shared with test_wheels
     PY,
     build_env,
     finish,

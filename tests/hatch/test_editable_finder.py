@@ -1,4 +1,4 @@
-"""``build/editable_finder.py``, the import hook of editable installs, run as installed.
+"""``hatch/editable_finder.py``, the import hook of editable installs, run as installed.
 
 The file reads ``_editable.json`` beside itself when it is imported, so each test lays
 out what an editable wheel installs: ``_kinmodels_<dist>/__init__.py`` (the finder,
@@ -21,7 +21,7 @@ from types import ModuleType
 
 import pytest
 
-from hatch_kinmodels.build import editable
+from hatch_kinmodels.hatch import editable
 from tests.helpers import write
 
 FINDER = Path(editable.__file__).with_name(editable.FINDER)

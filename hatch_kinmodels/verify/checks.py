@@ -32,8 +32,8 @@ from typing import Any
 import numpy as np
 
 from ..errors import DescriptionError, KinModelsWarning
+from ..pipeline.generate import Generated
 from ..spec import RobotSpec
-from .pipeline import Generated
 
 TOLERANCE = 1e-9
 SAMPLES = 5
@@ -188,7 +188,7 @@ def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: in
     import mujoco
 
     from ..describe.mjcf import mujoco_names
-    from .pipeline import load_model, resolve_chain
+    from ..pipeline.generate import load_model, resolve_chain
 
     robot = load_model(spec)
     d = mujoco.MjData(m)
