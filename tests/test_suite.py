@@ -9,6 +9,8 @@ import pytest
 from tests.helpers import REPO
 
 TESTS = REPO / "tests"
+INNER = "not wheel and not compiler and not seeds"
+"""The README's inner loop: every test but real builds, extra compiles and extra seeds."""
 
 
 def test_every_test_folder_is_collected(request: pytest.FixtureRequest) -> None:
@@ -40,16 +42,27 @@ def _readme_tests_section() -> str:
 def test_readme_inner_loop_is_a_marker_pytest_knows(request: pytest.FixtureRequest) -> None:
     """The README's inner loop deselects a declared marker; CI deselects nothing."""
     section = _readme_tests_section()
-    assert 'bash scripts/test.sh -m "not slow"' in section
-    assert '.venv/bin/python -m pytest -m "not slow"' in section
+    assert f'bash scripts/test.sh -m "{INNER}"' in section
+    assert f'.venv/bin/python -m pytest -m "{INNER}"' in section
     markers = [line.split(":")[0] for line in request.config.getini("markers")]
-    assert "slow" in markers
+    assert {"wheel", "compiler", "seeds"} <= set(markers) and "slow" not in markers
     ci = (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()
     runs = [line.split("#")[0].strip() for line in ci if line.startswith("bash scripts/test.sh")]
-    assert runs == ['bash scripts/test.sh --junitxml "$report"']  # every test, slow ones too
+    assert runs == ['bash scripts/test.sh --junitxml "$report"']  # every test, all markers
 
 
 def test_readme_names_the_golden_update_command() -> None:
     from tests.helpers.golden import UPDATE
 
     assert f"`{UPDATE}`" in _readme_tests_section()
+
+
+def test_the_test_extra_pins_the_sympy_of_the_golden_modules() -> None:
+    """The golden test skips under another sympy: the test extra pins the recorded one, so
+    CI (which installs the test extra) always runs it."""
+    from hatch_kinmodels.options import read_toml
+    from tests.helpers.golden import read_golden
+
+    extra = read_toml(REPO / "pyproject.toml", "pyproject.toml")["project"]
+    pins = [r for r in extra["optional-dependencies"]["test"] if r.startswith("sympy")]
+    assert pins == [f"sympy=={read_golden()['sympy']}"]

@@ -30,6 +30,7 @@ from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.printer import Printer
 
 from .. import __version__
+from ..errors import KinModelsError
 from ..routines.model import ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import Output, Routine
 from .python import HEADER
@@ -37,13 +38,25 @@ from .runtime import c_helper
 
 __all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
 
-MAX_DIMS = 8
-"""The runtime's KM_MAX_DIMS: dimensions of an output, its batch axis included."""
-
 
 def extension_name(robot: str) -> str:
     """The extension module of robot ``robot``: ``_kinmodels_<robot>`` (next to its module)."""
     return f"_kinmodels_{robot}"
+
+
+def within_limits(routine: str, **sizes: int) -> None:
+    """Refuse (one line) a routine that needs more than the C runtime's fixed stack arrays
+    hold: ``arrays`` per-configuration arguments (``KM_MAX_ARRAYS``), ``shared`` numbers
+    (``KM_MAX_SHARED``), ``outputs`` (``KM_MAX_OUTPUTS``), ``dims`` of an output with its
+    batch axis (``KM_MAX_DIMS``); the limits are read from the runtime that is pasted."""
+    runtime = c_helper("extension")
+    for name, size in sizes.items():
+        limit = runtime.limit(name.upper())
+        if size > limit:
+            raise KinModelsError(
+                f"function {routine} needs {size} {name}, more than the C runtime holds "
+                f'(KM_MAX_{name.upper()} = {limit}); use backend = "python" for this robot'
+            )
 
 
 class CExpressionPrinter(C99CodePrinter):
@@ -242,8 +255,10 @@ class CExtensionPrinter(Printer):
         shared = [a.size for a in routine.arguments if not a.per_configuration]
         if shared not in ([], [1, 3]):  # the runtime reads a mass and a centre of mass
             raise ValueError(f"{routine.name}: shared arguments of sizes {shared}")
-        if any(len(o.shape) >= MAX_DIMS for o in outputs):  # the batch axis comes first
-            raise ValueError(f"{routine.name}: an output of more than {MAX_DIMS - 1} dimensions")
+        dims = max((len(o.shape) + 1 for o in outputs), default=0)  # the batch axis too
+        within_limits(
+            routine.name, arrays=arrays, shared=sum(shared), outputs=len(outputs), dims=dims
+        )
         shared = sum(shared)
         sizes = ", ".join(str(len(o.entries)) for o in outputs)
         dims = ", ".join(str(k) for o in outputs for k in (len(o.shape), *o.shape))

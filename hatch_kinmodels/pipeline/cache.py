@@ -1,17 +1,18 @@
 """A content-addressed cache of generated modules, in the user's cache folder.
 
 The key is the sha256 of the canonical spec, the sha256 of every input file, the
-generator's fingerprint (its version and the bytes of its own sources, so a changed
-generator never serves old text) and the sympy version; for a ``backend = "c"`` robot
-also the toolchain (compiler command and version, flags, platform, Python ABI: see
-``compile.Toolchain.key``), so a cached extension is never used where it was not
-built. An entry is a small JSON file holding the module text, its sha256, the
-warnings raised while generating it (so a cached build says them again) and, for the
-C backend, the compiled extension (base64) and its sha256; it is written to a
-temporary file and renamed, and an entry that does not read back exactly (truncated,
-edited, another format) is ignored, removed and regenerated. The folder is
-``platformdirs.user_cache_dir("hatch-kinmodels")``, or ``$HATCH_KINMODELS_CACHE_DIR``
-when set; never the project root, which would ship in the sdist.
+generator's fingerprint (its version and the bytes of every file of the package, the C
+runtime included, so a changed generator never serves old text or an old extension) and
+the sympy version; for a ``backend = "c"`` robot also the toolchain (compiler command
+and version, flags, platform, Python ABI: see ``toolchain.Toolchain.key``), so a cached
+extension is never used where it was not built. An entry is a small JSON file holding
+the module text, its sha256, the warnings raised while generating it (so a cached build
+says them again) and, for the C backend, the compiled extension (base64) and its sha256;
+it is written to a temporary file and renamed, and an entry that does not read back
+exactly (truncated, edited, another format) is ignored, removed and regenerated. The
+folder is ``platformdirs.user_cache_dir("hatch-kinmodels")``, or
+``$HATCH_KINMODELS_CACHE_DIR`` when set; never the project root, which would ship in the
+sdist.
 
 Housekeeping: an entry's modification time is when it was last used. Writing it sets
 it; a read that finds it older than ``TOUCH_AFTER`` (a day) sets it to now, so reads
@@ -56,14 +57,26 @@ def sha256_bytes(data: bytes) -> str:
     return hashlib.sha256(data).hexdigest()
 
 
+def generator_files(package: Path) -> tuple[Path, ...]:
+    """Every file of the package that can change what it generates: its modules and its
+    runtime files (``.py``, the C runtime ``.c`` and any header), not bytecode caches."""
+    return tuple(
+        sorted(
+            path
+            for path in package.rglob("*")
+            if path.is_file() and "__pycache__" not in path.parts and path.suffix != ".pyc"
+        )
+    )
+
+
 @lru_cache(maxsize=1)
 def generator_fingerprint() -> str:
-    """The package version plus a hash of every module of this package."""
+    """The package version plus a hash of every file of this package (``generator_files``)."""
     from .. import __version__
 
     digest = hashlib.sha256(__version__.encode())
     package = Path(__file__).resolve().parent.parent
-    for path in sorted(package.rglob("*.py")):
+    for path in generator_files(package):
         digest.update(path.relative_to(package).as_posix().encode() + b"\0")
         digest.update(path.read_bytes())
     return f"{__version__}+{digest.hexdigest()[:16]}"

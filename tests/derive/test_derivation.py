@@ -124,7 +124,7 @@ def test_every_joint_cos_and_sin_computed_once():
     assert len(trig) == 14 and len(set(trig)) == 14
 
 
-@pytest.mark.slow  # derives chains up to many joints
+@pytest.mark.seeds  # derives chains up to many joints
 def test_growth_is_linear_in_the_number_of_joints():
     counts = {}
     for n in (5, 10, 20):

@@ -19,9 +19,10 @@ from hatch_kinmodels.pipeline.cache import Cache
 from hatch_kinmodels.pipeline.generate import generate_one, input_files
 from hatch_kinmodels.spec import load_hook_config
 from hatch_kinmodels.verify.checks import load_module_text
+from tests.helpers import require
 from tests.helpers.hooks import make_hook, run_initialize
 
-pytest.importorskip("mujoco")
+require("mujoco")
 
 MAIN = """<mujoco model="cell">
   <asset><model name="arm" file="arm/arm.xml"/></asset>

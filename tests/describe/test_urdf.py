@@ -11,7 +11,7 @@ import pytest
 from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
 from hatch_kinmodels.model.transforms import quat_to_matrix, rpy_to_matrix
-from tests.helpers import REPO
+from tests.helpers import REPO, require
 from tests.helpers.random_files import (
     mujoco_coms,
     mujoco_link_poses,
@@ -394,7 +394,7 @@ def test_hostile_names_come_back_exactly(write):
 @pytest.mark.parametrize("seed", range(6))
 def test_random_robot_matches_pinocchio(seed, write):
     """A second, independent URDF reader: Pinocchio's frame placements."""
-    pin = pytest.importorskip("pinocchio")
+    pin = require("pinocchio")
     text, _, _ = random_urdf(seed, n_joints=5, mujoco=False, mimic_on_chain=seed % 2 == 0)
     model = load_urdf(write(text))
     reference = pin.buildModelFromXML(text)

@@ -11,6 +11,7 @@ the file and the link or joint.
 from __future__ import annotations
 
 import importlib.metadata
+import os
 import warnings
 from pathlib import Path
 
@@ -21,13 +22,13 @@ from hatch_kinmodels.describe.urdf import load_urdf
 from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
 from hatch_kinmodels.pipeline.generate import generate_one
 from hatch_kinmodels.spec import load_spec_file
-from tests.helpers import REPO
+from tests.helpers import REPO, require
 from tests.helpers.projects import ARM_URDF
 from tests.helpers.random_files import random_urdf
 from tests.helpers.robots import panda_model, random_model, to_urdf
 from tests.helpers.yourdfpy_reference import load_urdf_yourdfpy
 
-pytest.importorskip("yourdfpy")
+require("yourdfpy")
 
 
 def read_both(path: Path) -> tuple[str, list[str]]:
@@ -109,7 +110,7 @@ def test_urdfs_of_the_tests(name, write):
 
 
 @pytest.mark.parametrize(
-    "seed", [*range(20), *(pytest.param(s, marks=pytest.mark.slow) for s in range(20, 60))]
+    "seed", [*range(20), *(pytest.param(s, marks=pytest.mark.seeds) for s in range(20, 60))]
 )
 def test_random_urdfs(seed, write):
     text, _, _ = random_urdf(
@@ -140,7 +141,7 @@ EXAMPLE_ROBOT_DATA = _example_robot_data()
 @pytest.mark.parametrize(
     "path",
     # every 4th robot in the inner loop, all 69 in the full run
-    [p if i % 4 == 0 else pytest.param(p, marks=pytest.mark.slow)
+    [p if i % 4 == 0 else pytest.param(p, marks=pytest.mark.seeds)
      for i, p in enumerate(EXAMPLE_ROBOT_DATA)],
     ids=[p.name for p in EXAMPLE_ROBOT_DATA] or None,
 )  # fmt: skip
@@ -149,7 +150,7 @@ def test_example_robot_data(path):
 
 
 def test_example_robot_data_is_many_robots():
-    if not EXAMPLE_ROBOT_DATA:
+    if not EXAMPLE_ROBOT_DATA and not os.environ.get("CI"):  # in CI a missing one fails
         pytest.skip("example-robot-data is not installed")
     assert len(EXAMPLE_ROBOT_DATA) >= 50
 
@@ -339,7 +340,7 @@ def test_urdf_specs_are_found():
 
 @pytest.mark.parametrize(
     "relative",
-    [r if r == "robot_specs/panda.toml" else pytest.param(r, marks=pytest.mark.slow)
+    [r if r == "robot_specs/panda.toml" else pytest.param(r, marks=pytest.mark.seeds)
      for r in URDF_SPECS],
 )  # fmt: skip
 def test_generated_module_is_the_same_with_yourdfpy(relative, monkeypatch):
@@ -362,7 +363,9 @@ def _generate_both(folder: Path, text: str, base: str, tip: str, monkeypatch) ->
     return ours, theirs
 
 
-@pytest.mark.parametrize("seed", [1, *(pytest.param(s, marks=pytest.mark.slow) for s in (0, 2, 3))])
+@pytest.mark.parametrize(
+    "seed", [1, *(pytest.param(s, marks=pytest.mark.seeds) for s in (0, 2, 3))]
+)
 def test_generated_module_of_random_robots_is_the_same_with_yourdfpy(seed, tmp_path, monkeypatch):
     text, base, tip = random_urdf(seed, n_joints=3 + seed, mimic_on_chain=seed % 2 == 1)
     ours, theirs = _generate_both(tmp_path, text, base, tip, monkeypatch)

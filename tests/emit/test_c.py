@@ -71,7 +71,7 @@ inner loop keeps a tree with dynamics, the frames tree, DH and kinematics-only."
 @pytest.fixture(
     scope="module",
     params=[
-        pytest.param(name, marks=pytest.mark.slow) if name in SLOW_REQUESTS else name
+        pytest.param(name, marks=pytest.mark.compiler) if name in SLOW_REQUESTS else name
         for name in sorted(REQUESTS)
     ],
 )
@@ -403,3 +403,32 @@ def test_expression_printer_is_exact_and_strict():
         p.doprint(sp.Float(float("inf")) * x)
     with pytest.raises(Exception, match=r"[Uu]nsupported"):
         p.doprint(sp.pi * x)
+
+
+def test_a_routine_beyond_the_runtimes_stack_arrays_is_refused_in_one_line():
+    """The runtime keeps a call's arrays and outputs in fixed stack arrays (KM_MAX_*): the
+    printer refuses a routine that needs more, naming the function and the limit."""
+    import sympy as sp
+
+    from hatch_kinmodels.emit.c import CExtensionPrinter
+    from hatch_kinmodels.emit.runtime import c_helper
+    from hatch_kinmodels.errors import KinModelsError
+    from hatch_kinmodels.routines.routine import Argument, Output, Routine
+
+    limit = c_helper("extension").limit("OUTPUTS")
+    assert f"#define KM_MAX_OUTPUTS {limit}\n" in c_helper("extension").text
+    q = sp.symbols("q0")
+    outputs = tuple(Output(f"o{k}", (1,), (q + k,)) for k in range(limit + 1))
+    routine = Routine("wide", (Argument("q", (q,)),), outputs, ())
+    printer = CExtensionPrinter()
+    assert "f_fits" in printer.descriptor("fits", routine, outputs[:limit])
+    with pytest.raises(
+        KinModelsError,
+        match=rf"^function wide needs {limit + 1} outputs, more "
+        rf"than the C runtime holds \(KM_MAX_OUTPUTS = {limit}\); use backend",
+    ):
+        printer.descriptor("wide", routine, outputs)
+    arrays = c_helper("extension").limit("ARRAYS")
+    args = tuple(Argument(f"a{k}", (sp.Symbol(f"a{k}"),)) for k in range(arrays + 1))
+    with pytest.raises(KinModelsError, match=rf"needs {arrays + 1} arrays.*KM_MAX_ARRAYS"):
+        printer.descriptor("many", Routine("many", args, outputs[:1], ()), outputs[:1])

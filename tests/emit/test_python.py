@@ -99,7 +99,7 @@ def test_bad_sha_is_refused():
         )
 
 
-@pytest.mark.parametrize("seed", ["0", pytest.param("12345", marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seed", ["0", pytest.param("12345", marks=pytest.mark.seeds)])
 def test_same_request_same_bytes_in_any_process(seed, panda_source, tmp_path):
     """Another process with another hash seed (this one's is random, or the caller's)
     writes the same bytes."""

@@ -38,7 +38,7 @@ from tests.hatch.test_wheels import (  # noqa: F401 (session fixtures)
 )
 from tests.helpers.projects import write_project
 
-pytestmark = pytest.mark.slow
+pytestmark = pytest.mark.wheel
 
 EXTRA = 'backend = "c"\n'
 NO_ISOLATION = "--no-build-isolation"

@@ -31,7 +31,7 @@ from tests.hatch.test_bad_configurations import bad_project
 from tests.helpers import REPO
 from tests.helpers.projects import MODEL_FILES, write_project
 
-pytestmark = pytest.mark.slow
+pytestmark = pytest.mark.wheel
 
 PY = sys.executable
 EPOCH = "1700000000"

@@ -97,7 +97,7 @@ def test_sdist_includes_every_file_xacro_read(project):
     )
 
 
-@pytest.mark.parametrize("jobs", [1, pytest.param(2, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("jobs", [1, pytest.param(2, marks=pytest.mark.seeds)])
 def test_editing_any_file_read_regenerates(project, tmp_path, jobs):
     """Cached or not, in one process (--jobs 1) or in workers: an edit of a YAML file or an
     included macro regenerates; undoing it gets the first module back from the cache."""

@@ -36,7 +36,7 @@ from tests.helpers.xacro_files import (
     xacro_command,
 )
 
-pytestmark = pytest.mark.slow
+pytestmark = pytest.mark.wheel
 
 MODELS = "xacro_robots/models/"
 

@@ -4,10 +4,24 @@ hatchling's side of the build hook (``hooks``); small file helpers here."""
 
 from __future__ import annotations
 
+import importlib
+import os
 from pathlib import Path
+from types import ModuleType
+
+import pytest
 
 REPO = Path(__file__).resolve().parents[2]
 """The repository root (robot_specs/, example_project/, README.md)."""
+
+
+def require(module: str) -> ModuleType:
+    """Import a reference (``pinocchio``, ``mujoco``, ``yourdfpy``, ...): skipped with the
+    reason when it is missing, but when ``CI`` is set (``.ci/run`` sets it) a missing
+    reference fails the run instead of silently dropping a suite."""
+    if os.environ.get("CI"):
+        return importlib.import_module(module)
+    return pytest.importorskip(module)
 
 
 def write(path: Path, data: str | bytes) -> Path:

@@ -32,9 +32,9 @@ HALF_PI = math.pi / 2
 
 def seeds(inner: int, total: int) -> list:
     """Seeds ``0 .. total-1`` for a parametrised test of random robots: the first ``inner``
-    run in the inner loop (``-m "not slow"``), the others only in the full suite."""
-    slow = [pytest.param(seed, marks=pytest.mark.slow) for seed in range(inner, total)]
-    return [*range(inner), *slow]
+    run in the inner loop, the others (marked ``seeds``) only in the full suite."""
+    more = [pytest.param(seed, marks=pytest.mark.seeds) for seed in range(inner, total)]
+    return [*range(inner), *more]
 
 
 def _random_rotation(rng: np.random.Generator) -> np.ndarray:

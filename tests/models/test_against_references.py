@@ -6,7 +6,7 @@ past the tip), random URDF and MJCF files read by the loaders, and DH tables.
 
 Every reference check also compares the Jacobian with finite differences and the
 batch functions with single calls. The random robots of a parametrised test run in
-the inner loop for their first two seeds and all of them (``slow``) in the full
+the inner loop for their first two seeds and all of them (``seeds``) in the full
 suite; modules that several tests read (the Panda, one random arm with and without a
 tool) are generated once per module.
 """
@@ -298,9 +298,9 @@ def test_kinmodel_outputs_and_tcp_forms(arm):
 # -- batches, shapes, inputs --------------------------------------------------------------
 
 
-@pytest.fixture(params=["arm", pytest.param("pivots", marks=pytest.mark.slow)])
+@pytest.fixture(params=["arm", pytest.param("pivots", marks=pytest.mark.seeds)])
 def batch_module(request, tmp_path):
-    """The module arm's ``r``; under slow also a 7-joint random tree with pivots."""
+    """The module arm's ``r``; under seeds also a 7-joint random tree with pivots."""
     if request.param == "arm":
         return request.getfixturevalue("arm")[0]
     model, base, tip = random_model(21, n=7, pivots=True)

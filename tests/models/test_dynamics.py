@@ -22,6 +22,7 @@ from hatch_kinmodels.describe.mjcf import model_from_mujoco
 from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
+from tests.helpers import require
 from tests.helpers.dynamics import (
     MujocoDynamics,
     PinocchioDynamics,
@@ -31,7 +32,7 @@ from tests.helpers.dynamics import (
 from tests.helpers.robots import dh_robot, import_source, random_model
 
 TOL = 1e-9
-pytest.importorskip("pinocchio")
+require("pinocchio")
 
 
 def generate(tmp_path, model, base, tip, name, **kw):
@@ -63,11 +64,11 @@ def assert_close(got, ref, what, tol=TOL):
 
 # -- Pinocchio -----------------------------------------------------------------------------
 
-CASES = [  # (seed, joints, payload); the larger ones run under ``slow``
+CASES = [  # (seed, joints, payload); the larger ones run under ``seeds``
     (3, 2, 0.7),
     (0, 3, 1.3),
-    pytest.param(1, 4, 1.3, marks=pytest.mark.slow),
-    pytest.param(2, 3, 0.0, marks=pytest.mark.slow),
+    pytest.param(1, 4, 1.3, marks=pytest.mark.seeds),
+    pytest.param(2, 3, 0.0, marks=pytest.mark.seeds),
 ]
 
 
@@ -86,7 +87,7 @@ def test_random_robots_against_pinocchio(tmp_path, seed, n, load):
         np.testing.assert_allclose(qdd_back, qdd, rtol=0, atol=1e-8)
 
 
-@pytest.mark.slow
+@pytest.mark.seeds
 @pytest.mark.parametrize("seed", range(10, 22))
 def test_more_random_robots_against_pinocchio(tmp_path, seed):
     model, base, tip = random_model(seed, n=3 + seed % 4, branches=2 + seed % 3)
@@ -141,11 +142,11 @@ def test_spec_armature_adds_to_the_diagonal(tmp_path):
 # -- MuJoCo ---------------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("seed", [0, pytest.param(1, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seed", [0, pytest.param(1, marks=pytest.mark.seeds)])
 def test_mjcf_pivots_references_and_armature_against_mujoco(tmp_path, seed):
     """MJCF joints with pivots (``pos``), references (``ref``) and ``armature``, read the
     way users' MJCF files are read (MuJoCo compiles them)."""
-    mujoco = pytest.importorskip("mujoco")
+    mujoco = require("mujoco")
     robot, _base, tip = random_model(seed, n=3, pivots=True, mimic=False)
     joints = tuple(
         replace(j, armature=0.05 * (i % 3)) if j.movable else j for i, j in enumerate(robot.joints)

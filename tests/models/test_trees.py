@@ -20,11 +20,12 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
+from tests.helpers import require
 from tests.helpers.dynamics import MujocoDynamics, PinocchioDynamics
 from tests.helpers.robots import import_source, random_model, to_mjcf
 
 TOL = 1e-9
-pytest.importorskip("pinocchio")
+require("pinocchio")
 
 
 def generate(tmp_path, model, base, tip, name, frames=(), **kw):
@@ -135,11 +136,11 @@ def test_mimic_leader_off_the_chain_moves(tmp_path):
 
 
 @pytest.mark.parametrize(
-    "seed", [0, pytest.param(5, marks=pytest.mark.slow), pytest.param(9, marks=pytest.mark.slow)]
+    "seed", [0, pytest.param(5, marks=pytest.mark.seeds), pytest.param(9, marks=pytest.mark.seeds)]
 )
 def test_random_trees_all_frames_against_mujoco(tmp_path, seed):
     """Random trees, every link a frame: poses, Jacobians and dynamics against MuJoCo."""
-    pytest.importorskip("mujoco")
+    require("mujoco")
     model, base, tip = random_model(seed, n=3, branches=3, pivots=True)
     frames = tuple(name for name in model.subtree(base)[1:])
     mod = generate(tmp_path, model, base, tip, f"t{seed}", frames, dynamics=True)

@@ -11,6 +11,8 @@ from __future__ import annotations
 import base64
 import dataclasses
 import json
+import os
+import shutil
 import subprocess
 import sys
 import sysconfig
@@ -152,7 +154,7 @@ def test_numpy_2_or_later_is_taken(monkeypatch):
 # -- the extension -------------------------------------------------------------------------
 
 
-@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
+@pytest.mark.compiler  # the inner loop keeps the hook's platform wheel
 def test_two_builds_are_byte_identical_and_hold_no_path(source, monkeypatch):
     monkeypatch.delenv("CC", raising=False)
     toolchain = find_toolchain()
@@ -202,7 +204,7 @@ def test_cache_keys_on_the_toolchain(source):
     assert cache_key(spec, inputs, elsewhere.key()) == cache_key(spec, inputs, toolchain.key())
 
 
-@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
+@pytest.mark.compiler  # the inner loop keeps the hook's platform wheel
 def test_cached_extension_is_reused_and_a_corrupt_one_rebuilt(project, tmp_path):
     cache = Cache(tmp_path / "cache")
     spec = dataclasses.replace(
@@ -268,7 +270,7 @@ def test_python_robots_keep_a_pure_wheel(project, cache_env):
     hook.finalize("standard", build_data, "")
 
 
-@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
+@pytest.mark.compiler  # the inner loop keeps the hook's platform wheel
 def test_editable_puts_the_extension_in_the_generated_folder(project, cache_env):
     hook, _ = make_hook(project, C_CONFIG)
     build_data = run_initialize(hook, "editable")
@@ -373,7 +375,7 @@ def test_spec_file_backend_typo(project):
         load_spec_file(path, root=project)
 
 
-@pytest.mark.slow  # compiles; the inner loop keeps the hook's platform wheel
+@pytest.mark.compiler  # the inner loop keeps the hook's platform wheel
 def test_cli_generate_backend_c(project, tmp_path, monkeypatch):
     monkeypatch.setenv("HATCH_KINMODELS_CACHE_DIR", str(tmp_path / "cache"))
     out = tmp_path / "out"
@@ -398,3 +400,59 @@ def test_cli_generate_backend_c(project, tmp_path, monkeypatch):
     )  # fmt: skip
     assert bad.returncode == 1 and bad.stderr.count("\n") == 1 and "C compiler" in bad.stderr
     assert not (tmp_path / "none").exists()
+
+
+_GENERATE_TWO = """
+import json, sys
+from pathlib import Path
+from hatch_kinmodels.pipeline.cache import Cache
+from hatch_kinmodels.pipeline.generate import generate_all
+from hatch_kinmodels.spec import load_hook_config
+
+robot = {"name": "two", "backend": "c", "dh": {"a": [0.3, 0.2], "alpha": [0.0, 0.0],
+         "d": [0.1, 0.0]}}
+config = load_hook_config({"output": "pkg/models", "robots": [robot]}, Path(sys.argv[1]))
+(result,) = generate_all(config.robots, cache=Cache(Path(sys.argv[2])), jobs=1)
+import hatch_kinmodels
+print(json.dumps({"package": str(Path(hatch_kinmodels.__file__).parent),
+                  "cached": result.cached, "compiled": result.compile_seconds > 0,
+                  "extension": result.extension.hex()}))
+"""
+
+
+@pytest.mark.compiler
+def test_an_edit_of_the_c_runtime_recompiles_cached_extensions(tmp_path):
+    """The generator fingerprint holds every file of the package, the C runtime too: a
+    copy of the package whose ``extension.c`` changed does not serve the extension it
+    compiled before the change."""
+    import hatch_kinmodels
+
+    package = Path(hatch_kinmodels.__file__).parent
+    copy = tmp_path / "copy"
+    shutil.copytree(package, copy / "hatch_kinmodels", ignore=shutil.ignore_patterns("*.pyc"))
+    (tmp_path / "project").mkdir()
+    env = {k: v for k, v in os.environ.items() if not k.startswith("HATCH_KINMODELS_")}
+    env["PYTHONPATH"] = str(copy)
+
+    def run() -> dict:
+        command = [sys.executable, "-c", _GENERATE_TWO, str(tmp_path / "project")]
+        out = subprocess.run(  # not from the checkout: its package would come first
+            [*command, str(tmp_path / "cache")], env=env, capture_output=True, text=True,
+            cwd=tmp_path,
+        )  # fmt: skip
+        assert out.returncode == 0, out.stderr
+        found = json.loads(out.stdout)
+        assert found.pop("package") == str(copy / "hatch_kinmodels")
+        return found
+
+    first, second = run(), run()
+    assert not first["cached"] and first["compiled"]
+    assert second["cached"] and not second["compiled"]
+    assert second["extension"] == first["extension"]
+    runtime = copy / "hatch_kinmodels" / "emit" / "runtime" / "extension.c"
+    text = runtime.read_text(encoding="utf-8")
+    assert "#define KM_MIN_CHUNK 1024\n" in text
+    runtime.write_text(text.replace("#define KM_MIN_CHUNK 1024\n", "#define KM_MIN_CHUNK 512\n"))
+    third = run()
+    assert not third["cached"] and third["compiled"]
+    assert third["extension"] != first["extension"]  # compiled from the edited runtime

@@ -28,7 +28,7 @@ def robot_spec(root: Path, kind: str, path: str, base: str, tip: str, **extra):
     return load_hook_config(config, root).robots[0]
 
 
-@pytest.mark.parametrize("seed", [11, pytest.param(12, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seed", [11, pytest.param(12, marks=pytest.mark.seeds)])
 def test_random_urdf_with_mimic_on_chain_verifies(seed, tmp_path):
     text, base, tip = random_urdf(seed, 4, mimic_on_chain=True)
     (tmp_path / "r.urdf").write_text(text)
@@ -36,7 +36,7 @@ def test_random_urdf_with_mimic_on_chain_verifies(seed, tmp_path):
     verify_all(spec, generate_one(spec).text)
 
 
-@pytest.mark.parametrize("seed", [pytest.param(21, marks=pytest.mark.slow), 22])
+@pytest.mark.parametrize("seed", [pytest.param(21, marks=pytest.mark.seeds), 22])
 def test_random_mjcf_with_includes_verifies(seed, tmp_path):
     files, base, tip = random_mjcf(seed, 4, files=True)
     (tmp_path / "d").mkdir()

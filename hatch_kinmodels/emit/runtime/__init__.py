@@ -10,6 +10,7 @@ from the generated module (``NJ``) are defined above the mark for linting only.
 from __future__ import annotations
 
 import ast
+import re
 from dataclasses import dataclass
 from functools import cache
 from importlib import resources
@@ -47,11 +48,21 @@ C_PASTE_MARK = "/* -- pasted into generated extensions below this line -- */"
 class CHelper:
     """A C runtime file split at ``C_PASTE_MARK``: ``head`` (its includes, up to the first
     ``#define KM_NJ``: each extension defines that and ``KM_POSE`` itself) and the pasted
-    ``text``."""
+    ``text``; ``limits`` are its fixed sizes (``#define KM_MAX_<NAME> <n>``: ``ARRAYS``,
+    ``SHARED``, ``OUTPUTS``, ``DIMS``, ...), read from the text so that the printer checks a
+    routine against the runtime it pastes."""
 
     name: str
     head: str
     text: str
+    limits: tuple[tuple[str, int], ...] = ()
+
+    def limit(self, name: str) -> int:
+        """The runtime's ``KM_MAX_<name>``."""
+        return dict(self.limits)[name]
+
+
+_LIMIT = re.compile(r"^#define KM_MAX_([A-Z]+) (\d+)\b", re.MULTILINE)
 
 
 @cache
@@ -63,4 +74,5 @@ def c_helper(name: str, package: str = __name__) -> CHelper:
         raise ValueError(f"runtime file {name}.c has no paste mark")
     head = head.split("#define KM_NJ", 1)[0]
     head = head[head.index("#define PY_SSIZE_T_CLEAN") :]
-    return CHelper(name=name, head=head, text=text.strip("\n") + "\n")
+    limits = tuple((m.group(1), int(m.group(2))) for m in _LIMIT.finditer(text))
+    return CHelper(name=name, head=head, text=text.strip("\n") + "\n", limits=limits)
