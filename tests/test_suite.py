@@ -66,3 +66,15 @@ def test_the_test_extra_pins_the_sympy_of_the_golden_modules() -> None:
     extra = read_toml(REPO / "pyproject.toml", "pyproject.toml")["project"]
     pins = [r for r in extra["optional-dependencies"]["test"] if r.startswith("sympy")]
     assert pins == [f"sympy=={read_golden()['sympy']}"]
+
+
+def test_no_test_module_imports_another() -> None:
+    """Shared fixtures live in conftest.py and helpers in tests/helpers: a test module is
+    never a library of another (its fixtures would run twice, its tests be re-collected).
+    Lines of scripts run in subprocesses are read too."""
+    import re
+
+    pattern = re.compile(r"\b(?:from|import) tests(?:\.\w+)*\.test_\w+")
+    for path in sorted(TESTS.rglob("*.py")):
+        found = pattern.findall(path.read_text(encoding="utf-8"))
+        assert not found, f"{path.relative_to(REPO)}: {found}"

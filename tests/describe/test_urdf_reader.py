@@ -84,15 +84,13 @@ def test_repository_urdf(relative):
 
 def _test_module_urdfs() -> dict[str, str]:
     """URDF texts that other test modules and helpers write (imported, not copied)."""
-    from tests.pipeline.test_pipeline import URDF as PIPELINE_URDF
-    from tests.seed.test_inspect import URDF as INSPECT_URDF
-    from tests.spec.test_spec import URDF as SPEC_URDF
+    from tests.helpers.urdfs import INSPECT_URDF, ONE_JOINT_URDF, TWO_LINK_URDF
 
     texts = {
         "projects_arm": ARM_URDF,
         "test_inspect": INSPECT_URDF,
-        "test_spec": SPEC_URDF,
-        "test_pipeline": PIPELINE_URDF.format(m1=2.0),
+        "test_spec": ONE_JOINT_URDF,
+        "test_pipeline": TWO_LINK_URDF.format(m1=2.0),
         "panda_model": to_urdf(panda_model()[0]),
     }
     for seed in range(8):

@@ -18,17 +18,7 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers import REPO
-from tests.helpers.robots import import_source, panda_model
-
-SHA = "ab" * 32
-
-
-def panda_request(**kwargs) -> ModelRequest:
-    model, base, tip = panda_model()
-    return ModelRequest(
-        "panda", model, base, tip, description="Franka-like arm",
-        sources=(("descriptions/panda.urdf", SHA),), **kwargs,
-    )  # fmt: skip
+from tests.helpers.robots import SHA, import_source, panda_model, panda_request
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +98,7 @@ def test_same_request_same_bytes_in_any_process(seed, panda_source, tmp_path):
         seed = str(int(seed) + 1)
     script = (
         "import sys; sys.path.insert(0, sys.argv[1]);"
-        "from tests.emit.test_python import panda_request;"
+        "from tests.helpers.robots import panda_request;"
         "from hatch_kinmodels.emit import emit_module;"
         "sys.stdout.write(emit_module(panda_request()))"
     )

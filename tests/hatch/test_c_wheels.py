@@ -10,7 +10,6 @@ checked through its name and WHEEL file); its models, imported in a numpy-only v
 match Pinocchio, MuJoCo and the closed-form DH product as the Python backend's do.
 """
 
-# ruff: noqa: F811 (the session fixtures of test_wheels are imported, then requested by name)
 from __future__ import annotations
 
 import json
@@ -22,9 +21,9 @@ from pathlib import Path
 import pytest
 
 from hatch_kinmodels.pipeline.toolchain import find_toolchain, wheel_tag
-from tests.hatch.test_wheels import (  # noqa: F401 (session fixtures)
+from tests.helpers.projects import write_project
+from tests.helpers.wheels import (
     PY,
-    build_env,
     check_against_references,
     finish,
     kinmodels_lines,
@@ -32,11 +31,8 @@ from tests.hatch.test_wheels import (  # noqa: F401 (session fixtures)
     pip_wheel_cmd,
     probe,
     run,
-    runtime_python,
     start,
-    wheelhouse,
 )
-from tests.helpers.projects import write_project
 
 pytestmark = pytest.mark.wheel
 

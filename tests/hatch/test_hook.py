@@ -21,30 +21,16 @@ from hatch_kinmodels.pipeline.generate import generate_all
 from hatch_kinmodels.pipeline.output import output_files, write_output
 from hatch_kinmodels.spec import load_hook_config
 from hatch_kinmodels.verify.checks import load_module_text, verify_all
-from tests.helpers import hooks, snapshot
-from tests.helpers.hooks import Aborted, install_editable, run_initialize
+from tests.helpers import snapshot
+from tests.helpers.hooks import Aborted, error_of, install_editable, make_hook, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, MODEL_FILES, write_project
 
 MUJOCO_REQUIREMENT = MJCF.requirements[0]
 
 
-def make_hook(root: Path, config: dict | None = None, target: str = "wheel", sources=None):
-    """The demo project's hook (its hook table unless ``config``) and its FakeApp."""
-    return hooks.make_hook(root, HOOK_CONFIG if config is None else config, target, sources)
-
-
 @pytest.fixture
 def project(tmp_path) -> Path:
     return write_project(tmp_path / "proj")
-
-
-def error_of(hook, app, version="standard") -> str:
-    with pytest.raises(Aborted):
-        run_initialize(hook, version)
-    (message,) = app.aborted
-    assert "\n" not in message and message.startswith("kinmodels: ")
-    assert hook._temp is None
-    return message
 
 
 class TestWheel:

@@ -15,8 +15,7 @@ import pytest
 from hatch_kinmodels.pipeline.cache import Cache
 from hatch_kinmodels.pipeline.generate import generate_all, input_files
 from hatch_kinmodels.spec import load_hook_config
-from tests.hatch.test_hook import error_of, make_hook, run_initialize
-from tests.helpers.hooks import install_editable
+from tests.helpers.hooks import error_of, install_editable, make_hook, run_initialize
 from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import write_xacro_project
 

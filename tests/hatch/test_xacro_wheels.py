@@ -18,17 +18,15 @@ from pathlib import Path
 
 import pytest
 
-from tests.hatch.test_wheels import (  # noqa: F401 - session fixtures shared with test_wheels
+from tests.helpers.robots import import_source
+from tests.helpers.wheels import (
     PY,
-    build_env,
     finish,
     kinmodels_lines,
     pip_wheel_cmd,
     run,
     start,
-    wheelhouse,
 )
-from tests.helpers.robots import import_source
 from tests.helpers.xacro_files import (
     UR_PACKAGE,
     assert_matches_pinocchio,
@@ -42,7 +40,7 @@ MODELS = "xacro_robots/models/"
 
 
 @pytest.fixture(scope="session")
-def xacro_build_env(wheelhouse: Path, build_env: dict[str, str]) -> dict[str, str]:  # noqa: F811
+def xacro_build_env(wheelhouse: Path, build_env: dict[str, str]) -> dict[str, str]:
     """The offline build environment, its wheelhouse also holding xacro and PyYAML."""
     env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
     run([PY, "-m", "pip", "download", "-q", "-d", wheelhouse, "xacro>=2.1,<2.2", "PyYAML"], env)

@@ -11,6 +11,8 @@ import types
 from pathlib import Path
 from typing import Any
 
+import pytest
+
 from hatch_kinmodels.hatch.plugin import KinModelsBuildHook
 
 
@@ -39,17 +41,32 @@ class FakeApp:
 
 def make_hook(
     root: Path,
-    config: dict[str, Any],
+    config: dict[str, Any] | None = None,
     target: str = "wheel",
     sources: dict[str, str] | None = None,
     distribution: str = "demo-robots",
 ) -> tuple[KinModelsBuildHook, FakeApp]:
-    """The hook of the project at ``root`` with hook table ``config``, and its app."""
+    """The hook of the project at ``root`` with hook table ``config`` (the demo project's,
+    ``projects.HOOK_CONFIG``, when None), and its app."""
+    if config is None:
+        from tests.helpers.projects import HOOK_CONFIG
+
+        config = HOOK_CONFIG
     app = FakeApp()
     build_config = types.SimpleNamespace(sources=sources or {})
     metadata = types.SimpleNamespace(core=types.SimpleNamespace(name=distribution))
     hook = KinModelsBuildHook(str(root), config, build_config, metadata, "", target, app)
     return hook, app
+
+
+def error_of(hook: KinModelsBuildHook, app: FakeApp, version: str = "standard") -> str:
+    """The one line the hook aborts ``initialize`` with (its temporary folder removed)."""
+    with pytest.raises(Aborted):
+        run_initialize(hook, version)
+    (message,) = app.aborted
+    assert "\n" not in message and message.startswith("kinmodels: ")
+    assert hook._temp is None
+    return message
 
 
 def run_initialize(hook: KinModelsBuildHook, version: str = "standard") -> dict[str, Any]:

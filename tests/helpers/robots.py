@@ -13,6 +13,7 @@ import importlib.util
 import math
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -544,3 +545,18 @@ def dh_robot(table: dict, *, name: str = "dh", source: str = "<dh>") -> RobotMod
     from hatch_kinmodels.options import Where
 
     return dh_model(read_dh_table(table, Where(source)), name=name, source=source)
+
+
+SHA = "ab" * 32
+"""A stand-in sha256 of a description (64 lowercase hex digits)."""
+
+
+def panda_request(**kwargs: Any) -> Any:
+    """The ModelRequest of the Franka-like arm (``panda_model``) with a stand-in source."""
+    from hatch_kinmodels.derive import ModelRequest
+
+    model, base, tip = panda_model()
+    return ModelRequest(
+        "panda", model, base, tip, description="Franka-like arm",
+        sources=(("descriptions/panda.urdf", SHA),), **kwargs,
+    )  # fmt: skip

@@ -8,22 +8,11 @@ import pytest
 
 from hatch_kinmodels.pipeline.generate import generate_one
 from hatch_kinmodels.spec import load_spec_file
-
-URDF = """<robot name="two">
-  <link name="base"/>
-  <link name="upper"><inertial><mass value="{m1}"/>
-    <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="hand"/>
-  <joint name="shoulder" type="revolute"><parent link="base"/><child link="upper"/>
-    <axis xyz="0 1 0"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <joint name="wrist" type="continuous"><parent link="upper"/><child link="hand"/>
-    <origin xyz="0.5 0 0"/><axis xyz="0 0 1"/></joint>
-</robot>
-"""
+from tests.helpers.urdfs import TWO_LINK_URDF
 
 
 def _generate(tmp_path: Path, m1: float):
-    (tmp_path / "two.urdf").write_text(URDF.format(m1=m1))
+    (tmp_path / "two.urdf").write_text(TWO_LINK_URDF.format(m1=m1))
     (tmp_path / "two.toml").write_text('urdf = "two.urdf"\ntip = "hand"\nmodels = ["gravity"]\n')
     return generate_one(load_spec_file(tmp_path / "two.toml"))
 
@@ -39,7 +28,7 @@ def test_a_joint_carrying_no_mass_is_warned_once(tmp_path: Path) -> None:
 
 def test_every_joint_carrying_mass_gives_no_warning(tmp_path: Path) -> None:
     (tmp_path / "two.urdf").write_text(
-        URDF.format(m1=2.0).replace(
+        TWO_LINK_URDF.format(m1=2.0).replace(
             '<link name="hand"/>',
             (
                 '<link name="hand"><inertial><mass value="0.5"/>'

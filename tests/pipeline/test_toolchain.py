@@ -39,7 +39,7 @@ from hatch_kinmodels.pipeline.toolchain import (
 )
 from hatch_kinmodels.spec import C_REQUIREMENTS, load_hook_config, load_spec_file
 from hatch_kinmodels.verify.checks import load_generated, verify_all
-from tests.hatch.test_hook import error_of, make_hook, run_initialize
+from tests.helpers.hooks import error_of, make_hook, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, write_project
 from tests.helpers.robots import random_model
 

@@ -33,6 +33,7 @@ from hatch_kinmodels.seed.inspect import (
 )
 from tests.helpers.random_files import random_urdf
 from tests.helpers.robots import dh_robot
+from tests.helpers.urdfs import INSPECT_URDF
 
 SEED_SIGNATURES = {
     "show_urdf": ["urdf_path"],
@@ -50,15 +51,6 @@ SEED_SIGNATURES = {
     "infer_joint_type": ["joint_type", "axis"],
 }  # fmt: skip
 
-URDF = """<robot name="r">
-  <link name="base"/><link name="l1"/><link name="l2"/><link name="side"/>
-  <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
-    <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <joint name="j2" type="prismatic"><parent link="l1"/><child link="l2"/>
-    <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
-  <joint name="s" type="fixed"><parent link="base"/><child link="side"/></joint>
-</robot>
-"""
 MJCF = """<mujoco model="m"><worldbody>
   <body name="a"><joint name="h" type="hinge"/><geom size="0.1"/>
     <body name="b"><joint name="sl" type="slide"/><geom size="0.1"/></body></body>
@@ -69,7 +61,7 @@ MJCF = """<mujoco model="m"><worldbody>
 @pytest.fixture
 def urdf_path(tmp_path):
     path = tmp_path / "r.urdf"
-    path.write_text(URDF, encoding="utf-8")
+    path.write_text(INSPECT_URDF, encoding="utf-8")
     return path
 
 

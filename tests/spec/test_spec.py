@@ -20,18 +20,14 @@ from hatch_kinmodels.spec import (
     load_spec_file,
     strip_hatchling_keys,
 )
-
-URDF = """<robot name="r"><link name="base"/><link name="l1"/>
-<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
-<limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>
-"""
+from tests.helpers.urdfs import ONE_JOINT_URDF
 
 
 @pytest.fixture
 def project(tmp_path: Path) -> Path:
     """A project root with one description and an empty robot_specs/."""
     (tmp_path / "descriptions").mkdir()
-    (tmp_path / "descriptions" / "arm.urdf").write_text(URDF)
+    (tmp_path / "descriptions" / "arm.urdf").write_text(ONE_JOINT_URDF)
     (tmp_path / "descriptions" / "arm.xml").write_text("<mujoco/>")
     (tmp_path / "robot_specs").mkdir()
     return tmp_path
@@ -192,7 +188,7 @@ class TestSource:
 
     def test_outside_project_root(self, project, tmp_path_factory):
         outside = tmp_path_factory.mktemp("elsewhere") / "x.urdf"
-        outside.write_text(URDF)
+        outside.write_text(ONE_JOINT_URDF)
         rel = Path("..") / outside.parent.name / outside.name
         with pytest.raises(SpecError, match=r"points outside the project root") as exc:
             inline(project, {**ROBOT, "urdf": rel.as_posix()})
