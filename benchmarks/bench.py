@@ -162,7 +162,7 @@ def generate_ours(
     folder = out / f"{name}-{backend}"
     folder.mkdir(exist_ok=True)
     if c_source is not None:
-        from hatch_kinmodels.emit.c import extension_name
+        from hatch_kinmodels.emit.backends import extension_name
         from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
 
         toolchain = find_toolchain()

@@ -30,7 +30,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from hatch_kinmodels.emit import emit_sources  # noqa: E402
-from hatch_kinmodels.emit.c import extension_name  # noqa: E402
+from hatch_kinmodels.emit.backends import extension_name  # noqa: E402
 from hatch_kinmodels.pipeline.generate import build_request  # noqa: E402
 from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain  # noqa: E402
 from hatch_kinmodels.spec import load_spec_file  # noqa: E402

@@ -36,6 +36,7 @@ from .describe import (
     get_format,
 )
 from .describe.packages import PACKAGE_NAME, Packages, merge_packages
+from .emit.backends import DEFAULT_BACKEND, backend_names, get_backend
 from .errors import SpecError
 from .model import Frame
 from .options import (
@@ -96,16 +97,11 @@ ROBOT_KEYS: tuple[str, ...] = (
     "backend",
 )
 HOOK_KEYS: tuple[str, ...] = ("specs", "output", "robots", "verify", "packages", "backend")
-BACKENDS: tuple[str, ...] = ("python", "c")
-"""What runs a robot's functions: plain Python over numpy, or a compiled C extension."""
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
 DYNAMICS_KEYS: tuple[str, ...] = ("armature",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
 VERIFY_REQUIREMENTS: tuple[str, ...] = ("mujoco>=3.1",)
 """What ``verify = true`` needs in the build environment (MuJoCo is the reference)."""
-C_REQUIREMENTS: tuple[str, ...] = ("numpy>=2",)
-"""What a ``backend = "c"`` robot needs in the build environment: the headers of NumPy >= 2
-(an extension compiled against NumPy 1's does not import on NumPy 2; see pipeline/toolchain.py)."""
 
 Vector3 = tuple[float, float, float]
 
@@ -127,7 +123,7 @@ class RobotSpec:
     per joint variable (None: none given). ``frames`` are the links whose poses and
     Jacobians the module reports too: names, or ``"all"`` (every link below the base);
     without a ``tip`` the first frame is the tip; ``backend`` is
-    "python" or "c" (the module's functions run a compiled extension).
+    a name of the backend registry (``emit.backends``: what runs the module's functions).
     """
 
     name: str
@@ -145,7 +141,7 @@ class RobotSpec:
     inside_root: bool = True
     """Whether every file must lie inside the project root: true for the build hook (the
     sdist ships them), false on the command line, which reads files anywhere."""
-    backend: str = "python"
+    backend: str = DEFAULT_BACKEND
 
     @property
     def format(self) -> DescriptionFormat:
@@ -184,7 +180,7 @@ class RobotSpec:
             out["dynamics"] = {"armature": list(self.armature)}
         if self.frames:
             out["frames"] = self.frames if isinstance(self.frames, str) else list(self.frames)
-        if self.backend != "python":  # the default leaves the canonical spec as it was
+        if self.backend != DEFAULT_BACKEND:  # the default leaves the canonical spec as it was
             out["backend"] = self.backend
         return out
 
@@ -206,17 +202,18 @@ class HookConfig:
     verify: bool = False
     packages: Packages = ()
     """The table's ROS ``packages`` (name -> folder relative to the project root)."""
-    backend: str = "python"
+    backend: str = DEFAULT_BACKEND
 
     @property
     def requirements(self) -> tuple[str, ...]:
         """What a wheel build needs besides this plugin: each robot format's requirements,
-        MuJoCo for ``verify``, NumPy >= 2 for a ``backend = "c"`` robot; sorted, each once."""
+        MuJoCo for ``verify``, each robot backend's (NumPy >= 2 for the C backend's headers);
+        sorted, each once."""
         needed = {req for robot in self.robots for req in robot.format.requirements}
         if self.verify:
             needed.update(VERIFY_REQUIREMENTS)
-        if any(robot.backend == "c" for robot in self.robots):
-            needed.update(C_REQUIREMENTS)
+        for robot in self.robots:
+            needed.update(get_backend(robot.backend).requirements)
         return tuple(sorted(needed))
 
 
@@ -411,7 +408,7 @@ def parse_robot(
     packages: Packages = (),
     package_overrides: Packages = (),
     inside_root: bool = True,
-    default_backend: str = "python",
+    default_backend: str = DEFAULT_BACKEND,
 ) -> RobotSpec:
     """Validate one robot table (from a spec file or inline) into a RobotSpec.
 
@@ -535,14 +532,15 @@ def _frames(table: Mapping[str, Any], where: Where) -> tuple[str, ...] | str:
 
 
 def _backend(table: Mapping[str, Any], where: Where) -> str:
-    """``backend``: "python" or "c"."""
+    """``backend``: a name of the backend registry (``emit.backends``)."""
     value = read_string(table, "backend", where)
-    if value not in BACKENDS:
-        close = difflib.get_close_matches(value.lower(), BACKENDS, n=1)
+    names = backend_names()
+    if value not in names:
+        close = difflib.get_close_matches(value.lower(), names, n=1)
         hint = f"did you mean {close[0]!r}? " if close else ""
         raise SpecError(
             f"{where.option('backend')} is {value!r}; {hint}valid backends are: "
-            f"{', '.join(repr(b) for b in BACKENDS)}"
+            f"{', '.join(repr(b) for b in names)}"
         )
     return value
 
@@ -594,7 +592,7 @@ def load_spec_file(
     packages: Packages = (),
     package_overrides: Packages = (),
     inside_root: bool = True,
-    default_backend: str = "python",
+    default_backend: str = DEFAULT_BACKEND,
 ) -> RobotSpec:
     """Read and validate one spec file.
 
@@ -724,7 +722,7 @@ def collect_robots(
     try:
         backend = _hook_backend(table, where)
     except SpecError:
-        backend = "python"  # said above
+        backend = DEFAULT_BACKEND  # said above
     robots = _read_robots(
         table,
         files,
@@ -769,7 +767,7 @@ def _check_robots(
 
 def _hook_backend(table: Mapping[str, Any], where: Where) -> str:
     """The hook table's ``backend``: the default of every robot that names none."""
-    return _backend(table, where) if "backend" in table else "python"
+    return _backend(table, where) if "backend" in table else DEFAULT_BACKEND
 
 
 def _verify(table: Mapping[str, Any], where: Where) -> bool:
@@ -820,7 +818,7 @@ def _read_robots(
     packages: Packages = (),
     package_overrides: Packages = (),
     inside_root: bool = True,
-    backend: str = "python",
+    backend: str = DEFAULT_BACKEND,
 ) -> list[RobotSpec]:
     """The robots of the spec files, then the inline ``robots``; errors raised or collected.
     ``backend`` is the default of robots that name none."""

@@ -4,9 +4,11 @@ Every module's imports (at the top and inside functions) are read from its sourc
 checked against the stages it may use; the stages are the package's folders (and a
 few single modules), in the order data flows:
 
-    errors, model, options -> describe -> spec ------------------\\
-                      \\-> derive -> routines -> emit -> pipeline -> verify -> hatch
-                                                                  \\-> cli, seed, hooks
+    errors, model, options -> describe -> derive -> routines -> emit -> spec
+        -> pipeline -> verify -> hatch, cli, seed, hooks
+
+(spec comes after the stages whose registries it validates against: the description
+formats, the model kinds and the backends; none of them knows spec.)
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ ALLOWED: dict[str, set[str]] = {
     "model": BASE,
     "options": BASE | {"model"},
     "describe": BASE | {"model", "options"},
-    "spec": BASE | {"model", "options", "describe"},
+    "spec": BASE | {"model", "options", "describe", "derive", "routines", "emit"},
     "derive": BASE | {"model"},
     "routines": BASE | {"model", "derive"},
     "emit": BASE | {"model", "derive", "routines"},
@@ -91,7 +93,7 @@ def test_the_check_sees_relative_and_lazy_imports() -> None:
     found = {m for _, m in imports_of(source)}
     assert "hatch_kinmodels.errors" in found
     lazy = [m for _, m in imports_of(PACKAGE / "pipeline" / "generate.py")]
-    assert "hatch_kinmodels.emit" in lazy  # imported inside generate_one
+    assert "hatch_kinmodels.routines.model" in lazy  # imported inside generate_one
     assert "hatch_kinmodels.emit" not in {
         m for _, m in imports_of(PACKAGE / "derive" / "derivation.py")
     }

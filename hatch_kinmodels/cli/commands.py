@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, NoReturn
 
 from .. import __version__
+from ..emit.backends import BACKENDS, DEFAULT_BACKEND, backend_names
 from ..errors import KinModelsError, SpecError
 from .check import cmd_check
 from .output import DEBUG_ENV, PROG, cache_for, progress, say_error, say_warning
@@ -409,9 +410,9 @@ def build_parser() -> tuple[_Parser, dict[str, _Parser]]:
     package_option(p)
     p.add_argument(
         "--backend",
-        choices=("python", "c"),
+        choices=backend_names(),
         help="what runs the functions, for every spec (default: each spec's `backend`, else "
-        '"python"); "c" also writes the compiled extension _kinmodels_<name>.*',
+        f"{DEFAULT_BACKEND!r}): " + "; ".join(f"{b.name!r}: {b.help}" for b in BACKENDS.values()),
     )
 
     p = verb(

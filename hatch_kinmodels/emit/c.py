@@ -33,15 +33,11 @@ from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import Output, Routine
+from .backends import extension_name
 from .python import HEADER
 from .runtime import c_helper
 
 __all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
-
-
-def extension_name(robot: str) -> str:
-    """The extension module of robot ``robot``: ``_kinmodels_<robot>`` (next to its module)."""
-    return f"_kinmodels_{robot}"
 
 
 def within_limits(routine: str, **sizes: int) -> None:

@@ -36,6 +36,7 @@ from typing import TYPE_CHECKING, Any
 
 from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
+from ..emit.backends import get_backend
 from ..errors import KinModelsError
 from ..options import PLUGIN_NAME
 
@@ -70,7 +71,8 @@ class KinModelsBuildHook(BuildHookInterface):
 
     def dependencies(self) -> list[str]:
         """What the robots' formats need for a wheel (MuJoCo for MJCF), ``verify``'s, and
-        NumPy >= 2 for a ``backend = "c"`` robot (its extension compiles against those headers).
+        their backends' (NumPy >= 2 for the C backend: its extension compiles against those
+        headers).
 
         An sdist only lists files (the MJCF includes are read with the standard library), so it
         needs none.
@@ -189,7 +191,7 @@ class KinModelsBuildHook(BuildHookInterface):
 
     def _platform_wheel(self, build_data: dict[str, Any], results: tuple[Generated, ...]) -> None:
         """A platform wheel when a robot ships a compiled extension (hatchling's tag data)."""
-        if not any(r.extension is not None for r in results):
+        if not any(get_backend(r.backend).platform_wheel for r in results):
             return
         from ..pipeline.toolchain import find_toolchain, wheel_tag
 

@@ -2,7 +2,7 @@
 
     RobotSpec -> input files (+ sha256) -> cache lookup
               -> the format's loader -> ModelRequest -> emit_sources -> text
-              (backend "c": -> C source -> compile_extension -> extension bytes)
+              (a backend that compiles: -> its native source -> compile_extension -> bytes)
 
 Only ``output.write_output`` (and the cache) write files, always atomically, and only
 after every robot generated, so a failed build leaves the output folder as it was.
@@ -28,6 +28,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from ..emit.backends import get_backend
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
 from ..spec import OUTSIDE_HINT, RobotSpec
 from .cache import Cache, cache_key
@@ -48,7 +49,7 @@ class Generated:
     the description first; ``spec`` the canonical spec (JSON-able); ``cached`` says
     whether the text came from the cache; ``warnings`` the messages of warnings
     raised while generating; ``origin`` where the robot was declared (a spec file
-    relative to the project root, or ``pyproject.toml``). For ``backend = "c"``:
+    relative to the project root, or ``pyproject.toml``). For a backend that compiles:
     ``extension`` is the compiled extension's bytes, ``extension_file`` its file name
     beside the module, ``build`` what the manifest records of the toolchain, and
     ``compile_seconds`` the compiler's share of ``seconds``.
@@ -290,7 +291,7 @@ def generate_one(
 
     A new module goes into the cache when ``store`` (``generate_all`` stores only once
     every robot has generated, so a failed build leaves the cache as it was). A
-    ``backend = "c"`` robot is compiled with ``toolchain`` (found here when None).
+    robot whose backend compiles is compiled with ``toolchain`` (found here when None).
 
     Raises DescriptionError / SpecError (one line naming the spec file and the
     description's link, joint or key), CompilerError when the extension cannot be built.
@@ -299,12 +300,13 @@ def generate_one(
     caught: list[str] = []
     extension: bytes | None = None
     compile_seconds = 0.0
+    backend = get_backend(spec.backend)
     try:
-        if spec.backend == "c" and toolchain is None:
+        if backend.toolchain and toolchain is None:
             from .toolchain import find_toolchain
 
             toolchain = find_toolchain()
-        build_key = toolchain.key() if spec.backend == "c" and toolchain is not None else None
+        build_key = backend.cache_parts(toolchain.key() if toolchain is not None else None)
         with warnings.catch_warnings(record=True) as records:
             warnings.simplefilter("always")
             inputs = hashed_inputs(spec)
@@ -317,16 +319,18 @@ def generate_one(
             if entry is not None:
                 text, caught, extension = entry[0], list(entry[1]), entry[2]
             else:
-                from ..emit import emit_sources
+                from ..routines.model import model_module
 
-                text, c_source = emit_sources(build_request(spec, inputs), spec.backend)
-                if c_source is not None:
+                printed = backend.print(model_module(build_request(spec, inputs)))
+                text = printed.module
+                if printed.native is not None:
                     assert toolchain is not None
-                    from ..emit.c import extension_name
                     from .toolchain import compile_extension
 
                     compiled = time.perf_counter()
-                    extension = compile_extension(toolchain, extension_name(spec.name), c_source)
+                    name = backend.extension_name(spec.name)
+                    assert name is not None
+                    extension = compile_extension(toolchain, name, printed.native)
                     compile_seconds = time.perf_counter() - compiled
         for record in records:
             message = str(record.message)
@@ -337,10 +341,9 @@ def generate_one(
     except KinModelsError as exc:
         raise _with_origin(spec, exc) from None
     extension_file = ""
-    if toolchain is not None and spec.backend == "c":
-        from ..emit.c import extension_name
-
-        extension_file = extension_name(spec.name) + toolchain.suffix
+    name = backend.extension_name(spec.name)
+    if toolchain is not None and name is not None:
+        extension_file = name + toolchain.suffix
     return Generated(
         name=spec.name,
         label=spec.label,
@@ -388,11 +391,11 @@ def generate_all(
     ``on_done`` is called for each robot as it finishes (in finishing order). The
     first error stops the rest and is raised. When new modules went into ``cache``, its
     entries unused for longer than its ``max_age_days`` are removed (``Cache.prune``).
-    The C compiler is looked for first, when a robot has ``backend = "c"``, so a missing
-    one stops the build before any work.
+    The C compiler is looked for first, when a robot's backend needs the toolchain, so a
+    missing one stops the build before any work.
     """
     toolchain = None
-    compiled = [spec for spec in specs if spec.backend == "c"]
+    compiled = [spec for spec in specs if get_backend(spec.backend).toolchain]
     if compiled:
         from .toolchain import find_toolchain
 

@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
 from ..pipeline.generate import Generated
 from ..spec import RobotSpec
@@ -387,8 +388,8 @@ def verify_all(
     spec: RobotSpec, generated: str | Generated, display: Callable[[str], None] | None = None
 ) -> None:
     """Verify one generated module: its text, or a pipeline result (whose compiled
-    functions are checked for ``backend = "c"``). DescriptionError when it differs from
-    the reference."""
+    functions are checked for a backend that compiles). DescriptionError when it differs
+    from the reference."""
     if isinstance(generated, str):
         module = load_module_text(spec.name, generated)
     else:
@@ -403,7 +404,8 @@ def verify_all(
     if display is not None:
         checked = "pose, Jacobian, gravity" + (", frames" if getattr(module, "FRAMES", ()) else "")
         checked += ", dynamics" if hasattr(module, "bias") else ""
-        compiled = ", compiled C" if getattr(module, "BACKEND", "python") == "c" else ""
+        backend = get_backend(getattr(module, "BACKEND", DEFAULT_BACKEND))
+        compiled = "" if backend.name == DEFAULT_BACKEND else f", {backend.title}"
         display(
             f"kinmodels: verified {spec.name}{compiled} against {reference} at {count} "
             f"configurations ({checked} within {TOLERANCE:g})"

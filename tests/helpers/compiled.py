@@ -14,7 +14,7 @@ from types import ModuleType
 
 from hatch_kinmodels.derive import ModelRequest, derive
 from hatch_kinmodels.emit import emit_sources
-from hatch_kinmodels.emit.c import extension_name
+from hatch_kinmodels.emit.backends import extension_name
 from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
 
 

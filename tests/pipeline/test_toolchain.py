@@ -22,8 +22,8 @@ import numpy as np
 import pytest
 
 from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.emit import emit_sources
-from hatch_kinmodels.emit.c import extension_name
+from hatch_kinmodels.emit import emit_sources, get_backend
+from hatch_kinmodels.emit.backends import extension_name
 from hatch_kinmodels.errors import DescriptionError, SpecError
 from hatch_kinmodels.pipeline import toolchain as compile_module
 from hatch_kinmodels.pipeline.cache import Cache, cache_key
@@ -37,7 +37,7 @@ from hatch_kinmodels.pipeline.toolchain import (
     find_toolchain,
     wheel_tag,
 )
-from hatch_kinmodels.spec import C_REQUIREMENTS, load_hook_config, load_spec_file
+from hatch_kinmodels.spec import load_hook_config, load_spec_file
 from hatch_kinmodels.verify.checks import load_generated, verify_all
 from tests.helpers.hooks import error_of, make_hook, run_initialize
 from tests.helpers.projects import HOOK_CONFIG, write_project
@@ -121,7 +121,7 @@ def test_numpy_headers_are_the_environments_and_keyed_by_version_and_hash(monkey
     assert len(key["numpy_sha256"]) == 64
     for record in (key, manifest):  # the headers' identity, never their folder
         assert np.get_include() not in json.dumps(record)
-    assert (f"numpy>={NUMPY_MIN_HEADERS}",) == C_REQUIREMENTS  # what dependencies() asks for
+    assert (f"numpy>={NUMPY_MIN_HEADERS}",) == get_backend("c").requirements  # dependencies()
 
 
 @pytest.mark.parametrize("version", ["1.26.4", "1.24.0", "1.99.0rc1", "unknown"])
