@@ -156,7 +156,12 @@ def generate_ours(
     model = get_format("urdf").load_file(urdf, shown=urdf.name)
     links = tuple(model.subtree(base)[1:]) if frames else ()
     request = ModelRequest(
-        name=name, model=model, base=base, tip=tip, dynamics=dynamics, frames=links
+        name=name,
+        model=model,
+        base=base,
+        tip=tip,
+        kinds=frozenset({"kinematics", "gravity", *(["dynamics"] if dynamics else [])}),
+        frames=links,
     )
     text, c_source = emit_sources(request, backend)
     folder = out / f"{name}-{backend}"

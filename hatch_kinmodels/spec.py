@@ -36,6 +36,7 @@ from .describe import (
     get_format,
 )
 from .describe.packages import PACKAGE_NAME, Packages, merge_packages
+from .derive.kinds import kind_names
 from .emit.backends import DEFAULT_BACKEND, backend_names, get_backend
 from .errors import SpecError
 from .model import Frame
@@ -70,7 +71,8 @@ __all__ = [
 
 DEFAULT_SPECS: tuple[str, ...] = ("robot_specs/*.toml",)
 DEFAULT_GRAVITY: tuple[float, float, float] = (0.0, 0.0, -9.81)
-MODEL_KINDS: tuple[str, ...] = ("kinematics", "gravity", "dynamics")
+MODEL_KINDS: tuple[str, ...] = kind_names()
+"""The kinds ``models`` may list: the model-kind registry's (``derive.kinds``)."""
 HATCHLING_KEYS: frozenset[str] = frozenset(
     {
         "enable-by-default",

@@ -8,20 +8,17 @@ frame, rows 0-2 the linear velocity of the tip origin, rows 3-5 the angular velo
 potential energy in the request's gravity vector (the sign of Pinocchio's
 ``computeGeneralizedGravity`` and MuJoCo's ``qfrc_bias``); ``mass_matrix``,
 ``coriolis``, ``bias``, ``inverse_dynamics`` and ``forward_dynamics`` are the rigid-body
-dynamics (``dynamics``). The tip is the request's tool frame when ``request.tcp`` is
-given. No ``simplify``/``trigsimp`` runs.
+dynamics (``dynamics``). Which are derived is the request's kinds' choice (``kinds``:
+each kind names its parts, run in their fixed order). The tip is the request's tool
+frame when ``request.tcp`` is given. No ``simplify``/``trigsimp`` runs.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .autodiff import Differentiator
 from .chain import Trig, plan_chain
-from .dynamics import ChainDynamics, solve_ldlt
-from .gravity import gravity as derive_gravity_torques
-from .kinematics import kinematics as derive_pose_jacobian
-from .passes import prune
+from .kinds import Context, ordered
 from .request import ModelRequest
 from .symbols import Bindings, rate_symbols, symbols
 
@@ -58,50 +55,32 @@ class Derivation:
     forward_dynamics: object | None = None
 
 
-def _trig_rewrite(b: Bindings) -> dict:
-    """``sin(v) -> s<j>``, ``cos(v) -> c<j>`` for the bound joint trigonometry."""
-    import sympy as sp
-
-    return {e: s for s, e in b.assignments if isinstance(e, (sp.sin, sp.cos))}
-
-
-def _derive(
-    request: ModelRequest, kinematics: bool, gravity: bool, dynamics: bool, rates: bool
-) -> Derivation:
-    """The asked-for outputs; ``rates`` adds the Jacobian's time derivative."""
-    import sympy as sp
-
+def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Derivation:
+    """The outputs of ``kinds``: their derivation parts in order (``kinds.Part``);
+    ``rates`` adds time derivatives (the Jacobian's)."""
     plan = plan_chain(request)
     n = len(plan.variables)
     q, load, com = symbols(n)
     qd, qdd, tau = rate_symbols(n)
     b = Bindings()
-    trig = Trig(b, request.model, q)
-    out: dict[str, object] = {}
-    if kinematics:
-        (T, J), frames = derive_pose_jacobian(plan, request.model, b, trig)
-        out["pose"], out["jacobian"], out["frames"] = T, J, tuple(frames)
-    if gravity:
-        out["gravity"] = derive_gravity_torques(request, plan, b, trig, load, com)
-    if kinematics and rates:
-        entries = list(out["jacobian"])
-        ad = Differentiator(b, prune(b.assignments, entries), _trig_rewrite(b))
-        seeds = dict(zip(q, qd, strict=True))
-        out["jacobian_dot"] = sp.Matrix(6, n, ad.along(seeds, entries))
-    if dynamics:
-        dyn = ChainDynamics(request, plan, b, trig)
-        armature = request.armature
-        M = dyn.mass_matrix(load, com, armature)
-        bias = dyn.rnea(qd, [sp.Integer(0)] * n, load, com)
-        out["mass_matrix"], out["bias"] = M, bias
-        out["inverse_dynamics"] = dyn.rnea(qd, qdd, load, com, armature)
-        # C = (1/2) d(bias)/d(qd): the bias is quadratic in qd (Christoffel symbols)
-        entries = list(bias)
-        ad = Differentiator(b, prune(b.assignments, entries), _trig_rewrite(b))
-        columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
-        out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
-        rhs = [tau[i] - bias[i] for i in range(n)]
-        out["forward_dynamics"] = sp.Matrix(n, 1, solve_ldlt(b, M, rhs))
+    context = Context(
+        request=request,
+        plan=plan,
+        bindings=b,
+        trig=Trig(b, request.model, q),
+        q=q,
+        load=load,
+        com=com,
+        qd=qd,
+        qdd=qdd,
+        tau=tau,
+        out={},
+        rates=rates,
+    )
+    parts = sorted((p for kind in ordered(kinds) for p in kind.parts), key=lambda p: p.order)
+    for part in parts:
+        part.run(context)
+    out = context.out
     return Derivation(
         variables=plan.variables,
         q=q,
@@ -115,7 +94,7 @@ def _derive(
         qdd=qdd,
         tau=tau,
         jacobian_dot=out.get("jacobian_dot"),
-        frames=out.get("frames", ()),  # type: ignore[arg-type]
+        frames=out.get("frames", ()),
         mass_matrix=out.get("mass_matrix"),
         coriolis=out.get("coriolis"),
         bias=out.get("bias"),
@@ -125,16 +104,16 @@ def _derive(
 
 
 def derive(request: ModelRequest) -> Derivation:
-    """Everything the request asks for: kinematics (pose, Jacobian and its derivative),
-    gravity, dynamics."""
-    return _derive(request, request.kinematics, request.gravity, request.dynamics, True)
+    """Everything the request's kinds ask for (kinematics: pose, Jacobian and its
+    derivative; gravity; dynamics)."""
+    return _derive(request, request.kinds, True)
 
 
 def derive_kinematics(request: ModelRequest) -> Derivation:
     """Pose and Jacobian only."""
-    return _derive(request, True, False, False, False)
+    return _derive(request, frozenset({"kinematics"}), False)
 
 
 def derive_gravity(request: ModelRequest) -> Derivation:
     """Gravity torques only."""
-    return _derive(request, False, True, False, False)
+    return _derive(request, frozenset({"gravity"}), False)

@@ -6,6 +6,7 @@ from dataclasses import dataclass
 
 from ..model import RobotModel
 from ..model.transforms import Matrix4, Vector3
+from .kinds import closure
 
 DEFAULT_GRAVITY: Vector3 = (0.0, 0.0, -9.81)
 
@@ -19,11 +20,12 @@ class ModelRequest:
     ``gravity_vector`` is in the base frame. ``prefix`` goes in front of the name
     in the seed-compatible function names (``kinmodel_<prefix><name>``).
     ``sources`` lists every input file as (name relative to the spec, sha256); the
-    first is the description. No absolute path ever goes in here. ``dynamics`` asks
-    for the mass matrix, Coriolis matrix, bias, inverse and forward dynamics;
-    ``armature`` holds a rotor inertia per joint variable added on M's diagonal (on top
-    of each joint's own ``Joint.armature``). ``frames`` are links whose poses and
-    Jacobians the module reports besides the tip's (their paths add joint variables).
+    first is the description. No absolute path ever goes in here. ``kinds`` are the
+    names of the model kinds to build (``derive.kinds``: kinematics, gravity,
+    dynamics), closed over what each requires (dynamics brings gravity). ``armature``
+    holds a rotor inertia per joint variable added on M's diagonal (on top of each
+    joint's own ``Joint.armature``). ``frames`` are links whose poses and Jacobians the
+    module reports besides the tip's (their paths add joint variables).
     """
 
     name: str
@@ -31,13 +33,18 @@ class ModelRequest:
     base: str
     tip: str
     description: str = ""
-    kinematics: bool = True
-    gravity: bool = True
+    kinds: frozenset[str] = frozenset({"kinematics", "gravity"})
     gravity_vector: Vector3 = DEFAULT_GRAVITY
     tcp: Matrix4 | None = None
     include_link_masses: bool = True
     prefix: str = ""
     sources: tuple[tuple[str, str], ...] = ()
-    dynamics: bool = False
     armature: tuple[float, ...] = ()
     frames: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "kinds", closure(self.kinds))  # also refuses unknown kinds
+
+    def has(self, kind: str) -> bool:
+        """Whether the module holds kind ``kind``."""
+        return kind in self.kinds

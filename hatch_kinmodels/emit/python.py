@@ -25,6 +25,7 @@ from typing import Any
 from sympy.printing.printer import Printer
 
 from .. import __version__
+from ..derive.kinds import ordered
 from ..routines.model import Constant, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import Doc, Output, Routine
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
@@ -115,13 +116,10 @@ class PythonModulePrinter(Printer):
         return "\n".join([*top, *constants]) + "\n\n\n" + "\n\n\n".join(code) + "\n"
 
     def _helpers(self, module: ModelModule) -> list[Helper]:
-        """The runtime helpers the module's functions use (``emit/runtime``)."""
-        helpers = [helper("arguments")]
-        if module.gravity or module.dynamics:
-            helpers.append(helper("payload"))
-        if module.kinematics:
-            helpers.append(helper("tool"))
-        return helpers
+        """The runtime helpers the module's functions use (``emit/runtime``): the argument
+        checks, and those its kinds name; in name order."""
+        names = {"arguments", *(h for kind in ordered(module.kinds) for h in kind.runtime)}
+        return [helper(name) for name in sorted(names)]
 
     def _header(self, digests: Sequence[str]) -> list[str]:
         lines = [

@@ -197,13 +197,15 @@ def resolve_frames(spec: RobotSpec, model: RobotModel, base: str, tip: str) -> t
     return tuple(spec.frames)
 
 
-def model_kinds(spec: RobotSpec, model: RobotModel) -> tuple[bool, bool, bool]:
-    """(kinematics, gravity, dynamics): as given ("dynamics" brings gravity), or else
-    kinematics, plus gravity when there are masses."""
+def model_kinds(spec: RobotSpec, model: RobotModel) -> frozenset[str]:
+    """The model kinds of the robot: as given, with what each requires ("dynamics" brings
+    gravity), or else kinematics, plus gravity when there are masses."""
+    from ..derive.kinds import closure
+
     if spec.models is not None:
-        dynamics = "dynamics" in spec.models
-        return "kinematics" in spec.models, dynamics or "gravity" in spec.models, dynamics
-    return True, any(link.mass > 0 for link in model.links), False
+        return closure(spec.models)
+    masses = any(link.mass > 0 for link in model.links)
+    return frozenset({"kinematics", "gravity"} if masses else {"kinematics"})
 
 
 def _armature(spec: RobotSpec, variables: tuple[str, ...]) -> tuple[float, ...]:
@@ -242,8 +244,8 @@ def build_request(
     model = load_model(spec)
     base, tip = resolve_chain(spec, model)
     frames = resolve_frames(spec, model, base, tip)
-    kinematics, gravity, dynamics = model_kinds(spec, model)
-    if gravity:
+    kinds = model_kinds(spec, model)
+    if "gravity" in kinds:  # a joint that carries no mass has no gravity torque
         _warn_massless(model, base, tip, frames)
     armature = _armature(spec, model.select(base, tip, frames).variables)
     sources = inputs
@@ -255,12 +257,10 @@ def build_request(
         base=base,
         tip=tip,
         description=spec.description,
-        kinematics=kinematics,
-        gravity=gravity,
+        kinds=kinds,
         gravity_vector=spec.gravity,
         tcp=None if spec.tcp is None else spec.tcp.matrix(),
         sources=tuple(sources),
-        dynamics=dynamics,
         armature=armature,
         frames=frames,
     )

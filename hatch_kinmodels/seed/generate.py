@@ -131,8 +131,7 @@ def _generate(
         description=robot_name if description is None else description,
         prefix=prefix,
         sources=((Path(path).name, digest),),
-        kinematics=kind == "kin",
-        gravity=kind == "grav",
+        kinds=frozenset({"kinematics" if kind == "kin" else "gravity"}),
         **kwargs,
     )
     _write(kind, request, filename)
@@ -275,7 +274,9 @@ def compute_forward_kinematics(robot: Any, start_link: str, end_link: str):
     from ..derive.passes import full_expressions
 
     model = _as_model(robot, "compute_forward_kinematics")
-    request = ModelRequest(name="robot", model=model, base=start_link, tip=end_link, gravity=False)
+    request = ModelRequest(
+        name="robot", model=model, base=start_link, tip=end_link, kinds=frozenset({"kinematics"})
+    )
     d = derive_kinematics(request)
     T, J, _ = full_expressions(d)
     p = T[:3, 3]
@@ -300,7 +301,7 @@ def compute_gravity_model(
         model=model,
         base=start_link,
         tip=end_link,
-        kinematics=False,
+        kinds=frozenset({"gravity"}),
         include_link_masses=include_link_masses,
     )
     d = derive_gravity(request)

@@ -24,7 +24,8 @@ from hatch_kinmodels.emit import emit_sources
 from hatch_kinmodels.emit.c import CExpressionPrinter, extension_name
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers.compiled import both
-from tests.helpers.robots import dh_robot, panda_model, random_model
+from tests.helpers.robots import DYNAMICS as ALL_KINDS
+from tests.helpers.robots import GRAVITY, KINEMATICS, dh_robot, panda_model, random_model
 
 TOL = 1e-12
 DYNAMICS = ("mass_matrix", "coriolis_matrix", "bias", "inverse_dynamics", "forward_dynamics")
@@ -49,14 +50,14 @@ def _requests() -> dict[str, ModelRequest]:
     every = tuple(bush.subtree(bbase)[1:])  # every link below the base a frame
     tool = as_matrix4(make_transform((0.01, -0.02, 0.1), (0.3, -0.2, 0.1)))
     return {
-        "panda": ModelRequest("panda", panda, base, tip, dynamics=True),
-        "tree": ModelRequest("tree", tree, tbase, ttip, dynamics=True, tcp=tool),
+        "panda": ModelRequest("panda", panda, base, tip, kinds=ALL_KINDS),
+        "tree": ModelRequest("tree", tree, tbase, ttip, kinds=ALL_KINDS, tcp=tool),
         "tree2": ModelRequest("tree2", tree2, t2base, t2tip, armature=(0.1, 0.2, 0.0, 0.3),
-                              dynamics=True),
+                              kinds=ALL_KINDS),
         "frames": ModelRequest("frames", bush, bbase, btip, frames=every),  # (tree: dynamics)
-        "dh": ModelRequest("dh", dh_robot(DH_TABLE), "base", "tool", dynamics=True),
-        "kin": ModelRequest("kin", panda, base, tip, gravity=False),
-        "grav": ModelRequest("grav", tree, tbase, ttip, kinematics=False),
+        "dh": ModelRequest("dh", dh_robot(DH_TABLE), "base", "tool", kinds=ALL_KINDS),
+        "kin": ModelRequest("kin", panda, base, tip, kinds=KINEMATICS),
+        "grav": ModelRequest("grav", tree, tbase, ttip, kinds=GRAVITY),
     }  # fmt: skip
 
 

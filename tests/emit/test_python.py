@@ -18,7 +18,7 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers import REPO
-from tests.helpers.robots import SHA, import_source, panda_model, panda_request
+from tests.helpers.robots import GRAVITY, KINEMATICS, SHA, import_source, panda_model, panda_request
 
 
 @pytest.fixture(scope="module")
@@ -60,8 +60,8 @@ def test_unlimited_joints_are_infinite(tmp_path):
 
 
 def test_only_requested_functions(panda_source, tmp_path):
-    kin = import_source(emit_module(panda_request(gravity=False)), tmp_path / "k.py", "k")
-    grav = import_source(emit_module(panda_request(kinematics=False)), tmp_path / "g.py", "g")
+    kin = import_source(emit_module(panda_request(kinds=KINEMATICS)), tmp_path / "k.py", "k")
+    grav = import_source(emit_module(panda_request(kinds=GRAVITY)), tmp_path / "g.py", "g")
     assert not hasattr(kin, "gravity") and not hasattr(kin, "gravmodel_panda")
     assert not hasattr(grav, "fk") and not hasattr(grav, "kinmodel_panda")
     q = np.linspace(-1, 1, 7)

@@ -560,3 +560,9 @@ def panda_request(**kwargs: Any) -> Any:
         "panda", model, base, tip, description="Franka-like arm",
         sources=(("descriptions/panda.urdf", SHA),), **kwargs,
     )  # fmt: skip
+
+
+KINEMATICS = frozenset({"kinematics"})
+GRAVITY = frozenset({"gravity"})
+DYNAMICS = frozenset({"kinematics", "gravity", "dynamics"})
+"""Model kinds of a ModelRequest (``derive.kinds``): kinematics only, gravity only, all."""

@@ -25,6 +25,7 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
 from tests.helpers.random_files import random_mjcf, random_urdf, write_files
 from tests.helpers.robots import (
+    KINEMATICS,
     MujocoRef,
     PinocchioRef,
     dh_robot,
@@ -178,7 +179,7 @@ def test_dh_robot_closed_form_and_finite_differences(tmp_path):
     d = (0.089159, 0.0, 0.0, 0.10915, 0.09465, 0.0823)
     theta = (0.0, 0.1, 0.0, -0.2, 0.0, 0.0)
     model = dh_robot(dict(a=a, alpha=alpha, d=d, theta=theta), name="ur5")
-    mod = generate(tmp_path, model, "base", "tool", name="ur5", gravity=False)
+    mod = generate(tmp_path, model, "base", "tool", name="ur5", kinds=KINEMATICS)
     for q in configurations(mod, 3):
         np.testing.assert_allclose(mod.fk(q), dh_standard_product(a, alpha, d, theta, q), atol=TOL)
         np.testing.assert_allclose(mod.jacobian(q), fd_jacobian(mod.fk, q), atol=1e-8)
