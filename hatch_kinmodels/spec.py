@@ -27,6 +27,7 @@ from dataclasses import dataclass
 from pathlib import Path, PurePosixPath
 from typing import Any
 
+from .derive.kinds import kind_names
 from .describe import (
     FORMATS,
     OPTION_KEYS,
@@ -36,7 +37,6 @@ from .describe import (
     get_format,
 )
 from .describe.packages import PACKAGE_NAME, Packages, merge_packages
-from .derive.kinds import kind_names
 from .emit.backends import DEFAULT_BACKEND, backend_names, get_backend
 from .errors import SpecError
 from .model import Frame

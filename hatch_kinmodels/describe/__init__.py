@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import DescriptionError
-from .base import Description, DescriptionFormat
+from .base import Description, DescriptionFormat, Reference
 from .dh import DH
 from .mjcf import MJCF
 from .urdf import URDF
@@ -37,6 +37,7 @@ __all__ = [
     "VARIANTS",
     "Description",
     "DescriptionFormat",
+    "Reference",
     "format_for_path",
     "format_of_file",
     "get_format",

@@ -144,7 +144,26 @@ class DescriptionFormat:
         """The spec entries that name the description (JSON-able, no absolute path)."""
         return {self.key: description.path}
 
-    def mujoco_model(self, description: Description) -> Any | None:
-        """MuJoCo's compiled model of the description (for ``verify``); None when MuJoCo
-        cannot read the format."""
-        return None
+    def reference(self, description: Description) -> Reference:
+        """The independent reference ``verify`` checks a module of this format against;
+        a format without one says why in one line."""
+        return Reference(
+            "none", reason=f"no independent reference reads {self.title} descriptions yet"
+        )
+
+    def mujoco_model(self, description: Description) -> Any:
+        """MuJoCo's compiled model of the description (formats MuJoCo reads override it)."""
+        raise NotImplementedError(f"MuJoCo does not read {self.title} descriptions")
+
+
+@dataclass(frozen=True)
+class Reference:
+    """What a generated module is verified against, as the description's format supplies
+    it: ``kind`` "mujoco" (MuJoCo's compiled model of the same description: ``model``),
+    "closed-form" (a closed-form product of the format's own table, as for DH) or
+    "none" (``reason`` says why, in one line). ``title`` is how messages name it."""
+
+    kind: str
+    title: str = ""
+    model: Any = field(default=None, repr=False, compare=False)
+    reason: str = ""

@@ -48,7 +48,7 @@ from ..options import (
     read_toml,
     read_transform,
 )
-from .base import Description, DescriptionFormat
+from .base import Description, DescriptionFormat, Reference
 
 CONVENTIONS: tuple[str, ...] = ("standard", "modified")
 JOINT_LETTERS: dict[str, str] = {"R": "revolute", "P": "prismatic"}
@@ -344,6 +344,10 @@ class DHFormat(DescriptionFormat):
 
     def default_base(self, model: RobotModel) -> str:
         return "base"
+
+    def reference(self, description: Description) -> Reference:
+        """The closed-form product of the table's transforms (MuJoCo reads no DH table)."""
+        return Reference("closed-form", "closed-form DH")
 
     def from_table(self, table: Mapping[str, Any], where: Where, root: Path) -> Description:
         return Description(

@@ -49,7 +49,7 @@ import numpy as np
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning
 from ..model import Joint, Link, RobotModel
 from ..model.transforms import IDENTITY4, as_matrix4, as_vector3, make_transform, quat_to_matrix
-from .base import Description, DescriptionFormat
+from .base import Description, DescriptionFormat, Reference
 from .xml import load_xml
 
 INSTALL_HINT = 'pip install "hatch-kinmodels[mjcf]" (or pip install mujoco)'
@@ -355,6 +355,10 @@ class MJCFFormat(DescriptionFormat):
         assert description.file is not None
         files = walk_mjcf(description.file, description.shown)
         return (*files.xml, *files.assets)
+
+    def reference(self, description: Description) -> Reference:
+        """MuJoCo's compiled model of the same description."""
+        return Reference("mujoco", "MuJoCo", model=self.mujoco_model(description))
 
     def mujoco_model(self, description: Description) -> Any:
         mujoco = import_mujoco(description.shown)

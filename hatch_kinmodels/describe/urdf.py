@@ -45,7 +45,7 @@ import numpy as np
 from ..errors import DescriptionError, KinModelsWarning
 from ..model import Joint, Link, Mimic, RobotModel
 from ..model.transforms import as_matrix4, as_vector3, make_transform, rpy_to_matrix, snap
-from .base import Description, DescriptionFormat
+from .base import Description, DescriptionFormat, Reference
 from .xml import load_xml, parse_xml, read_xml_bytes
 
 URDF_JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -391,6 +391,10 @@ class URDFFormat(DescriptionFormat):
 
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
         return load_urdf(description.file, source=description.shown)  # type: ignore[arg-type]
+
+    def reference(self, description: Description) -> Reference:
+        """MuJoCo's compiled model of the same description."""
+        return Reference("mujoco", "MuJoCo", model=self.mujoco_model(description))
 
     def mujoco_model(self, description: Description) -> Any:
         """MuJoCo's model of the URDF, every link kept as a body (see ``urdf_for_mujoco``)."""

@@ -58,7 +58,7 @@ from typing import Any
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
 from ..model import RobotModel
 from ..options import Where, check_keys, describe_type, read_table
-from .base import Description
+from .base import Description, Reference
 from .packages import Packages, find_package, search_path_text
 from .urdf import URDFFormat, load_urdf_bytes, urdf_for_mujoco
 from .xml import MAX_XML_BYTES, check_xml_bytes, read_file_bytes, read_xml_bytes
@@ -839,6 +839,10 @@ class XacroFormat(URDFFormat):
                 for name, folder in used
             }
         return out
+
+    def reference(self, description: Description) -> Reference:
+        """MuJoCo's compiled model of the same description."""
+        return Reference("mujoco", "MuJoCo", model=self.mujoco_model(description))
 
     def mujoco_model(self, description: Description) -> Any:
         import mujoco

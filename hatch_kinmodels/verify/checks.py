@@ -15,9 +15,11 @@ joint axes, gravity from the link masses), their dynamics functions with each ot
 Any difference above ``TOLERANCE`` raises a DescriptionError naming the robot, the
 quantity, the joint (for Jacobian columns and torques) and the size of the error.
 
-Which reference a robot gets is its format's answer: ``mujoco_model()`` (MuJoCo's
-compiled model of the description, see ``describe.urdf.urdf_for_mujoco`` for how a
-URDF is given to MuJoCo), or None for DH tables.
+Which reference a robot gets is its format's answer, ``DescriptionFormat.reference()``:
+MuJoCo's compiled model of the description (URDF, xacro, MJCF; see
+``describe.urdf.urdf_for_mujoco`` for how a URDF is given to MuJoCo), the closed-form DH
+product, or none with a one-line reason (the build says it and ships the module
+unverified); ``CHECKS`` compares a module with each kind of reference.
 """
 
 from __future__ import annotations
@@ -31,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from ..describe import Reference
 from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
 from ..pipeline.generate import Generated
@@ -171,12 +174,13 @@ def _compare_dynamics(
 # -- MuJoCo reference ---------------------------------------------------------------------
 
 
-def _mujoco_model(spec: RobotSpec) -> Any:
+def _reference(spec: RobotSpec) -> Reference:
+    """The reference the robot's format supplies (MuJoCo's model compiled here)."""
     from ..describe.mjcf import mujoco_warnings_as_python
 
     try:
         with mujoco_warnings_as_python():
-            return spec.format.mujoco_model(spec.source)
+            return spec.format.reference(spec.source)
     except ValueError as exc:
         message = " ".join(str(exc).split())
         raise DescriptionError(
@@ -184,8 +188,12 @@ def _mujoco_model(spec: RobotSpec) -> Any:
         ) from None
 
 
-def verify_mujoco(spec: RobotSpec, module: types.ModuleType, m: Any, samples: int = SAMPLES) -> int:
-    """Compare ``module`` with MuJoCo's model ``m`` at ``samples`` configurations."""
+def verify_mujoco(
+    spec: RobotSpec, module: types.ModuleType, reference: Reference, samples: int = SAMPLES
+) -> int:
+    """Compare ``module`` with MuJoCo's model of the description (``reference.model``) at
+    ``samples`` configurations."""
+    m = reference.model
     import mujoco
 
     from ..describe.mjcf import mujoco_names
@@ -371,7 +379,9 @@ def dh_reference(spec: RobotSpec, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
     return T_tool, J, g
 
 
-def verify_dh(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES) -> int:
+def verify_dh(
+    spec: RobotSpec, module: types.ModuleType, reference: Reference, samples: int = SAMPLES
+) -> int:
     """Compare a DH robot's module with the closed-form DH product (and its dynamics with
     each other: no closed form of the DH table's C or bias is at hand)."""
     rng = np.random.default_rng(zlib.crc32(f"{spec.name}/rates".encode()))
@@ -382,6 +392,14 @@ def verify_dh(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES)
         qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
         _compare_dynamics(spec, module, q, qd, qdd, None, None, None)
     return samples
+
+
+CHECKS: dict[str, Callable[[RobotSpec, types.ModuleType, Reference], int]] = {
+    "mujoco": verify_mujoco,
+    "closed-form": verify_dh,
+}
+"""How a module is compared with each kind of reference a format supplies (``Reference``);
+a format with none (``"none"``) is not verified, and the build says why."""
 
 
 def verify_all(
@@ -396,17 +414,18 @@ def verify_all(
         module = load_generated(generated)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", KinModelsWarning)  # said when it was generated
-        m = _mujoco_model(spec)
-        if m is None:
-            count, reference = verify_dh(spec, module), "closed-form DH"
-        else:
-            count, reference = verify_mujoco(spec, module, m), "MuJoCo"
+        reference = _reference(spec)
+        if reference.kind == "none":
+            if display is not None:
+                display(f"kinmodels: {spec.name} not verified: {reference.reason}")
+            return
+        count = CHECKS[reference.kind](spec, module, reference)
     if display is not None:
         checked = "pose, Jacobian, gravity" + (", frames" if getattr(module, "FRAMES", ()) else "")
         checked += ", dynamics" if hasattr(module, "bias") else ""
         backend = get_backend(getattr(module, "BACKEND", DEFAULT_BACKEND))
         compiled = "" if backend.name == DEFAULT_BACKEND else f", {backend.title}"
         display(
-            f"kinmodels: verified {spec.name}{compiled} against {reference} at {count} "
+            f"kinmodels: verified {spec.name}{compiled} against {reference.title} at {count} "
             f"configurations ({checked} within {TOLERANCE:g})"
         )

@@ -107,3 +107,30 @@ def test_unnamed_mujoco_names_follow_the_loader(tmp_path):
     model = load_mjcf(tmp_path / "m.xml")
     assert [link.name for link in model.links] == ["world", "body1", "body2", "body2/joint0_"]
     assert [j.name for j in model.joints] == ["body1/weld", "joint0_", "joint0"]
+
+
+def test_each_format_supplies_its_reference_and_one_without_is_said_not_checked(
+    tmp_path, monkeypatch
+):
+    """URDF and MJCF give MuJoCo's model, DH the closed form; a format with no reference
+    (the base class's answer) is not verified, in one line, instead of falling into another
+    format's check."""
+    from hatch_kinmodels.describe import FORMATS, DescriptionFormat
+    from hatch_kinmodels.describe.dh import DH
+
+    dh = {"a": [0.3, 0.2], "alpha": [0.0, 0.0], "d": [0.1, 0.0], "masses": [1.0, 2.0]}
+    config = {"output": "pkg/models", "robots": [{"name": "two", "dh": dh}]}
+    spec = load_hook_config(config, tmp_path).robots[0]
+    assert DH.reference(spec.source).kind == "closed-form"
+    text = generate_one(spec).text
+    shown: list[str] = []
+    verify_all(spec, text, display=shown.append)
+    assert shown[-1].startswith("kinmodels: verified two against closed-form DH at 5 ")
+    for name in ("urdf", "mjcf"):  # MuJoCo's model: checked by the random robots above
+        assert type(FORMATS[name]).reference is not DescriptionFormat.reference
+    monkeypatch.setattr(type(DH), "reference", DescriptionFormat.reference)
+    shown.clear()
+    verify_all(spec, text, display=shown.append)
+    assert shown == [
+        "kinmodels: two not verified: no independent reference reads DH descriptions yet"
+    ]
