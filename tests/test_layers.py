@@ -99,3 +99,25 @@ def test_the_check_sees_relative_and_lazy_imports() -> None:
     }
     assert stage_of("hatch_kinmodels.emit.python") == "emit"
     assert "emit" not in ALLOWED["derive"]
+
+
+def _module_name(path: Path) -> str:
+    rel = path.relative_to(PACKAGE.parent).with_suffix("")
+    parts = rel.parts[:-1] if rel.name == "__init__" else rel.parts
+    return ".".join(parts)
+
+
+def test_no_two_modules_import_each_other() -> None:
+    """No import cycle between modules, lazy imports included (a package importing its
+    own modules is not one: it re-exports them)."""
+    graph = {_module_name(p): {m for _, m in imports_of(p)} for p in MODULES}
+    for module, targets in graph.items():
+        for target in targets:
+            if (
+                target == module
+                or module.startswith(target + ".")
+                or target.startswith(module + ".")
+            ):
+                continue  # a package and its own modules
+            back = graph.get(target, set())
+            assert module not in back, f"{module} and {target} import each other"

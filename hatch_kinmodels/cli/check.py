@@ -20,6 +20,7 @@ from typing import TYPE_CHECKING, Any
 from .. import __version__
 from ..errors import KinModelsError, SpecError
 from .output import PROG, cache_for, say_error, say_warning
+from .project import hook_table, package_options, relative_packages
 
 if TYPE_CHECKING:
     from ..pipeline.generate import Generated
@@ -93,24 +94,6 @@ def find_generated_modules(root: Path) -> list[ModuleFile]:
     return found
 
 
-def _table_at(data: Any, *keys: str) -> Any:
-    """``data[k1][k2]...``, or None where a level is missing or not a table."""
-    for key in keys:
-        if not isinstance(data, dict):
-            return None
-        data = data.get(key)
-    return data
-
-
-def hook_table(pyproject: dict[str, Any]) -> dict[str, Any] | None:
-    """The ``kinmodels`` build hook table: global, or the wheel target's."""
-    for path in (("hooks",), ("targets", "wheel", "hooks")):
-        table = _table_at(pyproject, "tool", "hatch", "build", *path, "kinmodels")
-        if isinstance(table, dict):
-            return table
-    return None
-
-
 def _stale_reason(module: ModuleFile, spec: RobotSpec, generated: Generated) -> str | None:
     """Why ``module`` is not what ``spec`` generates now, or None when it is."""
     try:
@@ -165,7 +148,6 @@ def cmd_check(args: argparse.Namespace) -> int:
         )
     errors: list[str] = []
     from ..spec import collect_robots
-    from .commands import package_options, relative_packages
 
     overrides = relative_packages(package_options(getattr(args, "package", None)), root)
     robots = collect_robots(table, root, errors, package_overrides=overrides, inside_root=False)

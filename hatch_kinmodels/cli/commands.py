@@ -27,6 +27,14 @@ from ..emit.backends import BACKENDS, DEFAULT_BACKEND, backend_names
 from ..errors import KinModelsError, SpecError
 from .check import cmd_check
 from .output import DEBUG_ENV, PROG, cache_for, progress, say_error, say_warning
+from .project import (
+    UsageError,
+    arg_options,
+    package_options,
+    project_packages,
+    project_root,
+    relative_packages,
+)
 
 if TYPE_CHECKING:
     from ..model import RobotModel
@@ -37,45 +45,10 @@ if TYPE_CHECKING:
 VERBS = "show, tree, generate, check, cache"
 
 
-class UsageError(KinModelsError):
-    """The command line itself is wrong (unknown verb, missing argument)."""
-
-
 # -- output helpers -------------------------------------------------------------------
 
 
 # -- descriptions (show, tree) --------------------------------------------------------
-
-
-def package_options(values: Sequence[str] | None) -> list[tuple[str, Path]]:
-    """``--package NAME=DIR`` values as (name, absolute folder); UsageError when malformed."""
-    from ..describe.packages import PACKAGE_NAME
-
-    out: dict[str, Path] = {}
-    for text in values or ():
-        name, sep, folder = text.partition("=")
-        if not sep or not PACKAGE_NAME.match(name) or not folder:
-            raise UsageError(
-                f"--package {text!r}: give NAME=DIR, a ROS package name and its folder"
-            )
-        out[name] = Path(os.path.normpath(os.path.abspath(folder)))
-    return list(out.items())
-
-
-def relative_packages(packages: Sequence[tuple[str, Path]], root: Path) -> tuple:
-    """``packages`` with folders relative to ``root`` (POSIX, ``..`` where outside)."""
-    return tuple(sorted((n, Path(os.path.relpath(f, root)).as_posix()) for n, f in packages))
-
-
-def arg_options(values: Sequence[str] | None) -> dict[str, str]:
-    """``--arg NAME=VALUE`` values (xacro arguments); UsageError when malformed."""
-    out: dict[str, str] = {}
-    for text in values or ():
-        name, sep, value = text.partition("=")
-        if not sep or not name.strip() or any(c.isspace() for c in name):
-            raise UsageError(f"--arg {text!r}: give NAME=VALUE, a xacro argument and its value")
-        out[name] = value
-    return out
 
 
 def load_description(
@@ -149,34 +122,6 @@ def cmd_tree(args: argparse.Namespace) -> int:
 
 
 # -- specs (generate) -------------------------------------------------------------------
-
-
-def project_root(spec_path: Path) -> Path:
-    """The nearest folder at or above the spec's that holds pyproject.toml, else the spec's.
-
-    Names in modules are relative to this root, so the CLI writes the same bytes as the
-    build hook, whatever the working folder or the spelling of the spec path.
-    """
-    folder = spec_path.parent
-    for candidate in (folder, *folder.parents):
-        if (candidate / "pyproject.toml").is_file():
-            return candidate
-    return folder
-
-
-def project_packages(root: Path) -> tuple:
-    """The ``packages`` of the project's kinmodels hook table (``()`` when there is none),
-    so that ``generate`` resolves ROS packages as the build does."""
-    from ..spec import hook_packages
-
-    pyproject = root / "pyproject.toml"
-    if not pyproject.is_file():
-        return ()
-    from ..options import read_toml
-    from .check import hook_table
-
-    table = hook_table(read_toml(pyproject, "pyproject.toml"))
-    return () if table is None else hook_packages(table, root)
 
 
 def load_specs(

@@ -18,6 +18,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
+from .runtime import extension_name
+
 if TYPE_CHECKING:
     from ..routines.model import ModelModule
 
@@ -30,11 +32,6 @@ __all__ = [
     "extension_name",
     "get_backend",
 ]
-
-
-def extension_name(robot: str) -> str:
-    """The extension module of robot ``robot``: ``_kinmodels_<robot>`` (next to its module)."""
-    return f"_kinmodels_{robot}"
 
 
 @dataclass(frozen=True)

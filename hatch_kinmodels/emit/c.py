@@ -33,9 +33,8 @@ from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import Output, Routine
-from .backends import extension_name
 from .python import HEADER
-from .runtime import c_helper
+from .runtime import c_helper, extension_name
 
 __all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
 

@@ -19,7 +19,8 @@ from typing import Any
 from .. import __version__
 from ..derive import Derivation, ModelRequest, derive
 from ..derive.kinds import KINDS, ordered
-from ..derive.passes import inline_single_use, prune, specialize
+from ..derive.passes import prune
+from .passes import inline_single_use, specialize
 from .routine import Argument, Doc, DocEntry, Output, Routine
 
 __all__ = [

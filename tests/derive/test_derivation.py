@@ -9,10 +9,11 @@ import pytest
 import sympy as sp
 
 from hatch_kinmodels.derive import ModelRequest, derive
-from hatch_kinmodels.derive.passes import count_ops, full_expressions, prune, specialize
+from hatch_kinmodels.derive.passes import count_ops, full_expressions, prune
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
+from hatch_kinmodels.routines.passes import specialize
 from hatch_kinmodels.seed.dh_runtime import derive_dh_runtime
 from tests.helpers.robots import panda_model, random_model
 

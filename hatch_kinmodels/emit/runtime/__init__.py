@@ -18,6 +18,12 @@ from importlib import resources
 PASTE_MARK = "# -- pasted into generated modules below this line --"
 
 
+def extension_name(robot: str) -> str:
+    """The extension module of robot ``robot``: ``_kinmodels_<robot>``, beside its module
+    (the wrapper loads it by this name, ``extension.py``)."""
+    return f"_kinmodels_{robot}"
+
+
 @dataclass(frozen=True)
 class Helper:
     """A runtime file's pasted text and the ``import x as _x`` lines it needs (module, alias)."""
