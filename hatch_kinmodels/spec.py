@@ -163,15 +163,16 @@ class RobotSpec:
             return f"{self.source.format} in {self.origin}"
         return self.source.shown
 
-    def canonical(self) -> dict[str, Any]:
-        """A JSON-able dict of everything that decides the module (no absolute paths)."""
+    def canonical(self, described: dict[str, Any] | None = None) -> dict[str, Any]:
+        """A JSON-able dict of everything that decides the module (no absolute paths);
+        ``described``: the description's own entries when already read (``Reading``)."""
         out: dict[str, Any] = {
             "name": self.name,
             "description": self.description,
             "gravity": list(self.gravity),
             "models": None if self.models is None else list(self.models),
         }
-        out.update(self.format.canonical(self.source))
+        out.update(self.format.canonical(self.source) if described is None else described)
         if self.base is not None:
             out["base"] = self.base
         if self.tip is not None:

@@ -45,6 +45,11 @@ class ModelRequest:
     def __post_init__(self) -> None:
         object.__setattr__(self, "kinds", closure(self.kinds))  # also refuses unknown kinds
 
+    @property
+    def variables(self) -> tuple[str, ...]:
+        """The module's joint variables (``JOINT_NAMES``), in the derivation's order."""
+        return tuple(self.model.select(self.base, self.tip, self.frames).variables)
+
     def has(self, kind: str) -> bool:
         """Whether the module holds kind ``kind``."""
         return kind in self.kinds

@@ -14,7 +14,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..errors import DescriptionError
-from .base import Description, DescriptionFormat, Reference
+from .base import Description, DescriptionFormat, Reading, Reference
 from .dh import DH
 from .mjcf import MJCF
 from .urdf import URDF
@@ -37,6 +37,7 @@ __all__ = [
     "VARIANTS",
     "Description",
     "DescriptionFormat",
+    "Reading",
     "Reference",
     "format_for_path",
     "format_of_file",

@@ -10,7 +10,7 @@ a robot has.
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any, ClassVar
@@ -144,6 +144,22 @@ class DescriptionFormat:
         """The spec entries that name the description (JSON-able, no absolute path)."""
         return {self.key: description.path}
 
+    def read(self, description: Description) -> Reading:
+        """The description read once: its input files with their sha256, its canonical
+        spec entries and its model (made on first use). A format that expands its files
+        (xacro) overrides it, so that one expansion gives all three."""
+        import hashlib
+
+        def sha256(path: Path) -> str:
+            return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+
+        files = self.input_files(description)
+        return Reading(
+            inputs=tuple((path, sha256(path)) for path in files),
+            canonical=self.canonical(description),
+            loader=lambda name: self.load(description, name=name),
+        )
+
     def reference(self, description: Description) -> Reference:
         """The independent reference ``verify`` checks a module of this format against;
         a format without one says why in one line."""
@@ -167,3 +183,21 @@ class Reference:
     title: str = ""
     model: Any = field(default=None, repr=False, compare=False)
     reason: str = ""
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One read of a description: ``inputs`` (absolute path, sha256 of the bytes read) of
+    every file, the main file first; ``canonical`` its spec entries (``canonical()``); the
+    model comes from :meth:`model` (``loader`` runs once per name asked for)."""
+
+    inputs: tuple[tuple[Path, str], ...]
+    canonical: dict[str, Any]
+    loader: Callable[[str], RobotModel] = field(repr=False, compare=False)
+    _models: dict[str, RobotModel] = field(default_factory=dict, repr=False, compare=False)
+
+    def model(self, name: str = "robot") -> RobotModel:
+        """The RobotModel of the description (DescriptionError from the format's loader)."""
+        if name not in self._models:
+            self._models[name] = self.loader(name)
+        return self._models[name]

@@ -58,7 +58,7 @@ from typing import Any
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
 from ..model import RobotModel
 from ..options import Where, check_keys, describe_type, read_table
-from .base import Description, Reference
+from .base import Description, Reading, Reference
 from .packages import Packages, find_package, search_path_text
 from .urdf import URDFFormat, load_urdf_bytes, urdf_for_mujoco
 from .xml import MAX_XML_BYTES, check_xml_bytes, read_file_bytes, read_xml_bytes
@@ -814,6 +814,16 @@ class XacroFormat(URDFFormat):
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
         return load_urdf_bytes(expand(description).document, source=description.shown)
 
+    def read(self, description: Description) -> Reading:
+        """One expansion gives the inputs (with the sha256 of the bytes xacro read), the
+        canonical entries (the packages it used) and the model."""
+        expansion = expand(description)
+        return Reading(
+            inputs=expansion.inputs,
+            canonical=self._canonical(description, expansion),
+            loader=lambda name: load_urdf_bytes(expansion.document, source=description.shown),
+        )
+
     def input_files(self, description: Description) -> tuple[Path, ...]:
         return tuple(path for path, _ in expand(description).inputs)
 
@@ -828,11 +838,14 @@ class XacroFormat(URDFFormat):
     def canonical(self, description: Description) -> dict[str, Any]:
         """The path, the arguments given and each package used with its folder (relative to
         the project root, ``..`` when outside it)."""
+        return self._canonical(description, expand(description))
+
+    def _canonical(self, description: Description, expansion: Expansion) -> dict[str, Any]:
         out: dict[str, Any] = {self.key: description.path}
         options = description.options
         if isinstance(options, XacroOptions) and options.args:
             out["xacro"] = {"args": dict(options.args)}
-        used = expand(description).packages
+        used = expansion.packages
         if used:
             out["packages"] = {
                 name: Path(os.path.relpath(folder, description.root)).as_posix()

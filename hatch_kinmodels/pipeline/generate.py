@@ -35,6 +35,7 @@ from .cache import Cache, cache_key
 
 if TYPE_CHECKING:
     from ..derive import ModelRequest
+    from ..describe import Reading
     from ..model import RobotModel
     from .toolchain import Toolchain
 
@@ -52,7 +53,9 @@ class Generated:
     relative to the project root, or ``pyproject.toml``). For a backend that compiles:
     ``extension`` is the compiled extension's bytes, ``extension_file`` its file name
     beside the module, ``build`` what the manifest records of the toolchain, and
-    ``compile_seconds`` the compiler's share of ``seconds``.
+    ``compile_seconds`` the compiler's share of ``seconds``. ``joint_names`` are the
+    module's joint variables and ``request`` what it was made from (the model, its chain,
+    frames and kinds, as resolved once), for the CLI and verify.
     """
 
     name: str
@@ -70,20 +73,12 @@ class Generated:
     build: dict[str, Any] | None = field(default=None, compare=False)
     compile_seconds: float = 0.0
     build_key: dict[str, Any] | None = field(default=None, compare=False)
+    joint_names: tuple[str, ...] = ()
+    request: ModelRequest | None = field(default=None, compare=False, repr=False)
 
     @property
     def sha256(self) -> str:
         return hashlib.sha256(self.text.encode("utf-8")).hexdigest()
-
-    @property
-    def joint_names(self) -> tuple[str, ...]:
-        """The module's ``JOINT_NAMES`` (its joint variables), read from its text."""
-        import ast
-
-        for line in self.text.splitlines():
-            if line.startswith("JOINT_NAMES = "):
-                return tuple(ast.literal_eval(line.split(" = ", 1)[1]))
-        return ()
 
     @property
     def key(self) -> str:
@@ -102,22 +97,32 @@ def file_sha256(path: Path) -> str:
 # -- inputs ---------------------------------------------------------------------------
 
 
-def input_files(spec: RobotSpec) -> tuple[str, ...]:
+def input_files(spec: RobotSpec, reading: Reading | None = None) -> tuple[str, ...]:
     """Every file the robot is made from, relative to the project root, description first.
 
     The format lists them (URDF: the file, since meshes do not change kinematics or the
     given inertials; xacro: every file xacro read; MJCF: the file, includes, sub-models
-    and assets; DH: its TOML file). A description given inline in a spec file lives in
-    that file. SpecError when a file lies outside the project root and the spec is the
-    build hook's (it could not ship in the sdist); from the command line
-    (``spec.inside_root`` false) such a file is named relative to the root (``../``).
+    and assets; DH: its TOML file), from ``reading`` when the description was read. A
+    description given inline in a spec file lives in that file. SpecError when a file
+    lies outside the project root and the spec is the build hook's (it could not ship in
+    the sdist); from the command line (``spec.inside_root`` false) such a file is named
+    relative to the root (``../``).
     """
-    files = spec.format.input_files(spec.source)
+    files = (
+        spec.format.input_files(spec.source)
+        if reading is None
+        else tuple(path for path, _ in reading.inputs)
+    )
+    return tuple(_relative_inputs(spec, files))
+
+
+def _relative_inputs(spec: RobotSpec, files: tuple[Path, ...]) -> dict[str, Path]:
+    """Name relative to the root -> absolute path of each input (see ``input_files``)."""
     if not files and spec.source.path is None and spec.origin != "pyproject.toml":
         origin = spec.root / spec.origin
-        return (spec.origin,) if origin.is_file() else ()
+        return {spec.origin: origin} if origin.is_file() else {}
     root = spec.root.resolve()
-    out: list[str] = []
+    out: dict[str, Path] = {}
     for path in files:
         normal = Path(os.path.normpath(path))
         try:
@@ -131,15 +136,23 @@ def input_files(spec: RobotSpec) -> tuple[str, ...]:
                     f"project root; {OUTSIDE_HINT}"
                 ) from None
             rel = Path(os.path.relpath(normal, spec.root)).as_posix()
-        if rel not in out:
-            out.append(rel)
-    return tuple(out)
+        out.setdefault(rel, normal)
+    return out
 
 
-def hashed_inputs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
-    """``input_files`` with the sha256 of each."""
+def hashed_inputs(spec: RobotSpec, reading: Reading | None = None) -> tuple[tuple[str, str], ...]:
+    """``input_files`` with the sha256 of each: the ones the description was read with when
+    ``reading`` is given (each file hashed once per robot), else hashed here."""
+    if reading is None:
+        return tuple(
+            (name, file_sha256(Path(os.path.normpath(spec.root / name))))
+            for name in input_files(spec)
+        )
+    known = {Path(os.path.normpath(path)): sha for path, sha in reading.inputs}
+    files = tuple(path for path, _ in reading.inputs)
     return tuple(
-        (name, file_sha256(Path(os.path.normpath(spec.root / name)))) for name in input_files(spec)
+        (name, known[path] if path in known else file_sha256(path))
+        for name, path in _relative_inputs(spec, files).items()
     )
 
 
@@ -148,7 +161,7 @@ def hashed_inputs(spec: RobotSpec) -> tuple[tuple[str, str], ...]:
 
 def load_model(spec: RobotSpec) -> RobotModel:
     """The RobotModel of the spec's description (DescriptionError from the format's loader)."""
-    return spec.format.load(spec.source, name=spec.name)
+    return spec.format.read(spec.source).model(spec.name)
 
 
 def _key_error(spec: RobotSpec, key: str, exc: DescriptionError) -> DescriptionError:
@@ -234,14 +247,19 @@ def _warn_massless(model: RobotModel, base: str, tip: str, frames: tuple[str, ..
 
 
 def build_request(
-    spec: RobotSpec, inputs: tuple[tuple[str, str], ...] | None = None
+    spec: RobotSpec,
+    inputs: tuple[tuple[str, str], ...] | None = None,
+    reading: Reading | None = None,
 ) -> ModelRequest:
-    """Load the description and make the ModelRequest for ``spec``."""
+    """Make the ModelRequest for ``spec`` from its description (``reading``: read here when
+    not given): the model, the chain and frames checked against it, the model kinds."""
     from ..derive import ModelRequest
 
+    if reading is None:
+        reading = spec.format.read(spec.source)
     if inputs is None:
-        inputs = hashed_inputs(spec)
-    model = load_model(spec)
+        inputs = hashed_inputs(spec, reading)
+    model = reading.model(spec.name)
     base, tip = resolve_chain(spec, model)
     frames = resolve_frames(spec, model, base, tip)
     kinds = model_kinds(spec, model)
@@ -309,8 +327,9 @@ def generate_one(
         build_key = backend.cache_parts(toolchain.key() if toolchain is not None else None)
         with warnings.catch_warnings(record=True) as records:
             warnings.simplefilter("always")
-            inputs = hashed_inputs(spec)
-            canonical = spec.canonical()
+            reading = spec.format.read(spec.source)  # the only read of the description
+            inputs = hashed_inputs(spec, reading)
+            canonical = spec.canonical(reading.canonical)
             key = cache_key(canonical, inputs, build_key)
             entry = cache.get_build(key) if cache is not None else None
             if entry is not None and (entry[2] is None) != (build_key is None):
@@ -318,10 +337,12 @@ def generate_one(
             cached = entry is not None
             if entry is not None:
                 text, caught, extension = entry[0], list(entry[1]), entry[2]
-            else:
+            request = build_request(spec, inputs, reading)  # the joint names, the chain
+            if entry is None:
                 from ..routines.model import model_module
 
-                printed = backend.print(model_module(build_request(spec, inputs)))
+                module = model_module(request)  # derived once, its routines built once
+                printed = backend.print(module)
                 text = printed.module
                 if printed.native is not None:
                     assert toolchain is not None
@@ -360,6 +381,10 @@ def generate_one(
         build=toolchain.manifest() if extension_file and toolchain is not None else None,
         compile_seconds=compile_seconds,
         build_key=build_key,
+        joint_names=tuple(
+            request.model.select(request.base, request.tip, request.frames).variables
+        ),
+        request=request,
     )
 
 

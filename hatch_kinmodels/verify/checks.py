@@ -33,6 +33,7 @@ from typing import Any
 
 import numpy as np
 
+from ..derive import ModelRequest
 from ..describe import Reference
 from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
@@ -189,17 +190,20 @@ def _reference(spec: RobotSpec) -> Reference:
 
 
 def verify_mujoco(
-    spec: RobotSpec, module: types.ModuleType, reference: Reference, samples: int = SAMPLES
+    spec: RobotSpec,
+    module: types.ModuleType,
+    reference: Reference,
+    request: ModelRequest,
+    samples: int = SAMPLES,
 ) -> int:
-    """Compare ``module`` with MuJoCo's model of the description (``reference.model``) at
-    ``samples`` configurations."""
+    """Compare ``module`` (made from ``request``: its model and chain) with MuJoCo's model
+    of the description (``reference.model``) at ``samples`` configurations."""
     m = reference.model
     import mujoco
 
     from ..describe.mjcf import mujoco_names
-    from ..pipeline.generate import load_model, resolve_chain
 
-    robot = load_model(spec)
+    robot = request.model
     d = mujoco.MjData(m)
     bodies, joints = mujoco_names(m)
     body_ids = {name: i for i, name in enumerate(bodies)}
@@ -225,7 +229,7 @@ def verify_mujoco(
             )
         return jid
 
-    base, tip = resolve_chain(spec, robot)
+    base, tip = request.base, request.tip
     base_id, tip_id = body(base), body(tip)
     frame_ids = [body(name) for name in getattr(module, "FRAMES", ())]
     variables = list(module.JOINT_NAMES)
@@ -380,7 +384,11 @@ def dh_reference(spec: RobotSpec, q: np.ndarray) -> tuple[np.ndarray, np.ndarray
 
 
 def verify_dh(
-    spec: RobotSpec, module: types.ModuleType, reference: Reference, samples: int = SAMPLES
+    spec: RobotSpec,
+    module: types.ModuleType,
+    reference: Reference,
+    request: ModelRequest,
+    samples: int = SAMPLES,
 ) -> int:
     """Compare a DH robot's module with the closed-form DH product (and its dynamics with
     each other: no closed form of the DH table's C or bias is at hand)."""
@@ -394,7 +402,7 @@ def verify_dh(
     return samples
 
 
-CHECKS: dict[str, Callable[[RobotSpec, types.ModuleType, Reference], int]] = {
+CHECKS: dict[str, Callable[[RobotSpec, types.ModuleType, Reference, ModelRequest], int]] = {
     "mujoco": verify_mujoco,
     "closed-form": verify_dh,
 }
@@ -406,12 +414,15 @@ def verify_all(
     spec: RobotSpec, generated: str | Generated, display: Callable[[str], None] | None = None
 ) -> None:
     """Verify one generated module: its text, or a pipeline result (whose compiled
-    functions are checked for a backend that compiles). DescriptionError when it differs
-    from the reference."""
+    functions are checked for a backend that compiles, and whose model and chain, as the
+    pipeline resolved them, are used as they are). DescriptionError when it differs from
+    the reference."""
+    from ..pipeline.generate import build_request
+
     if isinstance(generated, str):
-        module = load_module_text(spec.name, generated)
+        module, request = load_module_text(spec.name, generated), None
     else:
-        module = load_generated(generated)
+        module, request = load_generated(generated), generated.request
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", KinModelsWarning)  # said when it was generated
         reference = _reference(spec)
@@ -419,7 +430,9 @@ def verify_all(
             if display is not None:
                 display(f"kinmodels: {spec.name} not verified: {reference.reason}")
             return
-        count = CHECKS[reference.kind](spec, module, reference)
+        if request is None:  # module text alone: resolve what the pipeline resolved
+            request = build_request(spec)
+        count = CHECKS[reference.kind](spec, module, reference, request)
     if display is not None:
         checked = "pose, Jacobian, gravity" + (", frames" if getattr(module, "FRAMES", ()) else "")
         checked += ", dynamics" if hasattr(module, "bias") else ""

@@ -66,6 +66,37 @@ def test_inputs_are_every_file_xacro_read(project):
     assert list(input_files(specs["kr6"])) == KR6_INPUTS
 
 
+def test_a_robot_is_expanded_once_and_its_files_hashed_once(project, tmp_path, monkeypatch):
+    """One robot's generation expands its xacro once (inputs, canonical spec and model all
+    come from that expansion) and keeps its joint names, from the request, not the text."""
+    from hatch_kinmodels.describe import xacro as xacro_module
+    from hatch_kinmodels.pipeline.generate import generate_one
+
+    calls = {"run": 0, "is_current": 0}
+    run, is_current = xacro_module._Expansion.run, xacro_module.Expansion.is_current
+
+    def counted(name, function):
+        def wrapper(*args, **kwargs):
+            calls[name] += 1
+            return function(*args, **kwargs)
+
+        return wrapper
+
+    monkeypatch.setattr(xacro_module._Expansion, "run", counted("run", run))
+    monkeypatch.setattr(xacro_module.Expansion, "is_current", counted("is_current", is_current))
+    monkeypatch.setattr(xacro_module, "_MEMO", type(xacro_module._MEMO)())
+    cache = Cache(tmp_path / "cache")
+    spec = robots(project)["kr6"]
+    generated = generate_one(spec, cache)
+    assert calls == {"run": 1, "is_current": 0}
+    module = import_source(generated.text, tmp_path / "kr6.py", "kr6")
+    assert generated.joint_names == tuple(module.JOINT_NAMES) and len(module.JOINT_NAMES) == 6
+    monkeypatch.setattr(xacro_module, "_MEMO", type(xacro_module._MEMO)())
+    cached = generate_one(spec, cache)
+    assert cached.cached and cached.joint_names == generated.joint_names
+    assert calls == {"run": 2, "is_current": 0}
+
+
 def test_wheel_manifest_and_sources(project, cache_env, tmp_path):
     hook, app = make_hook(project, CONFIG)
     assert any(d.startswith("xacro>=2.1") for d in hook.dependencies())
