@@ -9,11 +9,11 @@ or loops it over a batch with the GIL released; the seed's pose function also ap
 its ``out`` there when it has no tool. The Python wrapper module that keeps the public API,
 docstrings and argument checks is printed by ``emit/wrapper.py``.
 
-Expressions are printed by :class:`CExpressionPrinter`: strict (only ``cos``, ``sin``,
-``sqrt``, ``atan2``), every float as the shortest text that round-trips (``repr``),
-integers and rationals as double literals (``2.0``, ``1.0/3.0``), small powers as
-products, in the same operation order as the Python printer, so that with
-``-ffp-contract=off`` the compiled code rounds as the Python module does.
+Expressions are printed by :class:`CExpressionPrinter`: the rules every printer shares
+(``rules.ExactRules``: strict, floats that round-trip, small powers as products, in the
+same operation order as the Python printer, so that with ``-ffp-contract=off`` the
+compiled code rounds as the Python module does) in C's syntax: integers and rationals
+as double literals (``2.0``, ``1.0/3.0``), ``pow(b, e)``.
 
 Output is deterministic and ASCII; identifiers are the printer's own (``k_fk``,
 ``q0``, ``x12``) or come from the validated robot name (ASCII letters, digits, ``_``).
@@ -21,19 +21,18 @@ Output is deterministic and ASCII; identifiers are the printer's own (``k_fk``,
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from typing import Any
 
 from sympy.printing.c import C99CodePrinter, known_functions_C99
-from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.printer import Printer
 
 from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import ModelFunction, ModelModule, SeedGravity, SeedPose
-from ..routines.routine import Output, Routine
+from ..routines.routine import ArgumentKind, Output, Routine
 from .python import HEADER
+from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
 
 __all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
@@ -54,16 +53,15 @@ def within_limits(routine: str, **sizes: int) -> None:
             )
 
 
-class CExpressionPrinter(C99CodePrinter):
+class CExpressionPrinter(ExactRules, C99CodePrinter):
     """C99 over doubles for one configuration; refuses what it cannot print exactly."""
 
     printmethod = "_kinmodels_c"
-    _functions = ("cos", "sin", "sqrt", "atan2")
 
     def __init__(self, settings: dict | None = None) -> None:
         # order "none": sympy's canonical argument order, as the Python printer prints
         super().__init__({"strict": True, "order": "none", **(settings or {})})
-        self.known_functions = {name: name for name in self._functions}
+        self.known_functions = {name: name for name in FUNCTIONS}
         self._printed: dict = {}
 
     def doprint(self, expr, assign_to=None) -> str:  # type: ignore[override]
@@ -75,51 +73,17 @@ class CExpressionPrinter(C99CodePrinter):
             text = self._printed[expr] = super().doprint(expr)
         return text
 
-    # -- numbers -------------------------------------------------------------
-    def _print_Float(self, expr) -> str:
-        v = float(expr)
-        if not math.isfinite(v):
-            return self._print_not_supported(expr)
-        return repr(v)
+    # -- the target's syntax (the rules are ExactRules') ------------------------
+    def integer(self, value: int) -> str:
+        return f"{value}.0"
 
-    def _print_Integer(self, expr) -> str:
-        return f"{int(expr)}.0"
+    def function(self, name: str) -> str:
+        return name
 
-    def _print_Rational(self, expr) -> str:
-        return f"{int(expr.p)}.0/{int(expr.q)}.0"
-
-    _print_Half = _print_Rational
-
-    def _print_Zero(self, expr) -> str:
-        return "0.0"
-
-    def _print_One(self, expr) -> str:
-        return "1.0"
-
-    def _print_NegativeOne(self, expr) -> str:
-        return "-1.0"
-
-    # -- powers (the Python printer's rules) ------------------------------------
-    def _print_Pow(self, expr) -> str:
-        base, exp = expr.args
-        if exp.is_Integer and 2 <= int(exp) <= 4:
-            b = self.parenthesize(base, PRECEDENCE["Mul"], strict=True)
-            return "*".join([b] * int(exp))
-        if exp == -1:
-            return f"1.0/{self.parenthesize(base, PRECEDENCE['Pow'], strict=True)}"
-        if exp.is_Rational and exp.q == 2 and exp.p == 1:
-            return f"sqrt({self._print(base)})"
-        if exp.is_Rational and exp.q == 2 and exp.p == -1:
-            return f"1.0/sqrt({self._print(base)})"
+    def power(self, base, exp) -> str:
         return f"pow({self._print(base)}, {self._print(exp)})"
 
-    # -- functions: only the listed ones ------------------------------------------
-    def _print_Function(self, expr) -> str:
-        name = type(expr).__name__
-        if name not in self._functions:
-            return self._print_not_supported(expr)
-        return f"{name}({', '.join(self._print(a) for a in expr.args)})"
-
+    _print_Function = ExactRules._print_Function_like
     _print_cos = _print_sin = _print_atan2 = _print_Function
 
     def _print_Symbol(self, expr) -> str:
@@ -247,9 +211,10 @@ class CExtensionPrinter(Printer):
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
         None runs it too, as the seed's gravity function has it)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
+        kinds = [a.kind for a in routine.arguments if not a.per_configuration]
+        if kinds not in ([], [ArgumentKind.MASS, ArgumentKind.POINT]):  # what the runtime reads
+            raise ValueError(f"{routine.name}: shared arguments {[k.value for k in kinds]}")
         shared = [a.size for a in routine.arguments if not a.per_configuration]
-        if shared not in ([], [1, 3]):  # the runtime reads a mass and a centre of mass
-            raise ValueError(f"{routine.name}: shared arguments of sizes {shared}")
         dims = max((len(o.shape) + 1 for o in outputs), default=0)  # the batch axis too
         within_limits(
             routine.name, arrays=arrays, shared=sum(shared), outputs=len(outputs), dims=dims

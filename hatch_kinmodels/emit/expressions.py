@@ -1,11 +1,11 @@
 """Sympy printers for the generated modules: one class per target.
 
 ``ScalarPrinter`` writes plain Python over floats (``_math.cos``), ``BatchPrinter``
-numpy over arrays (``_np.cos``). Both are strict (an expression they cannot
-print raises instead of emitting something wrong), print floats with
-``repr(float)`` so every constant round-trips exactly, integers as ints, and
-``x**2`` as ``x*x``. The imports a printed expression needs are recorded in
-``module_imports`` (module -> names), so the emitter imports exactly those.
+numpy over arrays (``_np.cos``). Both follow the rules every printer shares
+(``rules.ExactRules``: strict, floats that round-trip, ``x**2`` as ``x*x``, ...) and
+write only Python's syntax (integers as ints, ``b**e``). The imports a printed
+expression needs are recorded in ``module_imports`` (module -> names), so the emitter
+imports exactly those.
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ from typing import ClassVar
 
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
+
+from .rules import ExactRules
 
 __all__ = ["BatchPrinter", "ScalarPrinter", "float_literal"]
 
@@ -33,8 +35,9 @@ def float_literal(value: float) -> str:
     return repr(v)
 
 
-class _Printer(PythonCodePrinter):
-    """Shared rules; subclasses name the module their functions come from."""
+class _Printer(ExactRules, PythonCodePrinter):
+    """Python syntax over the shared rules (``rules``); subclasses name the module their
+    functions come from."""
 
     _module = "math"
     _alias = "_math"
@@ -62,61 +65,25 @@ class _Printer(PythonCodePrinter):
         self.known_constants = {}
         self._printed: dict = {}
 
-    # -- names ---------------------------------------------------------------
+    # -- the target's syntax (the rules are ExactRules') ------------------------
     def _func(self, name: str) -> str:
         self.module_imports[self._module].add(name)
         return f"{self._alias}.{name}"
 
-    def _print_Function_like(self, expr) -> str:
-        name = self._functions.get(type(expr).__name__)
-        if name is None:
-            return self._print_not_supported(expr)
-        args = ", ".join(self._print(a) for a in expr.args)
-        return f"{self._func(name)}({args})"
+    def integer(self, value: int) -> str:
+        return str(value)
 
-    _print_cos = _print_Function_like
-    _print_sin = _print_Function_like
-    _print_atan2 = _print_Function_like
+    def function(self, name: str) -> str:
+        return self._func(self._functions[name])
 
-    # -- numbers -------------------------------------------------------------
-    def _print_Float(self, expr) -> str:
-        v = float(expr)
-        if not math.isfinite(v):
-            return self._print_not_supported(expr)
-        return repr(v)
-
-    def _print_Integer(self, expr) -> str:
-        return str(int(expr))
-
-    def _print_Rational(self, expr) -> str:
-        return f"{int(expr.p)}/{int(expr.q)}"
-
-    _print_Half = _print_Rational
-
-    def _print_Zero(self, expr) -> str:
-        return "0"
-
-    def _print_One(self, expr) -> str:
-        return "1"
-
-    def _print_NegativeOne(self, expr) -> str:
-        return "-1"
-
-    # -- powers --------------------------------------------------------------
-    def _print_Pow(self, expr, rational: bool = False) -> str:
-        base, exp = expr.args
-        if exp.is_Integer and 2 <= int(exp) <= 4:
-            b = self.parenthesize(base, PRECEDENCE["Mul"], strict=True)
-            return "*".join([b] * int(exp))
-        if exp == -1:
-            return f"1/{self.parenthesize(base, PRECEDENCE['Pow'], strict=True)}"
-        if exp.is_Rational and exp.q == 2 and exp.p == 1:
-            return f"{self._func('sqrt')}({self._print(base)})"
-        if exp.is_Rational and exp.q == 2 and exp.p == -1:
-            return f"1/{self._func('sqrt')}({self._print(base)})"
+    def power(self, base, exp) -> str:
         b = self.parenthesize(base, PRECEDENCE["Pow"], strict=True)
         e = self.parenthesize(exp, PRECEDENCE["Pow"], strict=True)
         return f"{b}**{e}"
+
+    _print_cos = ExactRules._print_Function_like
+    _print_sin = ExactRules._print_Function_like
+    _print_atan2 = ExactRules._print_Function_like
 
     def alias_of(self, module: str) -> str:
         """The alias this printer's module is imported as (``_math``, ``_np``)."""
@@ -161,9 +128,7 @@ for _attr in dir(PythonCodePrinter):
         _pycode._print_known_const,
     ):
         setattr(_Printer, _attr, _refuse)
-_Printer._print_cos = _Printer._print_Function_like
-_Printer._print_sin = _Printer._print_Function_like
-_Printer._print_atan2 = _Printer._print_Function_like
+_Printer._print_cos = _Printer._print_sin = _Printer._print_atan2 = _Printer._print_Function_like
 
 
 class ScalarPrinter(_Printer):

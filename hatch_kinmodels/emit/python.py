@@ -27,7 +27,7 @@ from sympy.printing.printer import Printer
 from .. import __version__
 from ..derive.kinds import ordered
 from ..routines.model import Constant, ModelFunction, ModelModule, SeedGravity, SeedPose
-from ..routines.routine import Doc, Output, Routine
+from ..routines.routine import Argument, ArgumentKind, Doc, Output, Routine
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
 from .runtime import Helper, helper
 
@@ -196,7 +196,7 @@ class PythonModulePrinter(Printer):
         body reads, ``_`` for the rest."""
         lines = []
         for argument in routine.arguments:
-            if argument.per_configuration and argument.name != "DH":
+            if argument.per_configuration:
                 names = [str(s) if s in used else "_" for s in argument.symbols]
                 comma = "," if len(names) == 1 else ""
                 lines.append(f"{', '.join(names)}{comma} = {argument.name}.tolist()")
@@ -205,7 +205,7 @@ class PythonModulePrinter(Printer):
     def _fast_path(self, routine: Routine) -> str:
         """``if`` some per-configuration argument is not already a float array of one
         configuration (the fast path skips every check)."""
-        nj = routine.argument("q").size
+        nj = routine.configuration.size
         tests = [
             f"type({a.name}) is not _np.ndarray or {a.name}.shape != ({nj},)"
             for a in routine.arguments
@@ -227,7 +227,7 @@ class PythonModulePrinter(Printer):
         conversion and the dispatch of a batch."""
         arrays = [a.name for a in single.arguments if a.per_configuration]
         shared = [a for a in single.arguments if not a.per_configuration]
-        call = arrays + [f"*_com3({a.name})" if a.size == 3 else f"float({a.name})" for a in shared]
+        call = arrays + [_shared_value(a) for a in shared]
         if len(arrays) == 1:
             check = f"    {arrays[0]} = _array({arrays[0]})"
         else:
@@ -236,7 +236,7 @@ class PythonModulePrinter(Printer):
         return [
             self._fast_path(single),
             check,
-            "    if q.ndim == 2:",
+            f"    if {single.configuration.name}.ndim == 2:",  # a batch
             f"        return _{single.name}_batch({', '.join(call)})",
         ]
 
@@ -255,11 +255,9 @@ class PythonModulePrinter(Printer):
         are unpacked first, then scalar ones converted."""
         shared = [a for a in routine.arguments if not a.per_configuration]
         rest = []
-        for a in sorted(shared, key=lambda a: a.size == 1):
+        for a in sorted(shared, key=lambda a: a.kind is ArgumentKind.MASS):
             names = ", ".join(str(s) for s in a.symbols)
-            rest.append(
-                f"{names} = _com3({a.name})" if a.size == 3 else f"{names} = float({a.name})"
-            )
+            rest.append(f"{names} = {_shared_value(a).removeprefix('*')}")
         return rest
 
     def _single_body(self, single: Routine) -> list[str]:
@@ -267,7 +265,7 @@ class PythonModulePrinter(Printer):
         rest: list[str] = []
         if single.zero_load is not None:
             zero = single.zero_load
-            rest += ["if not load:  # no payload (0 or None)"]
+            rest += [_no_payload(single)]
             rest += indent([*self._scalar_lines(zero), *self._scalar_return(zero.outputs)])
         rest += self._shared_conversions(single)
         rest += [*self._scalar_lines(single), *self._scalar_return(single.outputs)]
@@ -319,7 +317,7 @@ class PythonModulePrinter(Printer):
         return self._unpack_q(routine, routine.used_symbols()) + list(extra) + rest
 
     def _seed_pose_body(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
-        nj = routine.argument("q").size
+        nj = routine.configuration.size
         body = [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
         body += self._seed_pose_values(routine, extra)
         body += [
@@ -341,7 +339,7 @@ class PythonModulePrinter(Printer):
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         routine = function.routine
-        nj = routine.argument("q").size
+        nj = routine.configuration.size
         body = [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
         body += self._seed_gravity_body(routine)
         lines = [
@@ -354,7 +352,7 @@ class PythonModulePrinter(Printer):
         """The lines computing the torques for the checked ``q``, ``load`` and ``COM``."""
         zero = routine.zero_load
         assert zero is not None
-        rest = ["if not load:  # no payload (0 or None)"]
+        rest = [_no_payload(routine)]
         rest += indent([*self._scalar_lines(zero), *self._scalar_return(zero.outputs)])
         rest += [
             "load = float(load)",
@@ -363,6 +361,21 @@ class PythonModulePrinter(Printer):
             *self._scalar_return(routine.outputs),
         ]
         return self._unpack_q(routine, routine.used_symbols()) + rest
+
+
+def _shared_value(argument: Argument) -> str:
+    """The checked value of a shared argument in a call: a point's three coordinates
+    (``*_com3(com)``) or a mass as a float."""
+    if argument.kind is ArgumentKind.POINT:
+        return f"*_com3({argument.name})"
+    return f"float({argument.name})"
+
+
+def _no_payload(routine: Routine) -> str:
+    """The test that runs a routine's payload-free variant: its mass is 0 (or None)."""
+    mass = routine.of_kind(ArgumentKind.MASS)
+    assert mass is not None, f"{routine.name} has a payload-free variant but no mass"
+    return f"if not {mass.name}:  # no payload (0 or None)"
 
 
 def literal_default(value: Any) -> str:

@@ -20,7 +20,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..routines.model import ModelFunction, ModelModule, SeedGravity
-from ..routines.routine import Routine
+from ..routines.routine import ArgumentKind, Routine
 from .c import extension_name
 from .python import PythonModulePrinter, indent
 from .runtime import Helper, helper
@@ -60,8 +60,10 @@ class CWrapperPrinter(PythonModulePrinter):
         shared = [a for a in routine.arguments if not a.per_configuration]
         if not shared:
             return []
-        load, com = (a.name for a in sorted(shared, key=lambda a: a.size))
-        default = "None" if load == "load" and com == "COM" else ""
+        load = next(a.name for a in shared if a.kind is ArgumentKind.MASS)
+        point = next(a for a in shared if a.kind is ArgumentKind.POINT)
+        com = point.name
+        default = "None" if point.default is None else ""  # the seed's: None, no payload
         convert = [
             f"{com} = (0.0, 0.0, 0.0) if {com} is None else _com3({com})"
             if default
@@ -113,7 +115,7 @@ class CWrapperPrinter(PythonModulePrinter):
 
     # -- the seed's functions ---------------------------------------------------------
     def _seed_checks(self, routine: Routine) -> list[str]:
-        nj = routine.argument("q").size
+        nj = routine.configuration.size
         return [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
 
     def _seed_pose_body(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:

@@ -21,7 +21,7 @@ from ..derive import Derivation, ModelRequest, derive
 from ..derive.kinds import KINDS, ordered
 from ..derive.passes import prune
 from .passes import inline_single_use, specialize
-from .routine import Argument, Doc, DocEntry, Output, Routine
+from .routine import Argument, ArgumentKind, Doc, DocEntry, Output, Routine
 
 __all__ = [
     "Constant",
@@ -366,8 +366,8 @@ def _payload(d: Derivation, load_default: Any = 0.0, com_name: str = "com"):
     """The payload arguments: ``load`` kg at ``com`` in the tip frame, shared by a batch."""
     com_default = (0.0, 0.0, 0.0) if load_default is not None else None
     return (
-        Argument("load", (d.load,), per_configuration=False, default=load_default),
-        Argument(com_name, tuple(d.com), per_configuration=False, default=com_default),
+        Argument("load", (d.load,), ArgumentKind.MASS, default=load_default),
+        Argument(com_name, tuple(d.com), ArgumentKind.POINT, default=com_default),
     )
 
 
@@ -429,9 +429,9 @@ def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
     """``mass_matrix``, ``coriolis_matrix``, ``bias``, ``inverse_dynamics`` and
     ``forward_dynamics``, each for one configuration or a batch."""
     q = Argument("q", tuple(d.q))
-    qd = Argument("qd", tuple(d.qd))
-    qdd = Argument("qdd", tuple(d.qdd))
-    tau = Argument("tau", tuple(d.tau))
+    qd = Argument("qd", tuple(d.qd), ArgumentKind.VELOCITY)
+    qdd = Argument("qdd", tuple(d.qdd), ArgumentKind.ACCELERATION)
+    tau = Argument("tau", tuple(d.tau), ArgumentKind.TORQUE)
     payload = _payload(d)
     rate = _vector_entry("qd", nj, "Joint velocities")
     square = f"Shape ({nj}, {nj}), or (N, {nj}, {nj}) for a batch."
@@ -513,7 +513,7 @@ def jacobian_dot_routine(d: Derivation, nj: int) -> ModelFunction:
         (DocEntry("Jdot", "ndarray", (f"Shape (6, {nj}), or (N, 6, {nj}) for a batch.",)),),
     )
     output = Output("Jdot", (6, nj), _entries(d.jacobian_dot, range(6), range(nj)))
-    args = (Argument("q", tuple(d.q)), Argument("qd", tuple(d.qd)))
+    args = (Argument("q", tuple(d.q)), Argument("qd", tuple(d.qd), ArgumentKind.VELOCITY))
     return model_function(d, "jacobian_dot", args, output, doc)
 
 

@@ -10,9 +10,10 @@ what a routine computes.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from enum import Enum
 from typing import Any
 
-__all__ = ["Argument", "Doc", "DocEntry", "Output", "Routine"]
+__all__ = ["Argument", "ArgumentKind", "Doc", "DocEntry", "Output", "Routine"]
 
 
 @dataclass(frozen=True)
@@ -33,25 +34,62 @@ class Doc:
     returns: tuple[DocEntry, ...] = ()
 
 
+class ArgumentKind(str, Enum):
+    """What an argument means; printers dispatch on it, never on its name.
+
+    The first four hold one value per configuration (a batch stacks them along a leading
+    axis N); the others are shared by every configuration of a batch.
+    """
+
+    CONFIGURATION = "configuration"
+    """Joint variables ``q``: the argument a batch is recognised by (``q.ndim == 2``)."""
+    VELOCITY = "velocity"
+    ACCELERATION = "acceleration"
+    TORQUE = "torque"
+    MASS = "mass"
+    """A payload mass; 0 (and None for the seed's API) means no payload."""
+    POINT = "point"
+    """A point of 3 coordinates (a payload's centre of mass)."""
+    DH_TABLE = "dh_table"
+    """A DH table given at call time (the seed's ``kinmodel_dh_<n>dof``)."""
+
+    @property
+    def per_configuration(self) -> bool:
+        return self in _PER_CONFIGURATION
+
+
+_PER_CONFIGURATION = frozenset(
+    {
+        ArgumentKind.CONFIGURATION,
+        ArgumentKind.VELOCITY,
+        ArgumentKind.ACCELERATION,
+        ArgumentKind.TORQUE,
+    }
+)
+
+
 @dataclass(frozen=True)
 class Argument:
     """An input of a routine.
 
     ``symbols`` are the scalars it provides to the expressions, in order (``q0 ..
-    q5``; ``load``; ``com0 .. com2``). ``per_configuration`` arguments have one value per
-    configuration (a batch stacks them along a leading axis N); the others are shared
-    by every configuration of a batch. ``default`` is the value when the caller gives
-    none (None: required).
+    q5``; ``load``; ``com0 .. com2``); ``kind`` what it means (:class:`ArgumentKind`).
+    ``default`` is the value when the caller gives none (None: required).
     """
 
     name: str
     symbols: tuple[Any, ...]
-    per_configuration: bool = True
+    kind: ArgumentKind = ArgumentKind.CONFIGURATION
     default: Any = None
 
     @property
     def size(self) -> int:
         return len(self.symbols)
+
+    @property
+    def per_configuration(self) -> bool:
+        """One value per configuration (stacked along a batch's leading axis), or shared."""
+        return self.kind.per_configuration
 
 
 @dataclass(frozen=True)
@@ -83,6 +121,17 @@ class Routine:
             if argument.name == name:
                 return argument
         raise KeyError(name)
+
+    def of_kind(self, kind: ArgumentKind) -> Argument | None:
+        """The (first) argument of ``kind``, or None."""
+        return next((a for a in self.arguments if a.kind is kind), None)
+
+    @property
+    def configuration(self) -> Argument:
+        """The joint variables' argument (every routine has one)."""
+        argument = self.of_kind(ArgumentKind.CONFIGURATION)
+        assert argument is not None, f"{self.name} has no configuration argument"
+        return argument
 
     @property
     def entries(self) -> tuple[Any, ...]:

@@ -27,7 +27,7 @@ from ..routines.model import (
     seed_pose_routine,
     source_digests,
 )
-from ..routines.routine import Argument, Routine
+from ..routines.routine import Argument, ArgumentKind, Routine
 from .dh_runtime import derive_dh_runtime
 
 __all__ = ["SeedDHPose", "SeedFilePrinter", "seed_dh_section", "seed_prelude", "seed_section"]
@@ -62,8 +62,10 @@ class SeedFilePrinter(PythonModulePrinter):
 
     def _print_SeedDHPose(self, function: SeedDHPose) -> str:
         routine = function.routine
-        nj = routine.argument("q").size
-        table = routine.argument("DH").symbols
+        nj = routine.configuration.size
+        dh = routine.of_kind(ArgumentKind.DH_TABLE)
+        assert dh is not None
+        table = dh.symbols
         rows = []
         for k, (key, _) in enumerate(_DH_COLUMNS):
             names = ", ".join(str(s) for s in table[k * nj : (k + 1) * nj])
@@ -136,6 +138,6 @@ def seed_dh_section(n: int) -> tuple[str, str]:
     d = derive_dh_runtime(n)
     name = f"kinmodel_dh_{n}dof"
     table = tuple(sp.Symbol(f"{p}{i}") for _, p in _DH_COLUMNS for i in range(n))
-    dh = Argument("DH", table, per_configuration=False)
+    dh = Argument("DH", table, ArgumentKind.DH_TABLE)
     routine = seed_pose_routine(d, n, name, seed_pose_doc(n, dh_table=True), extra=(dh,))
     return name, SeedFilePrinter().section(SeedDHPose(routine), [])

@@ -56,3 +56,23 @@ def test_the_registry_imports_no_printer():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("printer", ["emit/python.py", "emit/wrapper.py", "emit/c.py"])
+def test_printers_dispatch_on_an_arguments_kind_not_its_name(printer):
+    """Arguments carry a kind (configuration, mass, point, DH table, ...): no printer
+    recognises one by its name or its size."""
+    text = (PACKAGE / printer).read_text(encoding="utf-8")
+    for needle in ('"DH"', "q.ndim", "if not load", "size == 3", '== "load"', '== "COM"'):
+        assert needle not in text, f"{printer} reads {needle}"
+
+
+def test_the_expression_printers_share_one_set_of_rules():
+    from hatch_kinmodels.emit.c import CExpressionPrinter
+    from hatch_kinmodels.emit.expressions import BatchPrinter, ScalarPrinter
+    from hatch_kinmodels.emit.rules import ExactRules
+
+    for cls in (CExpressionPrinter, ScalarPrinter, BatchPrinter):
+        assert issubclass(cls, ExactRules)
+        for rule in ("_print_Pow", "_print_Float", "_print_Rational"):
+            assert getattr(cls, rule) is getattr(ExactRules, rule), (cls, rule)

@@ -349,3 +349,24 @@ def test_helper_of_another_package_and_a_file_without_mark(
     assert h.text == "def f():\n    return _os\n"
     with pytest.raises(ValueError, match=r"^runtime helper bad\.py has no paste mark$"):
         helper("bad", "rt_pkg_for_helper")
+
+
+def test_the_c_runtime_is_read_by_its_named_sections(tmp_path, monkeypatch):
+    """extension.c is cut at its section lines, not at a #define: the includes open the
+    extension, the stand-ins are the file's own, the runtime is pasted; a file without
+    the sections is refused."""
+    from hatch_kinmodels.emit.runtime import c_helper, c_sections
+
+    source = (Path(runtime.__file__).parent / "extension.c").read_text(encoding="utf-8")
+    sections = c_sections(source)
+    assert list(sections) == ["includes", "stand-ins", "runtime"]
+    assert "#define KM_NJ 1\n" in sections["stand-ins"]
+    extension = c_helper("extension")
+    assert extension.head.startswith("#define PY_SSIZE_T_CLEAN\n") and "KM_NJ" not in extension.head
+    assert "#define KM_NJ" not in extension.text and "km_batch" in extension.text
+    package = tmp_path / "rt_c_pkg"
+    write(package / "__init__.py", "")
+    write(package / "plain.c", "#define PY_SSIZE_T_CLEAN\n#define KM_NJ 1\nint x;\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(ValueError, match=r"^runtime file plain\.c has no section includes, run"):
+        c_helper("plain", "rt_c_pkg")

@@ -47,16 +47,19 @@ def helper(name: str, package: str = __name__) -> Helper:
     return Helper(name=name, imports=tuple(imports), text=text.strip("\n") + "\n")
 
 
-C_PASTE_MARK = "/* -- pasted into generated extensions below this line -- */"
+_C_SECTION = re.compile(r"^/\* == section ([a-z-]+)[^\n]*== \*/\n", re.MULTILINE)
+"""A C runtime file is cut into named sections by lines ``/* == section <name>: ... == */``."""
 
 
 @dataclass(frozen=True)
 class CHelper:
-    """A C runtime file split at ``C_PASTE_MARK``: ``head`` (its includes, up to the first
-    ``#define KM_NJ``: each extension defines that and ``KM_POSE`` itself) and the pasted
-    ``text``; ``limits`` are its fixed sizes (``#define KM_MAX_<NAME> <n>``: ``ARRAYS``,
-    ``SHARED``, ``OUTPUTS``, ``DIMS``, ...), read from the text so that the printer checks a
-    routine against the runtime it pastes."""
+    """A C runtime file read by its sections: ``head`` (section ``includes``, the
+    extension's first lines) and ``text`` (section ``runtime``, pasted after the
+    extension's own ``KM_NJ``); section ``stand-ins`` is for the file alone (it defines
+    what each extension defines itself, so the file compiles and lints on its own).
+    ``limits`` are its fixed sizes (``#define KM_MAX_<NAME> <n>``: ``ARRAYS``, ``SHARED``,
+    ``OUTPUTS``, ``DIMS``, ...), read from the text so that the printer checks a routine
+    against the runtime it pastes."""
 
     name: str
     head: str
@@ -71,14 +74,23 @@ class CHelper:
 _LIMIT = re.compile(r"^#define KM_MAX_([A-Z]+) (\d+)\b", re.MULTILINE)
 
 
+def c_sections(source: str) -> dict[str, str]:
+    """Section name -> text of a C runtime file (what precedes the first section, its
+    comment, is not a section)."""
+    parts = _C_SECTION.split(source)
+    return dict(zip(parts[1::2], parts[2::2], strict=True))
+
+
 @cache
 def c_helper(name: str, package: str = __name__) -> CHelper:
     """The C runtime file ``<package>/<name>.c``: its includes and the text to paste."""
     source = resources.files(package).joinpath(f"{name}.c").read_text(encoding="utf-8")
-    head, mark, text = source.partition(C_PASTE_MARK + "\n")
-    if not mark:
-        raise ValueError(f"runtime file {name}.c has no paste mark")
-    head = head.split("#define KM_NJ", 1)[0]
-    head = head[head.index("#define PY_SSIZE_T_CLEAN") :]
+    sections = c_sections(source)
+    missing = {"includes", "runtime"} - set(sections)
+    if missing:
+        raise ValueError(f"runtime file {name}.c has no section {', '.join(sorted(missing))}")
+    text = sections["runtime"]
     limits = tuple((m.group(1), int(m.group(2))) for m in _LIMIT.finditer(text))
-    return CHelper(name=name, head=head, text=text.strip("\n") + "\n", limits=limits)
+    return CHelper(
+        name=name, head=sections["includes"], text=text.strip("\n") + "\n", limits=limits
+    )

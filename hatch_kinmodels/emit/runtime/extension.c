@@ -1,4 +1,4 @@
-/* Runtime of every compiled model extension (pasted below the mark).
+/* Runtime of every compiled model extension, in named sections (emit/runtime: c_helper).
 
    A generated extension defines, for each public function, a kernel (straight-line C
    over one configuration) and a km_function describing it, then calls km_call (one
@@ -42,6 +42,7 @@
    module's exec slot. On Python >= 3.11 the build defines Py_LIMITED_API (the stable
    ABI, which NumPy's headers support). */
 
+/* == section includes: the extension's first lines == */
 #define PY_SSIZE_T_CLEAN
 #include <Python.h>
 #include <numpy/arrayobject.h>
@@ -53,10 +54,11 @@
 #include <unistd.h>
 #endif
 
-#define KM_NJ 1 /* each generated extension defines its own (not pasted) */
-#define KM_POSE /* as an extension with the seed's pose function does (not pasted) */
+/* == section stand-ins: not pasted, each extension defines its own == */
+#define KM_NJ 1
+#define KM_POSE /* as an extension with the seed's pose function does */
 
-/* -- pasted into generated extensions below this line -- */
+/* == section runtime: pasted after the extension's KM_NJ == */
 
 #define KM_MAX_ARRAYS 4
 #define KM_MAX_SHARED 4
