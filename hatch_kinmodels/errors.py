@@ -6,6 +6,10 @@ would be right, so the command line and the build hook can print ``str(error)`` 
 
 from __future__ import annotations
 
+DEBUG_ENV = "HATCH_KINMODELS_DEBUG"
+"""Set (to anything) to get the traceback of an unexpected error instead of its one line,
+from the build hook and the command line alike."""
+
 
 class KinModelsError(Exception):
     """A problem with the user's input; ``str()`` is the one line to show."""

@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from .errors import SpecError
-from .model.transforms import Frame, Matrix4, is_rigid
+from .model.transforms import Frame, Matrix4, Vector3, is_rigid
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -31,8 +31,6 @@ else:  # pragma: no cover - python 3.10
 
 PLUGIN_NAME = "kinmodels"
 """The build hook's name: ``[tool.hatch.build.hooks.kinmodels]``."""
-
-Vector3 = tuple[float, float, float]
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,10 @@ from __future__ import annotations
 import sys
 from typing import Any
 
+from ..errors import DEBUG_ENV
+
 PROG = "hatch-kinmodels"
-DEBUG_ENV = "HATCH_KINMODELS_DEBUG"
+__all__ = ["DEBUG_ENV", "PROG", "cache_for", "one_line", "progress", "say_error", "say_warning"]
 
 
 def one_line(message: str) -> str:

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import DescriptionError
-from ..model import Joint, RobotModel
+from ..model import MOVABLE_TYPES, Joint, RobotModel
 from ..model.transforms import translation
 from .request import ModelRequest
 from .symbols import Bindings, nmul, num, smat, trivial
@@ -93,7 +93,7 @@ def plan_chain(request: ModelRequest) -> Plan:
     model = request.model
     selection = model.select(request.base, request.tip, request.frames)
     for joint in selection.moving:
-        if joint.type not in ("revolute", "continuous", "prismatic"):
+        if joint.type not in MOVABLE_TYPES:
             raise DescriptionError(
                 f"{model.source}: joint {joint.name!r} has type {joint.type!r}, which cannot be "
                 "modelled on a chain; use revolute, continuous, prismatic or fixed"

@@ -37,14 +37,12 @@ from typing import TYPE_CHECKING, Any
 from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
 from ..emit.backends import get_backend
-from ..errors import KinModelsError
+from ..errors import DEBUG_ENV, KinModelsError
 from ..options import PLUGIN_NAME
 
 if TYPE_CHECKING:
     from ..pipeline.generate import Generated
     from ..spec import HookConfig
-
-DEBUG_ENV = "HATCH_KINMODELS_DEBUG"
 
 
 class KinModelsBuildHook(BuildHookInterface):

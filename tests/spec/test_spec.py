@@ -10,10 +10,10 @@ import pytest
 
 from hatch_kinmodels.describe import Description
 from hatch_kinmodels.errors import SpecError
+from hatch_kinmodels.model import Frame
 from hatch_kinmodels.spec import (
     DEFAULT_GRAVITY,
     DEFAULT_SPECS,
-    Frame,
     HookConfig,
     RobotSpec,
     load_hook_config,
