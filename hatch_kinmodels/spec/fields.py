@@ -16,7 +16,7 @@ from collections.abc import Callable, Mapping
 from dataclasses import Field, dataclass, fields
 from typing import Any
 
-__all__ = ["Option", "Row", "keys_of", "markdown_table", "option", "options_of"]
+__all__ = ["Option", "Row", "keys_of", "markdown_table", "one_of", "option", "options_of"]
 
 Row = tuple[str, str, str, str]
 """A README table row: key, type, default, rules (markdown)."""
@@ -73,6 +73,11 @@ def canonical_of(settings: Any) -> dict[str, Any]:
         if o.canonical is not None:
             out.update(o.canonical(getattr(settings, f.name)))
     return out
+
+
+def one_of(names: tuple[str, ...]) -> str:
+    """README text for a choice of names: ``"python"`` or ``"c"``."""
+    return " or ".join(f'`"{n}"`' for n in names)
 
 
 def markdown_table(cls: type, header: Row) -> str:

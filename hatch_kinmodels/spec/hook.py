@@ -21,7 +21,7 @@ from ..describe.packages import Packages
 from ..emit.backends import DEFAULT_BACKEND, backend_names, get_backend
 from ..errors import SpecError
 from ..options import PLUGIN_NAME, Where, check_keys, describe_type, read_string
-from .fields import keys_of, option, options_of
+from .fields import keys_of, one_of, option, options_of
 from .paths import display_path, read_packages
 from .robot import RobotSpec, _backend, load_spec_file, parse_robot
 
@@ -121,10 +121,6 @@ def _read(function: Callable[[Mapping[str, Any], Where], Any]) -> Callable[..., 
     return lambda table, where, root, values: function(table, where)
 
 
-def _one_of(names: tuple[str, ...]) -> str:
-    return " or ".join(f'`"{n}"`' for n in names)
-
-
 @dataclass(frozen=True, kw_only=True)
 class HookConfig:
     """The validated ``[tool.hatch.build.hooks.kinmodels]`` table; each option field is
@@ -182,7 +178,7 @@ class HookConfig:
             rows=(
                 (
                     "`backend`",
-                    _one_of(backend_names()),
+                    one_of(backend_names()),
                     f'`"{DEFAULT_BACKEND}"`',
                     "the default `backend` of every robot that names none (see [The C "
                     "backend](#the-c-backend))",

@@ -46,7 +46,7 @@ from ..options import (
     read_toml,
     read_vector3,
 )
-from .fields import canonical_of, keys_of, option, read_options
+from .fields import canonical_of, keys_of, one_of, option, read_options
 from .paths import display_path, read_packages, source_path
 
 __all__ = [
@@ -190,19 +190,6 @@ def _description(
             f"(xacro: a `urdf` path ending in .xacro); `{where.key(fmt.key)}` here is {path!r}"
         )
     return fmt.from_file(rel, root, table=table, where=where, packages=packages, shown=shown)
-
-
-def _readers(key: str) -> str:
-    """Which descriptions read option ``key``, for messages."""
-    from .describe import VARIANTS
-
-    names = [
-        f"{f.title} descriptions (a `{f.key}` path ending in {' or '.join(f.suffixes)})"
-        for f in VARIANTS
-        if key in f.option_keys
-    ]
-    names += [f"{f.title} descriptions" for f in FORMATS.values() if key in f.option_keys]
-    return " and ".join(names)
 
 
 def _readers(key: str) -> str:
@@ -369,10 +356,6 @@ def _armature(
 
 def _code_list(names: tuple[str, ...]) -> str:
     return ", ".join(f'`"{n}"`' for n in names[:-1]) + f', `"{names[-1]}"`'
-
-
-def _one_of(names: tuple[str, ...]) -> str:
-    return " or ".join(f'`"{n}"`' for n in names)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -568,7 +551,7 @@ class RobotSpec:
             rows=(
                 (
                     "`backend`",
-                    _one_of(backend_names()),
+                    one_of(backend_names()),
                     "the hook table's `backend`",
                     "what runs the module's functions: plain Python over numpy, or a compiled C "
                     "extension beside the module, same API ([The C backend](#the-c-backend))",
