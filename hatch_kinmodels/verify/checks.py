@@ -34,6 +34,7 @@ from typing import Any
 import numpy as np
 
 from ..derive import ModelRequest
+from ..derive.kinds import ordered
 from ..describe import Reference
 from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
@@ -434,8 +435,10 @@ def verify_all(
             request = build_request(spec)
         count = CHECKS[reference.kind](spec, module, reference, request)
     if display is not None:
-        checked = "pose, Jacobian, gravity" + (", frames" if getattr(module, "FRAMES", ()) else "")
-        checked += ", dynamics" if hasattr(module, "bias") else ""
+        checks = [c for kind in ordered(request.kinds) for c in kind.checks]
+        if getattr(module, "FRAMES", ()) and "kinematics" in request.kinds:
+            checks.insert(checks.index("Jacobian") + 1, "frames")
+        checked = ", ".join(checks)  # what the module's kinds hold (derive.kinds)
         backend = get_backend(getattr(module, "BACKEND", DEFAULT_BACKEND))
         compiled = "" if backend.name == DEFAULT_BACKEND else f", {backend.title}"
         display(

@@ -125,7 +125,10 @@ def test_each_format_supplies_its_reference_and_one_without_is_said_not_checked(
     text = generate_one(spec).text
     shown: list[str] = []
     verify_all(spec, text, display=shown.append)
-    assert shown[-1].startswith("kinmodels: verified two against closed-form DH at 5 ")
+    assert shown[-1] == (
+        "kinmodels: verified two against closed-form DH at 5 configurations (pose, Jacobian, "
+        f"gravity within {TOLERANCE:g})"  # the checks of the module's kinds
+    )
     for name in ("urdf", "mjcf"):  # MuJoCo's model: checked by the random robots above
         assert type(FORMATS[name]).reference is not DescriptionFormat.reference
     monkeypatch.setattr(type(DH), "reference", DescriptionFormat.reference)
