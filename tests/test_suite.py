@@ -78,3 +78,17 @@ def test_no_test_module_imports_another() -> None:
     for path in sorted(TESTS.rglob("*.py")):
         found = pattern.findall(path.read_text(encoding="utf-8"))
         assert not found, f"{path.relative_to(REPO)}: {found}"
+
+
+def test_a_missing_reference_fails_under_ci_and_skips_elsewhere(monkeypatch) -> None:
+    from tests.helpers import require
+
+    monkeypatch.setenv("CI", "1")
+    with pytest.raises(ModuleNotFoundError):
+        require("no_such_reference_module")
+    monkeypatch.delenv("CI")
+    with pytest.raises(pytest.skip.Exception):
+        require("no_such_reference_module")
+    ci = (REPO / ".ci" / "run").read_text(encoding="utf-8")
+    assert 'export CI="${CI:-1}"' in ci  # .ci/run sets it
+    assert ".venv/bin/ruff check ." in ci and ".venv/bin/ruff format --check ." in ci
