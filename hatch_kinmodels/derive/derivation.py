@@ -53,6 +53,8 @@ class Derivation:
     bias: object | None = None
     inverse_dynamics: object | None = None
     forward_dynamics: object | None = None
+    ik: object | None = None
+    """The chain's inverse-kinematics class and constants (``derive.ik.IkGeometry``)."""
 
 
 def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Derivation:
@@ -100,6 +102,7 @@ def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Deriva
         bias=out.get("bias"),
         inverse_dynamics=out.get("inverse_dynamics"),
         forward_dynamics=out.get("forward_dynamics"),
+        ik=out.get("ik"),
     )
 
 

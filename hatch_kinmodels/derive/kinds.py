@@ -129,6 +129,12 @@ def _dynamics(c: Context) -> None:
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solve_ldlt(b, M, rhs))
 
 
+def _ik(c: Context) -> None:
+    from .ik import ik_geometry
+
+    c.out["ik"] = ik_geometry(c.request, c.plan)
+
+
 def trig_rewrite(c: Context) -> dict:
     """``sin(v) -> s<j>``, ``cos(v) -> c<j>`` for the bound joint trigonometry."""
     import sympy as sp
@@ -190,7 +196,17 @@ DYNAMICS = ModelKind(
     bench="mass_matrix",
 )
 
-KINDS: dict[str, ModelKind] = {k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS)}
+IK = ModelKind(
+    name="ik",
+    requires=("kinematics",),
+    parts=(Part(50, _ik),),
+    runtime=("ik",),
+    bench="ik",
+)
+"""No docstring bullets: every module states every kind's bullets, and ``ik`` documents
+itself in its function's docstring, so modules without it keep their bytes."""
+
+KINDS: dict[str, ModelKind] = {k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, IK)}
 """Every kind by name, in the order messages and modules list them."""
 
 

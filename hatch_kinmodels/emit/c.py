@@ -138,7 +138,7 @@ class CExtensionPrinter(Printer):
         name = extension_name(module.name)
         runtime = c_helper("extension")
         pose = any(isinstance(f, SeedPose) for f in module.functions)  # km_pose is used
-        functions = [self._print(f) for f in module.functions]
+        functions = [text for f in module.functions if (text := self._print(f))]
         header = [
             f"/* {HEADER.format(version=__version__)}",
             f"   The compiled functions of robot {module.name} (called by {module.name}.py).",
@@ -279,6 +279,10 @@ class CExtensionPrinter(Printer):
         if [o.shape for o in function.routine.outputs][:2] != [(3,), (3, 3)]:
             raise ValueError(f"{function.routine.name}: the outputs are not p, R, J")
         return self._function(function.routine, batch=False, runner="km_pose")
+
+    def _print_IkFunction(self, function) -> str:
+        """Nothing yet: ``ik`` runs in the module's Python (``emit/runtime/ik.py``)."""
+        return ""
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         # the seed's load=None is no payload, as 0 is

@@ -26,7 +26,14 @@ from sympy.printing.printer import Printer
 
 from .. import __version__
 from ..derive.kinds import ordered
-from ..routines.model import Constant, ModelFunction, ModelModule, SeedGravity, SeedPose
+from ..routines.model import (
+    Constant,
+    IkFunction,
+    ModelFunction,
+    ModelModule,
+    SeedGravity,
+    SeedPose,
+)
 from ..routines.routine import Argument, ArgumentKind, Doc, Output, Routine
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
 from .runtime import Helper, helper
@@ -249,6 +256,30 @@ class PythonModulePrinter(Printer):
             *indent(body),
         ]
         return "\n".join(lines) + "\n\n\n" + self._batch_function(batch)
+
+    def _print_IkFunction(self, function: IkFunction) -> str:
+        """The chain's constants (axes, offsets, tip rotation, references, limits, folded in
+        as numbers) and ``ik``, which hands them to the pasted solver of its class."""
+        g = function.geometry
+        constants = [
+            Constant("IK_CLASS", g.ik_class),
+            Constant("IK_MAX_SOLUTIONS", g.max_solutions),
+            Constant("_IK_H", g.H),
+            Constant("_IK_P", g.P),
+            Constant("_IK_R", g.R),
+            Constant("_IK_REF", g.reference),
+            Constant("_IK_LO", g.lower),
+            Constant("_IK_HI", g.upper),
+        ]
+        lines = [
+            *(self._print(c) for c in constants),
+            "",
+            "",
+            "def ik(T, q_near=None, limits=True):",
+            *indent(self._print(function.doc).split("\n")),
+            f"    return _ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)",
+        ]
+        return "\n".join(lines)
 
     def _shared_conversions(self, routine: Routine) -> list[str]:
         """``com0, com1, com2 = _com3(com)`` then ``load = float(load)``: vector arguments

@@ -25,6 +25,7 @@ from .routine import Argument, ArgumentKind, Doc, DocEntry, Output, Routine
 
 __all__ = [
     "Constant",
+    "IkFunction",
     "ModelFunction",
     "ModelModule",
     "SeedGravity",
@@ -76,6 +77,17 @@ class SeedGravity:
 
 
 @dataclass(frozen=True)
+class IkFunction:
+    """``ik(T, q_near=None, limits=True)``: every solution of a pose, from the chain's class
+    and constants (``derive.ik.IkGeometry``) and the runtime's subproblems
+    (``emit/runtime/ik.py``); ``solver`` names the runtime function of its class."""
+
+    geometry: Any
+    solver: str
+    doc: Doc
+
+
+@dataclass(frozen=True)
 class ModelModule:
     """Everything a printer needs to write one robot's module.
 
@@ -89,7 +101,7 @@ class ModelModule:
     digests: tuple[str, ...]
     constants: tuple[Constant, ...]
     exports: tuple[str, ...]
-    functions: tuple[ModelFunction | SeedPose | SeedGravity, ...]
+    functions: tuple[ModelFunction | SeedPose | SeedGravity | IkFunction, ...]
     kinds: frozenset[str] = frozenset()
     """The model kinds it holds (``derive.kinds``)."""
 
@@ -520,7 +532,7 @@ def jacobian_dot_routine(d: Derivation, nj: int) -> ModelFunction:
 # -- the module --------------------------------------------------------------------------
 
 
-KindFunctions = tuple[list[str], list["ModelFunction | SeedPose | SeedGravity"]]
+KindFunctions = tuple[list[str], list["ModelFunction | SeedPose | SeedGravity | IkFunction"]]
 """(exported names, functions) of one kind in a module."""
 
 
@@ -549,10 +561,50 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return [f.single.name for f in dynamics], [*dynamics]
 
 
+def _ik_doc(nj: int) -> Doc:
+    return Doc(
+        (
+            "Every joint configuration whose ``fk`` is the pose T (closed form, ``IK_CLASS``).",
+            "",
+            "Revolute angles are wrapped into (-pi, pi]; with ``limits`` each solution is",
+            "shifted by multiples of 2 pi into [Q_MIN, Q_MAX] where it can be, dropped where",
+            "not. Solutions come in the solver's branch order, or nearest ``q_near`` first",
+            "(Euclidean distance in joint space). Where a family of solutions exists (wrist",
+            "axes aligned, the wrist centre on the first axis) one representative is",
+            "returned, its free joint at 0; an unreachable pose has no solution.",
+        ),
+        (
+            DocEntry("T", "array_like", ("Pose of the tip (as ``fk``), (4, 4) or (N, 4, 4).",)),
+            DocEntry("q_near", "array_like, optional", (f"Shape ({nj},): sort by distance.",)),
+            DocEntry("limits", "bool", ("Keep only solutions inside the joint limits.",)),
+        ),
+        (
+            DocEntry(
+                "q",
+                "ndarray",
+                (
+                    f"One pose: (K, {nj}), K <= IK_MAX_SOLUTIONS. A batch: (solutions",
+                    f"(N, IK_MAX_SOLUTIONS, {nj}) padded with NaN, counts (N,)).",
+                ),
+            ),
+        ),
+    )
+
+
+def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
+    """``ik`` and its constants ``IK_CLASS``, ``IK_MAX_SOLUTIONS``."""
+    from ..derive.ik import CLASSES
+
+    geometry = d.ik
+    function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj))
+    return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
+
+
 KIND_FUNCTIONS: dict[str, Callable[[Derivation, int, tuple[str, str]], KindFunctions]] = {
     "kinematics": kinematics_functions,
     "gravity": gravity_functions,
     "dynamics": dynamics_functions,
+    "ik": ik_functions,
 }
 """The routines of each model kind (``derive.kinds.KINDS``; a test checks both hold the
 same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions."""
@@ -568,7 +620,7 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
     exports = ["BASE", "DESCRIPTION", "FRAMES", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES"]
     exports += ["NAME", "NJ"]
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
-    functions: list[ModelFunction | SeedPose | SeedGravity] = []
+    functions: list[ModelFunction | SeedPose | SeedGravity | IkFunction] = []
     for kind in ordered(request.kinds):
         more, made = KIND_FUNCTIONS[kind.name](d, nj, names)
         exports += more

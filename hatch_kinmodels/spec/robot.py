@@ -485,7 +485,7 @@ class RobotSpec:
                     "`models`",
                     f"array of {_code_list(MODEL_KINDS)}",
                     "kinematics, and gravity when any link has mass",
-                    'not empty, no duplicates; `"dynamics"` brings gravity with it',
+                    'not empty, no duplicates; `"dynamics"` brings gravity, `"ik"` kinematics (see [Inverse kinematics](#inverse-kinematics))',
                 ),
             ),
         ),

@@ -12,7 +12,7 @@ from tests.helpers.robots import panda_model
 
 
 def test_every_kind_has_its_routines_and_the_spec_accepts_it():
-    assert kind_names() == ("kinematics", "gravity", "dynamics") == MODEL_KINDS
+    assert kind_names() == ("kinematics", "gravity", "dynamics", "ik") == MODEL_KINDS
     assert set(KIND_FUNCTIONS) == set(KINDS)
 
 
@@ -26,7 +26,7 @@ def test_dynamics_brings_gravity_and_unknown_kinds_are_refused():
         "gravity",
     }
     with pytest.raises(KeyError):
-        ModelRequest("p", model, base, tip, kinds=frozenset({"ik"}))
+        ModelRequest("p", model, base, tip, kinds=frozenset({"coriolis"}))
 
 
 @pytest.mark.parametrize(

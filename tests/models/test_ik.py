@@ -1,0 +1,265 @@
+"""Analytic inverse kinematics (``models = [..., "ik"]``), through generated modules.
+
+Every solution goes back through the module's own ``fk`` (to 1e-10); the configuration
+that made a pose is among its solutions (to 1e-8 after wrapping), on random
+configurations and on IKFast's grid; the solution sets equal EAIK's and hand-derived
+closed forms (a UR-type and a Puma-type arm); random arms of each class from standard
+and modified DH tables; URDF, xacro, MJCF and DH robots of ``robot_specs/``; a chain no
+class covers stops the build in one line; bad poses raise one ValueError.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from hatch_kinmodels.derive import ModelRequest
+from hatch_kinmodels.describe.dh import DHTable, dh_model
+from hatch_kinmodels.errors import DescriptionError
+from tests.helpers import require
+from tests.helpers.ik import ik_module, module_of, round_trip, samples, spec_request, wrapped_gap
+from tests.helpers.robots import seeds
+
+ROBOTS = {
+    "ur5": "three_parallel",  # URDF
+    "ur5e": "three_parallel",  # xacro
+    "ur10e": "three_parallel",  # xacro, other arguments
+    "puma560": "spherical_wrist_parallel",  # standard DH
+    "arm6": "spherical_wrist_parallel",  # MJCF (refs, pivots)
+}
+UR5_DH = {"d1": 0.089159, "a2": -0.425, "a3": -0.39225, "d4": 0.10915, "d5": 0.09465, "d6": 0.0823}
+
+
+def dh_request(name: str, a, alpha, d, convention: str = "standard", theta=None) -> ModelRequest:
+    table = DHTable(
+        a=tuple(a),
+        alpha=tuple(alpha),
+        d=tuple(d),
+        theta=tuple(theta or (0.0,) * 6),
+        joints="RRRRRR",
+        convention=convention,  # type: ignore[arg-type]
+    )
+    return ModelRequest(
+        name, dh_model(table, name=name), "base", "tool", kinds=frozenset({"kinematics"})
+    )
+
+
+def ur_request(p: dict[str, float], name: str = "ur_dh") -> ModelRequest:
+    a = (0.0, p["a2"], p["a3"], 0.0, 0.0, 0.0)
+    d = (p["d1"], 0.0, 0.0, p["d4"], p["d5"], p["d6"])
+    return dh_request(name, a, (math.pi / 2, 0.0, 0.0, math.pi / 2, -math.pi / 2, 0.0), d)
+
+
+# -- the robots of robot_specs/ ----------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", list(ROBOTS))
+def test_robot_specs_round_trip_on_random_configurations_and_ikfast_grid(name):
+    module = ik_module(name)
+    assert ROBOTS[name] == module.IK_CLASS and module.IK_MAX_SOLUTIONS == 8
+    rng = np.random.default_rng(21)
+    for grid in (False, True):
+        worst, furthest, counts = round_trip(module, samples(module, rng, 40, grid))
+        assert worst <= 1e-10, (name, grid, worst)
+        assert furthest <= 1e-8, (name, grid, furthest)
+        assert min(counts) >= 1 and max(counts) <= 8
+
+
+def test_ur5_solutions_equal_the_hand_derived_closed_form():
+    """Hawkins' UR closed form: q1 = atan2(p5y, p5x) +- acos(d4 / |p5_xy|) + pi/2 with p5 the
+    wrist point d6 behind the flange; q5 = +-acos((px sin q1 - py cos q1 - d4) / d6)."""
+    module = module_of(ur_request(UR5_DH))
+    assert module.IK_CLASS == "three_parallel"
+    p = UR5_DH
+    rng = np.random.default_rng(5)
+    for q in rng.uniform(-math.pi, math.pi, size=(20, 6)):
+        T = module.fk(q)
+        p5 = T[:3, 3] - p["d6"] * T[:3, 2]
+        r = math.hypot(p5[0], p5[1])
+        base = math.atan2(p5[1], p5[0]) + math.pi / 2
+        q1s = [base + s * math.acos(p["d4"] / r) for s in (1, -1)]
+        expected = []
+        for q1 in q1s:
+            c5 = (T[0, 3] * math.sin(q1) - T[1, 3] * math.cos(q1) - p["d4"]) / p["d6"]
+            expected += [(q1, s * math.acos(c5)) for s in (1, -1)]
+        solutions = module.ik(T, limits=False)
+        got = {_key(s[0], s[4]) for s in solutions}
+        assert got <= {_key(a, b) for a, b in expected}  # every solution is a hand-derived branch
+        assert _key(q[0], q[4]) in got  # and the sample's branch is there
+        assert len(solutions) == 2 * len(got)  # each branch with both elbows
+
+
+def _key(a: float, b: float) -> tuple[float, float]:
+    return (round(math.remainder(a, 2 * math.pi), 7), round(math.remainder(b, 2 * math.pi), 7))
+
+
+def test_puma_solutions_equal_the_hand_derived_closed_form():
+    """Puma 560: the wrist centre's component along the shoulder axis is d3, so
+    q1 = phi + asin(d3 / r) or phi + pi - asin(d3 / r) (phi = atan2(py, px)); the elbow
+    solves a3 cos q3 - d4 sin q3 = (|p|^2 - d3^2 - a2^2 - a3^2 - d4^2) / (2 a2)."""
+    module = ik_module("puma560")
+    a2, a3, d3, d4 = 0.4318, 0.0203, 0.15005, 0.4318
+    rng = np.random.default_rng(560)
+    for q in rng.uniform(-math.pi, math.pi, size=(20, 6)):
+        T = module.fk(q)
+        px, py, pz = T[:3, 3]
+        phi, r = math.atan2(py, px), math.hypot(px, py)
+        q1s = {
+            round(math.remainder(phi + v, 2 * math.pi), 8)
+            for v in (math.asin(d3 / r), math.pi - math.asin(d3 / r))
+        }
+        k = (px * px + py * py + pz * pz - d3 * d3 - a2 * a2 - a3 * a3 - d4 * d4) / (2 * a2)
+        solutions = module.ik(T, limits=False)
+        assert len(solutions) == 8
+        assert {round(math.remainder(s[0], 2 * math.pi), 8) for s in solutions} == q1s
+        for s in solutions:
+            assert a3 * math.cos(s[2]) - d4 * math.sin(s[2]) == pytest.approx(k, abs=1e-10)
+
+
+@pytest.mark.parametrize("name", ["ur5", "puma560", "arm6"])
+def test_solution_sets_equal_eaiks(name):
+    eaik = require("eaik.IK_HP")
+    module = ik_module(name)
+    robot = eaik.HPRobot(np.array(module._IK_H), np.array(module._IK_P))
+    R_tip = np.array(module._IK_R)
+    rng = np.random.default_rng(7)
+    for q in samples(module, rng, 30, grid=False):
+        T = module.fk(q)
+        pose = T.copy()
+        pose[:3, :3] = T[:3, :3] @ R_tip.T
+        result = robot.IK(pose)
+        theirs = [
+            s + module._IK_REF for s, ls in zip(result.Q, result.is_LS, strict=True) if not ls
+        ]
+        ours = module.ik(T, limits=False)
+        assert len(ours) == len(theirs), (name, q)
+        for s in theirs:
+            assert min(wrapped_gap(o, s).max() for o in ours) <= 1e-8
+
+
+# -- random arms of each class ------------------------------------------------------------
+
+
+def _random_arm(rng: np.random.Generator, kind: str, convention: str) -> ModelRequest:
+    L = lambda: float(rng.uniform(0.05, 0.6) * rng.choice((-1, 1)))  # noqa: E731
+    half = math.pi / 2
+    theta = tuple(float(v) for v in rng.uniform(-math.pi, math.pi, 6))
+    if kind == "three_parallel":
+        d = (L(), 0.0, 0.0, L(), L(), L())
+        if convention == "standard":
+            a, alpha = (0.0, L(), L(), 0.0, 0.0, 0.0), (half, 0.0, 0.0, half, -half, 0.0)
+        else:
+            a, alpha = (0.0, 0.0, L(), L(), 0.0, 0.0), (0.0, half, 0.0, 0.0, half, -half)
+    elif kind == "spherical_wrist_parallel":
+        d = (L(), 0.0, L(), L(), 0.0, L())
+        if convention == "standard":
+            a, alpha = (L(), L(), L(), 0.0, 0.0, 0.0), (half, 0.0, -half, half, -half, 0.0)
+        else:
+            a, alpha = (0.0, L(), L(), L(), 0.0, 0.0), (0.0, half, 0.0, -half, half, -half)
+    else:  # spherical_wrist_intersecting: axes 1, 2 meet, 2 and 3 do not lie parallel
+        d = (L(), L(), L(), L(), 0.0, L())
+        if convention == "standard":
+            a, alpha = (0.0, L(), L(), 0.0, 0.0, 0.0), (-half, half, -half, half, -half, 0.0)
+        else:
+            a, alpha = (0.0, 0.0, L(), L(), 0.0, 0.0), (0.0, -half, half, -half, half, -half)
+    return dh_request(f"random_{kind}", a, alpha, d, convention, theta)
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize(
+    "kind", ["three_parallel", "spherical_wrist_parallel", "spherical_wrist_intersecting"]
+)
+@pytest.mark.parametrize("seed", seeds(1, 6))
+def test_random_arms_of_each_class_round_trip(kind, convention, seed):
+    rng = np.random.default_rng([seed, len(kind), len(convention)])
+    module = module_of(_random_arm(rng, kind, convention))
+    assert kind == module.IK_CLASS
+    for grid in (False, True):
+        worst, furthest, _ = round_trip(module, samples(module, rng, 20, grid))
+        assert worst <= 1e-10 and furthest <= 1e-8, (worst, furthest)
+
+
+# -- what the function returns ------------------------------------------------------------
+
+
+def test_batch_pads_with_nan_and_counts_and_unreachable_poses_have_no_solution():
+    module = ik_module("ur5")
+    q = np.array([[0.1, -1.0, 1.2, 0.3, 0.8, -0.4], [1.0, -0.5, 0.7, -1.3, 0.4, 2.0]])
+    T = module.fk(q)
+    far = T[0].copy()
+    far[:3, 3] = (5.0, 0.0, 0.0)
+    assert module.ik(far).shape == (0, 6)
+    solutions, counts = module.ik(np.stack([T[0], far, T[1]]))
+    assert solutions.shape == (3, 8, 6) and counts.tolist() == [
+        len(module.ik(T[0])),
+        0,
+        len(module.ik(T[1])),
+    ]
+    assert np.isnan(solutions[1]).all() and not np.isnan(solutions[0, : counts[0]]).any()
+    np.testing.assert_array_equal(solutions[2, : counts[2]], module.ik(T[1]))
+
+
+def test_q_near_sorts_nearest_first_and_limits_drop_or_shift():
+    module = ik_module("arm6")
+    q = np.radians([20.0, -30.0, 40.0, 50.0, 60.0, 70.0])
+    T = module.fk(q)
+    near = module.ik(T, q_near=q)
+    assert np.abs(near[0] - q).max() <= 1e-8
+    distances = ((near - q) ** 2).sum(axis=1)
+    assert (np.diff(distances) >= 0).all()
+    every = module.ik(T, limits=False)
+    assert len(every) >= len(near)
+    lo, hi = np.asarray(module.Q_MIN), np.asarray(module.Q_MAX)
+    assert ((near >= lo - 1e-12) & (near <= hi + 1e-12)).all()
+    outside = [s for s in every if ((s < lo) | (s > hi)).any()]
+    assert len(near) + len(outside) == len(every)
+    assert (np.abs(every) <= math.pi).all()
+
+
+def test_degenerate_poses_give_one_representative_without_nan():
+    for name, q in (
+        ("puma560", [0.3, -0.4, 0.5, 0.6, 0.0, -0.7]),  # wrist axes 4 and 6 aligned
+        ("ur5", [0.3, -0.4, 0.5, 0.6, 0.0, -0.7]),  # axes 6 and 2-4 parallel
+    ):
+        module = ik_module(name)
+        T = module.fk(np.array(q))
+        solutions = module.ik(T)
+        assert len(solutions) >= 1 and not np.isnan(solutions).any()
+        for s in solutions:
+            assert np.abs(module.fk(s) - T).max() <= 1e-10
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [
+        (np.eye(3), "4x4 pose"),
+        (np.zeros((2, 4, 5)), "4x4 pose"),
+        (np.full((4, 4), np.nan), "NaN"),
+        (np.diag([1.0, 1.0, -1.0, 1.0]), "rotation"),
+        (np.diag([2.0, 1.0, 1.0, 1.0]), "rotation"),
+    ],
+)
+def test_bad_poses_raise_one_value_error(value, message):
+    with pytest.raises(ValueError, match=message):
+        ik_module("puma560").ik(value)
+
+
+# -- chains no class covers ---------------------------------------------------------------
+
+
+def test_a_chain_no_class_covers_stops_the_build_in_one_line():
+    request = dh_request(
+        "general",
+        (0.1, 0.3, 0.05, 0.02, 0.04, 0.0),
+        (0.7, -0.4, 1.1, 0.9, -1.3, 0.0),
+        (0.2, 0.1, 0.03, 0.3, 0.05, 0.1),
+    )
+    with pytest.raises(DescriptionError) as info:
+        module_of(request)
+    text = str(info.value)
+    assert "\n" not in text and "robot 'general'" in text and "[ik] free" in text
+    assert "axes 4, 5, 6 miss one point by" in text and "axes 2-3 and 3-4" in text
+    with pytest.raises(DescriptionError, match="7 joint variables, not 6"):
+        module_of(spec_request("panda"))
