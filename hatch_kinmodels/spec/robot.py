@@ -485,7 +485,8 @@ class RobotSpec:
                     "`models`",
                     f"array of {_code_list(MODEL_KINDS)}",
                     "kinematics, and gravity when any link has mass",
-                    'not empty, no duplicates; `"dynamics"` brings gravity, `"ik"` kinematics (see [Inverse kinematics](#inverse-kinematics))',
+                    'not empty, no duplicates; `"dynamics"` brings gravity, `"ik"` kinematics '
+                    "(see [Inverse kinematics](#inverse-kinematics))",
                 ),
             ),
         ),
