@@ -53,6 +53,13 @@ class Derivation:
     bias: object | None = None
     inverse_dynamics: object | None = None
     forward_dynamics: object | None = None
+    outputs: tuple[tuple[str, object], ...] = ()
+    """Every output the kinds' parts made, by name (the fields above among them), so that a
+    new kind's outputs need no new field: ``output(name)``."""
+
+    def output(self, name: str) -> object | None:
+        """The output ``name`` of a kind's part (None when no part made it)."""
+        return dict(self.outputs).get(name)
 
 
 def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Derivation:
@@ -100,6 +107,7 @@ def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Deriva
         bias=out.get("bias"),
         inverse_dynamics=out.get("inverse_dynamics"),
         forward_dynamics=out.get("forward_dynamics"),
+        outputs=tuple(out.items()),
     )
 
 

@@ -39,6 +39,7 @@ def test_a_module_holds_exactly_its_kinds_functions(kinds):
     assert (d.pose is not None) == ("kinematics" in kinds)
     assert (d.gravity is not None) == ("gravity" in request.kinds)
     assert (d.mass_matrix is not None) == ("dynamics" in kinds)
+    assert d.output("mass_matrix") is d.mass_matrix and d.output("ik") is None  # by name too
     exports = set(model_module(request, d).exports)
     assert ("fk" in exports) == ("kinematics" in kinds)
     assert ("gravity" in exports) == ("gravity" in request.kinds)
