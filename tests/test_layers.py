@@ -29,7 +29,7 @@ ALLOWED: dict[str, set[str]] = {
     "model": BASE,
     "options": BASE | {"model"},
     "describe": BASE | {"model", "options"},
-    "spec": BASE | {"model", "options", "describe", "derive", "routines", "emit"},
+    "spec": BASE | {"model", "options", "describe", "derive", "emit"},
     "derive": BASE | {"model"},
     "routines": BASE | {"model", "derive"},
     "emit": BASE | {"model", "derive", "routines"},
