@@ -16,6 +16,7 @@ import numpy as np
 
 from ..errors import DescriptionError
 from ..model import Joint, RobotModel
+from ..model.floats import matmul
 from ..model.transforms import translation
 from .request import ModelRequest
 from .symbols import Bindings, nmul, num, smat, trivial
@@ -119,16 +120,16 @@ def plan_chain(request: ModelRequest) -> Plan:
             pivot = np.asarray(selection.moving[parent].pivot, dtype=float)
             pending = translation(-pivot) if pivot.any() else np.eye(4)
         for joint in reversed(joints):
-            pending = pending @ joint.transform()
+            pending = matmul(pending, joint.transform())
         return parent, pending
 
     steps: list[Step] = []
     for joint in selection.moving:
         parent, pending = above(joint.parent)
         pivot = np.asarray(joint.pivot, dtype=float)
-        P = pending @ np.array(joint.origin, dtype=float)
+        P = matmul(pending, joint.origin)
         if pivot.any():
-            P = P @ translation(pivot)
+            P = matmul(P, translation(pivot))
         if joint.mimic is not None:
             leader, mult, _ = model.mimic_root(joint)
         else:
@@ -146,7 +147,7 @@ def plan_chain(request: ModelRequest) -> Plan:
         )
     tip_step, rest = above(request.tip)
     if request.tcp is not None:
-        rest = rest @ np.array(request.tcp, dtype=float)
+        rest = matmul(rest, request.tcp)
     frames = tuple(Target(name, *above(name)) for name in request.frames)
     return Plan(selection.variables, tuple(steps), rest, tip_step, frames)
 

@@ -14,7 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..model.transforms import translation
+from ..model.floats import dot, matmul
+from ..model.transforms import rotate_inertia, translation
 from .chain import Plan
 from .request import ModelRequest
 
@@ -42,7 +43,7 @@ class RigidGroup:
 
 def _k(c: np.ndarray) -> np.ndarray:
     """``K(c) = (c . c) 1 - c c^T``: the inertia of a unit point mass at ``c``."""
-    return float(c @ c) * np.eye(3) - np.outer(c, c)
+    return dot(c, c) * np.eye(3) - np.outer(c, c)
 
 
 def rigid_groups(request: ModelRequest, plan: Plan) -> list[RigidGroup]:
@@ -61,17 +62,16 @@ def rigid_groups(request: ModelRequest, plan: Plan) -> list[RigidGroup]:
             name, pose = stack.pop()
             link = model.link(name)
             if request.include_link_masses and link.mass > 0.0:
-                com = pose[:3, :3] @ np.asarray(link.com) + pose[:3, 3]
+                com = matmul(pose[:3, :3], link.com) + pose[:3, 3]
                 mass += link.mass
                 moment += link.mass * com
-                rotation = pose[:3, :3]
-                rotated = rotation @ np.asarray(link.inertia) @ rotation.T
+                rotated = rotate_inertia(pose[:3, :3], link.inertia)
                 parts.append((link.mass, com, rotated))
                 inertia += rotated + link.mass * _k(com)
             for child in model.child_joints(name):
                 if child.name in chain_movable:
                     continue
-                stack.append((child.child, pose @ child.transform()))
+                stack.append((child.child, matmul(pose, child.transform())))
         centre = parts[0][1] if len(parts) == 1 else (moment / mass if mass else np.zeros(3))
         about_centre = sum((r + m * _k(c - centre) for m, c, r in parts), np.zeros((3, 3)))
         groups.append(

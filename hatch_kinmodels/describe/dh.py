@@ -35,6 +35,7 @@ import numpy as np
 
 from ..errors import SpecError
 from ..model import Frame, Joint, Link, RobotModel
+from ..model.floats import matmul
 from ..model.transforms import Matrix4, Vector3, as_matrix4, make_transform, rot_x, rot_z
 from ..options import (
     Where,
@@ -310,11 +311,8 @@ def dh_model(table: DHTable, *, name: str = "dh", source: str = "<dh>") -> Robot
             )
             joints.append(Joint(f"joint{i}_a_alpha", "fixed", mid, child, origin=as_matrix4(twist)))
         else:
-            joints.append(
-                Joint(
-                    f"joint{i}", jtype, parent, child, origin=as_matrix4(twist @ motion), axis=axis
-                )
-            )
+            origin = as_matrix4(matmul(twist, motion))
+            joints.append(Joint(f"joint{i}", jtype, parent, child, origin=origin, axis=axis))
         mass = table.masses[i - 1] if table.masses is not None else 0.0
         com = table.coms[i - 1] if table.coms is not None else (0.0, 0.0, 0.0)
         inertia = ((0.0,) * 3,) * 3

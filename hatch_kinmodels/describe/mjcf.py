@@ -47,8 +47,15 @@ from typing import Any
 import numpy as np
 
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning
-from ..model import Joint, Link, RobotModel
-from ..model.transforms import IDENTITY4, as_matrix4, as_vector3, make_transform, quat_to_matrix
+from ..model import Joint, Link, RobotModel, floats
+from ..model.transforms import (
+    IDENTITY4,
+    as_matrix4,
+    as_vector3,
+    make_transform,
+    quat_to_matrix,
+    rotate_inertia,
+)
 from .base import Description, DescriptionFormat
 from .xml import load_xml
 
@@ -219,7 +226,7 @@ def model_from_mujoco(mj: Any, *, name: str, source: str) -> RobotModel:
 
 def _axis(axis: Any) -> tuple[float, float, float]:
     a = np.array(axis, dtype=float)
-    norm = float(np.linalg.norm(a))
+    norm = floats.norm(a)
     return as_vector3(a / norm) if norm > 0 else as_vector3(a)
 
 
@@ -227,9 +234,8 @@ def _link(mj: Any, b: int, name: str) -> Link:
     mass = float(mj.body_mass[b])
     if mass == 0.0:
         return Link(name)
-    r = quat_to_matrix(mj.body_iquat[b])
-    inertia = r @ np.diag(np.array(mj.body_inertia[b], dtype=float)) @ r.T
-    inertia = 0.5 * (inertia + inertia.T)
+    principal = np.diag(np.array(mj.body_inertia[b], dtype=float))
+    inertia = rotate_inertia(quat_to_matrix(mj.body_iquat[b]), principal)
     return Link(
         name=name,
         mass=mass,

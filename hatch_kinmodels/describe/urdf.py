@@ -43,8 +43,15 @@ from typing import Any
 import numpy as np
 
 from ..errors import DescriptionError, KinModelsWarning
-from ..model import Joint, Link, Mimic, RobotModel
-from ..model.transforms import as_matrix4, as_vector3, make_transform, rpy_to_matrix, snap
+from ..model import Joint, Link, Mimic, RobotModel, floats
+from ..model.transforms import (
+    as_matrix4,
+    as_vector3,
+    make_transform,
+    rotate_inertia,
+    rpy_to_matrix,
+    snap,
+)
 from .base import Description, DescriptionFormat
 from .xml import load_xml, parse_xml, read_xml_bytes
 
@@ -313,9 +320,7 @@ def _yourdfpy_joint(yjoint: Any, src: str) -> Joint:
 
 def _make_link(name: str, mass: float, t: np.ndarray, inertia: np.ndarray | None) -> Link:
     """A link whose inertial frame is ``t`` in the link frame: I_link = R I R^T."""
-    r = t[:3, :3]
-    inertia_link = r @ (np.zeros((3, 3)) if inertia is None else inertia) @ r.T
-    inertia_link = 0.5 * (inertia_link + inertia_link.T)
+    inertia_link = rotate_inertia(t[:3, :3], np.zeros((3, 3)) if inertia is None else inertia)
     return Link(
         name=name,
         mass=mass,
@@ -361,7 +366,7 @@ def _make_joint(
 def _unit_axis(axis: np.ndarray, name: str, src: str) -> tuple[float, float, float]:
     """The unit axis; DescriptionError for a zero or non-finite one, a warning if not unit."""
     shown = tuple(float(v) for v in axis)
-    norm = float(np.linalg.norm(axis)) if np.all(np.isfinite(axis)) else math.nan
+    norm = floats.norm(axis) if np.all(np.isfinite(axis)) else math.nan
     if not math.isfinite(norm) or norm < AXIS_MIN_NORM:
         raise DescriptionError(
             f"{src}: joint {name!r} has axis {shown}; a joint axis needs a finite, non-zero "

@@ -37,6 +37,7 @@ from typing import Literal
 import numpy as np
 
 from ..errors import DescriptionError
+from .floats import matmul
 from .transforms import IDENTITY4, Matrix4, Vector3, axis_angle_matrix, translation
 
 JointType = Literal["revolute", "continuous", "prismatic", "fixed"]
@@ -114,8 +115,9 @@ class Joint:
         else:
             motion = translation(np.asarray(self.axis) * dq)
         if any(self.pivot):
-            motion = translation(self.pivot) @ motion @ translation(-np.asarray(self.pivot))
-        return t @ motion
+            pivot = translation(self.pivot)
+            motion = matmul(matmul(pivot, motion), translation(-np.asarray(self.pivot)))
+        return matmul(t, motion)
 
 
 @dataclass(frozen=True)
@@ -343,7 +345,7 @@ class RobotModel:
         poses = {self.root: np.eye(4)}
         for name in self.subtree(self.root):
             for joint in self._child_joints[name]:
-                poses[joint.child] = poses[name] @ joint.transform(q.get(joint.name))
+                poses[joint.child] = matmul(poses[name], joint.transform(q.get(joint.name)))
         return poses
 
     def _find_root(self) -> str:

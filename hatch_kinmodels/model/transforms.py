@@ -4,6 +4,9 @@ Conventions: 4x4 homogeneous matrices, row-major nested tuples in the model
 (hashable, frozen), numpy arrays while computing. Quaternions are (w, x, y, z).
 Roll-pitch-yaw follows URDF: R = Rz(yaw) @ Ry(pitch) @ Rx(roll).
 
+Products, norms and trigonometric functions go through :mod:`.floats`, so the same
+description gives the same bits on every machine (never NumPy's BLAS ``@``).
+
 Only a cosine or sine within ``SNAP_TOL`` of 0 or +-1 is replaced by the exact
 integer; every other number is kept exactly as computed in double precision.
 """
@@ -15,6 +18,8 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+
+from . import floats
 
 SNAP_TOL = 1e-12
 """A cos/sin (or rotation entry) this close to 0, 1 or -1 becomes exactly that."""
@@ -33,7 +38,7 @@ def snap(value: float) -> float:
 
 def cos_sin(angle: float) -> tuple[float, float]:
     """Cosine and sine of ``angle``, each snapped to an exact 0/+-1 when within SNAP_TOL."""
-    return snap(math.cos(angle)), snap(math.sin(angle))
+    return snap(floats.cos(angle)), snap(floats.sin(angle))
 
 
 def rot_x(angle: float) -> np.ndarray:
@@ -54,19 +59,19 @@ def rot_z(angle: float) -> np.ndarray:
 def rpy_to_matrix(rpy: Sequence[float]) -> np.ndarray:
     """URDF roll-pitch-yaw (fixed axes x, y, z) to a rotation matrix."""
     roll, pitch, yaw = (float(v) for v in rpy)
-    return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+    return floats.matmul(floats.matmul(rot_z(yaw), rot_y(pitch)), rot_x(roll))
 
 
 def matrix_to_rpy(rotation: np.ndarray) -> tuple[float, float, float]:
     """Inverse of :func:`rpy_to_matrix` (pitch in [-pi/2, pi/2])."""
     r = np.asarray(rotation, dtype=float)
-    pitch = math.atan2(-r[2, 0], math.hypot(r[0, 0], r[1, 0]))
-    if abs(math.cos(pitch)) < 1e-12:
+    pitch = floats.atan2(-r[2, 0], floats.norm((r[0, 0], r[1, 0])))
+    if abs(floats.cos(pitch)) < 1e-12:
         roll = 0.0
-        yaw = math.atan2(-r[0, 1], r[1, 1])
+        yaw = floats.atan2(-r[0, 1], r[1, 1])
     else:
-        roll = math.atan2(r[2, 1], r[2, 2])
-        yaw = math.atan2(r[1, 0], r[0, 0])
+        roll = floats.atan2(r[2, 1], r[2, 2])
+        yaw = floats.atan2(r[1, 0], r[0, 0])
     return roll, pitch, yaw
 
 
@@ -131,9 +136,15 @@ def matrix_to_quat(rotation: np.ndarray) -> tuple[float, float, float, float]:
 def axis_angle_matrix(axis: Sequence[float], angle: float) -> np.ndarray:
     """Rotation by ``angle`` about the unit ``axis`` (Rodrigues)."""
     k = np.asarray(axis, dtype=float)
-    c, s = math.cos(angle), math.sin(angle)
+    c, s = floats.cos(angle), floats.sin(angle)
     kx = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
     return c * np.eye(3) + s * kx + (1.0 - c) * np.outer(k, k)
+
+
+def rotate_inertia(rotation: np.ndarray, inertia: np.ndarray | Sequence) -> np.ndarray:
+    """``R I R^T``, each entry exact and rounded once: an inertia in a frame rotated by ``R``."""
+    rotated = floats.sandwich(rotation, inertia)
+    return 0.5 * (rotated + rotated.T)
 
 
 def make_transform(
@@ -156,7 +167,7 @@ def invert(transform: np.ndarray) -> np.ndarray:
     """Inverse of a rigid 4x4 transform."""
     t = np.asarray(transform, dtype=float)
     r = t[:3, :3]
-    return make_transform(r.T, -r.T @ t[:3, 3])
+    return make_transform(r.T, -floats.matmul(r.T, t[:3, 3]))
 
 
 def as_matrix4(transform: np.ndarray | Sequence[Sequence[float]]) -> Matrix4:
@@ -199,7 +210,7 @@ def is_rigid(matrix: Sequence[Sequence[float]], tol: float = 1e-9) -> bool:
         return False
     rot = t[:3, :3]
     return bool(
-        np.allclose(rot.T @ rot, np.eye(3), rtol=0, atol=tol)
-        and np.linalg.det(rot) > 0
+        np.allclose(floats.matmul(rot.T, rot), np.eye(3), rtol=0, atol=tol)
+        and floats.det3(rot) > 0
         and np.array_equal(t[3], [0.0, 0.0, 0.0, 1.0])
     )

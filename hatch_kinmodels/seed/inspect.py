@@ -8,12 +8,13 @@ within 1e-12 of 0 or +-1 is taken as exact, as everywhere in this package).
 
 from __future__ import annotations
 
-import math
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from ..model import floats
+from ..model.floats import matmul
 from ..model.transforms import SNAP_TOL, cos_sin, matrix_to_rpy, rot_x, rot_y, rot_z
 from ..model.views import format_joint_table, format_tree
 
@@ -106,22 +107,22 @@ def replace_trig_expressions(expr_str: str, nq: int, na: int) -> str:
 
 def _rpy_candidates(r: np.ndarray) -> list[tuple[float, float, float]]:
     """Roll-pitch-yaw decompositions of ``r`` that fail in different places."""
-    hyx = math.hypot(r[0, 0], r[1, 0])
-    pitch = math.atan2(-r[2, 0], hyx)
-    yaw = math.atan2(r[1, 0], r[0, 0]) if hyx > 0 else 0.0
-    rest = rot_y(pitch).T @ rot_z(yaw).T @ r  # yaw first, roll from what is left
-    out = [(math.atan2(rest[2, 1], rest[1, 1]), pitch, yaw)]
-    pitch2 = math.atan2(-r[2, 0], math.hypot(r[2, 1], r[2, 2]))
-    roll2 = math.atan2(r[2, 1], r[2, 2]) if math.hypot(r[2, 1], r[2, 2]) > 0 else 0.0
-    rest = r @ rot_x(roll2).T @ rot_y(pitch2).T  # roll first, yaw from what is left
-    out.append((roll2, pitch2, math.atan2(rest[1, 0], rest[0, 0])))
+    hyx = floats.norm((r[0, 0], r[1, 0]))
+    pitch = floats.atan2(-r[2, 0], hyx)
+    yaw = floats.atan2(r[1, 0], r[0, 0]) if hyx > 0 else 0.0
+    rest = matmul(matmul(rot_y(pitch).T, rot_z(yaw).T), r)  # yaw first, roll from what is left
+    out = [(floats.atan2(rest[2, 1], rest[1, 1]), pitch, yaw)]
+    pitch2 = floats.atan2(-r[2, 0], floats.norm((r[2, 1], r[2, 2])))
+    roll2 = floats.atan2(r[2, 1], r[2, 2]) if floats.norm((r[2, 1], r[2, 2])) > 0 else 0.0
+    rest = matmul(matmul(r, rot_x(roll2).T), rot_y(pitch2).T)  # roll first, yaw from what is left
+    out.append((roll2, pitch2, floats.atan2(rest[1, 0], rest[0, 0])))
     out.append(matrix_to_rpy(r))
     return out
 
 
 def _snapped_rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """``Rz(yaw) Ry(pitch) Rx(roll)`` as the loaders build it (cos/sin snapped)."""
-    return rot_z(yaw) @ rot_y(pitch) @ rot_x(roll)
+    return matmul(matmul(rot_z(yaw), rot_y(pitch)), rot_x(roll))
 
 
 def _best_rpy(r: np.ndarray) -> tuple[tuple[float, float, float], bool]:
@@ -139,11 +140,11 @@ def _best_rpy(r: np.ndarray) -> tuple[tuple[float, float, float], bool]:
 
 def _plain_rpy_matrix(roll: float, pitch: float, yaw: float) -> np.ndarray:
     """``Rz(yaw) Ry(pitch) Rx(roll)`` with unsnapped cosines and sines."""
-    cr, sr, cp, sp_, cy, sy = (f(a) for a in (roll, pitch, yaw) for f in (math.cos, math.sin))
+    cr, sr, cp, sp_, cy, sy = (f(a) for a in (roll, pitch, yaw) for f in (floats.cos, floats.sin))
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
     ry = np.array([[cp, 0.0, sp_], [0.0, 1.0, 0.0], [-sp_, 0.0, cp]])
     rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    return rz @ ry @ rx
+    return matmul(matmul(rz, ry), rx)
 
 
 def symbolic_origin_matrix(
@@ -184,7 +185,7 @@ def symbolic_origin_matrix(
     angle_vars: list[tuple[sp.Symbol, float]] = []
     cs = []
     for angle in (roll, pitch, yaw):
-        c, s = cos_sin(angle) if use_snap else (math.cos(angle), math.sin(angle))
+        c, s = cos_sin(angle) if use_snap else (floats.cos(angle), floats.sin(angle))
         exact_c, exact_s = c in (0.0, 1.0, -1.0), s in (0.0, 1.0, -1.0)
         if exact_c and exact_s:
             cs.append((sp.Integer(int(c)), sp.Integer(int(s))))
@@ -288,7 +289,7 @@ def infer_joint_type(joint_type: str, axis: np.ndarray) -> str:
     if joint_type == "fixed":
         return "F"
     a = np.asarray(axis, dtype=float).reshape(-1)
-    norm = float(np.linalg.norm(a)) if a.shape == (3,) and np.all(np.isfinite(a)) else 0.0
+    norm = floats.norm(a) if a.shape == (3,) and np.all(np.isfinite(a)) else 0.0
     if norm == 0.0:
         raise ValueError(f"axis {axis!r} is not a 3-vector with a direction")
     u = a / norm

@@ -7,7 +7,8 @@ children, axes, limits, mimics, masses and inertia values of the model are its o
 mapped by ``model_from_yourdfpy`` (the seed's input path). yourdfpy keeps an origin only
 as a composed 4x4 matrix, so the exact origin numbers are the file's ``xyz``/``rpy`` (read
 here with lxml, not with the package's parser) built as every loader builds origins
-(``rpy_to_matrix``), after checking that they give yourdfpy's own matrix to 1e-12: this
+(``rpy_to_matrix``, inertias ``rotate_inertia``), after checking that they give yourdfpy's
+own matrix (and NumPy's product) to 1e-12: this
 is how the package read URDF when yourdfpy was its reader, so a model equal to this one
 generates the same module bytes.
 
@@ -24,7 +25,13 @@ import numpy as np
 
 from hatch_kinmodels.describe.urdf import model_from_yourdfpy
 from hatch_kinmodels.model import Link, RobotModel
-from hatch_kinmodels.model.transforms import as_matrix4, as_vector3, make_transform, rpy_to_matrix
+from hatch_kinmodels.model.transforms import (
+    as_matrix4,
+    as_vector3,
+    make_transform,
+    rotate_inertia,
+    rpy_to_matrix,
+)
 
 
 def _exact_origin(element) -> np.ndarray:
@@ -77,8 +84,8 @@ def load_urdf_yourdfpy(path: str | Path, *, source: str | None = None) -> RobotM
         inertia = ylink.inertial.inertia
         inertia = np.zeros((3, 3)) if inertia is None else np.asarray(inertia, dtype=float)
         r = frame[:3, :3]
-        rotated = r @ inertia @ r.T  # the URDF rule: from the inertial frame into the link's
-        rotated = 0.5 * (rotated + rotated.T)
+        rotated = rotate_inertia(r, inertia)  # the URDF rule: inertial frame into the link's
+        np.testing.assert_allclose(rotated, r @ inertia @ r.T, rtol=1e-12, atol=1e-15)
         links.append(
             Link(
                 name=link.name,
