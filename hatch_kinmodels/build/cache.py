@@ -2,10 +2,11 @@
 
 The key is the sha256 of the canonical spec, the sha256 of every input file, the
 generator's fingerprint (its version and the bytes of its own sources, so a changed
-generator never serves old text) and the sympy version; for a ``backend = "c"`` robot
-also the toolchain (compiler command and version, flags, platform, Python ABI: see
-``compile.Toolchain.key``), so a cached extension is never used where it was not
-built. An entry is a small JSON file holding the module text, its sha256, the
+generator never serves old text), the sympy version and the versions of the
+distributions the description's format depends on (MuJoCo for MJCF, xacro for xacro);
+for a ``backend = "c"`` robot also the toolchain (compiler command and version, flags,
+platform, Python ABI: see ``compile.Toolchain.key``), so a cached extension is never
+used where it was not built. An entry is a small JSON file holding the module text, its sha256, the
 warnings raised while generating it (so a cached build says them again) and, for the
 C backend, the compiled extension (base64) and its sha256; it is written to a
 temporary file and renamed, and an entry that does not read back exactly (truncated,
@@ -84,9 +85,12 @@ def cache_key(
     spec: dict[str, Any],
     inputs: tuple[tuple[str, str], ...],
     build: dict[str, Any] | None = None,
+    versions: tuple[tuple[str, str], ...] = (),
 ) -> str:
     """The sha256 naming the module generated from ``spec`` and ``inputs`` (path, sha256),
-    and compiled by the toolchain ``build`` (``Toolchain.key()``) when given."""
+    compiled by the toolchain ``build`` (``Toolchain.key()``) when given, from a
+    description read with the distributions ``versions`` (name, version: MuJoCo for
+    MJCF, xacro for xacro; ``DescriptionFormat.dependency_versions``)."""
     payload: dict[str, Any] = {
         "format": ENTRY_FORMAT,
         "generator": generator_fingerprint(),
@@ -96,6 +100,8 @@ def cache_key(
     }
     if build is not None:
         payload["build"] = build
+    if versions:  # formats that depend on none keep the key they had
+        payload["versions"] = [list(item) for item in versions]
     return sha256_bytes(json.dumps(payload, sort_keys=True, separators=(",", ":")).encode())
 
 

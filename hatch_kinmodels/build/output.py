@@ -22,9 +22,10 @@ MANIFEST_NAME = "_kinmodels.json"
 
 
 def manifest(results: Sequence[Generated], extra: dict[str, Any] | None = None) -> dict[str, Any]:
-    """The manifest: per robot its spec, inputs with sha256, module sha256, versions and
-    backend (for "c" also the extension's file and sha256, the compiler, the flags and the
-    version of the numpy whose headers it was compiled against)."""
+    """The manifest: per robot its spec, inputs with sha256, module sha256, versions,
+    backend and the versions of the distributions the description was read with (MuJoCo
+    for MJCF, xacro for xacro); for "c" also the extension's file and sha256, the
+    compiler, the flags and the version of the numpy whose headers it was compiled against."""
     robots: dict[str, Any] = {}
     for result in results:
         entry: dict[str, Any] = {
@@ -37,6 +38,8 @@ def manifest(results: Sequence[Generated], extra: dict[str, Any] | None = None) 
             "spec_origin": result.origin,
             "sympy_version": sympy_version(),
         }
+        if result.versions:
+            entry["dependency_versions"] = dict(result.versions)
         if result.extension is not None:
             entry["extension"] = {
                 "file": result.extension_file,

@@ -69,6 +69,9 @@ class Generated:
     build: dict[str, Any] | None = field(default=None, compare=False)
     compile_seconds: float = 0.0
     build_key: dict[str, Any] | None = field(default=None, compare=False)
+    versions: tuple[tuple[str, str], ...] = ()
+    """(distribution, version) of what the format read the description with (MuJoCo for
+    MJCF, xacro for xacro): in the cache key and the manifest."""
 
     @property
     def sha256(self) -> str:
@@ -87,7 +90,7 @@ class Generated:
     @property
     def key(self) -> str:
         """The cache key of this result."""
-        return cache_key(self.spec, self.inputs, self.build_key)
+        return cache_key(self.spec, self.inputs, self.build_key, self.versions)
 
 
 def file_sha256(path: Path) -> str:
@@ -309,7 +312,8 @@ def generate_one(
             warnings.simplefilter("always")
             inputs = hashed_inputs(spec)
             canonical = spec.canonical()
-            key = cache_key(canonical, inputs, build_key)
+            versions = spec.format.dependency_versions()
+            key = cache_key(canonical, inputs, build_key, versions)
             entry = cache.get_build(key) if cache is not None else None
             if entry is not None and (entry[2] is None) != (build_key is None):
                 entry = None  # cannot happen short of a hash collision: regenerate
@@ -357,6 +361,7 @@ def generate_one(
         build=toolchain.manifest() if extension_file and toolchain is not None else None,
         compile_seconds=compile_seconds,
         build_key=build_key,
+        versions=versions,
     )
 
 

@@ -20,6 +20,17 @@ from ..model import RobotModel
 from ..options import Where, describe_type
 
 
+def distribution_version(name: str) -> str:
+    """The installed version of distribution ``name`` (``"not installed"`` when missing),
+    from its metadata: nothing is imported."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return "not installed"
+
+
 @dataclass(frozen=True)
 class Description:
     """Where one robot's description is, as a spec gives it.
@@ -74,12 +85,19 @@ class DescriptionFormat:
     """Spec keys besides its own that the format reads (xacro: ``xacro``)."""
     uses_packages: ClassVar[bool] = False
     """Whether the format resolves ROS packages (``packages``, ``$(find NAME)``)."""
+    output_dependencies: ClassVar[tuple[str, ...]] = ()
+    """Distributions whose output reaches a module (MJCF: MuJoCo's compiler; xacro: its
+    expansion): their versions enter the cache key and the manifest."""
 
     @property
     def name(self) -> str:
         """The registry name (``Description.format``): the key, unless a variant of a format
         (xacro, read under the ``urdf`` key) sets its own."""
         return self.key
+
+    def dependency_versions(self) -> tuple[tuple[str, str], ...]:
+        """(distribution, installed version) of each of ``output_dependencies``."""
+        return tuple((name, distribution_version(name)) for name in self.output_dependencies)
 
     def default_base(self, model: RobotModel) -> str:
         """The chain's base when a spec gives none: the root link."""

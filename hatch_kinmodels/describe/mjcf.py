@@ -347,6 +347,7 @@ class MJCFFormat(DescriptionFormat):
     root_tag = "mujoco"
     requirements = ("mujoco>=3.1",)
     own_armature = True
+    output_dependencies = ("mujoco",)
 
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
         return load_mjcf(description.file, source=description.shown)  # type: ignore[arg-type]

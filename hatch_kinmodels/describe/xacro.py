@@ -792,6 +792,7 @@ class XacroFormat(URDFFormat):
     suffixes = (".xacro",)
     root_tag = None
     requirements = (REQUIREMENT, "PyYAML>=5.1")
+    output_dependencies = ("xacro", "PyYAML")  # PyYAML reads the files load_yaml() opens
     option_keys = ("xacro",)
     uses_packages = True
 
