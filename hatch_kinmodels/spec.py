@@ -50,6 +50,7 @@ from .options import (
     read_toml,
     read_vector3,
 )
+from .paths import relative_name
 
 __all__ = [
     "DEFAULT_GRAVITY",
@@ -581,10 +582,8 @@ def _armature(
 
 def display_path(path: Path, root: Path) -> str:
     """``path`` relative to ``root`` (POSIX) when inside it, else its file name only."""
-    try:
-        return Path(os.path.normpath(path)).relative_to(root).as_posix()
-    except ValueError:
-        return path.name
+    rel = relative_name(path, root)
+    return path.name if rel is None else rel
 
 
 def load_spec_file(

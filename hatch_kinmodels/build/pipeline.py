@@ -29,6 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
+from ..paths import relative_names_in
 from ..spec import OUTSIDE_HINT, RobotSpec
 from .cache import Cache, cache_key
 
@@ -273,10 +274,7 @@ def build_request(
 
 def _with_origin(spec: RobotSpec, exc: KinModelsError) -> KinModelsError:
     """The error with the spec file in front, unless it already names it."""
-    message = str(exc)
-    root = str(spec.root)
-    if root in message:  # MuJoCo names files by absolute path; we name them from the root
-        message = message.replace(root + os.sep, "").replace(root, ".")
+    message = relative_names_in(str(exc), spec.root)  # MuJoCo names files absolutely
     if not (message.startswith(spec.origin) or f" {spec.origin}" in message):
         message = f"{spec.origin}: robot {spec.name!r}: {message}"
     return exc if message == str(exc) else type(exc)(message)
@@ -333,7 +331,7 @@ def generate_one(
                     extension = compile_extension(toolchain, extension_name(spec.name), c_source)
                     compile_seconds = time.perf_counter() - compiled
         for record in records:
-            message = str(record.message)
+            message = relative_names_in(str(record.message), spec.root)
             if message not in caught:
                 caught.append(message)
         if cache is not None and store and not cached:

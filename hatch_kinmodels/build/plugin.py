@@ -38,6 +38,7 @@ from hatchling.builders.hooks.plugin.interface import BuildHookInterface
 
 from ..errors import KinModelsError
 from ..options import PLUGIN_NAME
+from ..paths import posix_below
 
 if TYPE_CHECKING:
     from ..spec import HookConfig
@@ -154,9 +155,9 @@ class KinModelsBuildHook(BuildHookInterface):
         root = Path(self.root)
         candidates = [root / output]
         for source, replacement in self.build_config.sources.items():
-            prefix = replacement.replace(os.sep, "/")
-            if output.startswith(prefix) and source:
-                candidates.append(root / source / output[len(prefix) :])
+            below = posix_below(output, replacement.replace(os.sep, "/"))
+            if below is not None and source:
+                candidates.append(root / source / below)
         return [c for c in dict.fromkeys(candidates) if c.is_dir()]
 
     def _build_models(self, version: str, build_data: dict[str, Any]) -> None:

@@ -515,3 +515,15 @@ class TestModuleContents:
         for robot in config.robots:
             if robot.source.format == "dh":
                 verify_all(robot, results[robot.name].text)
+
+
+def test_own_init_under_sources_is_found_by_path_not_by_prefix(tmp_path):
+    """``sources = {"lib/": "demo"}`` maps ``lib/robots`` to ``demo/robots``, not to
+    ``demo_robots``: the output ``demo_robots/models`` is not below ``demo``."""
+    project = write_project(tmp_path / "prefix")
+    (project / "lib" / "_robots" / "models").mkdir(parents=True)
+    (project / "lib" / "_robots" / "models" / "__init__.py").write_text("# not the package's\n")
+    hook, _ = make_hook(project, sources={"lib/": "demo"})
+    build_data = run_initialize(hook)
+    assert "demo_robots/models/__init__.py" in build_data["force_include"].values()
+    hook.finalize("standard", build_data, "")
