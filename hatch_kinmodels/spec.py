@@ -362,6 +362,7 @@ def _description(
     fmt = get_format(given[0])
     value = table[fmt.key]
     if isinstance(value, Mapping) and fmt.accepts_table:
+        _refuse_options(table, where, fmt, "a table")
         return fmt.from_table(value, where.sub(fmt.key), root)
     if not isinstance(value, str) and fmt.accepts_table:
         raise SpecError(
@@ -373,18 +374,26 @@ def _description(
         path, where.option(fmt.key), base_dir, root, origin, inside_root=inside_root
     )
     fmt = format_for_path(fmt.key, rel)
-    for key in OPTION_KEYS:
-        if key in table and key not in fmt.option_keys:
-            raise SpecError(
-                f"{where.option(key)} applies only to {_readers(key)}; `{where.key(fmt.key)}` "
-                f"here is {path!r}"
-            )
+    _refuse_options(table, where, fmt, repr(path))
     if not fmt.uses_packages and "packages" in table:
         raise SpecError(
             f"{where.option('packages')} applies only to descriptions that find ROS packages "
             f"(xacro: a `urdf` path ending in .xacro); `{where.key(fmt.key)}` here is {path!r}"
         )
     return fmt.from_file(rel, root, table=table, where=where, packages=packages, shown=shown)
+
+
+def _refuse_options(
+    table: Mapping[str, Any], where: Where, fmt: DescriptionFormat, value: str
+) -> None:
+    """SpecError for an option key of another format (``couplings`` on a URDF robot);
+    ``value`` is how the message shows the description key's value."""
+    for key in OPTION_KEYS:
+        if key in table and key not in fmt.option_keys:
+            raise SpecError(
+                f"{where.option(key)} applies only to {_readers(key)}; `{where.key(fmt.key)}` "
+                f"here is {value}"
+            )
 
 
 def _readers(key: str) -> str:

@@ -28,17 +28,19 @@ MuJoCo sees it: the main file, its ``<include>`` files, sub-models
 (``<asset><model file=...>``) with their own includes, and the assets (meshes,
 textures, height fields, skins) of each.
 
-The model name is ``<mujoco model=...>`` (default: the file stem). Equality
-constraints (MuJoCo's mimic) are not modelled.
+The model name is ``<mujoco model=...>`` (default: the file stem). Tendons and
+equality constraints are warned, or with ``couplings = "mimic"`` linear couplings of
+two joints become mimic joints (``mjcf_couplings``).
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
 import warnings
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,10 +48,12 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import DescriptionError, KinModelsError, KinModelsWarning
+from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
 from ..model import Joint, Link, RobotModel
 from ..model.transforms import IDENTITY4, as_matrix4, as_vector3, make_transform, quat_to_matrix
+from ..options import Where, read_string
 from .base import Description, DescriptionFormat
+from .mjcf_couplings import COUPLINGS, apply_couplings
 from .xml import load_xml
 
 INSTALL_HINT = 'pip install "hatch-kinmodels[mjcf]" (or pip install mujoco)'
@@ -66,11 +70,14 @@ def import_mujoco(source: str) -> Any:
     return mujoco
 
 
-def load_mjcf(path: str | os.PathLike[str], *, source: str | None = None) -> RobotModel:
+def load_mjcf(
+    path: str | os.PathLike[str], *, source: str | None = None, couplings: str = "ignore"
+) -> RobotModel:
     """The RobotModel of the MJCF file ``path`` (includes resolved by MuJoCo).
 
     ``source`` names the file in error messages and in the model (default:
-    ``str(path)`` as given; it is never made absolute).
+    ``str(path)`` as given; it is never made absolute). ``couplings`` says what becomes
+    of tendons and equality constraints (``mjcf_couplings``: warned, or mimic joints).
     """
     src = str(path) if source is None else source
     root = walk_mjcf(Path(path), src).root
@@ -83,7 +90,8 @@ def load_mjcf(path: str | os.PathLike[str], *, source: str | None = None) -> Rob
             f"{src}: MuJoCo cannot compile the model: {_one_line(exc)}"
         ) from None
     name = root.get("model") if root is not None else None
-    return model_from_mujoco(mj, name=name or Path(path).stem, source=src)
+    model = model_from_mujoco(mj, name=name or Path(path).stem, source=src)
+    return apply_couplings(model, mj, couplings, src)
 
 
 @contextmanager
@@ -348,9 +356,37 @@ class MJCFFormat(DescriptionFormat):
     requirements = ("mujoco>=3.1",)
     own_armature = True
     output_dependencies = ("mujoco",)
+    option_keys = ("couplings",)
+
+    def from_file(
+        self,
+        path: str,
+        root: Path,
+        *,
+        table: Mapping[str, Any] | None = None,
+        where: Where | None = None,
+        packages: tuple[tuple[str, str], ...] = (),
+        shown: str = "",
+    ) -> Description:
+        options = None  # the default: a robot without the key is described as before
+        if table is not None and "couplings" in table:
+            options = MjcfOptions(read_couplings_key(table, where or Where(path)))
+        return Description(self.name, path, root, shown=shown, options=options)
 
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
-        return load_mjcf(description.file, source=description.shown)  # type: ignore[arg-type]
+        return load_mjcf(
+            description.file,  # type: ignore[arg-type]
+            source=description.shown,
+            couplings=_options(description).couplings,
+        )
+
+    def canonical(self, description: Description) -> dict[str, Any]:
+        """The path, and ``couplings`` when it is not the default (so the canonical spec of
+        a robot without the key is what it was)."""
+        out: dict[str, Any] = {self.key: description.path}
+        if _options(description).couplings != COUPLINGS[0]:
+            out["couplings"] = _options(description).couplings
+        return out
 
     def input_files(self, description: Description) -> tuple[Path, ...]:
         assert description.file is not None
@@ -360,6 +396,31 @@ class MJCFFormat(DescriptionFormat):
     def mujoco_model(self, description: Description) -> Any:
         mujoco = import_mujoco(description.shown)
         return mujoco.MjModel.from_xml_path(str(description.file))
+
+
+@dataclass(frozen=True)
+class MjcfOptions:
+    """An MJCF description's options from the spec: ``couplings`` ("ignore" or "mimic")."""
+
+    couplings: str = COUPLINGS[0]
+
+
+def _options(description: Description) -> MjcfOptions:
+    options = description.options
+    return options if isinstance(options, MjcfOptions) else MjcfOptions()
+
+
+def read_couplings_key(table: Mapping[str, Any], where: Where) -> str:
+    """The spec key ``couplings``: one of :data:`COUPLINGS`."""
+    value = read_string(table, "couplings", where)
+    if value not in COUPLINGS:
+        close = difflib.get_close_matches(value.lower(), COUPLINGS, n=1)
+        hint = f"did you mean {close[0]!r}? " if close else ""
+        choices = ", ".join(repr(c) for c in COUPLINGS)
+        raise SpecError(
+            f"{where.option('couplings')} is {value!r}; {hint}valid values are: {choices}"
+        )
+    return value
 
 
 MJCF = MJCFFormat()
