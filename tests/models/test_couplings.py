@@ -18,6 +18,7 @@ import pytest
 from hatch_kinmodels.build.pipeline import generate_one, load_model
 from hatch_kinmodels.build.verify import load_module_text
 from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
+from hatch_kinmodels.model import Mimic
 from hatch_kinmodels.spec import load_spec_file
 from tests.helpers import write
 from tests.helpers.dynamics import MujocoDynamics
@@ -94,9 +95,14 @@ MIMIC = (
 )
 
 
-def _equality_residual(m, d) -> np.ndarray:
+def _equality_residual(m, d, names: tuple[str, ...] | None = None) -> np.ndarray:
+    """MuJoCo's residual of its equality constraints (those named) at ``d.qpos``."""
     mujoco.mj_fwdPosition(m, d)
-    return d.efc_pos[d.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY]
+    rows = d.efc_type == mujoco.mjtConstraint.mjCNSTR_EQUALITY
+    if names is not None:
+        ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_EQUALITY, n) for n in names]
+        rows &= np.isin(d.efc_id, ids)
+    return d.efc_pos[rows]
 
 
 def test_hand_with_coupled_distal_joints_against_mujoco(tmp_path: Path) -> None:
@@ -235,3 +241,43 @@ def test_mimic_refuses_what_it_cannot_model(tmp_path: Path, case: str) -> None:
     assert str(caught.value) == (
         f"hand.toml: robot 'hand': hand.xml: couplings = \"mimic\" cannot model {reason}"
     )
+
+
+def test_tendon_equality_between_two_tendons_against_mujoco(tmp_path: Path) -> None:
+    """``tendon1`` tied to ``tendon2`` by ``polycoef = a0 a1``: lf_j3 = 0.01 + 0.5 * 2 rf_j3,
+    a coupling of the ring and little fingers' spread."""
+    tendons = (
+        '<fixed name="lf_spread"><joint joint="lf_j3" coef="1"/></fixed>'
+        '<fixed name="rf_spread"><joint joint="rf_j3" coef="2"/></fixed>'
+    )
+    tie = (
+        '<tendon name="spread" tendon1="lf_spread" tendon2="rf_spread" polycoef="0.01 0.5 0 0 0"/>'
+    )
+    xml = hand_xml(tie, tendons)
+    spec = _spec(tmp_path, xml, 'tip = "lf_distal"\nframes = ["rf_distal"]\ncouplings = "mimic"\n')
+    result = generate_one(spec)
+    assert result.warnings == ()
+    mod = load_module_text("spread", result.text)
+    assert mod.JOINT_NAMES == ("wrist", "rf_j3", "rf_j2", "lf_j2")
+    assert mod.FRAMES == ("rf_distal",)
+    model = load_model(spec)
+    assert model.joint("lf_j3").mimic == Mimic("rf_j3", 1.0, 0.01)
+    ref = MujocoDynamics(model, xml, "world", "lf_distal", mod.JOINT_NAMES)
+    m, d = ref.m, ref.d
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    for q in np.random.default_rng(6).uniform(-1.0, 1.0, (4, mod.NJ)):
+        ref(q, q, q)  # the thumb is held at qpos0, off its coupling: only the tie counts
+        residual = _equality_residual(m, d, ("spread",))
+        assert residual.shape == (1,)
+        np.testing.assert_allclose(residual, 0.0, rtol=0, atol=1e-12)
+        T, J = mod.fk_jacobian_frames(q)
+        for k, name in enumerate(mod.FRAMES):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            np.testing.assert_allclose(T[k][:3, 3], d.xpos[b], rtol=0, atol=TOL)
+            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
+            np.testing.assert_allclose(J[k], np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=TOL)
+        b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "lf_distal")  # the tip
+        Tt, Jt = mod.fk(q), mod.jacobian(q)
+        np.testing.assert_allclose(Tt[:3, 3], d.xpos[b], rtol=0, atol=TOL)
+        mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
+        np.testing.assert_allclose(Jt, np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=TOL)
