@@ -119,7 +119,13 @@ class DescriptionFormat:
         ``where`` in messages); ``packages`` the ROS packages (name -> folder relative to
         the root) for formats that use them; ``shown`` how messages name the file.
         """
-        return Description(self.name, path, root, shown=shown)
+        options = None if table is None else self.read_options(table, where or Where(path))
+        return Description(self.name, path, root, shown=shown, options=options)
+
+    def read_options(self, table: Mapping[str, Any], where: Where) -> Any:
+        """The format's validated options (hashable) from the robot's spec ``table``: the
+        keys in ``option_keys``; None when it has none."""
+        return None
 
     def from_table(self, table: Mapping[str, Any], where: Where, root: Path) -> Description:
         """The description given inline as ``table``; formats that take none refuse it."""

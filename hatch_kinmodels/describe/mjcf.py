@@ -136,18 +136,22 @@ def mujoco_names(mj: Any) -> tuple[list[str], list[str]]:
     """
     import mujoco
 
-    out = []
-    for obj, stem, count in (
-        (mujoco.mjtObj.mjOBJ_BODY, "body", mj.nbody),
-        (mujoco.mjtObj.mjOBJ_JOINT, "joint", mj.njnt),
-    ):
-        raw = [mujoco.mj_id2name(mj, obj, i) or "" for i in range(count)]
-        taken = {n for n in raw if n}
-        out.append([n or _unique(f"{stem}{i}", taken) for i, n in enumerate(raw)])
-    bodies, joints = out
+    bodies = object_names(mj, mujoco.mjtObj.mjOBJ_BODY, "body", mj.nbody)
+    joints = object_names(mj, mujoco.mjtObj.mjOBJ_JOINT, "joint", mj.njnt)
     if bodies and not mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, 0):
         bodies[0] = "world"
     return bodies, joints
+
+
+def object_names(mj: Any, obj: Any, stem: str, count: int) -> list[str]:
+    """The names of the ``count`` objects of MuJoCo type ``obj`` by :func:`mujoco_names`'
+    rule (an unnamed one is ``<stem><id>``, ``_`` appended until free): bodies, joints,
+    and the tendons and equalities ``mjcf_couplings`` names."""
+    import mujoco
+
+    raw = [mujoco.mj_id2name(mj, obj, i) or "" for i in range(count)]
+    taken = {n for n in raw if n}
+    return [n or _unique(f"{stem}{i}", taken) for i, n in enumerate(raw)]
 
 
 def model_from_mujoco(mj: Any, *, name: str, source: str) -> RobotModel:
@@ -358,20 +362,12 @@ class MJCFFormat(DescriptionFormat):
     output_dependencies = ("mujoco",)
     option_keys = ("couplings",)
 
-    def from_file(
-        self,
-        path: str,
-        root: Path,
-        *,
-        table: Mapping[str, Any] | None = None,
-        where: Where | None = None,
-        packages: tuple[tuple[str, str], ...] = (),
-        shown: str = "",
-    ) -> Description:
-        options = None  # the default: a robot without the key is described as before
-        if table is not None and "couplings" in table:
-            options = MjcfOptions(read_couplings_key(table, where or Where(path)))
-        return Description(self.name, path, root, shown=shown, options=options)
+    def read_options(self, table: Mapping[str, Any], where: Where) -> Any:
+        """``couplings`` when given; None (the default) keeps a robot without the key
+        described as before."""
+        if "couplings" not in table:
+            return None
+        return MjcfOptions(read_couplings_key(table, where))
 
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
         return load_mjcf(

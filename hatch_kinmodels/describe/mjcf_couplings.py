@@ -86,28 +86,14 @@ class Coupling:
         return f"{self.name!r} ({inside}{'' if self.active else '; inactive'})"
 
 
-def _names(mj: Any, obj: Any, stem: str, count: int) -> list[str]:
-    import mujoco
-
-    raw = [mujoco.mj_id2name(mj, obj, i) or "" for i in range(count)]
-    taken = {n for n in raw if n}
-    out = []
-    for i, name in enumerate(raw):
-        if not name:
-            name = f"{stem}{i}"
-            while name in taken:
-                name += "_"
-            taken.add(name)
-        out.append(name)
-    return out
-
-
 def read_couplings(mj: Any, bodies: list[str], joints: list[str]) -> tuple[Coupling, ...]:
     """Every tendon and equality constraint of ``mj`` (tendons first, in id order)."""
     import mujoco
 
-    tendon_names = _names(mj, mujoco.mjtObj.mjOBJ_TENDON, "tendon", mj.ntendon)
-    eq_names = _names(mj, mujoco.mjtObj.mjOBJ_EQUALITY, "equality", mj.neq)
+    from .mjcf import object_names
+
+    tendon_names = object_names(mj, mujoco.mjtObj.mjOBJ_TENDON, "tendon", mj.ntendon)
+    eq_names = object_names(mj, mujoco.mjtObj.mjOBJ_EQUALITY, "equality", mj.neq)
     wrap_joint = int(mujoco.mjtWrap.mjWRAP_JOINT)
 
     def q0(j: int) -> float:

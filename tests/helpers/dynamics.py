@@ -173,3 +173,17 @@ class MujocoDynamics:
             "tau": M @ np.asarray(qdd) + h,
             "Jdot": np.vstack([jacp, jacr]) @ G,
         }
+
+
+def assert_frames_like_mujoco(mod, ref: MujocoDynamics, q, tol: float) -> None:
+    """``mod.fk_jacobian_frames(q)`` against MuJoCo's bodies of ``mod.FRAMES`` at the state
+    ``ref`` was last called with (at ``q``): poses, and Jacobians projected through ``ref.G``."""
+    mj, m, d = ref.mj, ref.m, ref.d
+    T, J = mod.fk_jacobian_frames(q)
+    jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+    for k, name in enumerate(mod.FRAMES):
+        b = mj.mj_name2id(m, mj.mjtObj.mjOBJ_BODY, name)
+        np.testing.assert_allclose(T[k][:3, 3], d.xpos[b], rtol=0, atol=tol, err_msg=name)
+        np.testing.assert_allclose(T[k][:3, :3], d.xmat[b].reshape(3, 3), rtol=0, atol=tol)
+        mj.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
+        np.testing.assert_allclose(J[k], np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=tol)

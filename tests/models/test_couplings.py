@@ -21,7 +21,7 @@ from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
 from hatch_kinmodels.model import Mimic
 from hatch_kinmodels.spec import load_spec_file
 from tests.helpers import write
-from tests.helpers.dynamics import MujocoDynamics
+from tests.helpers.dynamics import MujocoDynamics, assert_frames_like_mujoco
 
 mujoco = pytest.importorskip("mujoco")
 TOL = 1e-9
@@ -128,14 +128,8 @@ def test_hand_with_coupled_distal_joints_against_mujoco(tmp_path: Path) -> None:
         np.testing.assert_allclose(residual, 0.0, rtol=0, atol=1e-12)
         np.testing.assert_allclose(mod.mass_matrix(q), r["M"], rtol=0, atol=TOL)
         np.testing.assert_allclose(mod.bias(q, qd), r["bias"], rtol=0, atol=TOL)
-        T, J = mod.fk_jacobian_frames(q)
-        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
-        for k, name in enumerate(TIPS):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-            np.testing.assert_allclose(T[k][:3, 3], d.xpos[b], rtol=0, atol=TOL)
-            np.testing.assert_allclose(T[k][:3, :3], d.xmat[b].reshape(3, 3), rtol=0, atol=TOL)
-            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
-            np.testing.assert_allclose(J[k], np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=TOL)
+        assert mod.FRAMES == TIPS
+        assert_frames_like_mujoco(mod, ref, q, TOL)
         g = ref(q, np.zeros(mod.NJ), np.zeros(mod.NJ))["bias"]
         np.testing.assert_allclose(mod.gravity(q), g, rtol=0, atol=TOL)
     # the rule, in numbers: the later joint follows, with MuJoCo's qpos0 (ref 0.1) and a0
@@ -270,14 +264,8 @@ def test_tendon_equality_between_two_tendons_against_mujoco(tmp_path: Path) -> N
         residual = _equality_residual(m, d, ("spread",))
         assert residual.shape == (1,)
         np.testing.assert_allclose(residual, 0.0, rtol=0, atol=1e-12)
-        T, J = mod.fk_jacobian_frames(q)
-        for k, name in enumerate(mod.FRAMES):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-            np.testing.assert_allclose(T[k][:3, 3], d.xpos[b], rtol=0, atol=TOL)
-            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
-            np.testing.assert_allclose(J[k], np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=TOL)
+        assert_frames_like_mujoco(mod, ref, q, TOL)
         b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, "lf_distal")  # the tip
-        Tt, Jt = mod.fk(q), mod.jacobian(q)
-        np.testing.assert_allclose(Tt[:3, 3], d.xpos[b], rtol=0, atol=TOL)
+        np.testing.assert_allclose(mod.fk(q)[:3, 3], d.xpos[b], rtol=0, atol=TOL)
         mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
-        np.testing.assert_allclose(Jt, np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=TOL)
+        np.testing.assert_allclose(mod.jacobian(q), np.vstack([jacp, jacr]) @ ref.G, atol=TOL)

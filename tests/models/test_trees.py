@@ -20,7 +20,7 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
-from tests.helpers.dynamics import MujocoDynamics, PinocchioDynamics
+from tests.helpers.dynamics import MujocoDynamics, PinocchioDynamics, assert_frames_like_mujoco
 from tests.helpers.robots import import_source, random_model, to_mjcf
 
 TOL = 1e-9
@@ -146,21 +146,12 @@ def test_random_trees_all_frames_against_mujoco(tmp_path, seed):
     assert frames == mod.FRAMES
     xml = to_mjcf(model)
     ref = MujocoDynamics(model, xml, base, tip, mod.JOINT_NAMES)
-    import mujoco
 
     for q, qd, qdd in states(mod, seed):
         r = ref(q, qd, qdd)
         np.testing.assert_allclose(mod.mass_matrix(q), r["M"], rtol=0, atol=TOL)
         np.testing.assert_allclose(mod.bias(q, qd), r["bias"], rtol=0, atol=TOL)
-        T, J = mod.fk_jacobian_frames(q)
-        d, m = ref.d, ref.m
-        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
-        for k, name in enumerate(frames):
-            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
-            np.testing.assert_allclose(T[k][:3, 3], d.xpos[b], rtol=0, atol=TOL)
-            np.testing.assert_allclose(T[k][:3, :3], d.xmat[b].reshape(3, 3), rtol=0, atol=TOL)
-            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
-            np.testing.assert_allclose(J[k], np.vstack([jacp, jacr]) @ ref.G, rtol=0, atol=TOL)
+        assert_frames_like_mujoco(mod, ref, q, TOL)
 
 
 def test_frames_batch_equals_single_calls(tmp_path):
