@@ -54,8 +54,8 @@ class Coupling:
     ``kind`` is ``"fixed tendon"``, ``"spatial tendon"`` or ``"<type> equality"``;
     ``joints`` (or ``bodies``) what it involves, by model name; ``terms`` the linear
     relation ``sum k (q - qpos0) = constant`` as (joint, k) when it is one (else None,
-    ``problem`` saying why); ``tendon`` the tendon an equality holds (its own warning
-    is then left out when the equality is modelled).
+    ``problem`` saying why); ``tendons`` the tendons an equality holds (their own
+    warning is then left out when the equality is modelled).
     """
 
     kind: str
@@ -95,9 +95,6 @@ def read_couplings(mj: Any, bodies: list[str], joints: list[str]) -> tuple[Coupl
     tendon_names = object_names(mj, mujoco.mjtObj.mjOBJ_TENDON, "tendon", mj.ntendon)
     eq_names = object_names(mj, mujoco.mjtObj.mjOBJ_EQUALITY, "equality", mj.neq)
     wrap_joint = int(mujoco.mjtWrap.mjWRAP_JOINT)
-
-    def q0(j: int) -> float:
-        return float(mj.qpos0[int(mj.jnt_qposadr[j])])
 
     tendons: list[tuple[tuple[tuple[int, float], ...] | None, tuple[str, ...]]] = []
     out: list[Coupling] = []
@@ -239,10 +236,8 @@ def apply_couplings(model: RobotModel, mj: Any, mode: str, source: str) -> Robot
     return replace(model, joints=joints)
 
 
-_LEFT_OUT = {
-    "fixed tendon": "their passive forces (stiffness, damping, limits) and the actuators on them",
-    "spatial tendon": "their passive forces (stiffness, damping, limits) and the actuators on them",
-}
+TENDON_FORCES = "passive forces (stiffness, damping, limits) and the actuators on"
+"""What a module leaves out of a tendon that no modelled equality holds."""
 
 
 def _warn(couplings: list[Coupling], source: str, mode: str) -> None:
@@ -255,14 +250,16 @@ def _warn(couplings: list[Coupling], source: str, mode: str) -> None:
             kind if len(items) == 1 else kind[:-1] + "ies" if kind.endswith("y") else f"{kind}s"
         )
         listed = ", ".join(c.described() for c in items)
-        what = _LEFT_OUT.get(kind, "the constraint")
+        one = len(items) == 1
+        what = "the constraint"
+        if kind.endswith("tendon"):
+            what = f"{'its' if one else 'their'} {TENDON_FORCES} {'it' if one else 'them'}"
         hint = ""
         if mode == "ignore" and kind in ("joint equality", "tendon equality"):
             hint = '; couplings = "mimic" models a linear coupling of two joints as a mimic joint'
         warnings.warn(
-            f"{source}: {plural} {listed} {'couple' if len(items) > 1 else 'couples'} "
-            "joints; the module leaves out "
-            f"{what}{hint}",
+            f"{source}: {plural} {listed} {'couples' if one else 'couple'} joints; the module "
+            f"leaves out {what}{hint}",
             KinModelsWarning,
             stacklevel=3,
         )

@@ -185,7 +185,7 @@ def test_mimic_leaves_an_inactive_equality_and_a_free_tendon_warned(tmp_path: Pa
     spec = _spec(tmp_path, hand_xml(extra, free), 'tip = "ff_distal"\ncouplings = "mimic"\n')
     assert generate_one(spec).warnings == (
         "hand.xml: fixed tendon 'spread' (joints 'ff_j3', 'lf_j3') couples joints; the module "
-        "leaves out their passive forces (stiffness, damping, limits) and the actuators on them",
+        "leaves out its passive forces (stiffness, damping, limits) and the actuators on it",
         "hand.xml: joint equality 'off' (joints 'lf_j3', 'rf_j3'; inactive) couples joints; the "
         "module leaves out the constraint",
     )
