@@ -4,8 +4,8 @@ Every module's imports (at the top and inside functions) are read from its sourc
 checked against the stages it may use; the stages are the package's folders (and a
 few single modules), in the order data flows:
 
-    errors, model, options -> describe -> spec -> ... -> build -> cli, seed, hooks
-                      \\-> derive -> routines -> emit -/
+    errors, paths, model, options -> describe -> spec -> ... -> build -> cli, seed, hooks
+                             \\-> derive -> routines -> emit -/
 """
 
 from __future__ import annotations
@@ -19,10 +19,11 @@ from tests.helpers import REPO
 
 PACKAGE = REPO / "hatch_kinmodels"
 
-BASE = {"__init__", "errors"}
+BASE = {"__init__", "errors", "paths"}
 ALLOWED: dict[str, set[str]] = {
     "__init__": set(),
     "errors": set(),
+    "paths": set(),
     "model": BASE,
     "options": BASE | {"model"},
     "describe": BASE | {"model", "options"},

@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from hatch_kinmodels.build.pipeline import generate_one, load_model
-from hatch_kinmodels.build.verify import load_module_text
+from hatch_kinmodels.build.verify import load_module_text, verify_all
 from hatch_kinmodels.errors import DescriptionError, KinModelsWarning
 from hatch_kinmodels.model import Mimic
 from hatch_kinmodels.spec import load_spec_file
@@ -254,6 +254,7 @@ def test_tendon_equality_between_two_tendons_against_mujoco(tmp_path: Path) -> N
     mod = load_module_text("spread", result.text)
     assert mod.JOINT_NAMES == ("wrist", "rf_j3", "rf_j2", "lf_j2")
     assert mod.FRAMES == ("rf_distal",)
+    verify_all(spec, result.text)  # the build's own check against MuJoCo passes too
     model = load_model(spec)
     assert model.joint("lf_j3").mimic == Mimic("rf_j3", 1.0, 0.01)
     ref = MujocoDynamics(model, xml, "world", "lf_distal", mod.JOINT_NAMES)
