@@ -27,16 +27,19 @@ def _roots(root: Path) -> list[Path]:
 def relative_name(path: str | os.PathLike[str], root: str | os.PathLike[str]) -> str | None:
     """``path`` as a POSIX path relative to ``root`` when it lies inside it, else None.
 
-    Both are normalised first (``a/../b``); ``root`` itself is ``"."``. A path written
-    through the root's resolved form (``/real/proj`` for a symlink ``/link/proj``) is
-    inside too.
+    Both are normalised first (``a/../b``); ``root`` itself is ``"."``. Symlinks: a path
+    written through the root's resolved form (``/real/proj`` for a symlink ``/link/proj``)
+    is inside, and so is one through a symlink to the root (then named by where it
+    leads); a path that lies inside as written is named as written.
     """
     full = Path(os.path.normpath(os.path.abspath(path)))
-    for base in _roots(Path(root)):
-        try:
-            return full.relative_to(base).as_posix()
-        except ValueError:
-            continue
+    roots = _roots(Path(root))
+    for candidate, bases in ((full, roots), (full.resolve(), roots[-1:])):
+        for base in bases:
+            try:
+                return candidate.relative_to(base).as_posix()
+            except ValueError:
+                continue
     return None
 
 

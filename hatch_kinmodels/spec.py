@@ -272,8 +272,11 @@ def _project_path(
             f"the project root: {OUTSIDE_HINT}"
         )
     full = Path(os.path.normpath(base_dir / value))
+    named = relative_name(full, root)  # through the root as given or as resolved
     try:
-        rel = full.relative_to(root).as_posix()
+        if named is None:
+            raise ValueError(full)
+        rel = named
         full.resolve().relative_to(root.resolve())
     except ValueError:
         if inside_root:

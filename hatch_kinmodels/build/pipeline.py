@@ -29,7 +29,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
-from ..paths import relative_names_in
+from ..paths import relative_name, relative_names_in
 from ..spec import OUTSIDE_HINT, RobotSpec
 from .cache import Cache, cache_key
 
@@ -123,8 +123,11 @@ def input_files(spec: RobotSpec) -> tuple[str, ...]:
     out: list[str] = []
     for path in files:
         normal = Path(os.path.normpath(path))
+        named = relative_name(normal, spec.root)  # through the root as given or as resolved
         try:
-            rel = normal.relative_to(spec.root).as_posix()
+            if named is None:
+                raise ValueError(normal)
+            rel = named
             path.resolve().relative_to(root)
         except ValueError:
             if spec.inside_root:

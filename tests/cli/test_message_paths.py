@@ -48,6 +48,11 @@ def test_relative_name_compares_paths_not_strings(tmp_path: Path) -> None:
     link.symlink_to(root, target_is_directory=True)
     assert relative_name(root / "a.xml", link) == "a.xml"  # the resolved form of the root
     assert relative_name(link / "a.xml", link) == "a.xml"
+    assert relative_name(link / "a.xml", root) == "a.xml"  # through a symlink to the root
+    other = tmp_path / "proj_other"
+    other.mkdir()
+    (tmp_path / "other_link").symlink_to(other, target_is_directory=True)
+    assert relative_name(tmp_path / "other_link" / "a.xml", root) is None
 
 
 def test_relative_names_in_leaves_siblings_alone(tmp_path: Path) -> None:
@@ -129,3 +134,28 @@ def test_hook_through_a_symlinked_root(folders, tmp_path: Path) -> None:
         run_initialize(hook)
     (line,) = app.aborted
     assert "'../proj_other/mesh.xml' points outside the project root" in line, line
+
+
+def test_cli_sources_are_the_same_through_a_symlinked_root(
+    folders, tmp_path: Path, run_cli: RunCli
+) -> None:
+    """The root given as a symlink and the spec by its real path (or the other way round)
+    name the description from the root, as when both go through the same path."""
+    proj, _ = folders
+    write(proj / "descriptions" / "x.urdf", URDF)
+    write(proj / "robot_specs" / "a.toml", 'urdf = "../descriptions/x.urdf"\ntip = "b"\n')
+    link = tmp_path / "proj_link"
+    link.symlink_to(proj, target_is_directory=True)
+    texts = []
+    for k, (spec, root) in enumerate(
+        ((proj, proj), (proj, link), (link, proj), (link, link)),
+    ):
+        out = tmp_path / f"out{k}"
+        result = run_cli(
+            "generate", spec / "robot_specs" / "a.toml", "--root", root, "-o", out, "--no-cache"
+        )
+        assert result.status == 0, result.stderr
+        module = import_path(out / "a.py", f"through_link_{k}")
+        assert [name for name, _ in module.SOURCES] == ["descriptions/x.urdf"], (spec, root)
+        texts.append((out / "a.py").read_bytes())
+    assert len(set(texts)) == 1
