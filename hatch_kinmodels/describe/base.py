@@ -20,6 +20,17 @@ from ..model import RobotModel
 from ..options import Where, describe_type
 
 
+def distribution_version(name: str) -> str:
+    """The installed version of distribution ``name`` (``"not installed"`` when missing),
+    from its metadata: nothing is imported."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return "not installed"
+
+
 @dataclass(frozen=True)
 class Description:
     """Where one robot's description is, as a spec gives it.
@@ -74,12 +85,19 @@ class DescriptionFormat:
     """Spec keys besides its own that the format reads (xacro: ``xacro``)."""
     uses_packages: ClassVar[bool] = False
     """Whether the format resolves ROS packages (``packages``, ``$(find NAME)``)."""
+    output_dependencies: ClassVar[tuple[str, ...]] = ()
+    """Distributions whose output reaches a module (MJCF: MuJoCo's compiler; xacro: its
+    expansion): their versions enter the cache key and the manifest."""
 
     @property
     def name(self) -> str:
         """The registry name (``Description.format``): the key, unless a variant of a format
         (xacro, read under the ``urdf`` key) sets its own."""
         return self.key
+
+    def dependency_versions(self) -> tuple[tuple[str, str], ...]:
+        """(distribution, installed version) of each of ``output_dependencies``."""
+        return tuple((name, distribution_version(name)) for name in self.output_dependencies)
 
     def default_base(self, model: RobotModel) -> str:
         """The chain's base when a spec gives none: the root link."""
@@ -101,7 +119,13 @@ class DescriptionFormat:
         ``where`` in messages); ``packages`` the ROS packages (name -> folder relative to
         the root) for formats that use them; ``shown`` how messages name the file.
         """
-        return Description(self.name, path, root, shown=shown)
+        options = None if table is None else self.read_options(table, where or Where(path))
+        return Description(self.name, path, root, shown=shown, options=options)
+
+    def read_options(self, table: Mapping[str, Any], where: Where) -> Any:
+        """The format's validated options (hashable) from the robot's spec ``table``: the
+        keys in ``option_keys``; None when it has none."""
+        return None
 
     def from_table(self, table: Mapping[str, Any], where: Where, root: Path) -> Description:
         """The description given inline as ``table``; formats that take none refuse it."""

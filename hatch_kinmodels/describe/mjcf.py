@@ -28,17 +28,19 @@ MuJoCo sees it: the main file, its ``<include>`` files, sub-models
 (``<asset><model file=...>``) with their own includes, and the assets (meshes,
 textures, height fields, skins) of each.
 
-The model name is ``<mujoco model=...>`` (default: the file stem). Equality
-constraints (MuJoCo's mimic) are not modelled.
+The model name is ``<mujoco model=...>`` (default: the file stem). Tendons and
+equality constraints are warned, or with ``couplings = "mimic"`` linear couplings of
+two joints become mimic joints (``mjcf_couplings``).
 """
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
 import warnings
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
@@ -46,7 +48,7 @@ from typing import Any
 
 import numpy as np
 
-from ..errors import DescriptionError, KinModelsError, KinModelsWarning
+from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
 from ..model import Joint, Link, RobotModel, floats
 from ..model.transforms import (
     IDENTITY4,
@@ -56,7 +58,9 @@ from ..model.transforms import (
     quat_to_matrix,
     rotate_inertia,
 )
+from ..options import Where, read_string
 from .base import Description, DescriptionFormat
+from .mjcf_couplings import COUPLINGS, apply_couplings
 from .xml import load_xml
 
 INSTALL_HINT = 'pip install "hatch-kinmodels[mjcf]" (or pip install mujoco)'
@@ -73,11 +77,14 @@ def import_mujoco(source: str) -> Any:
     return mujoco
 
 
-def load_mjcf(path: str | os.PathLike[str], *, source: str | None = None) -> RobotModel:
+def load_mjcf(
+    path: str | os.PathLike[str], *, source: str | None = None, couplings: str = "ignore"
+) -> RobotModel:
     """The RobotModel of the MJCF file ``path`` (includes resolved by MuJoCo).
 
     ``source`` names the file in error messages and in the model (default:
-    ``str(path)`` as given; it is never made absolute).
+    ``str(path)`` as given; it is never made absolute). ``couplings`` says what becomes
+    of tendons and equality constraints (``mjcf_couplings``: warned, or mimic joints).
     """
     src = str(path) if source is None else source
     root = walk_mjcf(Path(path), src).root
@@ -90,7 +97,8 @@ def load_mjcf(path: str | os.PathLike[str], *, source: str | None = None) -> Rob
             f"{src}: MuJoCo cannot compile the model: {_one_line(exc)}"
         ) from None
     name = root.get("model") if root is not None else None
-    return model_from_mujoco(mj, name=name or Path(path).stem, source=src)
+    model = model_from_mujoco(mj, name=name or Path(path).stem, source=src)
+    return apply_couplings(model, mj, couplings, src)
 
 
 @contextmanager
@@ -135,18 +143,22 @@ def mujoco_names(mj: Any) -> tuple[list[str], list[str]]:
     """
     import mujoco
 
-    out = []
-    for obj, stem, count in (
-        (mujoco.mjtObj.mjOBJ_BODY, "body", mj.nbody),
-        (mujoco.mjtObj.mjOBJ_JOINT, "joint", mj.njnt),
-    ):
-        raw = [mujoco.mj_id2name(mj, obj, i) or "" for i in range(count)]
-        taken = {n for n in raw if n}
-        out.append([n or _unique(f"{stem}{i}", taken) for i, n in enumerate(raw)])
-    bodies, joints = out
+    bodies = object_names(mj, mujoco.mjtObj.mjOBJ_BODY, "body", mj.nbody)
+    joints = object_names(mj, mujoco.mjtObj.mjOBJ_JOINT, "joint", mj.njnt)
     if bodies and not mujoco.mj_id2name(mj, mujoco.mjtObj.mjOBJ_BODY, 0):
         bodies[0] = "world"
     return bodies, joints
+
+
+def object_names(mj: Any, obj: Any, stem: str, count: int) -> list[str]:
+    """The names of the ``count`` objects of MuJoCo type ``obj`` by :func:`mujoco_names`'
+    rule (an unnamed one is ``<stem><id>``, ``_`` appended until free): bodies, joints,
+    and the tendons and equalities ``mjcf_couplings`` names."""
+    import mujoco
+
+    raw = [mujoco.mj_id2name(mj, obj, i) or "" for i in range(count)]
+    taken = {n for n in raw if n}
+    return [n or _unique(f"{stem}{i}", taken) for i, n in enumerate(raw)]
 
 
 def model_from_mujoco(mj: Any, *, name: str, source: str) -> RobotModel:
@@ -353,9 +365,30 @@ class MJCFFormat(DescriptionFormat):
     root_tag = "mujoco"
     requirements = ("mujoco>=3.1",)
     own_armature = True
+    output_dependencies = ("mujoco",)
+    option_keys = ("couplings",)
+
+    def read_options(self, table: Mapping[str, Any], where: Where) -> Any:
+        """``couplings`` when given; None (the default) keeps a robot without the key
+        described as before."""
+        if "couplings" not in table:
+            return None
+        return MjcfOptions(read_couplings_key(table, where))
 
     def load(self, description: Description, *, name: str = "robot") -> RobotModel:
-        return load_mjcf(description.file, source=description.shown)  # type: ignore[arg-type]
+        return load_mjcf(
+            description.file,  # type: ignore[arg-type]
+            source=description.shown,
+            couplings=_options(description).couplings,
+        )
+
+    def canonical(self, description: Description) -> dict[str, Any]:
+        """The path, and ``couplings`` when it is not the default (so the canonical spec of
+        a robot without the key is what it was)."""
+        out: dict[str, Any] = {self.key: description.path}
+        if _options(description).couplings != COUPLINGS[0]:
+            out["couplings"] = _options(description).couplings
+        return out
 
     def input_files(self, description: Description) -> tuple[Path, ...]:
         assert description.file is not None
@@ -365,6 +398,31 @@ class MJCFFormat(DescriptionFormat):
     def mujoco_model(self, description: Description) -> Any:
         mujoco = import_mujoco(description.shown)
         return mujoco.MjModel.from_xml_path(str(description.file))
+
+
+@dataclass(frozen=True)
+class MjcfOptions:
+    """An MJCF description's options from the spec: ``couplings`` ("ignore" or "mimic")."""
+
+    couplings: str = COUPLINGS[0]
+
+
+def _options(description: Description) -> MjcfOptions:
+    options = description.options
+    return options if isinstance(options, MjcfOptions) else MjcfOptions()
+
+
+def read_couplings_key(table: Mapping[str, Any], where: Where) -> str:
+    """The spec key ``couplings``: one of :data:`COUPLINGS`."""
+    value = read_string(table, "couplings", where)
+    if value not in COUPLINGS:
+        close = difflib.get_close_matches(value.lower(), COUPLINGS, n=1)
+        hint = f"did you mean {close[0]!r}? " if close else ""
+        choices = ", ".join(repr(c) for c in COUPLINGS)
+        raise SpecError(
+            f"{where.option('couplings')} is {value!r}; {hint}valid values are: {choices}"
+        )
+    return value
 
 
 MJCF = MJCFFormat()
