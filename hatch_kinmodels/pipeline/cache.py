@@ -2,17 +2,18 @@
 
 The key is the sha256 of the canonical spec, the sha256 of every input file, the
 generator's fingerprint (its version and the bytes of every file of the package, the C
-runtime included, so a changed generator never serves old text or an old extension) and
-the sympy version; for a ``backend = "c"`` robot also the toolchain (compiler command
-and version, flags, platform, Python ABI: see ``toolchain.Toolchain.key``), so a cached
-extension is never used where it was not built. An entry is a small JSON file holding
-the module text, its sha256, the warnings raised while generating it (so a cached build
-says them again) and, for the C backend, the compiled extension (base64) and its sha256;
-it is written to a temporary file and renamed, and an entry that does not read back
-exactly (truncated, edited, another format) is ignored, removed and regenerated. The
-folder is ``platformdirs.user_cache_dir("hatch-kinmodels")``, or
-``$HATCH_KINMODELS_CACHE_DIR`` when set; never the project root, which would ship in the
-sdist.
+runtime included, so a changed generator never serves old text or an old extension), the
+sympy version and the versions of the distributions the description's format depends on
+(MuJoCo for MJCF, xacro for xacro); for a ``backend = "c"`` robot also the toolchain
+(compiler command and version, flags, platform, Python ABI: see
+``toolchain.Toolchain.key``), so a cached extension is never used where it was not built.
+An entry is a small JSON file holding the module text, its sha256, the warnings raised
+while generating it (so a cached build says them again) and, for the C backend, the
+compiled extension (base64) and its sha256; it is written to a temporary file and renamed,
+and an entry that does not read back exactly (truncated, edited, another format) is
+ignored, removed and regenerated. The folder is
+``platformdirs.user_cache_dir("hatch-kinmodels")``, or ``$HATCH_KINMODELS_CACHE_DIR`` when
+set; never the project root, which would ship in the sdist.
 
 Housekeeping: an entry's modification time is when it was last used. Writing it sets
 it; a read that finds it older than ``TOUCH_AFTER`` (a day) sets it to now, so reads
@@ -97,9 +98,12 @@ def cache_key(
     spec: dict[str, Any],
     inputs: tuple[tuple[str, str], ...],
     build: dict[str, Any] | None = None,
+    versions: tuple[tuple[str, str], ...] = (),
 ) -> str:
     """The sha256 naming the module generated from ``spec`` and ``inputs`` (path, sha256),
-    and compiled by the toolchain ``build`` (``Toolchain.key()``) when given."""
+    compiled by the toolchain ``build`` (``Toolchain.key()``) when given, from a
+    description read with the distributions ``versions`` (name, version: MuJoCo for
+    MJCF, xacro for xacro; ``DescriptionFormat.dependency_versions``)."""
     payload: dict[str, Any] = {
         "format": ENTRY_FORMAT,
         "generator": generator_fingerprint(),
@@ -109,6 +113,8 @@ def cache_key(
     }
     if build is not None:
         payload["build"] = build
+    if versions:  # formats that depend on none keep the key they had
+        payload["versions"] = [list(item) for item in versions]
     return sha256_bytes(json.dumps(payload, sort_keys=True, separators=(",", ":")).encode())
 
 

@@ -12,6 +12,7 @@ from typing import Any
 from ..describe.packages import PACKAGE_NAME, Packages, merge_packages
 from ..errors import SpecError
 from ..options import Where, read_string, read_table
+from ..paths import relative_name
 
 __all__ = ["OUTSIDE_HINT", "display_path", "project_path", "read_packages", "source_path"]
 
@@ -46,8 +47,11 @@ def project_path(
             f"the project root: {OUTSIDE_HINT}"
         )
     full = Path(os.path.normpath(base_dir / value))
+    named = relative_name(full, root)  # through the root as given or as resolved
     try:
-        rel = full.relative_to(root).as_posix()
+        if named is None:
+            raise ValueError(full)
+        rel = named
         full.resolve().relative_to(root.resolve())
     except ValueError:
         if inside_root:
@@ -108,7 +112,5 @@ def read_packages(
 
 def display_path(path: Path, root: Path) -> str:
     """``path`` relative to ``root`` (POSIX) when inside it, else its file name only."""
-    try:
-        return Path(os.path.normpath(path)).relative_to(root).as_posix()
-    except ValueError:
-        return path.name
+    rel = relative_name(path, root)
+    return path.name if rel is None else rel
