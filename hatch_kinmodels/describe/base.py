@@ -78,6 +78,9 @@ class DescriptionFormat:
     default_tip: ClassVar[str | None] = None
     """The chain's tip when a spec gives none (None: the spec must give one)."""
     accepts_table: ClassVar[bool] = False
+    option_rows: ClassVar[tuple[tuple[str, str, str, str], ...]] = ()
+    """The README spec-table rows of its option keys (key, type, default, rules): the
+    options table (``spec.robot``) lists them under the description."""
     """Whether a spec may give the description inline as a table."""
     own_armature: ClassVar[bool] = False
     """Whether the description gives each joint's rotor inertia (then a spec may not)."""

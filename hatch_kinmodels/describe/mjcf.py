@@ -336,6 +336,18 @@ class MJCFFormat(DescriptionFormat):
     own_armature = True
     output_dependencies = ("mujoco",)
     option_keys = ("couplings",)
+    option_rows = (
+        (
+            "`couplings`",
+            " or ".join(f'`"{c}"`' for c in COUPLINGS),
+            f'`"{COUPLINGS[0]}"`',
+            "MJCF only (refused for URDF and DH): what becomes of tendons and equality "
+            'constraints. `"ignore"` leaves them out with one warning per kind; `"mimic"` '
+            "models every active joint or tendon equality that is a linear coupling of "
+            "exactly two joints as a mimic joint, and refuses any other equality in one line "
+            "([How descriptions are read](#how-descriptions-are-read))",
+        ),
+    )
 
     def read_options(self, table: Mapping[str, Any], where: Where) -> Any:
         """``couplings`` when given; None (the default) keeps a robot without the key

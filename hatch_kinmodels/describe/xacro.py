@@ -795,6 +795,22 @@ class XacroFormat(URDFFormat):
     output_dependencies = ("xacro", "PyYAML")  # PyYAML reads the files load_yaml() opens
     option_keys = ("xacro",)
     uses_packages = True
+    option_rows = (
+        (
+            "`[xacro]` `args`",
+            "table of strings, numbers, booleans",
+            "`{}`",
+            "xacro's `name:=value` arguments (`true`/`false`, numbers as written); only for "
+            "`.xacro`",
+        ),
+        (
+            "`[packages]`",
+            "table of paths",
+            "`{}`",
+            "ROS packages for `$(find NAME)`: name -> folder, relative to the spec; only for "
+            "`.xacro`",
+        ),
+    )
 
     def from_file(
         self,

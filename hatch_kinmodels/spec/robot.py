@@ -25,6 +25,7 @@ from ..derive.request import DEFAULT_GRAVITY
 from ..describe import (
     FORMATS,
     OPTION_KEYS,
+    VARIANTS,
     Description,
     DescriptionFormat,
     format_for_path,
@@ -58,6 +59,8 @@ __all__ = [
     "parse_robot",
 ]
 
+ALL_FORMATS = (*FORMATS.values(), *VARIANTS)
+"""Every format of the registry, variants last (their option rows follow the others')."""
 MODEL_KINDS: tuple[str, ...] = kind_names()
 """The kinds ``models`` may list: the model-kind registry's (``derive.kinds``)."""
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
@@ -363,6 +366,21 @@ def _armature(
 # -- the options table ---------------------------------------------------------------------
 
 
+def _source_row() -> tuple[str, str, str, str]:
+    """The README row of the description keys, from the format registry."""
+    formats = list(FORMATS.values())
+    kinds = [
+        "table (or path to a TOML file holding the table)" if f.accepts_table else "path"
+        for f in formats
+    ]
+    expanded = "; ".join(
+        f"a `{v.key}` path ending in `{'`/`'.join(v.suffixes)}` is expanded by {v.title} first"
+        for v in VARIANTS
+    )
+    keys = " / ".join(f"`{f.key}`" for f in formats)
+    return (keys, " / ".join(kinds), "-", f"exactly one; {expanded}")
+
+
 def _code_list(names: tuple[str, ...]) -> str:
     return ", ".join(f'`"{n}"`' for n in names[:-1]) + f', `"{names[-1]}"`'
 
@@ -416,39 +434,7 @@ class RobotSpec:
         metadata=option(
             keys=(*FORMATS, *OPTION_KEYS, "packages"),
             read=_read_source,
-            rows=(
-                (
-                    "`urdf` / `mjcf` / `dh`",
-                    "path / path / table (or path to a TOML file holding the table)",
-                    "-",
-                    "exactly one; a `urdf` path ending in `.xacro` is expanded by xacro first",
-                ),
-                (
-                    "`[xacro]` `args`",
-                    "table of strings, numbers, booleans",
-                    "`{}`",
-                    "xacro's `name:=value` arguments (`true`/`false`, numbers as written); only "
-                    "for `.xacro`",
-                ),
-                (
-                    "`[packages]`",
-                    "table of paths",
-                    "`{}`",
-                    "ROS packages for `$(find NAME)`: name -> folder, relative to the spec; only "
-                    "for `.xacro`",
-                ),
-                (
-                    "`couplings`",
-                    '`"ignore"` or `"mimic"`',
-                    '`"ignore"`',
-                    "MJCF only (refused for URDF and DH): what becomes of tendons and equality "
-                    'constraints. `"ignore"` leaves them out with one warning per kind; '
-                    '`"mimic"` models every active joint or tendon equality that is a linear '
-                    "coupling of exactly two joints as a mimic joint, and refuses any other "
-                    "equality in one line ([How descriptions are read]"
-                    "(#how-descriptions-are-read))",
-                ),
-            ),
+            rows=(_source_row(), *(row for f in ALL_FORMATS for row in f.option_rows)),
         ),
     )
     base: str | None = field(

@@ -18,6 +18,7 @@ from hatch_kinmodels.spec.fields import keys_of, markdown_table, options_of
 from tests.helpers import REPO
 
 README = (REPO / "README.md").read_text(encoding="utf-8")
+UPDATE = "python -m tests.update_readme_tables"
 
 
 @pytest.mark.parametrize(
@@ -29,7 +30,7 @@ README = (REPO / "README.md").read_text(encoding="utf-8")
 )
 def test_the_readme_tables_are_the_options_tables(cls, header):
     table = markdown_table(cls, header)
-    assert table in README, f"regenerate the README table from {cls.__name__}:\n{table}"
+    assert table in README, f"run `{UPDATE}`: the README's table is not {cls.__name__}'s"
 
 
 def test_the_accepted_keys_are_the_options_keys():
