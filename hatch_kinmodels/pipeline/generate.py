@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING, Any
 
 from ..emit.backends import get_backend
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
+from ..paths import relative_name, relative_names_in
 from ..spec import OUTSIDE_HINT, RobotSpec
 from .cache import Cache, cache_key
 
@@ -75,6 +76,9 @@ class Generated:
     build_key: dict[str, Any] | None = field(default=None, compare=False)
     joint_names: tuple[str, ...] = ()
     request: ModelRequest | None = field(default=None, compare=False, repr=False)
+    versions: tuple[tuple[str, str], ...] = ()
+    """(distribution, version) of what the format read the description with (MuJoCo for
+    MJCF, xacro for xacro): in the cache key and the manifest."""
 
     @property
     def sha256(self) -> str:
@@ -83,7 +87,7 @@ class Generated:
     @property
     def key(self) -> str:
         """The cache key of this result."""
-        return cache_key(self.spec, self.inputs, self.build_key)
+        return cache_key(self.spec, self.inputs, self.build_key, self.versions)
 
 
 def file_sha256(path: Path) -> str:
@@ -125,8 +129,11 @@ def _relative_inputs(spec: RobotSpec, files: tuple[Path, ...]) -> dict[str, Path
     out: dict[str, Path] = {}
     for path in files:
         normal = Path(os.path.normpath(path))
+        named = relative_name(normal, spec.root)  # through the root as given or as resolved
         try:
-            rel = normal.relative_to(spec.root).as_posix()
+            if named is None:
+                raise ValueError(normal)
+            rel = named
             path.resolve().relative_to(root)
         except ValueError:
             if spec.inside_root:
@@ -289,10 +296,7 @@ def build_request(
 
 def _with_origin(spec: RobotSpec, exc: KinModelsError) -> KinModelsError:
     """The error with the spec file in front, unless it already names it."""
-    message = str(exc)
-    root = str(spec.root)
-    if root in message:  # MuJoCo names files by absolute path; we name them from the root
-        message = message.replace(root + os.sep, "").replace(root, ".")
+    message = relative_names_in(str(exc), spec.root)  # MuJoCo names files absolutely
     if not (message.startswith(spec.origin) or f" {spec.origin}" in message):
         message = f"{spec.origin}: robot {spec.name!r}: {message}"
     return exc if message == str(exc) else type(exc)(message)
@@ -330,7 +334,8 @@ def generate_one(
             reading = spec.format.read(spec.source)  # the only read of the description
             inputs = hashed_inputs(spec, reading)
             canonical = spec.canonical(reading.canonical)
-            key = cache_key(canonical, inputs, build_key)
+            versions = spec.format.dependency_versions()
+            key = cache_key(canonical, inputs, build_key, versions)
             entry = cache.get_build(key) if cache is not None else None
             if entry is not None and (entry[2] is None) != (build_key is None):
                 entry = None  # cannot happen short of a hash collision: regenerate
@@ -354,7 +359,7 @@ def generate_one(
                     extension = compile_extension(toolchain, name, printed.native)
                     compile_seconds = time.perf_counter() - compiled
         for record in records:
-            message = str(record.message)
+            message = relative_names_in(str(record.message), spec.root)
             if message not in caught:
                 caught.append(message)
         if cache is not None and store and not cached:
@@ -381,10 +386,9 @@ def generate_one(
         build=toolchain.manifest() if extension_file and toolchain is not None else None,
         compile_seconds=compile_seconds,
         build_key=build_key,
-        joint_names=tuple(
-            request.model.select(request.base, request.tip, request.frames).variables
-        ),
+        joint_names=request.variables,
         request=request,
+        versions=versions,
     )
 
 

@@ -595,7 +595,7 @@ def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunction
     """``ik`` and its constants ``IK_CLASS``, ``IK_MAX_SOLUTIONS``."""
     from ..derive.ik import CLASSES
 
-    geometry = d.ik
+    geometry = d.output("ik")
     function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj))
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 

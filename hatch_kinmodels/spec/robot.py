@@ -25,6 +25,7 @@ from ..derive.request import DEFAULT_GRAVITY
 from ..describe import (
     FORMATS,
     OPTION_KEYS,
+    VARIANTS,
     Description,
     DescriptionFormat,
     format_for_path,
@@ -58,6 +59,8 @@ __all__ = [
     "parse_robot",
 ]
 
+ALL_FORMATS = (*FORMATS.values(), *VARIANTS)
+"""Every format of the registry, variants last (their option rows follow the others')."""
 MODEL_KINDS: tuple[str, ...] = kind_names()
 """The kinds ``models`` may list: the model-kind registry's (``derive.kinds``)."""
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
@@ -167,6 +170,7 @@ def _description(
     fmt = get_format(given[0])
     value = table[fmt.key]
     if isinstance(value, Mapping) and fmt.accepts_table:
+        _refuse_options(table, where, fmt, "a table")
         return fmt.from_table(value, where.sub(fmt.key), root)
     if not isinstance(value, str) and fmt.accepts_table:
         raise SpecError(
@@ -178,18 +182,26 @@ def _description(
         path, where.option(fmt.key), base_dir, root, origin, inside_root=inside_root
     )
     fmt = format_for_path(fmt.key, rel)
-    for key in OPTION_KEYS:
-        if key in table and key not in fmt.option_keys:
-            raise SpecError(
-                f"{where.option(key)} applies only to {_readers(key)}; `{where.key(fmt.key)}` "
-                f"here is {path!r}"
-            )
+    _refuse_options(table, where, fmt, repr(path))
     if not fmt.uses_packages and "packages" in table:
         raise SpecError(
             f"{where.option('packages')} applies only to descriptions that find ROS packages "
             f"(xacro: a `urdf` path ending in .xacro); `{where.key(fmt.key)}` here is {path!r}"
         )
     return fmt.from_file(rel, root, table=table, where=where, packages=packages, shown=shown)
+
+
+def _refuse_options(
+    table: Mapping[str, Any], where: Where, fmt: DescriptionFormat, value: str
+) -> None:
+    """SpecError for an option key of another format (``couplings`` on a URDF robot);
+    ``value`` is how the message shows the description key's value."""
+    for key in OPTION_KEYS:
+        if key in table and key not in fmt.option_keys:
+            raise SpecError(
+                f"{where.option(key)} applies only to {_readers(key)}; `{where.key(fmt.key)}` "
+                f"here is {value}"
+            )
 
 
 def _readers(key: str) -> str:
@@ -354,6 +366,21 @@ def _armature(
 # -- the options table ---------------------------------------------------------------------
 
 
+def _source_row() -> tuple[str, str, str, str]:
+    """The README row of the description keys, from the format registry."""
+    formats = list(FORMATS.values())
+    kinds = [
+        "table (or path to a TOML file holding the table)" if f.accepts_table else "path"
+        for f in formats
+    ]
+    expanded = "; ".join(
+        f"a `{v.key}` path ending in `{'`/`'.join(v.suffixes)}` is expanded by {v.title} first"
+        for v in VARIANTS
+    )
+    keys = " / ".join(f"`{f.key}`" for f in formats)
+    return (keys, " / ".join(kinds), "-", f"exactly one; {expanded}")
+
+
 def _code_list(names: tuple[str, ...]) -> str:
     return ", ".join(f'`"{n}"`' for n in names[:-1]) + f', `"{names[-1]}"`'
 
@@ -407,28 +434,7 @@ class RobotSpec:
         metadata=option(
             keys=(*FORMATS, *OPTION_KEYS, "packages"),
             read=_read_source,
-            rows=(
-                (
-                    "`urdf` / `mjcf` / `dh`",
-                    "path / path / table (or path to a TOML file holding the table)",
-                    "-",
-                    "exactly one; a `urdf` path ending in `.xacro` is expanded by xacro first",
-                ),
-                (
-                    "`[xacro]` `args`",
-                    "table of strings, numbers, booleans",
-                    "`{}`",
-                    "xacro's `name:=value` arguments (`true`/`false`, numbers as written); only "
-                    "for `.xacro`",
-                ),
-                (
-                    "`[packages]`",
-                    "table of paths",
-                    "`{}`",
-                    "ROS packages for `$(find NAME)`: name -> folder, relative to the spec; only "
-                    "for `.xacro`",
-                ),
-            ),
+            rows=(_source_row(), *(row for f in ALL_FORMATS for row in f.option_rows)),
         ),
     )
     base: str | None = field(
