@@ -1,4 +1,5 @@
-"""Use the generated models: pose, Jacobian, gravity, frames, dynamics and Newton steps of IK.
+"""Use the generated models: pose, Jacobian, gravity, frames, dynamics, analytic IK and
+Newton steps of IK.
 
 Run with ``python -m kinmodels_example`` after ``pip install .``.
 """
@@ -74,6 +75,11 @@ def main() -> None:
             print(f"positions of its {len(model.FRAMES)} frames (base frame):")
             for name, T_frame in zip(model.FRAMES, model.fk_frames(q), strict=True):
                 print(f"  {name:16s}", T_frame[:3, 3])
+        if hasattr(model, "ik"):
+            solutions = model.ik(T, q_near=q)
+            print(f"analytic IK ({model.IK_CLASS}): {len(solutions)} solutions, nearest first:")
+            for s in solutions:
+                print("  ", s, f"pose error {np.abs(model.fk(s) - T).max():.1e}")
         if model.NJ >= 6:
             q_start = q + rng.normal(0.0, 0.1, model.NJ)
             q_ik, err = solve_ik(model, T, q_start)
