@@ -21,6 +21,7 @@ Output is deterministic and ASCII; identifiers are the printer's own (``k_fk``,
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from typing import Any
 
@@ -29,7 +30,7 @@ from sympy.printing.printer import Printer
 
 from .. import __version__
 from ..errors import KinModelsError
-from ..routines.model import ModelFunction, ModelModule, SeedGravity, SeedPose
+from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import ArgumentKind, Output, Routine
 from .python import HEADER
 from .rules import FUNCTIONS, ExactRules
@@ -280,9 +281,32 @@ class CExtensionPrinter(Printer):
             raise ValueError(f"{function.routine.name}: the outputs are not p, R, J")
         return self._function(function.routine, batch=False, runner="km_pose")
 
-    def _print_IkFunction(self, function) -> str:
-        """Nothing yet: ``ik`` runs in the module's Python (``emit/runtime/ik.py``)."""
-        return ""
+    def _print_IkFunction(self, function: IkFunction) -> str:
+        """The chain's constants, the class's solver and the runtime's subproblems
+        (``emit/runtime/ik.c``), and the entry point ``ik``."""
+        g = function.geometry
+
+        def number(v: float) -> str:
+            return ("-INFINITY" if v < 0 else "INFINITY") if math.isinf(v) else repr(float(v))
+
+        def rows(values) -> str:
+            return ", ".join("{" + ", ".join(number(v) for v in row) + "}" for row in values)
+
+        flat = ", ".join(number(v) for row in g.R for v in row)
+        lines = [
+            f"static const double KM_IK_H[6][3] = {{{rows(g.H)}}};",
+            f"static const double KM_IK_P[7][3] = {{{rows(g.P)}}};",
+            f"static const double KM_IK_R[9] = {{{flat}}};",
+            *(
+                f"static const double KM_IK_{name}[6] = {{{', '.join(number(v) for v in values)}}};"
+                for name, values in (("REF", g.reference), ("LO", g.lower), ("HI", g.upper))
+            ),
+            f"#define KM_IK_SOLVE km_ik{function.solver}",
+            f"#define KM_IK_USE{function.solver}",
+            c_helper("ik").text.rstrip("\n"),
+        ]
+        self.entries.append('{"ik", (PyCFunction)(void (*)(void))py_ik, METH_FASTCALL, NULL},')
+        return "\n".join(lines)
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         # the seed's load=None is no payload, as 0 is

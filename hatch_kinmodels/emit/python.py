@@ -260,6 +260,12 @@ class PythonModulePrinter(Printer):
     def _print_IkFunction(self, function: IkFunction) -> str:
         """The chain's constants (axes, offsets, tip rotation, references, limits, folded in
         as numbers) and ``ik``, which hands them to the pasted solver of its class."""
+        lines = [*self._ik_constants(function), "", "", "def ik(T, q_near=None, limits=True):"]
+        lines += indent(self._print(function.doc).split("\n"))
+        return "\n".join(lines + indent(self._ik_body(function)))
+
+    def _ik_constants(self, function: IkFunction) -> list[str]:
+        """``IK_CLASS``, ``IK_MAX_SOLUTIONS`` and the chain's numbers (``_IK_H`` ...)."""
         g = function.geometry
         constants = [
             Constant("IK_CLASS", g.ik_class),
@@ -271,15 +277,10 @@ class PythonModulePrinter(Printer):
             Constant("_IK_LO", g.lower),
             Constant("_IK_HI", g.upper),
         ]
-        lines = [
-            *(self._print(c) for c in constants),
-            "",
-            "",
-            "def ik(T, q_near=None, limits=True):",
-            *indent(self._print(function.doc).split("\n")),
-            f"    return _ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)",
-        ]
-        return "\n".join(lines)
+        return [self._print(c) for c in constants]
+
+    def _ik_body(self, function: IkFunction) -> list[str]:
+        return [f"return _ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)"]
 
     def _shared_conversions(self, routine: Routine) -> list[str]:
         """``com0, com1, com2 = _com3(com)`` then ``load = float(load)``: vector arguments

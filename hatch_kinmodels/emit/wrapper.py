@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..routines.model import ModelFunction, ModelModule, SeedGravity
+from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity
 from ..routines.routine import ArgumentKind, Routine
 from .c import extension_name
 from .python import PythonModulePrinter, indent
@@ -38,6 +38,18 @@ class CWrapperPrinter(PythonModulePrinter):
         name = extension_name(module.name)
         load = Helper(name="extension-load", imports=(), text=f'_c = _load_extension("{name}")\n')
         return [*super()._helpers(module), helper("extension"), load]
+
+    def _ik_body(self, function: IkFunction) -> list[str]:
+        """The compiled solver (``emit/runtime/ik.c``); arguments in another form are
+        converted and passed again, strictly (its errors are the Python solver's)."""
+        return [
+            "out = _c.ik(T, q_near, limits, False)",
+            "if out is None:",
+            "    T = _np.ascontiguousarray(T, dtype=float)",
+            "    near = None if q_near is None else _np.ascontiguousarray(q_near, dtype=float)",
+            "    out = _c.ik(T, near, limits, True)",
+            "return out",
+        ]
 
     @staticmethod
     def _call(routine: Routine, arrays: Sequence[str] | None = None) -> str:
