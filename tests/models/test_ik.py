@@ -263,3 +263,40 @@ def test_a_chain_no_class_covers_stops_the_build_in_one_line():
     assert "axes 4, 5, 6 miss one point by" in text and "axes 2-3 and 3-4" in text
     with pytest.raises(DescriptionError, match="7 joint variables, not 6"):
         module_of(spec_request("panda"))
+
+
+# -- the C backend --------------------------------------------------------------------------
+
+
+@pytest.mark.compiler
+@pytest.mark.parametrize("name", ["ur5", "arm6"])
+def test_the_c_backend_gives_the_python_solutions(name, tmp_path):
+    import dataclasses
+
+    from hatch_kinmodels.derive.kinds import closure
+    from tests.helpers.compiled import both
+
+    request = dataclasses.replace(spec_request(name), kinds=closure({"kinematics", "ik"}))
+    py, c = both(request, tmp_path)
+    assert c.BACKEND == "c" and c.IK_CLASS == py.IK_CLASS
+    rng = np.random.default_rng(11)
+    q = samples(py, rng, 60, grid=True)
+    worst, furthest, _ = round_trip(c, q)
+    assert worst <= 1e-10 and furthest <= 1e-8
+    T = py.fk(q)
+    for row, pose in zip(q, T, strict=True):
+        np.testing.assert_allclose(c.ik(pose, q_near=row), py.ik(pose, q_near=row), atol=1e-12)
+    (s_py, n_py), (s_c, n_c) = py.ik(T), c.ik(T.tolist())  # a list: converted, then strict
+    np.testing.assert_array_equal(n_py, n_c)
+    np.testing.assert_allclose(s_c, s_py, atol=1e-12)
+    assert np.isnan(s_c[0, n_c[0] :]).all()
+    for bad, message in ((np.eye(3), "4x4 pose"), (np.full((4, 4), np.nan), "NaN")):
+        with pytest.raises(ValueError, match=message):
+            c.ik(bad)
+    with pytest.raises(ValueError, match="rotation"):
+        c.ik(np.diag([1.0, 1.0, -1.0, 1.0]))
+    with pytest.raises(ValueError, match="q_near"):
+        c.ik(T[0], q_near=[0.0, 1.0])
+    far = T[0].copy()
+    far[:3, 3] = 9.0
+    assert c.ik(far).shape == (0, 6)
