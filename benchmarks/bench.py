@@ -859,6 +859,18 @@ def ratios(results: list[Result]) -> str:
     return "\n".join(lines)
 
 
+def _ik_section(n_batch: int) -> str:
+    """The inverse-kinematics table (``benchmarks/ik.py``): both backends next to EAIK."""
+    from ik import ik_report
+
+    with tempfile.TemporaryDirectory() as folder:
+        table = ik_report(Path(folder), n_batch)
+    return (
+        f"Inverse kinematics, every solution of a pose (us; a batch of {n_batch} random "
+        "poses, the same poses for EAIK; pose errors through the module's fk):\n\n" + table
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--batch", type=int, default=10_000, help="batch size (default 10000)")
@@ -873,8 +885,13 @@ def main(argv: list[str] | None = None) -> int:
         help="chain sizes for the dynamics generation table (default 2,4,7,10,15,20,30)",
     )
     parser.add_argument("--quick", action="store_true", help="batch 1000, chains 2,7")
+    parser.add_argument("--ik", action="store_true", help="only the inverse-kinematics table")
     args = parser.parse_args(argv)
     n_batch = 1000 if args.quick else args.batch
+    if args.ik:
+        print(f"Machine: {machine()}\n")
+        print(_ik_section(n_batch))
+        return 0
     sizes = [2, 7] if args.quick else [int(s) for s in args.joints.split(",")]
     dyn_sizes = [2, 7] if args.quick else [int(s) for s in args.dynamics_joints.split(",")]
 
@@ -973,6 +990,8 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|")
     for n, seconds, ops in dyn_rows:
         print(f"| {n} | {seconds} | {ops} |")
+    print()
+    print(_ik_section(n_batch))
     return 0
 
 

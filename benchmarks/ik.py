@@ -1,0 +1,121 @@
+"""The inverse-kinematics benchmark: this project's ``ik`` (both backends) next to EAIK.
+
+``ik_report(tmp, n_batch)`` generates robots of ``robot_specs/`` with ``"ik"`` for the
+Python and C backends from one derivation, and measures on the same random poses: one
+pose (every solution), a batch of ``n_batch`` poses, EAIK's ``IK`` (one pose, a Python
+loop over the batch, and its threaded ``IK_batched``), the solution counts and the
+largest pose error of any solution through the module's own ``fk``. EAIK is optional
+(``pip install eaik``); without it its columns say "not installed".
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import timeit
+from pathlib import Path
+from types import ModuleType
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+ROBOTS = ("ur5", "puma560")
+
+
+def _best(fn, number: int, repeat: int = 5) -> float:
+    """Best time per call of ``fn`` in microseconds."""
+    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
+
+
+def _modules(name: str, tmp: Path) -> tuple[ModuleType, ModuleType]:
+    from hatch_kinmodels.derive import derive
+    from hatch_kinmodels.derive.kinds import closure
+    from hatch_kinmodels.emit import emit_sources
+    from hatch_kinmodels.emit.backends import extension_name
+    from hatch_kinmodels.pipeline.generate import build_request
+    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
+    from hatch_kinmodels.spec import load_spec_file
+
+    request = build_request(load_spec_file(ROOT / "robot_specs" / f"{name}.toml", root=ROOT))
+    request = dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
+    d = derive(request)
+    out = []
+    for backend in ("python", "c"):
+        folder = tmp / f"ik_{backend}"
+        folder.mkdir(parents=True, exist_ok=True)
+        text, source = emit_sources(request, backend, d)
+        if source is not None:
+            toolchain = find_toolchain()
+            binary = compile_extension(toolchain, extension_name(name), source)
+            (folder / f"{extension_name(name)}{toolchain.suffix}").write_bytes(binary)
+        path = folder / f"{name}.py"
+        path.write_text(text, encoding="utf-8")
+        from bench import import_file
+
+        out.append(import_file(path, f"ik_{backend}_{name}"))
+    return out[0], out[1]
+
+
+def _eaik(module: ModuleType, poses: np.ndarray):
+    """EAIK's robot from the module's chain and the poses in its convention (the tip's
+    rotation at the reference taken out), or None when EAIK is not installed."""
+    try:
+        from eaik.IK_HP import HPRobot
+    except ImportError:
+        return None, None
+    robot = HPRobot(np.array(module._IK_H), np.array(module._IK_P))
+    theirs = poses.copy()
+    theirs[:, :3, :3] = poses[:, :3, :3] @ np.array(module._IK_R).T
+    return robot, theirs
+
+
+def _worst(module: ModuleType, poses: np.ndarray, solutions, counts) -> float:
+    worst = 0.0
+    for T, sols, k in zip(poses, solutions, counts, strict=True):
+        if k:
+            worst = max(worst, float(np.abs(module.fk(sols[:k]) - T).max()))
+    return worst
+
+
+def ik_report(tmp: Path, n_batch: int) -> str:
+    """The Markdown table of the IK benchmark."""
+    lines = [
+        "| robot (IK_CLASS) | Python: one pose | C: one pose | C: batch, per pose | "
+        "EAIK: one pose | EAIK: Python loop, per pose | EAIK: IK_batched, per pose | "
+        "solutions (ours / EAIK) | max pose error (ours / EAIK) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    rng = np.random.default_rng(21)
+    for name in ROBOTS:
+        py, c = _modules(name, tmp)
+        qs = rng.uniform(np.maximum(py.Q_MIN, -np.pi), np.minimum(py.Q_MAX, np.pi), (n_batch, 6))
+        poses = np.ascontiguousarray(py.fk(qs))
+        T = poses[0]
+        t_py = _best(lambda: py.ik(T), 200)  # noqa: B023
+        t_c = _best(lambda: c.ik(T), 5000)  # noqa: B023
+        t_cb = _best(lambda: c.ik(poses), 1, 3) / n_batch  # noqa: B023
+        sols, counts = c.ik(poses)
+        ours = f"{counts.sum()}"
+        err = _worst(py, poses[:500], sols[:500], counts[:500])
+        robot, theirs = _eaik(py, poses)
+        if robot is None:
+            e1 = e2 = e3 = "not installed"
+            their_count, their_err = "-", "-"
+        else:
+            pose = theirs[0]
+            e1 = f"{_best(lambda: robot.IK(pose), 5000):.2f}"  # noqa: B023
+            loop = _best(lambda: [robot.IK(p) for p in theirs], 1, 3) / n_batch  # noqa: B023
+            e2 = f"{loop:.2f}"
+            e3 = f"{_best(lambda: robot.IK_batched(theirs), 1, 3) / n_batch:.2f}"  # noqa: B023
+            results = [robot.IK(p) for p in theirs]
+            their_count = str(sum(int((~r.is_LS).sum()) for r in results))
+            worst = 0.0
+            for T_i, r in zip(poses[:500], results[:500], strict=True):
+                exact = r.Q[~r.is_LS]
+                if len(exact):
+                    worst = max(worst, float(np.abs(py.fk(exact + py._IK_REF) - T_i).max()))
+            their_err = f"{worst:.1e}"
+        lines.append(
+            f"| {name} ({py.IK_CLASS}) | {t_py:.1f} | {t_c:.2f} | {t_cb:.2f} | {e1} | {e2} | "
+            f"{e3} | {ours} / {their_count} | {err:.1e} / {their_err} |"
+        )
+    return "\n".join(lines)
