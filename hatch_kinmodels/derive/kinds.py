@@ -201,6 +201,7 @@ IK = ModelKind(
     requires=("kinematics",),
     parts=(Part(50, _ik),),
     runtime=("ik",),
+    checks=("inverse kinematics",),
     bench="ik",
 )
 """No docstring bullets: every module states every kind's bullets, and ``ik`` documents

@@ -403,6 +403,22 @@ def verify_dh(
     return samples
 
 
+def verify_ik(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES) -> None:
+    """``ik`` against the module's ``fk`` (itself just compared with the reference): at
+    each sampled configuration every solution reproduces the pose and the configuration is
+    among the solutions (revolute angles modulo 2 pi)."""
+    for q in sample_configurations(module, f"{spec.name}/ik", samples):
+        T = module.fk(q)
+        solutions = module.ik(T, q_near=q, limits=False)
+        errors = [float(np.abs(module.fk(s) - T).max()) for s in solutions]
+        if errors and max(errors) > TOLERANCE:
+            _fail(spec, "the pose of an ik solution", max(errors), q)
+        gaps = np.abs((solutions - q + math.pi) % (2 * math.pi) - math.pi)
+        nearest = float(gaps.max(axis=1).min()) if len(solutions) else math.inf
+        if nearest > 1e-8:
+            _fail(spec, "the nearest ik solution", nearest, q)
+
+
 CHECKS: dict[str, Callable[[RobotSpec, types.ModuleType, Reference, ModelRequest], int]] = {
     "mujoco": verify_mujoco,
     "closed-form": verify_dh,
@@ -434,6 +450,8 @@ def verify_all(
         if request is None:  # module text alone: resolve what the pipeline resolved
             request = build_request(spec)
         count = CHECKS[reference.kind](spec, module, reference, request)
+        if "ik" in request.kinds:
+            verify_ik(spec, module)
     if display is not None:
         checks = [c for kind in ordered(request.kinds) for c in kind.checks]
         if getattr(module, "FRAMES", ()) and "kinematics" in request.kinds:

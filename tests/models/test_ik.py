@@ -300,3 +300,20 @@ def test_the_c_backend_gives_the_python_solutions(name, tmp_path):
     far = T[0].copy()
     far[:3, 3] = 9.0
     assert c.ik(far).shape == (0, 6)
+
+
+def test_verify_checks_ik_against_fk_and_fails_on_a_wrong_solver():
+    from hatch_kinmodels.spec import load_spec_file
+    from hatch_kinmodels.verify.checks import verify_ik
+    from tests.helpers.ik import REPO
+
+    spec = load_spec_file(REPO / "robot_specs" / "puma560.toml", root=REPO)
+    module = module_of(spec_request("puma560"))
+    verify_ik(spec, module)
+    right = module.ik
+    module.ik = lambda T, q_near=None, limits=True: right(T, q_near, limits) + 1e-6
+    with pytest.raises(DescriptionError, match="the pose of an ik solution differs"):
+        verify_ik(spec, module)
+    module.ik = lambda T, q_near=None, limits=True: right(T, q_near, limits)[1:]
+    with pytest.raises(DescriptionError, match="the nearest ik solution differs"):
+        verify_ik(spec, module)
