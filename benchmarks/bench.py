@@ -151,7 +151,6 @@ def generate_ours(
     it."""
     from hatch_kinmodels.derive import ModelRequest
     from hatch_kinmodels.describe import get_format
-    from hatch_kinmodels.emit import emit_sources
 
     model = get_format("urdf").load_file(urdf, shown=urdf.name)
     links = tuple(model.subtree(base)[1:]) if frames else ()
@@ -163,7 +162,16 @@ def generate_ours(
         kinds=frozenset({"kinematics", "gravity", *(["dynamics"] if dynamics else [])}),
         frames=links,
     )
-    text, c_source = emit_sources(request, backend)
+    return write_module(request, backend, out)
+
+
+def write_module(request: Any, backend: str, out: Path, derivation: Any = None) -> tuple[str, Path]:
+    """(module source, module path) of ``request`` for ``backend`` in ``out/<name>-<backend>``
+    (the C backend's extension compiled beside it)."""
+    from hatch_kinmodels.emit import emit_sources
+
+    name = request.name
+    text, c_source = emit_sources(request, backend, derivation)
     folder = out / f"{name}-{backend}"
     folder.mkdir(exist_ok=True)
     if c_source is not None:

@@ -27,32 +27,19 @@ def _best(fn, number: int, repeat: int = 5) -> float:
 
 
 def _modules(name: str, tmp: Path) -> tuple[ModuleType, ModuleType]:
+    from bench import import_file, write_module
+
     from hatch_kinmodels.derive import derive
     from hatch_kinmodels.derive.kinds import closure
-    from hatch_kinmodels.emit import emit_sources
-    from hatch_kinmodels.emit.backends import extension_name
     from hatch_kinmodels.pipeline.generate import build_request
-    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
     from hatch_kinmodels.spec import load_spec_file
 
     request = build_request(load_spec_file(ROOT / "robot_specs" / f"{name}.toml", root=ROOT))
     request = dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
     d = derive(request)
-    out = []
-    for backend in ("python", "c"):
-        folder = tmp / f"ik_{backend}"
-        folder.mkdir(parents=True, exist_ok=True)
-        text, source = emit_sources(request, backend, d)
-        if source is not None:
-            toolchain = find_toolchain()
-            binary = compile_extension(toolchain, extension_name(name), source)
-            (folder / f"{extension_name(name)}{toolchain.suffix}").write_bytes(binary)
-        path = folder / f"{name}.py"
-        path.write_text(text, encoding="utf-8")
-        from bench import import_file
-
-        out.append(import_file(path, f"ik_{backend}_{name}"))
-    return out[0], out[1]
+    paths = [write_module(request, backend, tmp, d)[1] for backend in ("python", "c")]
+    py, c = (import_file(path, f"ik_{path.parent.name}") for path in paths)
+    return py, c
 
 
 def _eaik(module: ModuleType, poses: np.ndarray):

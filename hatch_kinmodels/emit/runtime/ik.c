@@ -182,6 +182,17 @@ static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
     return count;
 }
 
+/* The arm (t1, t2, t3) = arm with R1 and R3 its first and third rotations, and each of its
+   wrists: appended to out. */
+static int km_ik_arm(const double *arm, const double *R1, const double *R3, const double *R06,
+                     const double *hint, double (*out)[6], int count) {
+    double R2[9], R12[9], R03[9];
+    km_rotm(KM_IK_H[1], arm[1], R2);
+    km_mm(R1, R2, R12);
+    km_mm(R12, R3, R03);
+    return km_ik_wrist(R03, R06, hint, arm, out, count);
+}
+
 #endif
 
 static void km_sub3(const double *a, const double *b, double *o) {
@@ -207,16 +218,13 @@ static int km_ik_sw_parallel(const double *R06, const double *w, const double *h
         km_sub3(g, p12, g);
         const int n3 = km_sp3(h3, p34, m23, sqrt(km_dot(g, g)), t3);
         for (int j = 0; j < n3; j++) {
-            double R3[9], R2[9], R12[9], R03[9], v[3];
+            double R3[9], v[3];
             arm[2] = t3[j];
             km_rotm(h3, t3[j], R3);
             km_mv(R3, p34, v);
             for (int k = 0; k < 3; k++) v[k] += p23[k];
             arm[1] = km_sp1(h2, v, g, 0.0);
-            km_rotm(h2, arm[1], R2);
-            km_mm(R1, R2, R12);
-            km_mm(R12, R3, R03);
-            count = km_ik_wrist(R03, R06, hint, arm, out, count);
+            count = km_ik_arm(arm, R1, R3, R06, hint, out, count);
         }
     }
     return count;
@@ -242,12 +250,9 @@ static int km_ik_sw_intersecting(const double *R06, const double *w, const doubl
         for (int k = 0; k < 3; k++) v[k] += p23[k];
         const int n12 = km_sp2(h1, w1, h2, v, -hint[0], a, t2);
         for (int i = 0; i < n12; i++) {
-            double R1[9], R2[9], R12[9], R03[9], arm[3] = {-a[i], t2[i], t3[j]};
+            double R1[9], arm[3] = {-a[i], t2[i], t3[j]};
             km_rotm(h1, arm[0], R1);
-            km_rotm(h2, arm[1], R2);
-            km_mm(R1, R2, R12);
-            km_mm(R12, R3, R03);
-            count = km_ik_wrist(R03, R06, hint, arm, out, count);
+            count = km_ik_arm(arm, R1, R3, R06, hint, out, count);
         }
     }
     return count;
