@@ -123,6 +123,7 @@ def test_python_example_runs(
         "extra = tau_g - ur5_like.gravity(q)\n"
         "want = -1.5 * J[:3].T @ np.array(ur5_like.GRAVITY)\n"
         "assert np.allclose(extra, want, atol=1e-12), (extra, want)\n"
+        "assert min(np.abs(s - q).max() for s in solutions) < 1e-8, solutions\n"
     )
     monkeypatch.syspath_prepend(str(tmp_path))
     try:

@@ -61,6 +61,12 @@ class IkGeometry:
     lower: tuple[float, ...]
     upper: tuple[float, ...]
     max_solutions: int = 8
+    order: tuple[int, ...] = (0, 1, 2, 3, 4, 5)
+    """The index in ``q`` of each solved joint, in the solver's order."""
+    reversed: bool = False
+    """Solved from the tip: the constants are the reversed chain's, for T^-1."""
+    free: tuple[tuple[int, bool, Vec, Vec, float], ...] = ()
+    """Each held joint: (index in q, last of the chain, axis, point, reference)."""
 
 
 def _cross(a, b) -> Vec:
@@ -113,51 +119,126 @@ def _refuse(robot: str, text: str) -> DescriptionError:
     )
 
 
-def ik_geometry(request, plan: Plan) -> IkGeometry:
-    """The class and runtime constants of ``request``'s chain (DescriptionError naming the
-    axes that fail when none fits)."""
-    robot = request.name
-    path = plan.tip_path
-    if len(plan.variables) != 6 or len(path) != 6:
-        raise _refuse(robot, f"the chain has {len(plan.variables)} joint variables, not 6")
-    for step in path:
-        if not step.joint.revolute or step.joint.mimic is not None:
-            raise _refuse(robot, f"joint {step.joint.name!r} is not an independent revolute")
-    H, O, tip = _frames(plan)  # noqa: E741 (O: the points, as H the axes)
-    d456, c45 = _meet(O[3], H[3], O[4], H[4])
-    d56, c56 = _meet(O[4], H[4], O[5], H[5])
+def _classify(H: list[Vec], pts: list[Vec]) -> tuple[str | None, list[Vec], str]:
+    """(class or None, the points the runtime reads, why none fits) of six axes."""
+    d456, c45 = _meet(pts[3], H[3], pts[4], H[4])
+    d56, c56 = _meet(pts[4], H[4], pts[5], H[5])
     gap = _sub(c45, c56)
     wrist = max(d456, d56, math.sqrt(dot(gap, gap)))
     if _sine(H[3], H[4]) <= ANGLE_TOL or _sine(H[4], H[5]) <= ANGLE_TOL:
         wrist = math.inf
     par23, par34 = _sine(H[1], H[2]), _sine(H[2], H[3])
-    d12, c12 = _meet(O[0], H[0], O[1], H[1])
-    points = list(O)
+    d12, c12 = _meet(pts[0], H[0], pts[1], H[1])
+    points = list(pts)
     if wrist <= DISTANCE_TOL and par23 <= ANGLE_TOL:
-        name, points[3:6] = "spherical_wrist_parallel", [c56] * 3
-    elif wrist <= DISTANCE_TOL and d12 <= DISTANCE_TOL and _sine(H[0], H[1]) > ANGLE_TOL:
-        name, points[3:6] = "spherical_wrist_intersecting", [c56] * 3
+        points[3:6] = [c56] * 3
+        return "spherical_wrist_parallel", points, ""
+    if wrist <= DISTANCE_TOL and d12 <= DISTANCE_TOL and _sine(H[0], H[1]) > ANGLE_TOL:
+        points[3:6] = [c56] * 3
         points[0:2] = [c12] * 2
-    elif par23 <= ANGLE_TOL and par34 <= ANGLE_TOL and d56 <= DISTANCE_TOL:
-        name, points[4:6] = "three_parallel", [c56] * 2
-    else:
+        return "spherical_wrist_intersecting", points, ""
+    if par23 <= ANGLE_TOL and par34 <= ANGLE_TOL and d56 <= DISTANCE_TOL:
+        points[4:6] = [c56] * 2
+        return "three_parallel", points, ""
+    why = (
+        f"axes 4, 5, 6 miss one point by {wrist:.3g} m, axes 1, 2 miss by {d12:.3g} m, "
+        f"axes 2-3 and 3-4 are {par23:.3g} and {par34:.3g} from parallel (sine), "
+        f"axes 5, 6 miss by {d56:.3g} m"
+    )
+    return None, points, why
+
+
+def _reverse(
+    H: list[Vec], pts: list[Vec], tip: np.ndarray
+) -> tuple[list[Vec], list[Vec], np.ndarray]:
+    """The chain read from the tip (for T^-1): axes -R0^T h, points R0^T (o - p0), in the
+    tip frame at the reference, last joint first; its tip is T0^-1."""
+    Rt = np.ascontiguousarray(tip[:3, :3].T)
+    p0 = tip[:3, 3]
+    axes = [tuple(-float(v) for v in matmul(Rt, np.array(h))) for h in reversed(H)]
+    points = [tuple(float(v) for v in matmul(Rt, np.array(o) - p0)) for o in reversed(pts)]
+    inverse = np.eye(4)
+    inverse[:3, :3] = Rt
+    inverse[:3, 3] = -matmul(Rt, p0)
+    return axes, points, inverse  # type: ignore[return-value]
+
+
+def ik_geometry(request, plan: Plan) -> IkGeometry:
+    """The class and runtime constants of ``request``'s chain (DescriptionError naming the
+    axes that fail when none fits)."""
+    robot = request.name
+    path = plan.tip_path
+    for step in path:
+        if not step.joint.revolute or step.joint.mimic is not None:
+            raise _refuse(robot, f"joint {step.joint.name!r} is not an independent revolute")
+    free = tuple(request.ik_free)
+    unknown = [name for name in free if name not in plan.variables]
+    if unknown:
+        raise _refuse(robot, f"[ik] free names {unknown[0]!r}, which is no joint of the chain")
+    if len(plan.variables) != len(path):
+        raise _refuse(robot, "the chain has joints off the path to the tip")
+    if len(plan.variables) - len(free) != 6:
         raise _refuse(
             robot,
-            f"axes 4, 5, 6 miss one point by {wrist:.3g} m, axes 1, 2 miss by {d12:.3g} m, "
-            f"axes 2-3 and 3-4 are {par23:.3g} and {par34:.3g} from parallel (sine), "
-            f"axes 5, 6 miss by {d56:.3g} m",
+            f"the chain has {len(plan.variables)} joint variables and {len(free)} free, "
+            "not 6 to solve",
         )
+    H_all, points_all, tip = _frames(plan)
+    names = [plan.variables[step.variable] for step in path]
+    held = [k for k, name in enumerate(names) if name in free]
+    n_lead = next((k for k in range(len(path)) if k not in held), len(path))
+    n_trail = next((k for k in range(len(path)) if len(path) - 1 - k not in held), len(path))
+    if n_lead + n_trail != len(held):
+        raise _refuse(robot, "[ik] free joints must be the first or the last of the chain")
+    lead = range(n_lead)
+    solved = [k for k in range(len(path)) if k not in held]
+    H, pts = [H_all[k] for k in solved], [points_all[k] for k in solved]
+    holds = tuple(
+        (
+            path[k].variable,
+            k not in lead,
+            *_free_motion(H_all[k], points_all[k], tip, k not in lead),
+            float(path[k].joint.reference),
+        )
+        for k in held
+    )
+    order = [path[k].variable for k in solved]
+    joints = [path[k].joint for k in solved]
+    name, points, why = _classify(H, pts)
+    reverse = False
+    if name is None:
+        rH, rO, rtip = _reverse(H, pts, tip)
+        name, points, _ = _classify(rH, rO)
+        if name is None:
+            solving = ", ".join(names[k] for k in solved)
+            raise _refuse(
+                robot, f"of its joints {solving} (1-6), {why}; read from the tip, none fits either"
+            )
+        reverse, H, tip = True, rH, rtip
+        order, joints = order[::-1], joints[::-1]
     tip_p = tuple(float(v) for v in tip[:3, 3])
     P = [points[0], *(_sub(points[k + 1], points[k]) for k in range(5)), _sub(tip_p, points[5])]
-    joints = [step.joint for step in path]
-    ref = tuple(float(j.reference) for j in joints)
     return IkGeometry(
         robot=robot,
         ik_class=name,
         H=tuple(H),
         P=tuple(P),
         R=tuple(tuple(float(v) for v in row) for row in tip[:3, :3]),  # type: ignore[arg-type]
-        reference=ref,
+        reference=tuple(float(j.reference) for j in joints),
         lower=tuple(float(j.lower) for j in joints),
         upper=tuple(float(j.upper) for j in joints),
+        order=tuple(order),
+        reversed=reverse,
+        free=holds,
     )
+
+
+def _free_motion(h: Vec, o: Vec, tip: np.ndarray, last: bool) -> tuple[Vec, Vec]:
+    """A held joint's axis and point: in the base frame (a first joint), or in the tip
+    frame at the reference (a last joint: its motion is taken out of T from the right)."""
+    if not last:
+        return h, o
+    Rt = np.ascontiguousarray(tip[:3, :3].T)
+    axis = tuple(float(v) for v in matmul(Rt, np.array(h)))
+    point = tuple(float(v) for v in matmul(Rt, np.array(o) - tip[:3, 3]))
+    return axis, point  # type: ignore[return-value]

@@ -41,6 +41,8 @@ class ModelRequest:
     sources: tuple[tuple[str, str], ...] = ()
     armature: tuple[float, ...] = ()
     frames: tuple[str, ...] = ()
+    ik_free: tuple[str, ...] = ()
+    """Joint variables ``ik`` holds as parameters (``[ik] free``)."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kinds", closure(self.kinds))  # also refuses unknown kinds

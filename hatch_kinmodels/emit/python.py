@@ -260,9 +260,20 @@ class PythonModulePrinter(Printer):
     def _print_IkFunction(self, function: IkFunction) -> str:
         """The chain's constants (axes, offsets, tip rotation, references, limits, folded in
         as numbers) and ``ik``, which hands them to the pasted solver of its class."""
-        lines = [*self._ik_constants(function), "", "", "def ik(T, q_near=None, limits=True):"]
+        free = ", free=None" if function.geometry.free else ""
+        lines = [
+            *self._ik_constants(function),
+            "",
+            "",
+            f"def ik(T, q_near=None, limits=True{free}):",
+        ]
         lines += indent(self._print(function.doc).split("\n"))
-        return "\n".join(lines + indent(self._ik_body(function)))
+        if _ik_general(function):  # free joints taken out of T, or the chain solved reversed
+            body = ["T, q_near, values = _ik_prepare(T, q_near, free)"]
+            body += [f"return _ik_place({self._ik_solve(function)}, values)"]
+        else:
+            body = [f"return {self._ik_solve(function)}"]
+        return "\n".join(lines + indent(body))
 
     def _ik_constants(self, function: IkFunction) -> list[str]:
         """``IK_CLASS``, ``IK_MAX_SOLUTIONS`` and the chain's numbers (``_IK_H`` ...)."""
@@ -277,10 +288,17 @@ class PythonModulePrinter(Printer):
             Constant("_IK_LO", g.lower),
             Constant("_IK_HI", g.upper),
         ]
+        if _ik_general(function):
+            constants += [
+                Constant("_IK_ORDER", g.order),
+                Constant("_IK_REVERSED", g.reversed),
+                Constant("_IK_FREE", g.free),
+            ]
         return [self._print(c) for c in constants]
 
-    def _ik_body(self, function: IkFunction) -> list[str]:
-        return [f"return _ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)"]
+    def _ik_solve(self, function: IkFunction) -> str:
+        """The call that solves the (prepared) pose."""
+        return f"_ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)"
 
     def _shared_conversions(self, routine: Routine) -> list[str]:
         """``com0, com1, com2 = _com3(com)`` then ``load = float(load)``: vector arguments
@@ -393,6 +411,12 @@ class PythonModulePrinter(Printer):
             *self._scalar_return(routine.outputs),
         ]
         return self._unpack_q(routine, routine.used_symbols()) + rest
+
+
+def _ik_general(function: IkFunction) -> bool:
+    """Whether ``ik`` prepares T first: free joints held, or the chain solved reversed."""
+    g = function.geometry
+    return bool(g.free) or g.reversed or g.order != tuple(range(6))
 
 
 def _shared_value(argument: Argument) -> str:

@@ -37,19 +37,13 @@ class CWrapperPrinter(PythonModulePrinter):
     def _helpers(self, module: ModelModule) -> list[Helper]:
         name = extension_name(module.name)
         load = Helper(name="extension-load", imports=(), text=f'_c = _load_extension("{name}")\n')
-        return [*super()._helpers(module), helper("extension"), load]
+        ik = [helper("ik_extension")] if "ik" in module.kinds else []
+        return [*super()._helpers(module), helper("extension"), *ik, load]
 
-    def _ik_body(self, function: IkFunction) -> list[str]:
+    def _ik_solve(self, function: IkFunction) -> str:
         """The compiled solver (``emit/runtime/ik.c``); arguments in another form are
         converted and passed again, strictly (its errors are the Python solver's)."""
-        return [
-            "out = _c.ik(T, q_near, limits, False)",
-            "if out is None:",
-            "    T = _np.ascontiguousarray(T, dtype=float)",
-            "    near = None if q_near is None else _np.ascontiguousarray(q_near, dtype=float)",
-            "    out = _c.ik(T, near, limits, True)",
-            "return out",
-        ]
+        return "_ik_c(T, q_near, limits)"
 
     @staticmethod
     def _call(routine: Routine, arrays: Sequence[str] | None = None) -> str:

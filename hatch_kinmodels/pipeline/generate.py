@@ -288,6 +288,7 @@ def build_request(
         sources=tuple(sources),
         armature=armature,
         frames=frames,
+        ik_free=spec.ik_free,
     )
 
 

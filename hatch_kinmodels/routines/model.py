@@ -561,7 +561,21 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return [f.single.name for f in dynamics], [*dynamics]
 
 
-def _ik_doc(nj: int) -> Doc:
+def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
+    held = (
+        (
+            DocEntry(
+                "free",
+                "array_like",
+                (
+                    f"Values of the held joints {', '.join(free)}: ({len(free)},), or",
+                    f"(N, {len(free)}) for a batch.",
+                ),
+            ),
+        )
+        if free
+        else ()
+    )
     return Doc(
         (
             "Every joint configuration whose ``fk`` is the pose T (closed form, ``IK_CLASS``).",
@@ -577,6 +591,7 @@ def _ik_doc(nj: int) -> Doc:
             DocEntry("T", "array_like", ("Pose of the tip (as ``fk``), (4, 4) or (N, 4, 4).",)),
             DocEntry("q_near", "array_like, optional", (f"Shape ({nj},): sort by distance.",)),
             DocEntry("limits", "bool", ("Keep only solutions inside the joint limits.",)),
+            *held,
         ),
         (
             DocEntry(
@@ -596,7 +611,8 @@ def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunction
     from ..derive.ik import CLASSES
 
     geometry = d.output("ik")
-    function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj))
+    free = tuple(d.variables[j[0]] for j in geometry.free)
+    function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj, free))
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 
 

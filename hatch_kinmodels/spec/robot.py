@@ -65,6 +65,7 @@ MODEL_KINDS: tuple[str, ...] = kind_names()
 """The kinds ``models`` may list: the model-kind registry's (``derive.kinds``)."""
 GRAVITY_KEYS: tuple[str, ...] = ("vector",)
 DYNAMICS_KEYS: tuple[str, ...] = ("armature",)
+IK_KEYS: tuple[str, ...] = ("free",)
 RESERVED_NAMES: frozenset[str] = frozenset({"__init__", "__main__", "_kinmodels"})
 
 
@@ -294,6 +295,12 @@ def _read_armature(
     return _armature(table, where, values["source"], values["models"])
 
 
+def _read_ik_free(
+    table: Mapping[str, Any], where: Where, c: RobotContext, values: dict
+) -> tuple[str, ...]:
+    return _ik_free(table, where, values["models"])
+
+
 def _read_backend(table: Mapping[str, Any], where: Where, c: RobotContext, _: dict) -> str:
     return _backend(table, where) if "backend" in table else c.default_backend
 
@@ -361,6 +368,31 @@ def _armature(
         if value < 0:
             raise SpecError(f"{inner.option('armature')} item {i} is negative ({value!r})")
     return values
+
+
+def _ik_free(
+    table: Mapping[str, Any], where: Where, models: tuple[str, ...] | None
+) -> tuple[str, ...]:
+    """``[ik] free``: joint names held as parameters of ``ik`` (checked against the chain
+    when the description is read)."""
+    if "ik" not in table:
+        return ()
+    sub = read_table(table, "ik", where)
+    inner = where.sub("ik")
+    check_keys(sub, IK_KEYS, inner)
+    if "free" not in sub:
+        return ()
+    value = sub["free"]
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) and v for v in value):
+        raise SpecError(f'{inner.option("free")} must be an array of joint names like ["joint7"]')
+    if len(set(value)) != len(value):
+        raise SpecError(f"{inner.option('free')} lists a joint twice")
+    if models is None or "ik" not in models:
+        raise SpecError(
+            f"{inner.option('free')} is given, but `{where.key('models')}` does not ask for "
+            '"ik"; add it, e.g. models = ["kinematics", "ik"]'
+        )
+    return tuple(value)
 
 
 # -- the options table ---------------------------------------------------------------------
@@ -544,6 +576,23 @@ class RobotSpec:
                     'rotor inertias added to the mass matrix\'s diagonal; needs `"dynamics"` '
                     "in `models`; MJCF descriptions hold their own (MuJoCo's joint "
                     "`armature`), so the key is refused there",
+                ),
+            ),
+        ),
+    )
+    ik_free: tuple[str, ...] = field(
+        default=(),
+        metadata=option(
+            keys=("ik",),
+            read=_read_ik_free,
+            canonical=lambda v: {} if not v else {"ik": {"free": list(v)}},
+            rows=(
+                (
+                    "`[ik]` `free`",
+                    "array of joint names",
+                    "`[]`",
+                    'joints held as parameters of `ik(T, free=...)` (a 7-joint arm); needs `"ik"` '
+                    "in `models`; the first or the last joints of the chain",
                 ),
             ),
         ),

@@ -261,7 +261,7 @@ def test_a_chain_no_class_covers_stops_the_build_in_one_line():
     text = str(info.value)
     assert "\n" not in text and "robot 'general'" in text and "[ik] free" in text
     assert "axes 4, 5, 6 miss one point by" in text and "axes 2-3 and 3-4" in text
-    with pytest.raises(DescriptionError, match="7 joint variables, not 6"):
+    with pytest.raises(DescriptionError, match="7 joint variables and 0 free, not 6 to solve"):
         module_of(spec_request("panda"))
 
 
@@ -317,3 +317,106 @@ def test_verify_checks_ik_against_fk_and_fails_on_a_wrong_solver():
     module.ik = lambda T, q_near=None, limits=True: right(T, q_near, limits)[1:]
     with pytest.raises(DescriptionError, match="the nearest ik solution differs"):
         verify_ik(spec, module)
+
+
+# -- free joints ----------------------------------------------------------------------------
+
+
+def _panda(free: tuple[str, ...] = ("panda_joint7",)) -> ModelRequest:
+    import dataclasses
+
+    return dataclasses.replace(spec_request("panda"), ik_free=free)
+
+
+def test_a_seven_joint_arm_with_its_last_joint_free_round_trips():
+    """The Panda (URDF) holding joint 7: joints 1-6 have a spherical shoulder, so the chain
+    is solved from the tip (reversed); every solution keeps joint 7 at the given value."""
+    module = module_of(_panda())
+    assert module.IK_CLASS == "spherical_wrist_intersecting" and module._IK_REVERSED
+    rng = np.random.default_rng(7)
+    q = samples(module, rng, 40, grid=False)
+    for row in q:
+        T = module.fk(row)
+        solutions = module.ik(T, q_near=row, limits=False, free=[row[6]])
+        assert 1 <= len(solutions) <= 8 and (solutions[:, 6] == row[6]).all()
+        assert np.abs(module.fk(solutions) - T).max() <= 1e-10
+        assert wrapped_gap(solutions[0], row).max() <= 1e-8
+        inside = module.ik(T, free=[row[6]])  # limits: a subset, each within them
+        assert len(inside) <= len(solutions) and (inside >= np.array(module.Q_MIN) - 1e-12).all()
+    T = module.fk(q[:5])
+    sols, counts = module.ik(T, q_near=q[:5], free=q[:5, 6:])  # one free value per pose
+    assert sols.shape == (5, 8, 7) and counts.min() >= 1
+    np.testing.assert_array_equal(sols[np.arange(5), 0, 6], q[:5, 6])
+    assert np.isnan(sols[0, counts[0] :]).all()
+    with pytest.raises(
+        ValueError, match="ik needs free=: the values of the free joints panda_joint7"
+    ):
+        module.ik(T[0])
+    with pytest.raises(ValueError, match="one value per free joint"):
+        module.ik(T[0], free=[0.1, 0.2])
+
+
+def test_free_joints_are_checked_against_the_chain():
+    with pytest.raises(DescriptionError, match="first or the last of the chain"):
+        module_of(_panda(("panda_joint4",)))
+    with pytest.raises(DescriptionError, match="'elbow', which is no joint of the chain"):
+        module_of(_panda(("elbow",)))
+    with pytest.raises(DescriptionError, match=r"of its joints panda_joint2, .*none fits either"):
+        module_of(_panda(("panda_joint1",)))
+
+
+@pytest.mark.parametrize(
+    "table, message",
+    [
+        ({"ik": {"free": ["j7"]}}, 'does not ask for "ik"'),
+        ({"models": ["kinematics", "ik"], "ik": {"free": "j7"}}, "must be an array of joint names"),
+        ({"models": ["kinematics", "ik"], "ik": {"free": ["j", "j"]}}, "lists a joint twice"),
+        ({"models": ["kinematics", "ik"], "ik": {"fre": ["j"]}}, "fre"),
+    ],
+)
+def test_the_ik_free_option_is_read_with_one_line_errors(table, message, tmp_path):
+    import shutil
+
+    from hatch_kinmodels.errors import SpecError
+    from hatch_kinmodels.spec import load_spec_file
+    from tests.helpers.ik import REPO
+
+    shutil.copy(REPO / "robot_specs" / "panda" / "panda.urdf", tmp_path / "panda.urdf")
+    lines = ['name = "panda"', 'urdf = "panda.urdf"', 'base = "panda_link0"', 'tip = "panda_hand"']
+    if "models" in table:
+        lines.append(f"models = {table['models']!r}".replace("'", '"'))
+    value = table["ik"]
+    lines += ["[ik]", *(f"{k} = {v!r}".replace("'", '"') for k, v in value.items())]
+    spec = tmp_path / "panda.toml"
+    spec.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    with pytest.raises(SpecError, match=message) as info:
+        load_spec_file(spec, root=tmp_path)
+    assert "\n" not in str(info.value) and "panda.toml" in str(info.value)
+
+    if "models" not in table:
+        lines.insert(4, 'models = ["kinematics", "ik"]')
+    spec.write_text(
+        "\n".join([*lines[:5], "[ik]", 'free = ["panda_joint7"]']) + "\n", encoding="utf-8"
+    )
+    assert load_spec_file(spec, root=tmp_path).ik_free == ("panda_joint7",)
+
+
+@pytest.mark.compiler
+def test_the_c_backend_holds_free_joints_as_python_does(tmp_path):
+    import dataclasses
+
+    from hatch_kinmodels.derive.kinds import closure
+    from tests.helpers.compiled import both
+
+    request = dataclasses.replace(_panda(), kinds=closure({"kinematics", "ik"}))
+    py, c = both(request, tmp_path)
+    rng = np.random.default_rng(17)
+    q = samples(py, rng, 20, grid=True)
+    T = py.fk(q)
+    for row, pose in zip(q, T, strict=True):
+        ours = c.ik(pose, q_near=row, free=[row[6]])
+        np.testing.assert_allclose(ours, py.ik(pose, q_near=row, free=[row[6]]), atol=1e-12)
+        assert wrapped_gap(ours[0], row).max() <= 1e-8
+    (s_c, n_c), (s_py, n_py) = c.ik(T, free=q[:, 6:]), py.ik(T, free=q[:, 6:])
+    np.testing.assert_array_equal(n_c, n_py)
+    np.testing.assert_allclose(s_c, s_py, atol=1e-12)

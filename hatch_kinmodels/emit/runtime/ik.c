@@ -8,7 +8,8 @@
    what it uses are compiled); py_ik below is the module's `ik`:
 
    - _c.ik(T, q_near, limits, strict): T a C-contiguous native float64 ndarray (4, 4) or
-     (N, 4, 4), q_near None or such an array (KM_NJ,) (or (N, KM_NJ) for a batch), limits
+     (N, 4, 4), q_near None or such an array (6,) (or (N, 6) for a batch), in the solver's
+     order, limits
      a bool. One pose: a new (K, 6) array; a batch: (solutions (N, 8, 6) NaN-padded,
      counts (N,) intp). Arguments in another form return None (strict = 0: the wrapper
      converts them and calls again) or raise ValueError (strict = 1); a pose that holds
@@ -40,47 +41,47 @@ static const double KM_IK_HI[6] = {INFINITY, INFINITY, INFINITY, INFINITY, INFIN
 #define KM_IK_PI 3.141592653589793
 #define KM_IK_TWO_PI 6.283185307179586
 
-static double km_dot(const double *a, const double *b) {
+static inline double km_dot(const double *a, const double *b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
-static void km_cross(const double *a, const double *b, double *o) {
+static inline void km_cross(const double *a, const double *b, double *o) {
     o[0] = a[1] * b[2] - a[2] * b[1];
     o[1] = a[2] * b[0] - a[0] * b[2];
     o[2] = a[0] * b[1] - a[1] * b[0];
 }
 
-static void km_rotm(const double *k, double t, double *m) {
+static inline void km_rotm(const double *k, double t, double *m) {
     const double c = cos(t), s = sin(t), v = 1.0 - c, x = k[0], y = k[1], z = k[2];
     m[0] = c + x * x * v, m[1] = x * y * v - z * s, m[2] = x * z * v + y * s;
     m[3] = x * y * v + z * s, m[4] = c + y * y * v, m[5] = y * z * v - x * s;
     m[6] = x * z * v - y * s, m[7] = y * z * v + x * s, m[8] = c + z * z * v;
 }
 
-static void km_mv(const double *m, const double *v, double *o) {
+static inline void km_mv(const double *m, const double *v, double *o) {
     o[0] = m[0] * v[0] + m[1] * v[1] + m[2] * v[2];
     o[1] = m[3] * v[0] + m[4] * v[1] + m[5] * v[2];
     o[2] = m[6] * v[0] + m[7] * v[1] + m[8] * v[2];
 }
 
-static void km_mtv(const double *m, const double *v, double *o) {
+static inline void km_mtv(const double *m, const double *v, double *o) {
     o[0] = m[0] * v[0] + m[3] * v[1] + m[6] * v[2];
     o[1] = m[1] * v[0] + m[4] * v[1] + m[7] * v[2];
     o[2] = m[2] * v[0] + m[5] * v[1] + m[8] * v[2];
 }
 
-static void km_mm(const double *a, const double *b, double *o) {
+static inline void km_mm(const double *a, const double *b, double *o) {
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++)
             o[3 * i + j] = a[3 * i] * b[j] + a[3 * i + 1] * b[3 + j] + a[3 * i + 2] * b[6 + j];
 }
 
-static void km_tr(const double *a, double *o) {
+static inline void km_tr(const double *a, double *o) {
     for (int i = 0; i < 3; i++)
         for (int j = 0; j < 3; j++) o[3 * i + j] = a[3 * j + i];
 }
 
-static double km_sp1(const double *k, const double *p, const double *q, double free) {
+static inline double km_sp1(const double *k, const double *p, const double *q, double free) {
     double pp[3], qp[3], c[3];
     const double kp = km_dot(k, p), kq = km_dot(k, q);
     for (int i = 0; i < 3; i++) pp[i] = p[i] - kp * k[i], qp[i] = q[i] - kq * k[i];
@@ -90,7 +91,7 @@ static double km_sp1(const double *k, const double *p, const double *q, double f
     return atan2(y, x);
 }
 
-static int km_trig(double a, double b, double c, double free, double *t) {
+static inline int km_trig(double a, double b, double c, double free, double *t) {
     const double r = hypot(a, b);
     if (r <= KM_IK_EPS) {
         if (fabs(c) > KM_IK_EPS) return 0;
@@ -109,7 +110,7 @@ static int km_trig(double a, double b, double c, double free, double *t) {
     return 2;
 }
 
-static int km_sp4(const double *h, const double *k, const double *p, double d, double free,
+static inline int km_sp4(const double *h, const double *k, const double *p, double d, double free,
                   double *t) {
     double pp[3], kxp[3];
     const double kp = km_dot(k, p);
@@ -118,12 +119,12 @@ static int km_sp4(const double *h, const double *k, const double *p, double d, d
     return km_trig(km_dot(h, pp), km_dot(h, kxp), d - km_dot(h, k) * kp, free, t);
 }
 
-static int km_sp3(const double *k, const double *p, const double *q, double d, double *t) {
+static inline int km_sp3(const double *k, const double *p, const double *q, double d, double *t) {
     return km_sp4(q, k, p, 0.5 * (km_dot(p, p) + km_dot(q, q) - d * d), 0.0, t);
 }
 
 #if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting)
-static int km_sp2(const double *k1, const double *p1, const double *k2, const double *p2,
+static inline int km_sp2(const double *k1, const double *p1, const double *k2, const double *p2,
                   double free, double *t1, double *t2) {
     const double c12 = km_dot(k1, k2), a1 = km_dot(k1, p1), a2 = km_dot(k2, p2);
     const double det = 1.0 - c12 * c12;
@@ -150,7 +151,7 @@ static int km_sp2(const double *k1, const double *p1, const double *k2, const do
 
 #endif
 
-static void km_unit_normal(const double *k, double *o) {
+static inline void km_unit_normal(const double *k, double *o) {
     const double a[3] = {fabs(k[0]) < 0.9 ? 1.0 : 0.0, fabs(k[0]) < 0.9 ? 0.0 : 1.0, 0.0};
     km_cross(k, a, o);
     const double s = sqrt(km_dot(o, o));
@@ -195,7 +196,7 @@ static int km_ik_arm(const double *arm, const double *R1, const double *R3, cons
 
 #endif
 
-static void km_sub3(const double *a, const double *b, double *o) {
+static inline void km_sub3(const double *a, const double *b, double *o) {
     o[0] = a[0] - b[0], o[1] = a[1] - b[1], o[2] = a[2] - b[2];
 }
 
@@ -330,7 +331,7 @@ static void km_ik_pose(const double *t, double *R, double *p) {
     km_mm(A, KM_IK_R, R);
 }
 
-static double km_wrap(double x) {
+static inline double km_wrap(double x) {
     const double r = remainder(x, KM_IK_TWO_PI);
     return r <= -KM_IK_PI ? KM_IK_PI : r;
 }
@@ -435,7 +436,7 @@ static PyObject *km_ik_refuse(int strict, const char *message) {
 
 static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     (void)self;
-    static const npy_intp pose[2] = {4, 4}, joints[1] = {KM_NJ};
+    static const npy_intp pose[2] = {4, 4}, joints[1] = {6};
     if (nargs != 4) {
         PyErr_SetString(PyExc_TypeError, "ik() takes 4 arguments");
         return NULL;
@@ -453,7 +454,7 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
         if (!each && !km_ik_fits(near, 1, joints, 1))
             return km_ik_refuse(strict, "q_near must hold 6 finite joint values per pose");
         const double *v = PyArray_DATA((PyArrayObject *)near);
-        for (npy_intp i = 0; i < (each ? n : 1) * KM_NJ; i++)
+        for (npy_intp i = 0; i < (each ? n : 1) * 6; i++)
             if (!isfinite(v[i])) return km_ik_refuse(1, "q_near must hold finite joint values");
     }
     const double *t = PyArray_DATA((PyArrayObject *)T);
@@ -483,7 +484,7 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
     Py_BEGIN_ALLOW_THREADS;
     for (npy_intp i = 0; i < n; i++) {
         double (*rows)[6] = (double (*)[6])(s + i * KM_IK_MAX * 6);
-        const int count = km_ik_one(t + 16 * i, q == NULL ? NULL : q + (each ? i * KM_NJ : 0),
+        const int count = km_ik_one(t + 16 * i, q == NULL ? NULL : q + (each ? i * 6 : 0),
                                     limits, rows);
         for (int k = count * 6; k < KM_IK_MAX * 6; k++) s[i * KM_IK_MAX * 6 + k] = NAN;
         c[i] = count;

@@ -24,7 +24,10 @@ import math as _math
 import numpy as _np
 
 NJ = 6  # defined by the generated module
+JOINT_NAMES = ()  # defined by the generated module
 _IK_H = _IK_P = _IK_R = _IK_REF = _IK_LO = _IK_HI = ()  # defined by the generated module
+_IK_ORDER = _IK_FREE = ()  # defined by a generated module with free joints or reversed
+_IK_REVERSED = False
 
 # -- pasted into generated modules below this line --
 
@@ -298,11 +301,11 @@ def _check_pose(T):
 
 
 def _ik_one(R, p, q_near, limits, solve):
-    """Every solution of one checked pose, as an (K, NJ) array."""
-    hint = (0.0,) * NJ
+    """Every solution of one checked pose, as an (K, 6) array."""
+    hint = (0.0,) * 6
     if q_near is not None:
         near = _np.asarray(q_near, dtype=float)
-        if near.shape != (NJ,) or not _np.isfinite(near).all():
+        if near.shape != (6,) or not _np.isfinite(near).all():
             raise ValueError(f"q_near must hold {NJ} finite joint values, got shape {near.shape}")
         hint = tuple(v - ref for v, ref in zip(near.tolist(), _IK_REF, strict=True))
     R06 = _mm(R, _tr(_IK_R))
@@ -321,19 +324,19 @@ def _ik_one(R, p, q_near, limits, solve):
                 continue
         if all(max(abs(a - b) for a, b in zip(q, other, strict=True)) > 1e-9 for other in found):
             found.append(q)
-    out = _np.array(found, dtype=float).reshape(len(found), NJ)
+    out = _np.array(found, dtype=float).reshape(len(found), 6)
     if q_near is not None and len(found) > 1:
         out = out[_np.argsort(((out - near) ** 2).sum(axis=1), kind="stable")]
     return out
 
 
 def _ik(T, q_near, limits, solve, kmax):
-    """One pose: (K, NJ); a batch (N, 4, 4): (solutions (N, kmax, NJ) NaN-padded, counts);
+    """One pose: (K, 6); a batch (N, 4, 4): (solutions (N, kmax, 6) NaN-padded, counts);
     a batch's ``q_near`` is one configuration for all, or one per pose."""
     a = _np.asarray(T, dtype=float)
     if a.ndim == 3:
         n = a.shape[0]
-        sols = _np.full((n, kmax, NJ), _np.nan)
+        sols = _np.full((n, kmax, 6), _np.nan)
         counts = _np.zeros(n, dtype=_np.intp)
         near = None if q_near is None else _np.asarray(q_near, dtype=float)
         each = near is not None and near.ndim == 2 and near.shape[0] == n
@@ -343,3 +346,66 @@ def _ik(T, q_near, limits, solve, kmax):
             counts[i] = len(one)
         return sols, counts
     return _ik_one(*_check_pose(a), q_near, limits, solve)
+
+
+def _ik_motion(axis, point, angles):
+    """(..., 4, 4) rotations by ``angles`` about the line through ``point`` along ``axis``."""
+    t = _np.asarray(angles, dtype=float)
+    k = _np.asarray(axis, dtype=float)
+    c, s = _np.cos(t)[..., None, None], _np.sin(t)[..., None, None]
+    K = _np.array(((0.0, -k[2], k[1]), (k[2], 0.0, -k[0]), (-k[1], k[0], 0.0)))
+    R = _np.eye(3) + s * K + (1.0 - c) * (K @ K)
+    out = _np.zeros((*t.shape, 4, 4))
+    out[..., :3, :3] = R
+    out[..., :3, 3] = point - R @ _np.asarray(point, dtype=float)
+    out[..., 3, 3] = 1.0
+    return out
+
+
+def _ik_prepare(T, q_near, free):
+    """(T, q_near, free values) in the solving chain's frame and order: each free joint's
+    motion taken out of T (first joints from the left, last from the right), T inverted
+    when the chain is solved reversed, q_near's solved joints in the solver's order."""
+    a = _np.array(T, dtype=float)
+    if a.ndim not in (2, 3) or a.shape[-2:] != (4, 4):
+        raise ValueError(f"T must be a 4x4 pose or an (N, 4, 4) batch, got shape {a.shape}")
+    f = None
+    if _IK_FREE:
+        names = ", ".join(JOINT_NAMES[j[0]] for j in _IK_FREE)
+        if free is None:
+            raise ValueError(f"ik needs free=: the values of the free joints {names}")
+        f = _np.asarray(free, dtype=float)
+        rows = f.ndim == 1 or (a.ndim == 3 and f.ndim == 2 and f.shape[0] == a.shape[0])
+        if f.shape[-1:] != (len(_IK_FREE),) or not rows:
+            raise ValueError(f"free must hold one value per free joint ({names}), shape {f.shape}")
+        if not _np.isfinite(f).all():
+            raise ValueError("free holds NaN or infinite values")
+        if not _np.isfinite(a).all():
+            raise ValueError("T holds NaN or infinite values")
+        for k, (_, last, axis, point, ref) in enumerate(_IK_FREE):
+            M = _ik_motion(axis, point, -(f[..., k] - ref))
+            a = a @ M if last else M @ a
+    if _IK_REVERSED:
+        R = _np.swapaxes(a[..., :3, :3], -1, -2).copy()
+        a[..., :3, 3] = -(R @ a[..., :3, 3, None])[..., 0]
+        a[..., :3, :3] = R
+    near = None
+    if q_near is not None:
+        near = _np.asarray(q_near, dtype=float)
+        if near.shape[-1:] != (NJ,):
+            raise ValueError(f"q_near must hold {NJ} finite joint values, got shape {near.shape}")
+        near = _np.ascontiguousarray(near[..., list(_IK_ORDER)])
+    return _np.ascontiguousarray(a), near, f
+
+
+def _ik_place(result, f):
+    """The solver's solutions (one pose, or (solutions, counts)) in ``q`` order, the free
+    joints at their given values."""
+    batch = isinstance(result, tuple)
+    sols = result[0] if batch else result
+    out = _np.full((*sols.shape[:-1], NJ), _np.nan)
+    out[..., list(_IK_ORDER)] = sols
+    for k, joint in enumerate(_IK_FREE):
+        value = f[..., k] if f.ndim == 1 else f[..., k][:, None]
+        out[..., joint[0]] = _np.where(_np.isnan(sols[..., 0]), _np.nan, value)
+    return (out, result[1]) if batch else out
