@@ -260,6 +260,11 @@ def test_example_project_builds_and_runs(build_env, runtime_python, tmp_path):
         assert f"== {name}:" in out
     errors = [float(e) for e in re.findall(r"IK from a perturbed start: pose error (\S+) ", out)]
     assert len(errors) == 4 and max(errors) < 1e-9
+    # the arms with "ik" print every solution of their pose with its error
+    counts = [int(k) for k in re.findall(r"analytic IK \(\w+\): (\d+) solutions", out)]
+    assert len(counts) == 2 and min(counts) >= 1  # puma560, ur5_like
+    ik_errors = [float(e) for e in re.findall(r"\] pose error (\S+)", out)]
+    assert len(ik_errors) == sum(counts) and max(ik_errors) < 1e-10
     (residual,) = re.findall(r"inverse_dynamics\(forward_dynamics\(tau\)\) - tau: (\S+) N m", out)
     assert float(residual) < 1e-9
 

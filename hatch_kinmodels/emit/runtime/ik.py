@@ -15,8 +15,11 @@ these functions solve it:
 
 Every candidate is checked against the forward kinematics of the same constants (the
 pose it gives must match to ``_IK_TOL``), so no wrong solution leaves; a family of
-solutions (wrist axes aligned, the wrist centre on the first axis) gives angle 0 for
-the free joint. Pure Python floats: one pose costs microseconds, not NumPy calls.
+solutions (wrist axes aligned, the wrist centre on the first axis) gives the free joint
+``q_near``'s value (0 from its reference without it). Pure Python floats per pose, no
+NumPy call per branch. ``_ik_prepare`` and ``_ik_place`` serve a module with held joints
+(``[ik] free``: their motion taken out of T) or a chain solved from the tip (T inverted,
+the solver's joints in reverse order), for both backends.
 """
 
 import math as _math
