@@ -237,6 +237,21 @@ def _warn_massless(model: RobotModel, base: str, tip: str, frames: tuple[str, ..
             )
 
 
+def _warn_inertia_without_mass(model: RobotModel, base: str, tip: str, frames) -> None:
+    """Warn once for each link of the model with mass 0 but a rotational inertia: it
+    counts in the dynamics (as in Pinocchio and MuJoCo), which a user may not expect."""
+    moved = {n for j in model.select(base, tip, frames).moving for n in model.subtree(j.child)}
+    for link in model.links:
+        if link.name in moved and link.mass == 0.0 and any(map(any, link.inertia)):
+            warnings.warn(
+                f"{model.source}: link {link.name!r} has mass 0 but a nonzero rotational inertia "
+                f"{link.inertia}; it counts in the mass matrix and the dynamics, as in "
+                "Pinocchio and MuJoCo",
+                KinModelsWarning,
+                stacklevel=3,
+            )
+
+
 def build_request(
     spec: RobotSpec, inputs: tuple[tuple[str, str], ...] | None = None
 ) -> ModelRequest:
@@ -251,6 +266,8 @@ def build_request(
     kinematics, gravity, dynamics = model_kinds(spec, model)
     if gravity:
         _warn_massless(model, base, tip, frames)
+    if dynamics:
+        _warn_inertia_without_mass(model, base, tip, frames)
     armature = _armature(spec, model.select(base, tip, frames).variables)
     sources = inputs
     if spec.source.path is None and spec.source.table is not None:  # the table is the description

@@ -5,7 +5,8 @@ joint, after its motion): every link reached from the joint's child without cros
 another movable chain joint. Off-chain joints are held at their reference, so their
 links are rigid parts of the group; bodies past the tip are carried by the last joint.
 Gravity needs the mass and first moment; dynamics also the rotational inertia about
-the frame's origin.
+the frame's origin. A link's rotational inertia counts whatever its mass, as in
+Pinocchio and MuJoCo: a massless flange with a nonzero inertia still resists turning.
 """
 
 from __future__ import annotations
@@ -61,7 +62,7 @@ def rigid_groups(request: ModelRequest, plan: Plan) -> list[RigidGroup]:
         while stack:
             name, pose = stack.pop()
             link = model.link(name)
-            if request.include_link_masses and link.mass > 0.0:
+            if request.include_link_masses and (link.mass > 0.0 or any(map(any, link.inertia))):
                 com = matmul(pose[:3, :3], link.com) + pose[:3, 3]
                 mass += link.mass
                 moment += link.mass * com

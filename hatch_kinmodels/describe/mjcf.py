@@ -244,10 +244,10 @@ def _axis(axis: Any) -> tuple[float, float, float]:
 
 def _link(mj: Any, b: int, name: str) -> Link:
     mass = float(mj.body_mass[b])
-    if mass == 0.0:
+    moments = np.array(mj.body_inertia[b], dtype=float)
+    if mass == 0.0 and not moments.any():
         return Link(name)
-    principal = np.diag(np.array(mj.body_inertia[b], dtype=float))
-    inertia = rotate_inertia(quat_to_matrix(mj.body_iquat[b]), principal)
+    inertia = rotate_inertia(quat_to_matrix(mj.body_iquat[b]), np.diag(moments))
     return Link(
         name=name,
         mass=mass,

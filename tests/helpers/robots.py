@@ -245,7 +245,7 @@ def to_urdf(model: RobotModel) -> str:
     out = [f'<robot name="{model.name}">']
     for link in model.links:
         out.append(f'  <link name="{link.name}">')
-        if link.mass > 0:
+        if link.mass > 0 or np.any(link.inertia):
             i = np.asarray(link.inertia, dtype=float).tolist()
             out.append(
                 f'    <inertial><origin xyz="{_f(link.com)}" rpy="0 0 0"/>'
