@@ -101,7 +101,8 @@ def _derive(
         columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
         out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
         rhs = [tau[i] - bias[i] for i in range(n)]
-        out["forward_dynamics"] = sp.Matrix(n, 1, solve_ldlt(b, M, rhs))
+        solution = solve_ldlt(b, M, rhs, plan.variables, request.model.source)
+        out["forward_dynamics"] = sp.Matrix(n, 1, solution)
     return Derivation(
         variables=plan.variables,
         q=q,

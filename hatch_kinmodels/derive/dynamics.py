@@ -25,11 +25,13 @@ each joint's rotor inertia (``armature``, MuJoCo's meaning) adds to M's diagonal
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from ..errors import DescriptionError
 from .chain import Plan, Step, Trig, apply_motion, let3, motion_terms
 from .inertia import rigid_groups
 from .request import ModelRequest
@@ -318,9 +320,13 @@ class ChainDynamics:
         return f, n
 
 
-def solve_ldlt(b: Bindings, M, rhs) -> list[Any]:
+def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> list[Any]:
     """``x`` with ``M x = rhs`` for a symmetric positive definite M, by an unrolled
-    ``M = L D L^T`` (unit lower L, no square roots) and two triangular solves."""
+    ``M = L D L^T`` (unit lower L, no square roots) and two triangular solves.
+
+    A pivot that is exactly zero (a joint variable that moves no mass and no inertia:
+    M is singular whatever q) is a DescriptionError naming the joint (``variables``) and
+    the description (``source``)."""
     n = M.rows
     L: dict[tuple[int, int], Any] = {}
     D: list[Any] = []
@@ -328,6 +334,12 @@ def solve_ldlt(b: Bindings, M, rhs) -> list[Any]:
     for j in range(n):
         e = [b.let(L[(j, k)] * D[k]) for k in range(j)]  # L_jk D_k
         D.append(b.let(M[j, j] - sum((L[(j, k)] * e[k] for k in range(j)), start=0)))
+        if D[j] == 0:
+            raise DescriptionError(
+                f"{source}: joint {variables[j]!r} moves no mass and no inertia, so the mass "
+                "matrix is singular and forward dynamics has no solution; give the links it "
+                "moves an <inertial> (or the joint an armature, [dynamics] armature)"
+            )
         inv.append(b.let(1 / D[j]))
         for i in range(j + 1, n):
             rest = sum((L[(i, k)] * e[k] for k in range(j)), start=0)

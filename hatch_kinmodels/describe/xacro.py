@@ -56,7 +56,7 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import DescriptionError, KinModelsError, KinModelsWarning, SpecError
-from ..model import RobotModel
+from ..model import RobotModel, floats
 from ..options import Where, check_keys, describe_type, read_table
 from .base import Description
 from .packages import Packages, find_package, search_path_text
@@ -480,6 +480,7 @@ class _Expansion:
 
         functions: dict[str, Any] = {"arg": arg, "dirname": dirname}
         functions.update({k: v for k, v in math.__dict__.items() if not k.startswith("_")})
+        functions.update(floats.MATH_FUNCTIONS)  # the same bits on every machine
         functions.update(
             {
                 "true": True,

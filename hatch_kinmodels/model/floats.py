@@ -26,6 +26,7 @@ from collections.abc import Iterable, Sequence
 from fractions import Fraction
 
 import numpy as np
+from mpmath import libmp
 from mpmath.libmp import (
     from_float,
     mpf_atan2,
@@ -37,7 +38,18 @@ from mpmath.libmp import (
     to_float,
 )
 
-__all__ = ["atan2", "cos", "det3", "dot", "matmul", "norm", "product_sum", "sandwich", "sin"]
+__all__ = [
+    "MATH_FUNCTIONS",
+    "atan2",
+    "cos",
+    "det3",
+    "dot",
+    "matmul",
+    "norm",
+    "product_sum",
+    "sandwich",
+    "sin",
+]
 
 _GUARDED = (80, 160, 320, 1024, 4096)
 """The working precisions (bits) of :func:`_correctly_rounded`."""
@@ -175,3 +187,48 @@ def sandwich(r: np.ndarray | Sequence, m: np.ndarray | Sequence) -> np.ndarray:
         ],
         dtype=float,
     )
+
+
+def _correctly_rounded_math(name: str):
+    """``math.<name>`` with every finite result correctly rounded (mpmath's ``mpf_<name>``);
+    the same errors (domain, range) and special values as ``math``, which is called first."""
+    math_function = getattr(math, name)
+    mpf_function = getattr(libmp, f"mpf_{name}")
+    arity = 2 if name == "atan2" else 1
+
+    def function(*args: float) -> float:
+        result = math_function(*args)
+        values = [float(a) for a in args]
+        if len(values) != arity or result == 0.0 or not math.isfinite(result):
+            return result  # log(x, base); exact zeros with their sign; infinities
+        if not all(map(math.isfinite, values)):
+            return result
+        return _correctly_rounded(mpf_function, *values)
+
+    function.__name__ = function.__qualname__ = name
+    function.__doc__ = f"``math.{name}``, correctly rounded (the same bits on every machine)."
+    return function
+
+
+MATH_FUNCTIONS = {
+    name: _correctly_rounded_math(name)
+    for name in (
+        "acos",
+        "acosh",
+        "asin",
+        "asinh",
+        "atan",
+        "atan2",
+        "atanh",
+        "cos",
+        "cosh",
+        "exp",
+        "log",
+        "sin",
+        "sinh",
+        "tan",
+        "tanh",
+    )
+}
+"""The functions of ``math`` whose platform results may differ in the last bit, correctly
+rounded instead: what xacro expressions (``${cos(0.3)}``) evaluate with."""

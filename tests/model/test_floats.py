@@ -107,3 +107,22 @@ def test_no_global_precision_is_used() -> None:
     before = floats.cos(0.3), floats.atan2(0.2, 0.7)
     with mpmath.workprec(20):
         assert (floats.cos(0.3), floats.atan2(0.2, 0.7)) == before
+
+
+@pytest.mark.parametrize("name", sorted(floats.MATH_FUNCTIONS))
+def test_math_functions_for_xacro_are_correctly_rounded(name: str) -> None:
+    """What xacro expressions evaluate with: math's errors, mpmath's correct rounding."""
+    function = floats.MATH_FUNCTIONS[name]
+    rng = np.random.default_rng(len(name))
+    domain = {"acos": (-1, 1), "asin": (-1, 1), "atanh": (-0.99, 0.99), "acosh": (1, 5)}
+    low, high = domain.get(name, (0.01, 3) if name == "log" else (-3, 3))
+    reference = getattr(mpmath, name)
+    with mpmath.workprec(200):
+        for x in rng.uniform(low, high, 300):
+            args = (x, 0.7) if name == "atan2" else (x,)
+            assert function(*args) == float(reference(*map(mpmath.mpf, args))), (name, x)
+    if name in ("acos", "asin", "log", "atanh", "acosh"):
+        bad = {"log": -1.0, "acosh": 0.5}.get(name, 2.0)
+        with pytest.raises(ValueError):
+            function(bad)
+    assert floats.MATH_FUNCTIONS["log"](8.0, 2.0) == math.log(8.0, 2.0)

@@ -179,3 +179,37 @@ def test_random_robots_with_massless_inertias_against_pinocchio(tmp_path, seed):
         full = pinocchio_q(pin, pm, dict(zip(mod.JOINT_NAMES, q, strict=True)))
         M_ref = pin.crba(pm, pd, full)[np.ix_(index, index)]
         np.testing.assert_allclose(mod.mass_matrix(q), M_ref, rtol=0, atol=1e-9)
+
+
+SLIDER = """\
+<robot name="slider">
+<link name="base"/>
+<link name="arm"><inertial><origin xyz="0.1 0 0"/><mass value="1.0"/>
+ <inertia ixx="0.01" ixy="0" ixz="0" iyy="0.01" iyz="0" izz="0.01"/></inertial></link>
+<link name="carriage"/>
+<joint name="shoulder" type="revolute"><parent link="base"/><child link="arm"/>
+ <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+<joint name="rail" type="prismatic"><parent link="arm"/><child link="carriage"/>
+ <origin xyz="0.3 0 0"/><axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/>
+</joint>
+</robot>
+"""
+
+
+def test_a_joint_that_moves_nothing_is_one_line(tmp_path, run_cli):
+    """A prismatic joint carrying only a massless frame (no payload rides on it): M is
+    singular for every q, so forward dynamics cannot be generated; one line names the
+    joint, no traceback, nothing written. An armature on it makes M invertible again."""
+    write(tmp_path / "slider.urdf", SLIDER)
+    spec = SPEC.replace("arm.urdf", "slider.urdf").replace('tip = "hand_tcp"', 'tip = "arm"')
+    write(tmp_path / "slider.toml", spec + 'frames = ["carriage"]\n')
+    result = run_cli("generate", "slider.toml", "-o", tmp_path / "out", cwd=tmp_path)
+    line = result.error_line()
+    assert "slider.urdf: joint 'rail' moves no mass and no inertia" in line, line
+    assert "[dynamics] armature" in line
+    assert not (tmp_path / "out").exists()
+    write(
+        tmp_path / "slider.toml",
+        spec + 'frames = ["carriage"]\n[dynamics]\narmature = [0.0, 0.5]\n',
+    )
+    assert run_cli("generate", "slider.toml", "-o", tmp_path / "out", cwd=tmp_path).status == 0
