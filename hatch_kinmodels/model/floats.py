@@ -81,7 +81,7 @@ def atan2(y: float, x: float) -> float:
 def _correctly_rounded(function, *args: float) -> float:
     """The double nearest to ``function(*args)``: the function's results rounded down and
     up at more and more bits bracket the exact value, until both round to one double
-    (Ziv's strategy; the second round is needed about once in a million)."""
+    (Ziv's strategy: 80 bits nearly always suffice)."""
     mpf_args = [from_float(a) for a in args]
     for bits in _GUARDED:
         low = to_float(function(*mpf_args, bits, round_down), rnd=round_nearest)
