@@ -126,7 +126,8 @@ def _dynamics(c: Context) -> None:
     columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
     c.out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
     rhs = [c.tau[i] - bias[i] for i in range(n)]
-    c.out["forward_dynamics"] = sp.Matrix(n, 1, solve_ldlt(b, M, rhs))
+    solution = solve_ldlt(b, M, rhs, c.plan.variables, c.request.model.source)
+    c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
 
 
 def _ik(c: Context) -> None:

@@ -13,6 +13,7 @@ from hatch_kinmodels.pipeline.cache import Cache
 from hatch_kinmodels.pipeline.generate import generate_one
 from hatch_kinmodels.pipeline.output import manifest_text
 from hatch_kinmodels.spec import load_spec_file
+from tests.helpers import require
 
 MJCF = """<mujoco model="one">
   <worldbody><body name="link" pos="0 0 0.1">
@@ -47,7 +48,7 @@ def _fake_versions(monkeypatch: pytest.MonkeyPatch, versions: dict[str, str]) ->
 def test_mujoco_version_is_in_the_cache_key_and_the_manifest(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    mujoco = pytest.importorskip("mujoco")
+    mujoco = require("mujoco")
     robot = _spec(tmp_path, "mjcf", "one.xml", MJCF)
     cache = Cache(tmp_path / "cache")
     first = generate_one(robot, cache)
@@ -68,7 +69,7 @@ def test_mujoco_version_is_in_the_cache_key_and_the_manifest(
 def test_xacro_version_is_in_the_cache_key_and_the_manifest(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    pytest.importorskip("xacro")
+    require("xacro")
     from importlib.metadata import version
 
     robot = _spec(tmp_path, "urdf", "one.urdf.xacro", XACRO)
