@@ -41,6 +41,14 @@ static const double KM_IK_HI[6] = {INFINITY, INFINITY, INFINITY, INFINITY, INFIN
 #define KM_IK_PI 3.141592653589793
 #define KM_IK_TWO_PI 6.283185307179586
 
+/* A candidate: its angles and the rotations the solver made of them (bit k of `have`:
+   R[k] is rot(h_k, t[k]), as km_rotm gives it), so the check reuses them. */
+typedef struct {
+    double t[6];
+    double R[6][9];
+    unsigned have;
+} km_cand;
+
 static inline double km_dot(const double *a, const double *b) {
     return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
@@ -161,7 +169,7 @@ static inline void km_unit_normal(const double *k, double *o) {
 #if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting)
 /* The wrist (t4, t5, t6) of each arm solution t[0..2] with R03: appended to out. */
 static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
-                       const double *arm, double (*out)[6], int count) {
+                       const double *arm, const double *const *R123, km_cand *out, int count) {
     double M[9], R03t[9], target[3], x[3], t4[2], t5[2];
     km_tr(R03, R03t);
     km_mm(R03t, R06, M);
@@ -176,9 +184,13 @@ static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
         km_tr(R45, R45t);
         km_mm(R45t, M, N);
         km_mv(N, x, Nx);
-        double *o = out[count++];
-        o[0] = arm[0], o[1] = arm[1], o[2] = arm[2], o[3] = -t4[j], o[4] = t5[j];
-        o[5] = km_sp1(KM_IK_H[5], x, Nx, 0.0);
+        km_cand *o = &out[count++];
+        o->t[0] = arm[0], o->t[1] = arm[1], o->t[2] = arm[2], o->t[3] = -t4[j], o->t[4] = t5[j];
+        o->t[5] = km_sp1(KM_IK_H[5], x, Nx, 0.0);
+        for (int r = 0; r < 3; r++) memcpy(o->R[r], R123[r], sizeof o->R[r]);
+        memcpy(o->R[3], R4, sizeof R4);
+        memcpy(o->R[4], R5, sizeof R5);
+        o->have = 0x1f;
     }
     return count;
 }
@@ -186,12 +198,13 @@ static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
 /* The arm (t1, t2, t3) = arm with R1 and R3 its first and third rotations, and each of its
    wrists: appended to out. */
 static int km_ik_arm(const double *arm, const double *R1, const double *R3, const double *R06,
-                     const double *hint, double (*out)[6], int count) {
+                     const double *hint, km_cand *out, int count) {
     double R2[9], R12[9], R03[9];
     km_rotm(KM_IK_H[1], arm[1], R2);
     km_mm(R1, R2, R12);
     km_mm(R12, R3, R03);
-    return km_ik_wrist(R03, R06, hint, arm, out, count);
+    const double *R123[3] = {R1, R2, R3};
+    return km_ik_wrist(R03, R06, hint, arm, R123, out, count);
 }
 
 #endif
@@ -203,7 +216,7 @@ static inline void km_sub3(const double *a, const double *b, double *o) {
 #if defined(KM_IK_USE_sw_parallel)
 /* Spherical wrist, axes 2 and 3 parallel: SP4 (t1), SP3 (t3), SP1 (t2), the wrist. */
 static int km_ik_sw_parallel(const double *R06, const double *w, const double *hint,
-                             double (*out)[6]) {
+                             km_cand *out) {
     const double *h1 = KM_IK_H[0], *h2 = KM_IK_H[1], *h3 = KM_IK_H[2];
     const double *p12 = KM_IK_P[1], *p23 = KM_IK_P[2], *p34 = KM_IK_P[3];
     double w1[3], s[3], m23[3], a[2];
@@ -236,7 +249,7 @@ static int km_ik_sw_parallel(const double *R06, const double *w, const double *h
 #if defined(KM_IK_USE_sw_intersecting)
 /* Spherical wrist, axes 1 and 2 intersecting: SP3 (t3), SP2 (t1, t2), the wrist. */
 static int km_ik_sw_intersecting(const double *R06, const double *w, const double *hint,
-                                 double (*out)[6]) {
+                                 km_cand *out) {
     const double *h1 = KM_IK_H[0], *h2 = KM_IK_H[1], *h3 = KM_IK_H[2];
     const double *p23 = KM_IK_P[2], *p34 = KM_IK_P[3];
     double w1[3], m23[3], t3[2];
@@ -264,7 +277,7 @@ static int km_ik_sw_intersecting(const double *R06, const double *w, const doubl
 #if defined(KM_IK_USE_three_parallel)
 /* Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR). */
 static int km_ik_three_parallel(const double *R06, const double *e, const double *hint,
-                                double (*out)[6]) {
+                                km_cand *out) {
     const double *h1 = KM_IK_H[0], *h2 = KM_IK_H[1], *h3 = KM_IK_H[2], *h5 = KM_IK_H[4];
     const double *h6 = KM_IK_H[5], *p12 = KM_IK_P[1], *p23 = KM_IK_P[2], *p34 = KM_IK_P[3];
     const double *p45 = KM_IK_P[4];
@@ -306,9 +319,14 @@ static int km_ik_three_parallel(const double *R06, const double *e, const double
                 km_mv(R3, p34, v);
                 for (int c = 0; c < 3; c++) v[c] += p23[c];
                 const double t2 = km_sp1(h2, v, g, 0.0);
-                double *o = out[count++];
-                o[0] = t1, o[1] = t2, o[2] = t3[k], o[3] = (total - t2 - s3 * t3[k]) * s4;
-                o[4] = t5[j], o[5] = t6;
+                km_cand *o = &out[count++];
+                o->t[0] = t1, o->t[1] = t2, o->t[2] = t3[k];
+                o->t[3] = (total - t2 - s3 * t3[k]) * s4, o->t[4] = t5[j], o->t[5] = t6;
+                memcpy(o->R[0], R1, sizeof R1);
+                memcpy(o->R[2], R3, sizeof R3);
+                memcpy(o->R[4], R5, sizeof R5);
+                memcpy(o->R[5], R6, sizeof R6);
+                o->have = 0x35;
             }
         }
     }
@@ -317,12 +335,16 @@ static int km_ik_three_parallel(const double *R06, const double *e, const double
 
 #endif
 
-/* (R, p) of the tip at angles t, as ik.py's _ik_pose. */
-static void km_ik_pose(const double *t, double *R, double *p) {
+/* (R, p) of the tip at the candidate's angles, as ik.py's _ik_pose (the rotations the
+   solver made are the ones km_rotm would make again). */
+static void km_ik_pose(const km_cand *c, double *R, double *p) {
     double A[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, B[9], r[9], v[3];
     p[0] = KM_IK_P[0][0], p[1] = KM_IK_P[0][1], p[2] = KM_IK_P[0][2];
     for (int k = 0; k < 6; k++) {
-        km_rotm(KM_IK_H[k], t[k], r);
+        if (c->have & (1u << k))
+            memcpy(r, c->R[k], sizeof r);
+        else
+            km_rotm(KM_IK_H[k], c->t[k], r);
         km_mm(A, r, B);
         memcpy(A, B, sizeof A);
         km_mv(A, KM_IK_P[k + 1], v);
@@ -365,7 +387,8 @@ static int km_ik_check(const double *T) {
 static int km_ik_one(const double *T, const double *near, int limits, double (*out)[6]) {
     const double R[9] = {T[0], T[1], T[2], T[4], T[5], T[6], T[8], T[9], T[10]};
     const double p[3] = {T[3], T[7], T[11]};
-    double Rt[9], R06[9], w[3], hint[6] = {0, 0, 0, 0, 0, 0}, cand[2 * KM_IK_MAX][6];
+    double Rt[9], R06[9], w[3], hint[6] = {0, 0, 0, 0, 0, 0};
+    km_cand cand[2 * KM_IK_MAX];
     km_tr(KM_IK_R, Rt);
     km_mm(R, Rt, R06);
     km_mv(R06, KM_IK_P[6], w);
@@ -376,13 +399,13 @@ static int km_ik_one(const double *T, const double *near, int limits, double (*o
     int count = 0;
     for (int c = 0; c < n; c++) {
         double Rk[9], pk[3], q[6], err = 0.0;
-        km_ik_pose(cand[c], Rk, pk);
+        km_ik_pose(&cand[c], Rk, pk);
         for (int i = 0; i < 9; i++) err = fmax(err, fabs(Rk[i] - R[i]));
         for (int i = 0; i < 3; i++) err = fmax(err, fabs(pk[i] - p[i]));
         if (!(err <= KM_IK_TOL)) continue;
         int keep = 1;
         for (int k = 0; k < 6 && keep; k++) {
-            double v = km_wrap(cand[c][k] + KM_IK_REF[k]);
+            double v = km_wrap(cand[c].t[k] + KM_IK_REF[k]);
             if (limits) {
                 const double lo = KM_IK_LO[k], hi = KM_IK_HI[k];
                 if (v > hi + 1e-12) v -= KM_IK_TWO_PI * ceil((v - hi - 1e-12) / KM_IK_TWO_PI);
