@@ -139,6 +139,48 @@ def test_solution_sets_equal_eaiks(name):
             assert min(wrapped_gap(o, s).max() for o in ours) <= 1e-8
 
 
+HALF = math.pi / 2
+HELD_OUT = {  # published standard DH tables of industrial arms (lengths in m)
+    "kuka_kr6_r900": (
+        (0.025, 0.455, 0.035, 0.0, 0.0, 0.0),
+        (-HALF, 0.0, -HALF, HALF, -HALF, 0.0),
+        (0.4, 0.0, 0.0, 0.42, 0.0, 0.08),
+    ),
+    "abb_irb120": (
+        (0.0, 0.27, 0.07, 0.0, 0.0, 0.0),
+        (-HALF, 0.0, -HALF, HALF, -HALF, 0.0),
+        (0.29, 0.0, 0.0, 0.302, 0.0, 0.072),
+    ),
+    "ur10": (
+        (0.0, -0.612, -0.5723, 0.0, 0.0, 0.0),
+        (HALF, 0.0, 0.0, HALF, -HALF, 0.0),
+        (0.1273, 0.0, 0.0, 0.163941, 0.1157, 0.0922),
+    ),
+}
+
+
+@pytest.mark.parametrize("name", list(HELD_OUT))
+def test_held_out_industrial_arms_round_trip_and_equal_eaik(name):
+    eaik = require("eaik.IK_HP")
+    module = module_of(dh_request(name, *HELD_OUT[name]))
+    assert ("three_parallel" if name == "ur10" else "spherical_wrist_parallel") == module.IK_CLASS
+    rng = np.random.default_rng(len(name))
+    for grid in (False, True):
+        worst, furthest, _ = round_trip(module, samples(module, rng, 30, grid))
+        assert worst <= 1e-10 and furthest <= 1e-8, (grid, worst, furthest)
+    robot = eaik.HPRobot(np.array(module._IK_H), np.array(module._IK_P))
+    for q in samples(module, rng, 20, grid=False):
+        T = module.fk(q)
+        pose = T.copy()
+        pose[:3, :3] = T[:3, :3] @ np.array(module._IK_R).T
+        result = robot.IK(pose)
+        theirs = [s for s, ls in zip(result.Q, result.is_LS, strict=True) if not ls]
+        ours = module.ik(T, limits=False)
+        assert len(ours) == len(theirs)
+        for s in theirs:
+            assert min(wrapped_gap(o, s).max() for o in ours) <= 1e-8
+
+
 # -- random arms of each class ------------------------------------------------------------
 
 
