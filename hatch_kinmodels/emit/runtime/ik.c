@@ -166,6 +166,13 @@ static inline void km_unit_normal(const double *k, double *o) {
     o[0] /= s, o[1] /= s, o[2] /= s;
 }
 
+/* The elbow at t3: R3 = rot(h3, t3) and v = p23 + R3 p34 (joint 3 to the wrist or joint 4). */
+static inline void km_ik_elbow(double t3, double *R3, double *v) {
+    km_rotm(KM_IK_H[2], t3, R3);
+    km_mv(R3, KM_IK_P[3], v);
+    for (int k = 0; k < 3; k++) v[k] += KM_IK_P[2][k];
+}
+
 #if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting)
 /* The wrist (t4, t5, t6) of each arm solution t[0..2] with R03: appended to out. */
 static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
@@ -234,9 +241,7 @@ static int km_ik_sw_parallel(const double *R06, const double *w, const double *h
         for (int j = 0; j < n3; j++) {
             double R3[9], v[3];
             arm[2] = t3[j];
-            km_rotm(h3, t3[j], R3);
-            km_mv(R3, p34, v);
-            for (int k = 0; k < 3; k++) v[k] += p23[k];
+            km_ik_elbow(t3[j], R3, v);
             arm[1] = km_sp1(h2, v, g, 0.0);
             count = km_ik_arm(arm, R1, R3, R06, hint, out, count);
         }
@@ -259,9 +264,7 @@ static int km_ik_sw_intersecting(const double *R06, const double *w, const doubl
     const int n3 = km_sp3(h3, p34, m23, sqrt(km_dot(w1, w1)), t3);
     for (int j = 0; j < n3; j++) {
         double R3[9], v[3], a[2], t2[2];
-        km_rotm(h3, t3[j], R3);
-        km_mv(R3, p34, v);
-        for (int k = 0; k < 3; k++) v[k] += p23[k];
+        km_ik_elbow(t3[j], R3, v);
         const int n12 = km_sp2(h1, w1, h2, v, -hint[0], a, t2);
         for (int i = 0; i < n12; i++) {
             double R1[9], arm[3] = {-a[i], t2[i], t3[j]};
@@ -315,9 +318,7 @@ static int km_ik_three_parallel(const double *R06, const double *e, const double
             const int n3 = km_sp3(h3, p34, m23, sqrt(km_dot(g, g)), t3);
             for (int k = 0; k < n3 && count < 2 * KM_IK_MAX; k++) {
                 double R3[9], v[3];
-                km_rotm(h3, t3[k], R3);
-                km_mv(R3, p34, v);
-                for (int c = 0; c < 3; c++) v[c] += p23[c];
+                km_ik_elbow(t3[k], R3, v);
                 const double t2 = km_sp1(h2, v, g, 0.0);
                 km_cand *o = &out[count++];
                 o->t[0] = t1, o->t[1] = t2, o->t[2] = t3[k];
