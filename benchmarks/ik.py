@@ -21,9 +21,15 @@ ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ("ur5", "puma560")
 
 
-def _best(fn, number: int, repeat: int = 5) -> float:
-    """Best time per call of ``fn`` in microseconds."""
-    return min(timeit.repeat(fn, number=number, repeat=repeat)) / number * 1e6
+def _interleaved(timed: dict, rounds: int = 7) -> dict[str, float]:
+    """Best time per call (us) of each ``name: (fn, number)``, the candidates measured in
+    turn in each round, so that a change of the machine's load meets them all alike."""
+    best = dict.fromkeys(timed, float("inf"))
+    for _ in range(rounds):
+        for name, (fn, number) in timed.items():
+            seconds = timeit.timeit(fn, number=number)
+            best[name] = min(best[name], seconds / number * 1e6)
+    return best
 
 
 def _modules(name: str, tmp: Path) -> tuple[ModuleType, ModuleType]:
@@ -77,22 +83,29 @@ def ik_report(tmp: Path, n_batch: int) -> str:
         qs = rng.uniform(np.maximum(py.Q_MIN, -np.pi), np.minimum(py.Q_MAX, np.pi), (n_batch, 6))
         poses = np.ascontiguousarray(py.fk(qs))
         T = poses[0]
-        t_py = _best(lambda: py.ik(T), 200)  # noqa: B023
-        t_c = _best(lambda: c.ik(T), 5000)  # noqa: B023
-        t_cb = _best(lambda: c.ik(poses), 1, 3) / n_batch  # noqa: B023
+        robot, theirs = _eaik(py, poses)
+        timed = {
+            "py": (lambda: py.ik(T), 200),  # noqa: B023
+            "c": (lambda: c.ik(T), 5000),  # noqa: B023
+            "cb": (lambda: c.ik(poses), 1),  # noqa: B023
+        }
+        if robot is not None:
+            pose = theirs[0]
+            timed["e1"] = (lambda: robot.IK(pose), 5000)  # noqa: B023
+            timed["e2"] = (lambda: [robot.IK(p) for p in theirs], 1)  # noqa: B023
+            timed["e3"] = (lambda: robot.IK_batched(theirs), 1)  # noqa: B023
+        best = _interleaved(timed)
+        t_py, t_c, t_cb = best["py"], best["c"], best["cb"] / n_batch
         sols, counts = c.ik(poses)
         ours = f"{counts.sum()}"
         err = _worst(py, poses[:500], sols[:500], counts[:500])
-        robot, theirs = _eaik(py, poses)
         if robot is None:
             e1 = e2 = e3 = "not installed"
             their_count, their_err = "-", "-"
         else:
-            pose = theirs[0]
-            e1 = f"{_best(lambda: robot.IK(pose), 5000):.2f}"  # noqa: B023
-            loop = _best(lambda: [robot.IK(p) for p in theirs], 1, 3) / n_batch  # noqa: B023
-            e2 = f"{loop:.2f}"
-            e3 = f"{_best(lambda: robot.IK_batched(theirs), 1, 3) / n_batch:.2f}"  # noqa: B023
+            e1 = f"{best['e1']:.2f}"
+            e2 = f"{best['e2'] / n_batch:.2f}"
+            e3 = f"{best['e3'] / n_batch:.2f}"
             results = [robot.IK(p) for p in theirs]
             their_count = str(sum(int((~r.is_LS).sum()) for r in results))
             worst = 0.0
