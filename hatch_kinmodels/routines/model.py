@@ -585,11 +585,16 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
             "not. Solutions come in the solver's branch order, or nearest ``q_near`` first",
             "(Euclidean distance in joint space). Where a family of solutions exists (wrist",
             "axes aligned, the wrist centre on the first axis) one representative is",
-            "returned, its free joint at 0; an unreachable pose has no solution.",
+            "returned, its free joint at ``q_near``'s value (0 from its reference without",
+            "it); an unreachable pose has no solution (an empty array, count 0).",
         ),
         (
             DocEntry("T", "array_like", ("Pose of the tip (as ``fk``), (4, 4) or (N, 4, 4).",)),
-            DocEntry("q_near", "array_like, optional", (f"Shape ({nj},): sort by distance.",)),
+            DocEntry(
+                "q_near",
+                "array_like, optional",
+                (f"Shape ({nj},), or (N, {nj}) for a batch: sort by distance to it.",),
+            ),
             DocEntry("limits", "bool", ("Keep only solutions inside the joint limits.",)),
             *held,
         ),
