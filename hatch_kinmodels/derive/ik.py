@@ -12,7 +12,9 @@ directly (``emit/runtime/ik.py``):
 - ``spherical_wrist_intersecting``: axes 4, 5, 6 meet and axes 1, 2 meet (Stanford-like
   shoulder): SP3, SP2, then the wrist;
 - ``three_parallel``: axes 2, 3, 4 parallel and axes 5, 6 meet (UR): SP4, SP4, SP1, SP1,
-  SP3, SP1.
+  SP3, SP1;
+- ``spherical_wrist_prismatic``: joint 3 prismatic, axes 1, 2 meet, axes 4, 5, 6 meet
+  (Stanford arm): the slide from a quadratic, SP2, then the wrist.
 
 Two axes are parallel when the sine of their angle is at most ``ANGLE_TOL``; two lines
 meet when they are at most ``DISTANCE_TOL`` (m) apart. When no class fits, the chain is
@@ -42,6 +44,7 @@ CLASSES = {
     "spherical_wrist_parallel": "_sw_parallel",
     "spherical_wrist_intersecting": "_sw_intersecting",
     "three_parallel": "_three_parallel",
+    "spherical_wrist_prismatic": "_sw_prismatic",
 }
 """Class name -> the runtime function that solves it (``emit/runtime/ik.py``)."""
 
@@ -70,6 +73,8 @@ class IkGeometry:
     """Solved from the tip: the constants are the reversed chain's, for T^-1."""
     free: tuple[tuple[int, bool, Vec, Vec, float], ...] = ()
     """Each held joint: (index in q, last of the chain, axis, point, reference)."""
+    slide: tuple[bool, ...] = (False,) * 6
+    """Which solved joints are prismatic (their value slides along the axis)."""
 
 
 def _cross(a, b) -> Vec:
@@ -122,8 +127,11 @@ def _refuse(robot: str, text: str) -> DescriptionError:
     )
 
 
-def _classify(H: list[Vec], pts: list[Vec]) -> tuple[str | None, list[Vec], str]:
-    """(class or None, the points the runtime reads, why none fits) of six axes."""
+def _classify(
+    H: list[Vec], pts: list[Vec], slide: tuple[bool, ...] = (False,) * 6
+) -> tuple[str | None, list[Vec], str]:
+    """(class or None, the points the runtime reads, why none fits) of six axes (``slide``:
+    which are prismatic; only joint 3 of a Stanford-like arm may be)."""
     d456, c45 = _meet(pts[3], H[3], pts[4], H[4])
     d56, c56 = _meet(pts[4], H[4], pts[5], H[5])
     gap = _sub(c45, c56)
@@ -133,6 +141,17 @@ def _classify(H: list[Vec], pts: list[Vec]) -> tuple[str | None, list[Vec], str]
     par23, par34 = _sine(H[1], H[2]), _sine(H[2], H[3])
     d12, c12 = _meet(pts[0], H[0], pts[1], H[1])
     points = list(pts)
+    if any(slide):
+        meets = d12 <= DISTANCE_TOL and _sine(H[0], H[1]) > ANGLE_TOL
+        if slide == (False, False, True, False, False, False) and wrist <= DISTANCE_TOL and meets:
+            points[3:6] = [c56] * 3
+            points[0:2] = [c12] * 2
+            return "spherical_wrist_prismatic", points, ""
+        why = (
+            "a prismatic joint is solved only as joint 3 of a Stanford-like arm (axes 1, 2 "
+            f"meeting: {d12:.3g} m apart; axes 4, 5, 6 in one point: {wrist:.3g} m off)"
+        )
+        return None, points, why
     if wrist <= DISTANCE_TOL and par23 <= ANGLE_TOL:
         points[3:6] = [c56] * 3
         return "spherical_wrist_parallel", points, ""
@@ -172,8 +191,8 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
     robot = request.name
     path = plan.tip_path
     for step in path:
-        if not step.joint.revolute or step.joint.mimic is not None:
-            raise _refuse(robot, f"joint {step.joint.name!r} is not an independent revolute")
+        if step.joint.mimic is not None:
+            raise _refuse(robot, f"joint {step.joint.name!r} follows another (mimic)")
     free = tuple(request.ik_free)
     unknown = [name for name in free if name not in plan.variables]
     if unknown:
@@ -207,8 +226,13 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
     )
     order = [path[k].variable for k in solved]
     joints = [path[k].joint for k in solved]
-    name, points, why = _classify(H, pts)
+    slide = tuple(not j.revolute for j in joints)
+    if any(not path[k].joint.revolute for k in held):
+        raise _refuse(robot, "a held ([ik] free) joint must be revolute")
+    name, points, why = _classify(H, pts, slide)
     reverse = False
+    if name is None and any(slide):
+        raise _refuse(robot, why)
     if name is None:
         rH, rO, rtip = _reverse(H, pts, tip)
         name, points, _ = _classify(rH, rO)
@@ -233,6 +257,7 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
         order=tuple(order),
         reversed=reverse,
         free=holds,
+        slide=slide,
     )
 
 

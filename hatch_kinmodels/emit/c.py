@@ -301,6 +301,7 @@ class CExtensionPrinter(Printer):
                 f"static const double KM_IK_{name}[6] = {{{', '.join(number(v) for v in values)}}};"
                 for name, values in (("REF", g.reference), ("LO", g.lower), ("HI", g.upper))
             ),
+            f"static const int KM_IK_SLIDE[6] = {{{', '.join(str(int(v)) for v in g.slide)}}};",
             f"#define KM_IK_SOLVE km_ik{function.solver}",
             f"#define KM_IK_USE{function.solver}",
             c_helper("ik").text.rstrip("\n"),

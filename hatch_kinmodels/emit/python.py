@@ -294,6 +294,8 @@ class PythonModulePrinter(Printer):
                 Constant("_IK_REVERSED", g.reversed),
                 Constant("_IK_FREE", g.free),
             ]
+        if any(g.slide):
+            constants.append(Constant("_IK_SLIDE", g.slide))
         return [self._print(c) for c in constants]
 
     def _ik_solve(self, function: IkFunction) -> str:

@@ -462,3 +462,83 @@ def test_the_c_backend_holds_free_joints_as_python_does(tmp_path):
     (s_c, n_c), (s_py, n_py) = c.ik(T, free=q[:, 6:]), py.ik(T, free=q[:, 6:])
     np.testing.assert_array_equal(n_c, n_py)
     np.testing.assert_allclose(s_c, s_py, atol=1e-12)
+
+
+# -- a prismatic joint ----------------------------------------------------------------------
+
+
+def _stanford() -> ModelRequest:
+    """The Stanford arm (Spong's standard DH table): joint 3 prismatic, axes 1 and 2
+    meeting, a spherical wrist."""
+    table = DHTable(
+        a=(0.0,) * 6,
+        alpha=(-HALF, HALF, 0.0, -HALF, HALF, 0.0),
+        d=(0.412, 0.154, 0.1, 0.0, 0.0, 0.263),
+        theta=(0.0,) * 6,
+        joints="RRPRRR",
+    )
+    model = dh_model(table, name="stanford")
+    return ModelRequest("stanford", model, "base", "tool", kinds=frozenset({"kinematics"}))
+
+
+def _stanford_samples(rng: np.random.Generator, count: int) -> np.ndarray:
+    q = samples(ik_module("puma560"), rng, count, grid=True)  # revolute joints on the grid
+    q[:, 2] = rng.uniform(-0.5, 0.8, count)  # the slide, m
+    return q
+
+
+def _gap(solution: np.ndarray, q: np.ndarray) -> float:
+    revolute = [0, 1, 3, 4, 5]
+    return max(float(wrapped_gap(solution[revolute], q[revolute]).max()), abs(solution[2] - q[2]))
+
+
+def test_the_stanford_arm_round_trips_with_its_slide_unwrapped():
+    module = module_of(_stanford())
+    assert module.IK_CLASS == "spherical_wrist_prismatic"
+    rng = np.random.default_rng(3)
+    for q in _stanford_samples(rng, 60):
+        T = module.fk(q)
+        solutions = module.ik(T, q_near=q)
+        assert 1 <= len(solutions) <= 8
+        assert np.abs(module.fk(solutions) - T).max() <= 1e-10
+        assert _gap(solutions[0], q) <= 1e-8
+    far = module.fk(np.zeros(6))
+    far[:3, 3] = (0.0, 0.0, 0.412)  # the shoulder point: the slide would need |w| = 0.154 < 0.263
+    assert all(abs(s[2]) < 10 for s in module.ik(far))
+
+
+@pytest.mark.compiler
+def test_the_c_backend_solves_the_stanford_arm_as_python_does(tmp_path):
+    from tests.helpers.compiled import both
+
+    py, c = both(dataclasses_replace_ik(_stanford()), tmp_path)
+    rng = np.random.default_rng(4)
+    q = _stanford_samples(rng, 30)
+    T = py.fk(q)
+    for row, pose in zip(q, T, strict=True):
+        np.testing.assert_allclose(c.ik(pose, q_near=row), py.ik(pose, q_near=row), atol=1e-12)
+    (s_c, n_c), (s_py, n_py) = c.ik(T), py.ik(T)
+    np.testing.assert_array_equal(n_c, n_py)
+    np.testing.assert_allclose(s_c, s_py, atol=1e-12)
+
+
+def dataclasses_replace_ik(request: ModelRequest) -> ModelRequest:
+    import dataclasses
+
+    from hatch_kinmodels.derive.kinds import closure
+
+    return dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
+
+
+def test_a_prismatic_joint_elsewhere_stops_the_build_in_one_line():
+    table = DHTable(
+        a=(0.0, 0.3, 0.0, 0.0, 0.0, 0.0),
+        alpha=(HALF, 0.0, HALF, -HALF, HALF, 0.0),
+        d=(0.3, 0.0, 0.0, 0.3, 0.0, 0.1),
+        theta=(0.0,) * 6,
+        joints="PRRRRR",
+    )
+    request = ModelRequest("rail", dh_model(table, name="rail"), "base", "tool")
+    with pytest.raises(DescriptionError, match="only as joint 3 of a Stanford-like arm") as info:
+        module_of(request)
+    assert "\n" not in str(info.value)

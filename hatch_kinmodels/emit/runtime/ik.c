@@ -29,7 +29,9 @@ static const double KM_IK_R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
 static const double KM_IK_REF[6] = {0};
 static const double KM_IK_LO[6] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY};
 static const double KM_IK_HI[6] = {INFINITY, INFINITY, INFINITY, INFINITY, INFINITY, INFINITY};
+static const int KM_IK_SLIDE[6] = {0, 0, 0, 0, 0, 0};
 #define KM_IK_SOLVE km_ik_sw_parallel
+#define KM_IK_USE_sw_prismatic
 #define KM_IK_USE_sw_parallel
 #define KM_IK_USE_sw_intersecting
 #define KM_IK_USE_three_parallel
@@ -131,7 +133,8 @@ static inline int km_sp3(const double *k, const double *p, const double *q, doub
     return km_sp4(q, k, p, 0.5 * (km_dot(p, p) + km_dot(q, q) - d * d), 0.0, t);
 }
 
-#if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting)
+#if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting) || \
+    defined(KM_IK_USE_sw_prismatic)
 static inline int km_sp2(const double *k1, const double *p1, const double *k2, const double *p2,
                   double free, double *t1, double *t2) {
     const double c12 = km_dot(k1, k2), a1 = km_dot(k1, p1), a2 = km_dot(k2, p2);
@@ -173,7 +176,8 @@ static inline void km_ik_elbow(double t3, double *R3, double *v) {
     for (int k = 0; k < 3; k++) v[k] += KM_IK_P[2][k];
 }
 
-#if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting)
+#if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting) || \
+    defined(KM_IK_USE_sw_prismatic)
 /* The wrist (t4, t5, t6) of each arm solution t[0..2] with R03: appended to out. */
 static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
                        const double *arm, const double *const *R123, km_cand *out, int count) {
@@ -202,6 +206,9 @@ static int km_ik_wrist(const double *R03, const double *R06, const double *hint,
     return count;
 }
 
+#endif
+
+#if defined(KM_IK_USE_sw_parallel) || defined(KM_IK_USE_sw_intersecting)
 /* The arm (t1, t2, t3) = arm with R1 and R3 its first and third rotations, and each of its
    wrists: appended to out. */
 static int km_ik_arm(const double *arm, const double *R1, const double *R3, const double *R06,
@@ -277,6 +284,40 @@ static int km_ik_sw_intersecting(const double *R06, const double *w, const doubl
 
 #endif
 
+#if defined(KM_IK_USE_sw_prismatic)
+/* Spherical wrist, axes 1 and 2 intersecting, joint 3 prismatic (Stanford arm): the slide
+   from the distance to the shoulder (a quadratic), SP2 (t1, t2), the wrist. */
+static int km_ik_sw_prismatic(const double *R06, const double *w, const double *hint,
+                              km_cand *out) {
+    const double *h1 = KM_IK_H[0], *h2 = KM_IK_H[1], *h3 = KM_IK_H[2];
+    static const double eye[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+    double u[3], w1[3], ds[2];
+    for (int i = 0; i < 3; i++) u[i] = KM_IK_P[2][i] + KM_IK_P[3][i];
+    km_sub3(w, KM_IK_P[0], w1);
+    const double b = km_dot(h3, u), c = km_dot(u, u) - km_dot(w1, w1), disc = b * b - c;
+    if (disc < -KM_IK_EPS * (1.0 + km_dot(w1, w1))) return 0;
+    const double root = sqrt(fmax(disc, 0.0));
+    int nd = 1, count = 0;
+    ds[0] = -b;
+    if (root > 1e-14 * (1.0 + fabs(b))) ds[0] = -b + root, ds[1] = -b - root, nd = 2;
+    for (int j = 0; j < nd; j++) {
+        double v[3], a[2], t2[2];
+        for (int i = 0; i < 3; i++) v[i] = u[i] + ds[j] * h3[i];
+        const int n12 = km_sp2(h1, w1, h2, v, -hint[0], a, t2);
+        for (int i = 0; i < n12; i++) {
+            double R1[9], R2[9], R03[9], arm[3] = {-a[i], t2[i], ds[j]};
+            km_rotm(h1, arm[0], R1);
+            km_rotm(h2, arm[1], R2);
+            km_mm(R1, R2, R03);
+            const double *R123[3] = {R1, R2, eye};
+            count = km_ik_wrist(R03, R06, hint, arm, R123, out, count);
+        }
+    }
+    return count;
+}
+
+#endif
+
 #if defined(KM_IK_USE_three_parallel)
 /* Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR). */
 static int km_ik_three_parallel(const double *R06, const double *e, const double *hint,
@@ -342,6 +383,15 @@ static void km_ik_pose(const km_cand *c, double *R, double *p) {
     double A[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1}, B[9], r[9], v[3];
     p[0] = KM_IK_P[0][0], p[1] = KM_IK_P[0][1], p[2] = KM_IK_P[0][2];
     for (int k = 0; k < 6; k++) {
+        if (KM_IK_SLIDE[k]) { /* a prismatic joint slides along its axis */
+            const double d[3] = {c->t[k] * KM_IK_H[k][0], c->t[k] * KM_IK_H[k][1],
+                                 c->t[k] * KM_IK_H[k][2]};
+            km_mv(A, d, v);
+            p[0] += v[0], p[1] += v[1], p[2] += v[2];
+            km_mv(A, KM_IK_P[k + 1], v);
+            p[0] += v[0], p[1] += v[1], p[2] += v[2];
+            continue;
+        }
         if (c->have & (1u << k))
             memcpy(r, c->R[k], sizeof r);
         else
@@ -406,7 +456,13 @@ static int km_ik_one(const double *T, const double *near, int limits, double (*o
         if (!(err <= KM_IK_TOL)) continue;
         int keep = 1;
         for (int k = 0; k < 6 && keep; k++) {
-            double v = km_wrap(cand[c].t[k] + KM_IK_REF[k]);
+            double v = cand[c].t[k] + KM_IK_REF[k];
+            if (KM_IK_SLIDE[k]) {
+                if (limits && !(v >= KM_IK_LO[k] - 1e-12 && v <= KM_IK_HI[k] + 1e-12)) keep = 0;
+                q[k] = v;
+                continue;
+            }
+            v = km_wrap(v);
             if (limits) {
                 const double lo = KM_IK_LO[k], hi = KM_IK_HI[k];
                 if (v > hi + 1e-12) v -= KM_IK_TWO_PI * ceil((v - hi - 1e-12) / KM_IK_TWO_PI);

@@ -39,6 +39,8 @@ _IK_TOL = 1e-9
 _IK_EPS = 1e-10
 """Slack of a subproblem's existence test (|cos| <= 1 + eps) and of the family test."""
 _TWO_PI = 2.0 * _math.pi
+_IK_SLIDE = (False,) * 6
+"""Which solved joints are prismatic (a module with one defines its own, below)."""
 
 
 def _dot(a, b):
@@ -230,6 +232,27 @@ def _sw_intersecting(R06, w, hint):
     return out
 
 
+def _sw_prismatic(R06, w, hint):
+    """Spherical wrist, axes 1 and 2 intersecting, joint 3 prismatic (Stanford arm): the
+    slide from the distance to the shoulder (a quadratic), SP2 (t1, t2), the wrist."""
+    h1, h2, h3 = _IK_H[0], _IK_H[1], _IK_H[2]
+    u = _add(_IK_P[2], _IK_P[3])
+    w1 = _sub(w, _IK_P[0])
+    b, c = _dot(h3, u), _dot(u, u) - _dot(w1, w1)
+    disc = b * b - c
+    if disc < -_IK_EPS * (1.0 + _dot(w1, w1)):
+        return []
+    root = _math.sqrt(max(disc, 0.0))
+    out = []
+    for d in (-b + root, -b - root) if root > 1e-14 * (1.0 + abs(b)) else (-b,):
+        v = _add(u, (d * h3[0], d * h3[1], d * h3[2]))
+        for a, t2 in _sp2(h1, w1, h2, v, -hint[0]):
+            t1 = -a
+            R03 = _mm(_rot(h1, t1), _rot(h2, t2))
+            out += [(t1, t2, d, *wrist) for wrist in _wrist(R03, R06, hint)]
+    return out
+
+
 def _three_parallel(R06, e, hint):
     """Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR): SP4 (t1), SP4 (t5), SP1 (t6),
     SP1 (t2 + t3 + t4), SP3 (t3), SP1 (t2)."""
@@ -256,11 +279,15 @@ def _three_parallel(R06, e, hint):
 
 
 def _ik_pose(t):
-    """(R_tip, p_tip) of the chain at joint angles t (relative to the reference)."""
+    """(R_tip, p_tip) of the chain at joint values t (relative to the reference; a
+    prismatic joint slides along its axis)."""
     R = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
     p = _IK_P[0]
     for k, h in enumerate(_IK_H):
-        R = _mm(R, _rot(h, t[k]))
+        if _IK_SLIDE[k]:
+            p = _add(p, _mv(R, (t[k] * h[0], t[k] * h[1], t[k] * h[2])))
+        else:
+            R = _mm(R, _rot(h, t[k]))
         p = _add(p, _mv(R, _IK_P[k + 1]))
     return _mm(R, _IK_R), p
 
@@ -273,7 +300,9 @@ def _wrap(x):
 def _in_limits(q):
     """q shifted by multiples of 2 pi into the joint limits, or None."""
     out = []
-    for v, lo, hi in zip(q, _IK_LO, _IK_HI, strict=True):
+    for v, lo, hi, slide in zip(q, _IK_LO, _IK_HI, _IK_SLIDE, strict=True):
+        if slide and not lo - 1e-12 <= v <= hi + 1e-12:
+            return None
         if v > hi + 1e-12:
             v -= _TWO_PI * _math.ceil((v - hi - 1e-12) / _TWO_PI)
         if v < lo - 1e-12:
@@ -320,7 +349,10 @@ def _ik_one(R, p, q_near, limits, solve):
         )
         if max(err, max(abs(a - b) for a, b in zip(pk, p, strict=True))) > _IK_TOL:
             continue
-        q = tuple(_wrap(v + ref) for v, ref in zip(t, _IK_REF, strict=True))
+        q = tuple(
+            v + ref if slide else _wrap(v + ref)
+            for v, ref, slide in zip(t, _IK_REF, _IK_SLIDE, strict=True)
+        )
         if limits:
             q = _in_limits(q)
             if q is None:
