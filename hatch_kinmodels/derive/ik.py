@@ -121,9 +121,10 @@ def _frames(plan: Plan) -> tuple[list[Vec], list[Vec], np.ndarray]:
 
 
 def _refuse(robot: str, text: str) -> DescriptionError:
+    """The one-line error (the pipeline puts the spec file and the robot's name in front)."""
     return DescriptionError(
-        f"robot {robot!r}: no closed-form inverse kinematics: {text}; hold joints as "
-        'parameters with [ik] free = ["joint", ...] or drop "ik" from models'
+        f"no closed-form inverse kinematics: {text}; hold joints as parameters with "
+        '[ik] free = ["joint", ...] or drop "ik" from models'
     )
 
 
@@ -211,7 +212,12 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
     n_lead = next((k for k in range(len(path)) if k not in held), len(path))
     n_trail = next((k for k in range(len(path)) if len(path) - 1 - k not in held), len(path))
     if n_lead + n_trail != len(held):
-        raise _refuse(robot, "[ik] free joints must be the first or the last of the chain")
+        middle = next(names[k] for k in held if n_lead <= k < len(path) - n_trail)
+        raise _refuse(
+            robot,
+            f"[ik] free joint {middle!r} is in the middle of the chain (held joints must be "
+            "its first or its last)",
+        )
     lead = range(n_lead)
     solved = [k for k in range(len(path)) if k not in held]
     H, pts = [H_all[k] for k in solved], [points_all[k] for k in solved]

@@ -301,7 +301,7 @@ def test_a_chain_no_class_covers_stops_the_build_in_one_line():
     with pytest.raises(DescriptionError) as info:
         module_of(request)
     text = str(info.value)
-    assert "\n" not in text and "robot 'general'" in text and "[ik] free" in text
+    assert "\n" not in text and "[ik] free" in text
     assert "axes 4, 5, 6 miss one point by" in text and "axes 2-3 and 3-4" in text
     with pytest.raises(DescriptionError, match="7 joint variables and 0 free, not 6 to solve"):
         module_of(spec_request("panda"))
@@ -399,7 +399,7 @@ def test_a_seven_joint_arm_with_its_last_joint_free_round_trips():
 
 
 def test_free_joints_are_checked_against_the_chain():
-    with pytest.raises(DescriptionError, match="first or the last of the chain"):
+    with pytest.raises(DescriptionError, match="free joint 'panda_joint4' is in the middle"):
         module_of(_panda(("panda_joint4",)))
     with pytest.raises(DescriptionError, match="'elbow', which is no joint of the chain"):
         module_of(_panda(("elbow",)))
@@ -542,3 +542,25 @@ def test_a_prismatic_joint_elsewhere_stops_the_build_in_one_line():
     with pytest.raises(DescriptionError, match="only as joint 3 of a Stanford-like arm") as info:
         module_of(request)
     assert "\n" not in str(info.value)
+
+
+def test_the_build_names_the_file_and_the_robot_once(tmp_path, run_cli):
+    import shutil
+
+    from tests.helpers.ik import REPO
+
+    shutil.copytree(REPO / "robot_specs" / "panda", tmp_path / "panda")
+    spec = tmp_path / "panda.toml"
+    spec.write_text(
+        'name = "panda"\nurdf = "panda/panda.urdf"\nbase = "panda_link0"\ntip = "panda_hand"\n'
+        'models = ["kinematics", "ik"]\n',
+        encoding="utf-8",
+    )
+    result = run_cli("generate", "--output", tmp_path / "out", spec, cwd=tmp_path)
+    line = result.error_line()
+    assert (
+        "Traceback" not in result.stderr
+        and line.count("robot 'panda'") == 1
+        and "panda.toml" in line
+    )
+    assert "7 joint variables and 0 free, not 6 to solve" in line and "[ik] free" in line
