@@ -307,6 +307,19 @@ def test_a_chain_no_class_covers_stops_the_build_in_one_line():
         module_of(spec_request("panda"))
 
 
+def _same_solutions(ours: np.ndarray, theirs: np.ndarray, slide: tuple[int, ...] = ()) -> None:
+    """The same solutions in the same order, to 1e-12, revolute angles modulo 2 pi (the
+    backends' roundings may put an angle of pi on either side of the cut) and NaN padding
+    in the same places."""
+    assert ours.shape == theirs.shape
+    np.testing.assert_array_equal(np.isnan(ours), np.isnan(theirs))
+    a, b = np.nan_to_num(ours), np.nan_to_num(theirs)
+    gap = wrapped_gap(a, b)
+    for k in slide:
+        gap[..., k] = np.abs(a[..., k] - b[..., k])
+    assert gap.max(initial=0.0) <= 1e-12, gap.max()
+
+
 # -- the C backend --------------------------------------------------------------------------
 
 
@@ -327,10 +340,10 @@ def test_the_c_backend_gives_the_python_solutions(name, tmp_path):
     assert worst <= 1e-10 and furthest <= 1e-8
     T = py.fk(q)
     for row, pose in zip(q, T, strict=True):
-        np.testing.assert_allclose(c.ik(pose, q_near=row), py.ik(pose, q_near=row), atol=1e-12)
+        _same_solutions(c.ik(pose, q_near=row), py.ik(pose, q_near=row))
     (s_py, n_py), (s_c, n_c) = py.ik(T), c.ik(T.tolist())  # a list: converted, then strict
     np.testing.assert_array_equal(n_py, n_c)
-    np.testing.assert_allclose(s_c, s_py, atol=1e-12)
+    _same_solutions(s_c, s_py)
     assert np.isnan(s_c[0, n_c[0] :]).all()
     for bad, message in ((np.eye(3), "4x4 pose"), (np.full((4, 4), np.nan), "NaN")):
         with pytest.raises(ValueError, match=message):
@@ -457,11 +470,11 @@ def test_the_c_backend_holds_free_joints_as_python_does(tmp_path):
     T = py.fk(q)
     for row, pose in zip(q, T, strict=True):
         ours = c.ik(pose, q_near=row, free=[row[6]])
-        np.testing.assert_allclose(ours, py.ik(pose, q_near=row, free=[row[6]]), atol=1e-12)
+        _same_solutions(ours, py.ik(pose, q_near=row, free=[row[6]]))
         assert wrapped_gap(ours[0], row).max() <= 1e-8
     (s_c, n_c), (s_py, n_py) = c.ik(T, free=q[:, 6:]), py.ik(T, free=q[:, 6:])
     np.testing.assert_array_equal(n_c, n_py)
-    np.testing.assert_allclose(s_c, s_py, atol=1e-12)
+    _same_solutions(s_c, s_py)
 
 
 # -- a prismatic joint ----------------------------------------------------------------------
@@ -516,10 +529,10 @@ def test_the_c_backend_solves_the_stanford_arm_as_python_does(tmp_path):
     q = _stanford_samples(rng, 30)
     T = py.fk(q)
     for row, pose in zip(q, T, strict=True):
-        np.testing.assert_allclose(c.ik(pose, q_near=row), py.ik(pose, q_near=row), atol=1e-12)
+        _same_solutions(c.ik(pose, q_near=row), py.ik(pose, q_near=row), (2,))
     (s_c, n_c), (s_py, n_py) = c.ik(T), py.ik(T)
     np.testing.assert_array_equal(n_c, n_py)
-    np.testing.assert_allclose(s_c, s_py, atol=1e-12)
+    _same_solutions(s_c, s_py, (2,))
 
 
 def dataclasses_replace_ik(request: ModelRequest) -> ModelRequest:
