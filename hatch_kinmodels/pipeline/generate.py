@@ -287,7 +287,7 @@ def build_request(
     kinds = model_kinds(spec, model)
     if "gravity" in kinds:  # a joint that carries no mass has no gravity torque
         _warn_massless(model, base, tip, frames)
-    if dynamics:
+    if "dynamics" in kinds:
         _warn_inertia_without_mass(model, base, tip, frames)
     armature = _armature(spec, model.select(base, tip, frames).variables)
     sources = inputs

@@ -51,7 +51,7 @@ SPEC = 'urdf = "arm.urdf"\nbase = "base"\ntip = "hand_tcp"\nmodels = ["kinematic
 
 def _generate(tmp_path, description: str, spec: str, name: str = "arm", suffix: str = "urdf"):
     """Generate through the pipeline; (module, warning messages)."""
-    from hatch_kinmodels.build.pipeline import generate_all
+    from hatch_kinmodels.pipeline.generate import generate_all
     from hatch_kinmodels.spec import load_spec_file
 
     write(tmp_path / f"{name}.{suffix}", description)
@@ -162,7 +162,7 @@ def _with_massless_inertias(text: str, rng: np.random.Generator) -> tuple[str, l
     return re.sub(r'<link name="([^"]+)">.*?</link>', replace, text), changed
 
 
-@pytest.mark.parametrize("seed", [2, pytest.param(3, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("seed", [2, pytest.param(3, marks=pytest.mark.seeds)])
 def test_random_robots_with_massless_inertias_against_pinocchio(tmp_path, seed):
     rng = np.random.default_rng(seed)
     text, base, tip = random_urdf(seed, 4, massless=0.0, branches=1, mujoco=False)
