@@ -17,7 +17,7 @@ from typing import Any
 
 from .symbols import Bindings
 
-__all__ = ["Differentiator"]
+__all__ = ["Differentiator", "bound_trig"]
 
 
 class Differentiator:
@@ -61,6 +61,14 @@ class Differentiator:
             if d != 0:
                 dot[sym] = self.b.let(d)
         return [self._combine(e, dot) if hasattr(e, "free_symbols") else 0 for e in outputs]
+
+
+def bound_trig(b: Bindings) -> dict[Any, Any]:
+    """``sin(v) -> s<j>``, ``cos(v) -> c<j>`` for the joint trigonometry bound in ``b``
+    (a Differentiator's ``rewrite``)."""
+    import sympy as sp
+
+    return {e: s for s, e in b.assignments if isinstance(e, (sp.sin, sp.cos))}
 
 
 def _diff(expr: Any, y: Any) -> Any:

@@ -91,11 +91,11 @@ def _jacobian_dot(c: Context) -> None:
         return
     import sympy as sp
 
-    from .autodiff import Differentiator
+    from .autodiff import Differentiator, bound_trig
     from .passes import prune
 
     entries = list(c.out["jacobian"])
-    ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), trig_rewrite(c))
+    ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), bound_trig(c.bindings))
     seeds = dict(zip(c.q, c.qd, strict=True))
     c.out["jacobian_dot"] = sp.Matrix(6, len(c.q), ad.along(seeds, entries))
 
@@ -109,7 +109,7 @@ def _gravity(c: Context) -> None:
 def _dynamics(c: Context) -> None:
     import sympy as sp
 
-    from .autodiff import Differentiator
+    from .autodiff import Differentiator, bound_trig
     from .dynamics import ChainDynamics, solve_ldlt
     from .passes import prune
 
@@ -122,7 +122,7 @@ def _dynamics(c: Context) -> None:
     c.out["inverse_dynamics"] = dyn.rnea(qd, c.qdd, load, com, armature)
     # C = (1/2) d(bias)/d(qd): the bias is quadratic in qd (Christoffel symbols)
     entries = list(bias)
-    ad = Differentiator(b, prune(b.assignments, entries), trig_rewrite(c))
+    ad = Differentiator(b, prune(b.assignments, entries), bound_trig(c.bindings))
     columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
     c.out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
     rhs = [c.tau[i] - bias[i] for i in range(n)]
@@ -130,11 +130,10 @@ def _dynamics(c: Context) -> None:
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
 
 
-def trig_rewrite(c: Context) -> dict:
-    """``sin(v) -> s<j>``, ``cos(v) -> c<j>`` for the bound joint trigonometry."""
-    import sympy as sp
+def _derivatives(c: Context) -> None:
+    from .derivatives import derivatives
 
-    return {e: s for s, e in c.bindings.assignments if isinstance(e, (sp.sin, sp.cos))}
+    c.out.update(derivatives(c))
 
 
 _POSE_DOC = """\
@@ -191,7 +190,17 @@ DYNAMICS = ModelKind(
     bench="mass_matrix",
 )
 
-KINDS: dict[str, ModelKind] = {k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS)}
+DERIVATIVES = ModelKind(
+    name="derivatives",
+    requires=("dynamics",),
+    parts=(Part(50, _derivatives),),
+    checks=("derivatives",),
+    bench="inverse_dynamics_derivatives",
+)
+"""No module docstring bullet: every module states every kind's conventions, so a bullet
+here would change the bytes of every module; the functions' docstrings state them."""
+
+KINDS: dict[str, ModelKind] = {k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, DERIVATIVES)}
 """Every kind by name, in the order messages and modules list them."""
 
 

@@ -375,27 +375,29 @@ def model_function(
     d: Derivation,
     name: str,
     arguments: tuple[Argument, ...],
-    output: Output,
+    output: Output | tuple[Output, ...],
     doc: Doc,
     zero_load: bool = False,
     inline: bool = True,
 ) -> ModelFunction:
-    """A public function of ``arguments`` (per configuration ones first) to ``output``.
+    """A public function of ``arguments`` (per configuration ones first) to ``output``
+    (or to several outputs, returned as a tuple).
 
     With ``zero_load``, the routine carries its payload-free variant, specialised to
     ``load = 0`` (worth it where the payload is a large share of the work: gravity).
     Without ``inline`` one configuration runs the batch's bindings as they are (for
     very large routines, where inlining costs more generation time than it saves).
     """
-    entries = list(output.entries)
+    outputs = output if isinstance(output, tuple) else (output,)
+    entries = [e for o in outputs for e in o.entries]
     bindings = prune(d.assignments, entries)
     zero = None
     if zero_load:
         free = {d.load: 0, d.com[0]: 0, d.com[1]: 0, d.com[2]: 0}
         bindings0, entries0 = specialize(bindings, entries, free)
         per_config = tuple(a for a in arguments if a.per_configuration)
-        zero = Routine(name, per_config, (output,), ()).with_outputs(entries0, bindings0)
-    batch = Routine(name, arguments, (output,), bindings, doc, zero_load=zero)
+        zero = Routine(name, per_config, outputs, ()).with_outputs(entries0, bindings0)
+    batch = Routine(name, arguments, outputs, bindings, doc, zero_load=zero)
     return ModelFunction(single=_single(batch) if inline else batch, batch=batch)
 
 
@@ -549,10 +551,23 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return [f.single.name for f in dynamics], [*dynamics]
 
 
+def derivatives_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
+    """The derivatives' functions (``routines.derivatives``): large routines, so one
+    configuration runs the batch's bindings as they are (``model_function``'s ``inline``)."""
+    from .derivatives import derivative_specs
+
+    functions = [
+        model_function(d, name, args, outputs, doc, inline=False)
+        for name, args, outputs, doc in derivative_specs(d, nj, _payload(d), _PAYLOAD_DOCS)
+    ]
+    return [f.single.name for f in functions], [*functions]
+
+
 KIND_FUNCTIONS: dict[str, Callable[[Derivation, int, tuple[str, str]], KindFunctions]] = {
     "kinematics": kinematics_functions,
     "gravity": gravity_functions,
     "dynamics": dynamics_functions,
+    "derivatives": derivatives_functions,
 }
 """The routines of each model kind (``derive.kinds.KINDS``; a test checks both hold the
 same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions."""

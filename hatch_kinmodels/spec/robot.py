@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ..derive.kinds import kind_names
+from ..derive.kinds import closure, kind_names
 from ..derive.request import DEFAULT_GRAVITY
 from ..describe import (
     FORMATS,
@@ -348,7 +348,7 @@ def _armature(
             f"{inner.option('armature')} is given, but a {source.format} description holds its "
             "own armature (MuJoCo's joint armature); remove the key"
         )
-    if models is None or "dynamics" not in models:
+    if models is None or "dynamics" not in closure(models):
         raise SpecError(
             f"{inner.option('armature')} is given, but `{where.key('models')}` does not ask "
             'for "dynamics"; add it, e.g. models = ["kinematics", "dynamics"]'
@@ -378,7 +378,7 @@ class RobotSpec:
     format, the file relative to the project root, or the inline table). ``base`` and
     ``tip`` are None where the format's default applies; ``models`` is None for the
     default (kinematics, plus gravity when the description has masses); "dynamics"
-    brings gravity with it. ``armature`` is ``[dynamics] armature``: one rotor inertia
+    brings gravity with it, "derivatives" dynamics. ``armature`` is ``[dynamics] armature``: one rotor inertia
     per joint variable (None: none given). ``frames`` are the links whose poses and
     Jacobians the module reports too: names, or ``"all"`` (every link below the base);
     without a ``tip`` the first frame is the tip; ``backend`` is a name of the backend
@@ -505,7 +505,8 @@ class RobotSpec:
                     "`models`",
                     f"array of {_code_list(MODEL_KINDS)}",
                     "kinematics, and gravity when any link has mass",
-                    'not empty, no duplicates; `"dynamics"` brings gravity with it',
+                    'not empty, no duplicates; `"dynamics"` brings gravity with it, '
+                    '`"derivatives"` dynamics',
                 ),
             ),
         ),

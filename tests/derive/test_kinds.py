@@ -12,13 +12,14 @@ from tests.helpers.robots import panda_model
 
 
 def test_every_kind_has_its_routines_and_the_spec_accepts_it():
-    assert kind_names() == ("kinematics", "gravity", "dynamics") == MODEL_KINDS
+    assert kind_names() == ("kinematics", "gravity", "dynamics", "derivatives") == MODEL_KINDS
     assert set(KIND_FUNCTIONS) == set(KINDS)
 
 
 def test_dynamics_brings_gravity_and_unknown_kinds_are_refused():
     assert closure({"dynamics"}) == {"dynamics", "gravity"}
     assert closure({"kinematics"}) == {"kinematics"}
+    assert closure({"derivatives"}) == {"derivatives", "dynamics", "gravity"}
     assert [k.name for k in ordered({"dynamics", "kinematics"})] == ["kinematics", "dynamics"]
     model, base, tip = panda_model()
     assert ModelRequest("p", model, base, tip, kinds=frozenset({"dynamics"})).kinds == {
