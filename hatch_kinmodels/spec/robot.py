@@ -378,10 +378,11 @@ class RobotSpec:
     format, the file relative to the project root, or the inline table). ``base`` and
     ``tip`` are None where the format's default applies; ``models`` is None for the
     default (kinematics, plus gravity when the description has masses); "dynamics"
-    brings gravity with it, "derivatives" dynamics. ``armature`` is ``[dynamics] armature``: one rotor inertia
-    per joint variable (None: none given). ``frames`` are the links whose poses and
-    Jacobians the module reports too: names, or ``"all"`` (every link below the base);
-    without a ``tip`` the first frame is the tip; ``backend`` is a name of the backend
+    brings gravity with it, "derivatives" dynamics. ``armature`` is ``[dynamics]
+    armature``: one rotor inertia per joint variable (None: none given).
+    ``frames`` are the links whose poses and Jacobians the module reports too: names,
+    or ``"all"`` (every link below the base); without a ``tip`` the first frame is the
+    tip; ``backend`` is a name of the backend
     registry (``emit.backends``: what runs the module's functions).
     """
 
