@@ -83,9 +83,10 @@ class PinocchioDynamics:
     def _q(self, q) -> np.ndarray:
         return pinocchio_q(self.pin, self.m, full_values(self.robot, self.chain, self.variables, q))
 
-    def forward(self, q, qd, tau, armature=None) -> np.ndarray:
-        """``aba`` on the model reduced to exactly the chain's joints (the others locked at
-        their reference): the joint accelerations. Chains without mimic joints only."""
+    def _reduced(self, q, armature=None):
+        """The model reduced to exactly the chain's joints (the others locked at their
+        reference), its data and its configuration at ``q``. Chains without mimic joints
+        only (Pinocchio's aba sees mimic joints as free)."""
         pin = self.pin
         moving = moving_joints(self.robot, self.variables, self.chain[0].parent)
         assert not any(j.mimic for j in moving), "aba sees mimic joints as free"
@@ -103,7 +104,39 @@ class PinocchioDynamics:
                 q_reduced[joint.idx_q : joint.idx_q + 2] = (math.cos(v), math.sin(v))
             else:
                 q_reduced[joint.idx_q] = v
-        return pin.aba(reduced, reduced.createData(), q_reduced, np.asarray(qd), np.asarray(tau))
+        return reduced, reduced.createData(), q_reduced
+
+    def forward(self, q, qd, tau, armature=None) -> np.ndarray:
+        """``aba`` on the reduced model (``_reduced``): the joint accelerations."""
+        m, d, qq = self._reduced(q, armature)
+        return self.pin.aba(m, d, qq, np.asarray(qd), np.asarray(tau))
+
+    def forward_derivatives(self, q, qd, tau, armature=None) -> dict[str, np.ndarray]:
+        """``computeABADerivatives`` on the reduced model: ddq_dq, ddq_dv and Minv."""
+        m, d, qq = self._reduced(q, armature)
+        self.pin.computeABADerivatives(m, d, qq, np.asarray(qd), np.asarray(tau))
+        dq, dv, minv = (np.array(x, copy=True) for x in (d.ddq_dq, d.ddq_dv, d.Minv))  # d dies
+        return {"dqdd_dq": dq, "dqdd_dqd": dv, "minv": np.triu(minv) + np.triu(minv, 1).T}
+
+    def derivatives(self, q, qd, qdd) -> dict[str, np.ndarray]:
+        """``computeRNEADerivatives``, ``computeGeneralizedGravityDerivatives`` and the tip's
+        ``getFrameKinematicHessian`` (LOCAL_WORLD_ALIGNED, rotated into the base frame),
+        mapped through ``G``: ``d/dq = G^T (d/dq_ref) G`` for torques, ``H[r, j, k] =
+        sum H_ref[r, a, b] G[a, j] G[b, k]``. The Hessian comes back from the bindings as
+        Eigen's column-major buffer in a C-ordered array, so it is read in that order."""
+        pin, m, d, G = self.pin, self.m, self.d, self.G
+        qq, v, a = self._q(q), G @ np.asarray(qd), G @ np.asarray(qdd)
+        dq, dv, _ = pin.computeRNEADerivatives(m, d, qq, v, a)
+        dg = pin.computeGeneralizedGravityDerivatives(m, d, qq)
+        pin.computeJointJacobians(m, d, qq)
+        pin.framesForwardKinematics(m, d, qq)
+        pin.computeJointKinematicHessians(m, d, qq)
+        raw = pin.getFrameKinematicHessian(m, d, self.tip, pin.LOCAL_WORLD_ALIGNED)
+        H = np.asarray(raw).ravel(order="K").reshape(raw.shape, order="F")
+        H = np.einsum("rab,aj,bk->rjk", H, G, G)
+        Rb = d.oMf[self.base].rotation
+        H = np.concatenate([np.einsum("xy,yjk->xjk", Rb.T, H[3 * i : 3 * i + 3]) for i in (0, 1)])
+        return {"dtau_dq": G.T @ dq @ G, "dtau_dqd": G.T @ dv @ G, "dg_dq": G.T @ dg @ G, "H": H}
 
     def __call__(self, q, qd, qdd) -> dict[str, np.ndarray]:
         pin, m, d, G = self.pin, self.m, self.d, self.G
