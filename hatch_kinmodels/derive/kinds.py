@@ -194,7 +194,7 @@ DERIVATIVES = ModelKind(
     name="derivatives",
     requires=("dynamics",),
     parts=(Part(50, _derivatives),),
-    checks=("derivatives",),
+    checks=("derivatives (central differences, 1e-7 of scale)",),
     bench="inverse_dynamics_derivatives",
 )
 """No module docstring bullet: every module states every kind's conventions, so a bullet

@@ -8,7 +8,9 @@ base frame into the world), at
 seeded random configurations. With dynamics: the mass matrix (``mj_crb``/``mj_fullM``,
 armature included), the bias at a random velocity (``mj_rne``), the Jacobian's time
 derivative (``mj_jacDot``), and the functions against each other (``C qd + g`` is the
-bias, inverse dynamics is ``M qdd + bias``, forward dynamics inverts it). DH robots are
+bias, inverse dynamics is ``M qdd + bias``, forward dynamics inverts it). With
+derivatives: each against fourth-order central differences of the module's own dynamics
+and Jacobian (``DERIVATIVE_TOLERANCE`` of the values' scale). DH robots are
 compared with a closed-form numpy product of the DH transforms (pose, Jacobian from the
 joint axes, gravity from the link masses), their dynamics functions with each other.
 
@@ -173,6 +175,69 @@ def _compare_dynamics(
     _check(spec, names, "forward dynamics", module.forward_dynamics(q, qd, tau), qdd, at, "entry")
 
 
+DERIVATIVE_TOLERANCE = 1e-7
+"""Of ``max(1, |finite difference|)``: fourth-order central differences at ``STEP`` are good
+to ~1e-10 of the value's scale, so a wrong derivative stands far above it."""
+STEP = 1e-3
+
+
+def _central(f: Callable[[np.ndarray], Any], x: np.ndarray) -> np.ndarray:
+    """``d f / d x`` (direction last) by fourth-order central differences."""
+    columns = []
+    for e in np.eye(len(x)) * STEP:
+        near = np.asarray(f(x + e)) - np.asarray(f(x - e))
+        far = np.asarray(f(x + 2 * e)) - np.asarray(f(x - 2 * e))
+        columns.append((8 * near - far) / (12 * STEP))
+    return np.stack(columns, axis=-1)
+
+
+def _compare_derivatives(
+    spec: RobotSpec, module: types.ModuleType, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+) -> None:
+    """The derivatives (``derivatives`` kind) against central differences of the module's
+    own dynamics: the worst variable (column) is named."""
+    if not hasattr(module, "inverse_dynamics_derivatives"):
+        return
+    names = list(module.JOINT_NAMES)
+    at = np.concatenate([q, qd])
+    tau = np.asarray(module.inverse_dynamics(q, qd, qdd))
+    fd = module.forward_dynamics
+    pairs = [
+        (
+            "d tau / d q",
+            module.inverse_dynamics_derivatives(q, qd, qdd)[0],
+            _central(lambda x: module.inverse_dynamics(x, qd, qdd), q),
+        ),
+        (
+            "d tau / d qd",
+            module.inverse_dynamics_derivatives(q, qd, qdd)[1],
+            _central(lambda x: module.inverse_dynamics(q, x, qdd), qd),
+        ),
+        ("d g / d q", module.gravity_derivative(q), _central(module.gravity, q)),
+    ]
+    dq, dqd, minv = module.forward_dynamics_derivatives(q, qd, tau)
+    pairs += [
+        ("d qdd / d q", dq, _central(lambda x: fd(x, qd, tau), q)),
+        ("d qdd / d qd", dqd, _central(lambda x: fd(q, x, tau), qd)),
+        ("inverse mass matrix", minv, _central(lambda x: fd(q, qd, x), tau)),
+    ]
+    if hasattr(module, "kinematic_hessian"):
+        pairs.append(
+            ("kinematic Hessian", module.kinematic_hessian(q), _central(module.jacobian, q))
+        )
+    for what, ours, reference in pairs:
+        scale = max(1.0, float(np.abs(reference).max()))
+        diff = np.abs(np.asarray(ours) - reference) / scale
+        if diff.max() > DERIVATIVE_TOLERANCE:
+            column = names[int(np.unravel_index(np.argmax(diff), diff.shape)[-1])]
+            raise DescriptionError(
+                f"{spec.origin}: verify: robot {spec.name!r}: {what}, variable {column!r}, "
+                f"differs from central differences of the module's own functions by "
+                f"{diff.max() * scale:.3g} (> {DERIVATIVE_TOLERANCE:g} of {scale:.3g}) at "
+                f"(q, qd) = {np.array2string(at, precision=6)}"
+            )
+
+
 # -- MuJoCo reference ---------------------------------------------------------------------
 
 
@@ -308,6 +373,7 @@ def verify_mujoco(
         mujoco.mj_rne(m, d, 0, bias)  # qfrc_bias at this velocity
         M_ref = G.T @ full @ G + armature
         _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref)
+        _compare_derivatives(spec, module, q, qd, qdd)
     return samples
 
 
@@ -400,6 +466,7 @@ def verify_dh(
         n = len(q)
         qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
         _compare_dynamics(spec, module, q, qd, qdd, None, None, None)
+        _compare_derivatives(spec, module, q, qd, qdd)
     return samples
 
 

@@ -137,3 +137,25 @@ def test_each_format_supplies_its_reference_and_one_without_is_said_not_checked(
     assert shown == [
         "kinmodels: two not verified: no independent reference reads DH descriptions yet"
     ]
+
+
+def test_derivatives_are_checked_against_central_differences(tmp_path):
+    """``models`` with derivatives: verify passes them, says it checked them, and names the
+    variable of a derivative column that is off by 1e-5."""
+    text, base, tip = random_urdf(13, 2)
+    (tmp_path / "r.urdf").write_text(text)
+    spec = robot_spec(tmp_path, "urdf", "r.urdf", base, tip, models=["kinematics", "derivatives"])
+    good = generate_one(spec).text
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert "derivatives (central differences, 1e-7 of scale)" in shown[-1]
+    first = load_module_text("r", good).JOINT_NAMES[0]
+    bad = good + (
+        "\n_good = inverse_dynamics_derivatives\n"
+        "def inverse_dynamics_derivatives(q, qd, qdd, load=0.0, com=(0.0, 0.0, 0.0)):\n"
+        "    dq, dqd = _good(q, qd, qdd, load, com)\n"
+        "    dqd[1, 0] += 1e-5\n"
+        "    return dq, dqd\n"
+    )
+    with pytest.raises(DescriptionError, match=rf"robot 'r': d tau / d qd, variable '{first}'"):
+        verify_all(spec, bad)
