@@ -144,6 +144,7 @@ def generate_ours(
     frames: bool = False,
     *,
     out: Path,
+    derivatives: bool = False,
 ) -> tuple[str, Path]:
     """(module source, module path) for ``urdf`` from base to tip: kinematics and gravity
     (and dynamics; with ``frames``, every link below the base is a frame), for ``backend``,
@@ -160,7 +161,14 @@ def generate_ours(
         model=model,
         base=base,
         tip=tip,
-        kinds=frozenset({"kinematics", "gravity", *(["dynamics"] if dynamics else [])}),
+        kinds=frozenset(
+            {
+                "kinematics",
+                "gravity",
+                *(["dynamics"] if dynamics else []),
+                *(["derivatives"] if derivatives else []),
+            }
+        ),
         frames=links,
     )
     text, c_source = emit_sources(request, backend)
@@ -783,6 +791,137 @@ def scaling(tmp: Path, sizes: list[int], dynamics: bool = False) -> list[tuple[i
     return rows
 
 
+# -- derivatives ----------------------------------------------------------------------
+
+DERIVATIVE_ROWS = ("inverse_dynamics_derivatives", "forward_dynamics_derivatives")
+"""Ours, against Pinocchio's computeRNEADerivatives and computeABADerivatives."""
+
+
+def bench_derivatives(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) -> dict[str, Any]:
+    """One call and a batch of each derivative function (Python and C backends) against
+    Pinocchio's analytical derivatives, one call and a Python loop over the batch; the
+    generation times; the largest difference from Pinocchio."""
+    rng = np.random.default_rng(13)
+    qds, xs = rng.uniform(-1, 1, qs.shape), rng.uniform(-1, 1, qs.shape)
+    big_qd, big_x = rng.uniform(-1, 1, big.shape), rng.uniform(-1, 1, big.shape)
+    out: dict[str, Any] = {"times": {}, "generation": {}}
+    mods = {}
+    for backend in ("python", "c"):
+        _clear_sympy_cache()
+        start = time.perf_counter()
+        try:
+            _, path = generate_ours(
+                urdf, f"pandader{backend}", BASE, TIP, backend, True, out=tmp, derivatives=True
+            )
+        except Exception as exc:  # no C compiler here: the column says so
+            print(f"  {backend} backend unavailable: {exc}", file=sys.stderr)
+            continue
+        out["generation"][backend] = time.perf_counter() - start
+        mods[backend] = import_file(path, f"der_panda_{backend}")
+    q, qd, x = qs[0], qds[0], xs[0]
+    for backend, mod in mods.items():
+        for name in DERIVATIVE_ROWS:
+            fn = getattr(mod, name)
+            call = per_call(lambda fn=fn: fn(q, qd, x))
+            batch = once(lambda fn=fn: fn(big, big_qd, big_x)) / len(big)
+            out["times"][(backend, name)] = (call, batch)
+    arm = _pinocchio_arm(urdf)
+    if arm is not None:
+        pin, model = arm
+        data = model.createData()
+        refs = {
+            "inverse_dynamics_derivatives": lambda a, b, c: pin.computeRNEADerivatives(
+                model, data, a, b, c
+            ),
+            "forward_dynamics_derivatives": lambda a, b, c: pin.computeABADerivatives(
+                model, data, a, b, c
+            ),
+        }
+        for name, fn in refs.items():
+
+            def loop(fn: Callable[..., Any] = fn) -> None:
+                for k in range(len(big)):
+                    fn(big[k], big_qd[k], big_x[k])
+
+            out["times"][("pinocchio", name)] = (
+                per_call(lambda fn=fn: fn(q, qd, x)),
+                once(loop) / len(big),
+            )
+        if "python" in mods:
+            mod, diffs = mods["python"], []
+            for i in range(len(qs)):
+                dq, dv, _ = pin.computeRNEADerivatives(model, data, qs[i], qds[i], xs[i])
+                ours = mod.inverse_dynamics_derivatives(qs[i], qds[i], xs[i])
+                diffs += [np.abs(ours[0] - dq).max(), np.abs(ours[1] - dv).max()]
+                pin.computeABADerivatives(model, data, qs[i], qds[i], xs[i])
+                ours = mod.forward_dynamics_derivatives(qs[i], qds[i], xs[i])
+                diffs += [np.abs(ours[0] - data.ddq_dq).max(), np.abs(ours[1] - data.ddq_dv).max()]
+            out["diff"] = float(max(diffs))
+    if "c" in mods and "python" in mods:
+        out["c_diff"] = float(
+            max(
+                np.abs(a - b).max()
+                for name in DERIVATIVE_ROWS
+                for a, b in zip(
+                    getattr(mods["c"], name)(big[:50], big_qd[:50], big_x[:50]),
+                    getattr(mods["python"], name)(big[:50], big_qd[:50], big_x[:50]),
+                    strict=True,
+                )
+            )
+        )
+    return out
+
+
+def derivatives_report(result: dict[str, Any], n_batch: int) -> str:
+    """The derivatives table and its ratios against the goals (C at most half Pinocchio's
+    time per call, a batch at least 10x a Python loop over Pinocchio)."""
+    times = result["times"]
+    columns = [
+        ("python", BACKEND_NAMES["python"]),
+        ("c", BACKEND_NAMES["c"]),
+        ("pinocchio", "Pinocchio"),
+    ]
+    lines = ["| | " + " | ".join(label for _, label in columns) + " |", "|---" * 4 + "|"]
+    for name in DERIVATIVE_ROWS:
+        for i, what in ((0, "one call"), (1, f"batch of {n_batch} (Pinocchio: Python loop)")):
+            cells = [us(times[(k, name)][i]) if (k, name) in times else NA for k, _ in columns]
+            lines.append(f"| {name}, {what} (us per config) | " + " | ".join(cells) + " |")
+    gen = result["generation"]
+    lines.append(
+        "| generation with derivatives (+ compilation) (s) | "
+        + " | ".join(f"{gen[k]:.2f}" if k in gen else "-" for k, _ in columns)
+        + " |"
+    )
+    text = "\n".join(lines) + "\n"
+    for name in DERIVATIVE_ROWS:
+        pin, c = times.get(("pinocchio", name)), times.get(("c", name))
+        if pin and c:
+            text += (
+                f"\n- {name}: Pinocchio / C {pin[0] / c[0]:.2f}x one call (goal >= 2x), "
+                f"Pinocchio loop / C batch {pin[1] / c[1]:.1f}x (goal >= 10x)"
+            )
+    if "diff" in result:
+        text += f"\n\nMax abs difference from Pinocchio (5 configurations): {_sci(result['diff'])}"
+    if "c_diff" in result:
+        text += f"; C from Python: {_sci(result['c_diff'])}"
+    return text + "\n"
+
+
+def derivative_scaling(tmp: Path, sizes: list[int]) -> list[tuple[int, str]]:
+    """(joints, seconds) of generation with derivatives (Python backend) for random chains."""
+    rows = []
+    for n in sizes:
+        path = tmp / f"dchain{n}.urdf"
+        path.write_text(random_chain_urdf(n, seed=n), encoding="utf-8")
+        _clear_sympy_cache()
+        start = time.perf_counter()
+        generate_ours(path, f"dchain{n}", "l0", f"l{n}", dynamics=True, out=tmp, derivatives=True)
+        seconds = time.perf_counter() - start
+        rows.append((n, f"{seconds:.2f}"))
+        print(f"  generated {n} joints with derivatives in {seconds:.2f} s", file=sys.stderr)
+    return rows
+
+
 # -- report ---------------------------------------------------------------------------
 
 
@@ -872,8 +1011,18 @@ def main(argv: list[str] | None = None) -> int:
         default="2,4,7,10,15,20,30",
         help="chain sizes for the dynamics generation table (default 2,4,7,10,15,20,30)",
     )
+    parser.add_argument(
+        "--derivatives-joints",
+        default="2,4,7,10",
+        help="chain sizes for the generation-with-derivatives table (default 2,4,7,10)",
+    )
+    parser.add_argument(
+        "--only-derivatives", action="store_true", help="only the derivatives' rows"
+    )
     parser.add_argument("--quick", action="store_true", help="batch 1000, chains 2,7")
     args = parser.parse_args(argv)
+    if args.only_derivatives:
+        return main_derivatives(args)
     n_batch = 1000 if args.quick else args.batch
     sizes = [2, 7] if args.quick else [int(s) for s in args.joints.split(",")]
     dyn_sizes = [2, 7] if args.quick else [int(s) for s in args.dynamics_joints.split(",")]
@@ -904,6 +1053,8 @@ def main(argv: list[str] | None = None) -> int:
         tree_seconds, tree_ops = tree_generation(tmp, tree_links)
         rows = scaling(tmp, sizes)
         dyn_rows = scaling(tmp, dyn_sizes, dynamics=True)
+        derivatives = bench_derivatives(urdf, tmp, qs, big)
+        der_rows = derivative_scaling(tmp, [2, 7] if args.quick else [2, 4, 7, 10])
     print(f"Machine: {machine()}\n")
     print(f"Franka Panda, {BASE} -> {TIP}, 7 joints ({urdf.name}); best of repeated runs.\n")
     print(table(results, n_batch))
@@ -973,6 +1124,37 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|")
     for n, seconds, ops in dyn_rows:
         print(f"| {n} | {seconds} | {ops} |")
+    print("\nDerivatives, the same Panda; best of repeated runs:\n")
+    print(derivatives_report(derivatives, n_batch))
+    print("Generation with derivatives (every function, Python backend) by chain length:\n")
+    print("| joints | generation (s) |")
+    print("|---|---|")
+    for n, seconds in der_rows:
+        print(f"| {n} | {seconds} |")
+    return 0
+
+
+def main_derivatives(args: argparse.Namespace) -> int:
+    """The derivatives' report alone (``--only-derivatives``)."""
+    n_batch = 1000 if args.quick else args.batch
+    sizes = [2, 7] if args.quick else [int(s) for s in args.derivatives_joints.split(",")]
+    rng = np.random.default_rng(7)
+    panda_files = sorted((ROOT / "robot_specs").glob("panda*/*.urdf"))
+    with tempfile.TemporaryDirectory() as folder:
+        tmp = Path(folder)
+        urdf = panda_files[0] if panda_files else write_panda_urdf(tmp)
+        qs = rng.uniform(-1.5, 1.5, (5, 7))
+        big = rng.uniform(-1.5, 1.5, (n_batch, 7))
+        result = bench_derivatives(urdf, tmp, qs, big)
+        rows = derivative_scaling(tmp, sizes)
+    print(f"Machine: {machine()}\n")
+    print(f"Derivatives, Franka Panda {BASE} -> {TIP} ({urdf.name}); best of repeated runs:\n")
+    print(derivatives_report(result, n_batch))
+    print("Generation with derivatives (every function, Python backend) by chain length:\n")
+    print("| joints | generation (s) |")
+    print("|---|---|")
+    for n, seconds in rows:
+        print(f"| {n} | {seconds} |")
     return 0
 
 
