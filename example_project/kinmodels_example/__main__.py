@@ -1,4 +1,5 @@
-"""Use the generated models: pose, Jacobian, gravity, frames, dynamics and Newton steps of IK.
+"""Use the generated models: pose, Jacobian, gravity, frames, dynamics, Newton steps of IK and
+a Gauss-Newton step of optimal control on the dynamics' derivatives.
 
 Run with ``python -m kinmodels_example`` after ``pip install .``.
 """
@@ -52,6 +53,39 @@ def simulate(model, q0: np.ndarray, seconds: float = 0.5, dt: float = 1e-4) -> N
     print(f"  inverse_dynamics(forward_dynamics(tau)) - tau: {residual:.1e} N m")
 
 
+def step(model, q, qd, tau, dt):
+    """One semi-implicit Euler step of forward dynamics: the next (q, qd)."""
+    qd1 = qd + dt * model.forward_dynamics(q, qd, tau)
+    return q + dt * qd1, qd1
+
+
+def gauss_newton_control(model, q, qd, qd_goal, dt: float = 0.02, weight: float = 1e-8):
+    """One Gauss-Newton (a one-step iLQR) update of the torques that take the arm from
+    (q, qd) to moving at ``qd_goal`` after one step of ``dt``: the discrete dynamics are
+    linearised with ``forward_dynamics_derivatives`` (x1 = x + dt f: A = dx1/dx, B = dx1/dtau),
+    and the torque moves by the minimiser of ``|x1 - x_goal|^2 + weight |tau|^2`` on that
+    linear model. The prediction is checked against the step actually taken."""
+    n = model.NJ
+    tau = model.gravity(q)  # start from holding still
+    dq, dqd, minv = model.forward_dynamics_derivatives(q, qd, tau)
+    eye = np.eye(n)
+    A = np.block([[eye + dt * dt * dq, dt * eye + dt * dt * dqd], [dt * dq, eye + dt * dqd]])
+    B = np.vstack([dt * dt * minv, dt * minv])
+    x_goal = np.concatenate([q + dt * qd_goal, qd_goal])
+
+    def cost(u: np.ndarray) -> float:
+        x1 = np.concatenate(step(model, q, qd, u, dt))
+        return float(np.sum((x1 - x_goal) ** 2) + weight * np.sum(u**2))
+
+    r = np.concatenate(step(model, q, qd, tau, dt)) - x_goal
+    du = -np.linalg.solve(B.T @ B + weight * eye, B.T @ r + weight * tau)
+    predicted = float(np.sum((r + B @ du) ** 2) + weight * np.sum((tau + du) ** 2))
+    print(f"Gauss-Newton step on the torques (dt = {dt} s), from cost {cost(tau):.3e}:")
+    print(f"  predicted by the linearisation {predicted:.3e}, taken {cost(tau + du):.3e}")
+    print(f"  |A| = {np.abs(A).max():.3f}; torque change:", du)
+    return tau + du
+
+
 def main() -> None:
     np.set_printoptions(precision=4, suppress=True)
     rng = np.random.default_rng(0)
@@ -70,6 +104,8 @@ def main() -> None:
             print("gravity torques:", model.gravity(q))
         if hasattr(model, "forward_dynamics"):
             simulate(model, q)
+        if hasattr(model, "forward_dynamics_derivatives"):
+            gauss_newton_control(model, q, np.zeros(model.NJ), np.full(model.NJ, 0.2))
         if model.FRAMES:
             print(f"positions of its {len(model.FRAMES)} frames (base frame):")
             for name, T_frame in zip(model.FRAMES, model.fk_frames(q), strict=True):
