@@ -92,3 +92,14 @@ def test_a_missing_reference_fails_under_ci_and_skips_elsewhere(monkeypatch) -> 
     ci = (REPO / ".ci" / "run").read_text(encoding="utf-8")
     assert 'export CI="${CI:-1}"' in ci  # .ci/run sets it
     assert ".venv/bin/ruff check ." in ci and ".venv/bin/ruff format --check ." in ci
+
+
+def test_references_are_imported_through_require() -> None:
+    """A reference is imported with tests.helpers.require (strict under CI), never with
+    pytest.importorskip, which would skip a suite in CI without a word."""
+    for path in sorted(TESTS.rglob("*.py")):
+        if path == TESTS / "helpers" / "__init__.py":
+            continue
+        text = path.read_text(encoding="utf-8")
+        needle = "pytest.importor" + "skip("  # not this file's own text
+        assert needle not in text, f"{path.relative_to(REPO)} uses importorskip"

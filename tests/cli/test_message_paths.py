@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 from hatch_kinmodels.paths import relative_name, relative_names_in
-from tests.helpers import write
+from tests.helpers import require, write
 from tests.helpers.cli import RunCli
 from tests.helpers.hooks import Aborted, make_hook, run_initialize
 from tests.helpers.robots import import_path
@@ -81,7 +81,7 @@ def test_cli_names_a_sibling_folder_by_its_path(folders, run_cli: RunCli) -> Non
 
 
 def test_cli_names_a_sibling_file_mujoco_names(folders, run_cli: RunCli) -> None:
-    pytest.importorskip("mujoco")
+    require("mujoco")
     proj, other = folders
     write(proj / "robot_specs" / "m.toml", 'mjcf = "../../proj_other/mesh.xml"\ntip = "b"\n')
     line = run_cli("generate", "robot_specs/m.toml", "-o", proj / "out", cwd=proj).error_line()
@@ -99,7 +99,7 @@ def test_cli_sources_name_a_sibling_file_relative_to_the_root(folders, run_cli: 
 
 
 def test_cli_through_a_symlinked_root(folders, tmp_path: Path, run_cli: RunCli) -> None:
-    pytest.importorskip("mujoco")
+    require("mujoco")
     proj, _ = folders
     write(proj / "descriptions" / "mesh.xml", BAD_MESH)
     write(proj / "descriptions" / "broken.stl", "not an STL file")
@@ -113,7 +113,7 @@ def test_cli_through_a_symlinked_root(folders, tmp_path: Path, run_cli: RunCli) 
 
 
 def test_hook_through_a_symlinked_root(folders, tmp_path: Path) -> None:
-    pytest.importorskip("mujoco")
+    require("mujoco")
     proj, _ = folders
     write(proj / "descriptions" / "mesh.xml", BAD_MESH)
     write(proj / "descriptions" / "broken.stl", "not an STL file")

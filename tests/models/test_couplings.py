@@ -20,10 +20,10 @@ from hatch_kinmodels.model import Mimic
 from hatch_kinmodels.pipeline.generate import generate_one, load_model
 from hatch_kinmodels.spec import load_spec_file
 from hatch_kinmodels.verify.checks import load_module_text, verify_all
-from tests.helpers import write
+from tests.helpers import require, write
 from tests.helpers.dynamics import MujocoDynamics, assert_frames_like_mujoco
 
-mujoco = pytest.importorskip("mujoco")
+mujoco = require("mujoco")
 TOL = 1e-9
 
 FINGERS = {  # name: (x on the palm, distal tendon coefficients (j2, j1), tendon equality a0)

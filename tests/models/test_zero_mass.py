@@ -15,12 +15,12 @@ import warnings
 import numpy as np
 import pytest
 
-from tests.helpers import write
+from tests.helpers import require, write
 from tests.helpers.random_files import mujoco_urdf, random_urdf
 from tests.helpers.robots import import_path, pinocchio_q
 
-mujoco = pytest.importorskip("mujoco")
-pin = pytest.importorskip("pinocchio")
+mujoco = require("mujoco")
+pin = require("pinocchio")
 
 ARM = """\
 <robot name="zm">
