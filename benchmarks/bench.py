@@ -763,17 +763,30 @@ def random_chain_urdf(n: int, seed: int) -> str:
     return "\n".join(lines) + "\n"
 
 
-def scaling(tmp: Path, sizes: list[int], dynamics: bool = False) -> list[tuple[int, str, str]]:
-    """(joints, seconds, operations) of this project's generation for random chains."""
+def scaling(
+    tmp: Path, sizes: list[int], dynamics: bool = False, derivatives: bool = False
+) -> list[tuple[int, str, str]]:
+    """(joints, seconds, operations) of this project's generation for random chains (with
+    ``derivatives``: dynamics and derivatives, the derivatives' operations)."""
     rows = []
     for n in sizes:
         path = tmp / f"chain{n}.urdf"
         path.write_text(random_chain_urdf(n, seed=n), encoding="utf-8")
         _clear_sympy_cache()
         start = time.perf_counter()
-        source, _ = generate_ours(path, f"chain{n}", "l0", f"l{n}", dynamics=dynamics, out=tmp)
+        source, _ = generate_ours(
+            path,
+            f"chain{n}",
+            "l0",
+            f"l{n}",
+            dynamics=dynamics or derivatives,
+            out=tmp,
+            derivatives=derivatives,
+        )
         seconds = time.perf_counter() - start
-        if dynamics:
+        if derivatives:
+            ops = " / ".join(str(count_ops(source, (name,))) for name in DERIVATIVE_ROWS)
+        elif dynamics:
             ops = " / ".join(
                 str(count_ops(source, (name,)))
                 for name in (
@@ -786,7 +799,7 @@ def scaling(tmp: Path, sizes: list[int], dynamics: bool = False) -> list[tuple[i
         else:
             ops = f"{count_ops(source, ('kinmodel_',))} + {count_ops(source, ('gravmodel_',))}"
         rows.append((n, f"{seconds:.2f}", ops))
-        what = "with dynamics " if dynamics else ""
+        what = "with derivatives " if derivatives else "with dynamics " if dynamics else ""
         print(f"  generated {n} joints {what}in {seconds:.2f} s", file=sys.stderr)
     return rows
 
@@ -907,21 +920,6 @@ def derivatives_report(result: dict[str, Any], n_batch: int) -> str:
     return text + "\n"
 
 
-def derivative_scaling(tmp: Path, sizes: list[int]) -> list[tuple[int, str]]:
-    """(joints, seconds) of generation with derivatives (Python backend) for random chains."""
-    rows = []
-    for n in sizes:
-        path = tmp / f"dchain{n}.urdf"
-        path.write_text(random_chain_urdf(n, seed=n), encoding="utf-8")
-        _clear_sympy_cache()
-        start = time.perf_counter()
-        generate_ours(path, f"dchain{n}", "l0", f"l{n}", dynamics=True, out=tmp, derivatives=True)
-        seconds = time.perf_counter() - start
-        rows.append((n, f"{seconds:.2f}"))
-        print(f"  generated {n} joints with derivatives in {seconds:.2f} s", file=sys.stderr)
-    return rows
-
-
 # -- report ---------------------------------------------------------------------------
 
 
@@ -1027,13 +1025,9 @@ def main(argv: list[str] | None = None) -> int:
     sizes = [2, 7] if args.quick else [int(s) for s in args.joints.split(",")]
     dyn_sizes = [2, 7] if args.quick else [int(s) for s in args.dynamics_joints.split(",")]
 
-    rng = np.random.default_rng(7)
-    panda_files = sorted((ROOT / "robot_specs").glob("panda*/*.urdf"))
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
-        urdf = panda_files[0] if panda_files else write_panda_urdf(tmp)
-        qs = rng.uniform(-1.5, 1.5, (5, 7))
-        big = rng.uniform(-1.5, 1.5, (n_batch, 7))
+        urdf, qs, big = panda_inputs(tmp, n_batch)
         print(f"benchmarking {urdf.name} ...", file=sys.stderr)
         ours, ref = bench_ours(urdf, tmp, qs, big, "python")
         try:
@@ -1054,7 +1048,7 @@ def main(argv: list[str] | None = None) -> int:
         rows = scaling(tmp, sizes)
         dyn_rows = scaling(tmp, dyn_sizes, dynamics=True)
         derivatives = bench_derivatives(urdf, tmp, qs, big)
-        der_rows = derivative_scaling(tmp, [2, 7] if args.quick else [2, 4, 7, 10])
+        der_rows = scaling(tmp, [2, 7] if args.quick else [2, 4, 7, 10], derivatives=True)
     print(f"Machine: {machine()}\n")
     print(f"Franka Panda, {BASE} -> {TIP}, 7 joints ({urdf.name}); best of repeated runs.\n")
     print(table(results, n_batch))
@@ -1125,12 +1119,7 @@ def main(argv: list[str] | None = None) -> int:
     for n, seconds, ops in dyn_rows:
         print(f"| {n} | {seconds} | {ops} |")
     print("\nDerivatives, the same Panda; best of repeated runs:\n")
-    print(derivatives_report(derivatives, n_batch))
-    print("Generation with derivatives (every function, Python backend) by chain length:\n")
-    print("| joints | generation (s) |")
-    print("|---|---|")
-    for n, seconds in der_rows:
-        print(f"| {n} | {seconds} |")
+    print_derivatives(derivatives, der_rows, n_batch)
     return 0
 
 
@@ -1138,24 +1127,35 @@ def main_derivatives(args: argparse.Namespace) -> int:
     """The derivatives' report alone (``--only-derivatives``)."""
     n_batch = 1000 if args.quick else args.batch
     sizes = [2, 7] if args.quick else [int(s) for s in args.derivatives_joints.split(",")]
-    rng = np.random.default_rng(7)
-    panda_files = sorted((ROOT / "robot_specs").glob("panda*/*.urdf"))
     with tempfile.TemporaryDirectory() as folder:
         tmp = Path(folder)
-        urdf = panda_files[0] if panda_files else write_panda_urdf(tmp)
-        qs = rng.uniform(-1.5, 1.5, (5, 7))
-        big = rng.uniform(-1.5, 1.5, (n_batch, 7))
+        urdf, qs, big = panda_inputs(tmp, n_batch)
         result = bench_derivatives(urdf, tmp, qs, big)
-        rows = derivative_scaling(tmp, sizes)
+        rows = scaling(tmp, sizes, derivatives=True)
     print(f"Machine: {machine()}\n")
     print(f"Derivatives, Franka Panda {BASE} -> {TIP} ({urdf.name}); best of repeated runs:\n")
+    print_derivatives(result, rows, n_batch)
+    return 0
+
+
+def panda_inputs(tmp: Path, n_batch: int) -> tuple[Path, np.ndarray, np.ndarray]:
+    """The Panda's URDF (the repository's, or one written into ``tmp``), 5 configurations
+    and a batch of ``n_batch``, from one seeded generator."""
+    rng = np.random.default_rng(7)
+    panda_files = sorted((ROOT / "robot_specs").glob("panda*/*.urdf"))
+    urdf = panda_files[0] if panda_files else write_panda_urdf(tmp)
+    return urdf, rng.uniform(-1.5, 1.5, (5, 7)), rng.uniform(-1.5, 1.5, (n_batch, 7))
+
+
+def print_derivatives(
+    result: dict[str, Any], rows: list[tuple[int, str, str]], n_batch: int
+) -> None:
     print(derivatives_report(result, n_batch))
     print("Generation with derivatives (every function, Python backend) by chain length:\n")
-    print("| joints | generation (s) |")
-    print("|---|---|")
-    for n, seconds in rows:
-        print(f"| {n} | {seconds} |")
-    return 0
+    print("| joints | generation (s) | operations (inverse / forward dynamics derivatives) |")
+    print("|---|---|---|")
+    for n, seconds, ops in rows:
+        print(f"| {n} | {seconds} | {ops} |")
 
 
 if __name__ == "__main__":
