@@ -218,3 +218,15 @@ def test_c_backend_equals_python(tmp_path):
             assert len(ours) == len(theirs)
             for a, b in zip(ours, theirs, strict=True):
                 np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12, err_msg=f)
+
+
+def test_without_kinematics_there_is_no_kinematic_hessian():
+    """``models = ["derivatives"]`` brings dynamics and gravity, not kinematics."""
+    from hatch_kinmodels.routines.model import model_module
+
+    model, base, tip = random_model(3, n=2)
+    request = ModelRequest("k", model, base, tip, kinds=frozenset({"derivatives"}))
+    assert request.kinds == {"derivatives", "dynamics", "gravity"}
+    exports = set(model_module(request).exports)
+    assert {"inverse_dynamics_derivatives", "forward_dynamics_derivatives"} <= exports
+    assert "gravity_derivative" in exports and "kinematic_hessian" not in exports
