@@ -52,8 +52,8 @@ def _matrix(columns: list[list[Any]]):
 
 
 def derivatives(c: Any) -> dict[str, Any]:
-    """The derivative outputs (module docstring) of a ``kinds.Context`` whose dynamics (and, for the
-    kinematic Hessian, kinematics) parts have run."""
+    """The derivative outputs (module docstring) of a ``kinds.Context`` whose dynamics
+    (and, for the kinematic Hessian, kinematics) parts have run."""
     import sympy as sp
 
     from .dynamics import ChainDynamics, solve_ldlt
@@ -67,7 +67,9 @@ def derivatives(c: Any) -> dict[str, Any]:
 
     M = c.out["mass_matrix"]
     acc = [b.let(e) for e in c.out["forward_dynamics"]]
-    held = frozenset(a for a in acc if isinstance(a, sp.Symbol))
+    inputs = {*q, *qd}  # held: every bound value the accelerations read (a solution's
+    # entry may be a negated symbol of the solve, ``-y3``, rather than its own binding)
+    held = frozenset(s for a in acc for s in getattr(a, "free_symbols", ()) if s not in inputs)
     dyn = ChainDynamics(c.request, c.plan, b, c.trig)
     at_fd = list(dyn.rnea(qd, acc, c.load, c.com, c.request.armature))
     variables, source = c.plan.variables, c.request.model.source
@@ -83,7 +85,7 @@ def derivatives(c: Any) -> dict[str, Any]:
 
     if "jacobian" in c.out:
         J = c.out["jacobian"]
-        columns = _tangents(c, list(J), q)  # columns[k][6 * ... ]: row-major J entries
+        columns = _tangents(c, list(J), q)  # columns[k][r * n + j] = d J[r, j] / d q_k
         out["kinematic_hessian"] = tuple(
             columns[k][r * n + j] for r in range(6) for j in range(n) for k in range(n)
         )
