@@ -2,7 +2,9 @@
 
 Every robot of ``robot_specs/`` and of the example project is generated again (no
 cache) and the sha256 of its module compared with the recorded one. The hashes hold
-for the sympy version they were made with; with another, the test is skipped and says so.
+for the sympy and MuJoCo versions they were made with (MJCF modules are what MuJoCo's
+compiler makes of a file); with others, the test is skipped and says so. The test extra
+pins both, so CI always runs it (tests/test_suite.py checks the pins).
 """
 
 from __future__ import annotations
@@ -10,7 +12,14 @@ from __future__ import annotations
 import pytest
 
 from hatch_kinmodels.pipeline.cache import sympy_version
-from tests.helpers.golden import GOLDEN, UPDATE, generate_golden, golden_robots, read_golden
+from tests.helpers.golden import (
+    GOLDEN,
+    UPDATE,
+    generate_golden,
+    golden_robots,
+    mujoco_version,
+    read_golden,
+)
 
 RECORDED = read_golden()
 
@@ -24,10 +33,12 @@ def test_golden_file_lists_every_robot() -> None:
 
 @pytest.fixture(scope="module")
 def generated() -> dict[str, str]:
-    if RECORDED["sympy"] != sympy_version():
+    recorded = {"sympy": RECORDED["sympy"], "mujoco": RECORDED["mujoco"]}
+    installed = {"sympy": sympy_version(), "mujoco": mujoco_version()}
+    if recorded != installed:
         pytest.skip(
-            f"{GOLDEN.name} was made with sympy {RECORDED['sympy']}, this is sympy "
-            f"{sympy_version()}: module bytes may differ; `{UPDATE}` records them for it"
+            f"{GOLDEN.name} was made with {recorded}, this is {installed}: module bytes may "
+            f"differ; `{UPDATE}` records them for it"
         )
     return generate_golden(jobs=2)
 

@@ -57,15 +57,16 @@ def test_readme_names_the_golden_update_command() -> None:
     assert f"`{UPDATE}`" in _readme_tests_section()
 
 
-def test_the_test_extra_pins_the_sympy_of_the_golden_modules() -> None:
-    """The golden test skips under another sympy: the test extra pins the recorded one, so
-    CI (which installs the test extra) always runs it."""
+@pytest.mark.parametrize("name", ["sympy", "mujoco"])
+def test_the_test_extra_pins_the_versions_of_the_golden_modules(name: str) -> None:
+    """The golden test skips under another sympy or MuJoCo: the test extra pins the
+    recorded ones, so CI (which installs the test extra) always runs it."""
     from hatch_kinmodels.options import read_toml
     from tests.helpers.golden import read_golden
 
     extra = read_toml(REPO / "pyproject.toml", "pyproject.toml")["project"]
-    pins = [r for r in extra["optional-dependencies"]["test"] if r.startswith("sympy")]
-    assert pins == [f"sympy=={read_golden()['sympy']}"]
+    pins = [r for r in extra["optional-dependencies"]["test"] if r.startswith(name)]
+    assert pins == [f"{name}=={read_golden()[name]}"]
 
 
 def test_no_test_module_imports_another() -> None:

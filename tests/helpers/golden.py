@@ -48,6 +48,14 @@ def generate_golden(jobs: int = 2) -> dict[str, str]:
     return {key: result.sha256 for key, result in zip(robots, results, strict=True)}
 
 
+def mujoco_version() -> str:
+    """The installed MuJoCo's version: an MJCF robot's module is what its compiler makes of
+    the file, so the golden hashes of MJCF robots hold for this version."""
+    from hatch_kinmodels.describe.base import distribution_version
+
+    return distribution_version("mujoco")
+
+
 def read_golden(path: Path = GOLDEN) -> dict[str, Any]:
     return json.loads(path.read_text(encoding="utf-8"))
 
@@ -60,5 +68,6 @@ def write_golden(modules: dict[str, str], path: Path = GOLDEN) -> None:
         "generator_version": __version__,
         "modules": dict(sorted(modules.items())),
         "sympy": sympy_version(),
+        "mujoco": mujoco_version(),
     }
     path.write_text(json.dumps(data, indent=2, sort_keys=True) + "\n", encoding="utf-8")
