@@ -19,7 +19,8 @@ Outputs (n joint variables), by name:
   ``minv`` is ``M^-1`` by the same solves of the unit vectors.
 - ``kinematic_hessian`` (6 x n x n, kinematics only): entry (r, j, k) =
   d J_rj / d q_k of the tip's geometric Jacobian (base frame, Pinocchio's
-  LOCAL_WORLD_ALIGNED), the layout of Pinocchio's ``getKinematicHessian``.
+  LOCAL_WORLD_ALIGNED), element (r, j, k) of the Eigen tensor Pinocchio's
+  ``getFrameKinematicHessian`` fills (``getKinematicHessian`` of older versions).
 """
 
 from __future__ import annotations

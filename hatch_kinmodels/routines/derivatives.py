@@ -76,7 +76,11 @@ def derivative_specs(
                 (
                     ret("dqdd_dq", "qdd"),
                     ret("dqdd_dqd", "qdd"),
-                    DocEntry("minv", "ndarray", (square[0].replace("; entry (i, k) is the", "."),)),
+                    DocEntry(
+                        "minv",
+                        "ndarray",
+                        (f"M(q)^-1, symmetric: shape ({nj}, {nj}), or (N, {nj}, {nj}).",),
+                    ),
                 ),
             ),
         ),
@@ -104,9 +108,9 @@ def derivative_specs(
                 Doc(
                     (
                         "Derivative of the tip's geometric Jacobian (``jacobian``, base frame) by",
-                        "each joint variable: ``H[r, j, k] = d J[r, j] / d q_k``, Pinocchio's",
-                        "getKinematicHessian(..., LOCAL_WORLD_ALIGNED) layout; ``H @ qd`` is",
-                        "``jacobian_dot(q, qd)``.",
+                        "each joint variable: ``H[r, j, k] = d J[r, j] / d q_k`` (Pinocchio's",
+                        "getFrameKinematicHessian(..., LOCAL_WORLD_ALIGNED) of the tip, element",
+                        "(r, j, k) of its Eigen tensor); ``H @ qd`` is ``jacobian_dot(q, qd)``.",
                     ),
                     (q_doc,),
                     (
