@@ -62,7 +62,7 @@ def rigid_groups(request: ModelRequest, plan: Plan) -> list[RigidGroup]:
         while stack:
             name, pose = stack.pop()
             link = model.link(name)
-            if request.include_link_masses and (link.mass > 0.0 or any(map(any, link.inertia))):
+            if request.include_link_masses and not link.inert:
                 com = matmul(pose[:3, :3], link.com) + pose[:3, 3]
                 mass += link.mass
                 moment += link.mass * com

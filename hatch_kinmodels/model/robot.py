@@ -72,6 +72,12 @@ class Link:
     com: Vector3 = _ZERO3
     inertia: tuple[Vector3, Vector3, Vector3] = _ZERO33
 
+    @property
+    def inert(self) -> bool:
+        """True when the link resists no motion: no mass and no rotational inertia (an
+        inertia counts whatever the mass, as in Pinocchio and MuJoCo)."""
+        return self.mass == 0.0 and not any(map(any, self.inertia))
+
 
 @dataclass(frozen=True)
 class Joint:

@@ -258,7 +258,7 @@ def _warn_inertia_without_mass(model: RobotModel, base: str, tip: str, frames) -
     counts in the dynamics (as in Pinocchio and MuJoCo), which a user may not expect."""
     moved = {n for j in model.select(base, tip, frames).moving for n in model.subtree(j.child)}
     for link in model.links:
-        if link.name in moved and link.mass == 0.0 and any(map(any, link.inertia)):
+        if link.name in moved and link.mass == 0.0 and not link.inert:
             warnings.warn(
                 f"{model.source}: link {link.name!r} has mass 0 but a nonzero rotational inertia "
                 f"{link.inertia}; it counts in the mass matrix and the dynamics, as in "
