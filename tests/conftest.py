@@ -10,6 +10,13 @@
   ``HATCH_KINMODELS_CACHE_DIR``, for tests that check what is generated or stored.
 - ``run_cli``: ``hatch_kinmodels.cli.main(argv)`` in this process, in a working folder
   and environment of the test's choosing (see ``tests.helpers.cli``).
+
+The suite runs on every core (pytest-xdist, ``-n auto --dist loadgroup`` in pyproject.toml):
+the workers share the module cache (its entries are written by atomic renames), and every
+real build (marker ``wheel``) runs in one group on one worker, so their session fixtures
+(the wheelhouse, the numpy-only venv, the builds of the demo projects) are made once while
+the other worker runs the rest. Every test of the markers ``wheel``, ``compiler`` and
+``seeds`` is also marked ``slow``: the inner loop is ``-m "not slow"``.
 """
 
 from __future__ import annotations
@@ -21,14 +28,31 @@ import pytest
 
 from tests.helpers.cli import CliResult, RunCli
 
+SLOW_MARKERS = ("wheel", "compiler", "seeds")
+"""Every test of these markers is also ``slow``, the inner loop's one deselection."""
+BUILD_GROUP = "wheel"
+"""The xdist group of the real builds: one worker runs them all, making their fixtures once."""
 ENV_PREFIX = "HATCH_KINMODELS_"
 CACHE_ENV = "HATCH_KINMODELS_CACHE_DIR"
 JOBS_ENV = "HATCH_KINMODELS_JOBS"
 
 
+@pytest.hookimpl(tryfirst=True)
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    for item in items:
+        if any(item.get_closest_marker(name) for name in SLOW_MARKERS):
+            item.add_marker(pytest.mark.slow)
+        if item.get_closest_marker("wheel"):
+            item.add_marker(pytest.mark.xdist_group(BUILD_GROUP))
+
+
 @pytest.fixture(scope="session")
 def session_cache(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """The module cache folder shared by the whole session."""
+    """The module cache folder shared by the whole session, its xdist workers too."""
+    if os.environ.get("PYTEST_XDIST_WORKER"):
+        folder = tmp_path_factory.getbasetemp().parent / "kinmodels-cache"
+        folder.mkdir(exist_ok=True)
+        return folder
     return tmp_path_factory.mktemp("kinmodels-cache")
 
 

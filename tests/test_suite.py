@@ -9,8 +9,10 @@ import pytest
 from tests.helpers import REPO
 
 TESTS = REPO / "tests"
-INNER = "not wheel and not compiler and not seeds"
+INNER = "not slow"
 """The README's inner loop: every test but real builds, extra compiles and extra seeds."""
+SLOW = "wheel or compiler or seeds"
+"""What ``slow`` stands for (tests/conftest.py marks them)."""
 
 
 def test_every_test_folder_is_collected(request: pytest.FixtureRequest) -> None:
@@ -45,10 +47,40 @@ def test_readme_inner_loop_is_a_marker_pytest_knows(request: pytest.FixtureReque
     assert f'bash scripts/test.sh -m "{INNER}"' in section
     assert f'.venv/bin/python -m pytest -m "{INNER}"' in section
     markers = [line.split(":")[0] for line in request.config.getini("markers")]
-    assert {"wheel", "compiler", "seeds"} <= set(markers) and "slow" not in markers
+    assert {"wheel", "compiler", "seeds", "slow"} <= set(markers)
     ci = (REPO / ".ci" / "run").read_text(encoding="utf-8").splitlines()
     runs = [line.split("#")[0].strip() for line in ci if line.startswith("bash scripts/test.sh")]
     assert runs == ['bash scripts/test.sh --junitxml "$report"']  # every test, all markers
+
+
+def _collected(*args: str) -> list[str]:
+    import subprocess
+    import sys
+
+    command = [sys.executable, "-m", "pytest", "--collect-only", "-q", "-n", "0", *args]
+    out = subprocess.run(command, cwd=REPO, capture_output=True, text=True, check=True).stdout
+    return sorted(line for line in out.splitlines() if "::" in line)
+
+
+def test_slow_is_every_test_of_the_three_markers() -> None:
+    """``-m "not slow"`` deselects exactly the real builds, extra compiles and extra seeds."""
+    files = ["tests/hatch/test_wheels.py", "tests/emit/test_c.py", "tests/test_same_bytes.py"]
+    slow = _collected("-m", "slow", *files)
+    assert slow == _collected("-m", SLOW, *files)
+    assert any("test_wheels" in n for n in slow) and any("test_c.py" in n for n in slow)
+    assert _collected("-m", INNER, *files) == _collected("-m", f"not ({SLOW})", *files)
+
+
+def test_the_real_builds_run_in_one_xdist_group() -> None:
+    """Their session fixtures (wheelhouse, venv, builds) are made once, on one worker."""
+    options = _read_pyproject()["tool"]["pytest"]["ini_options"]["addopts"]
+    assert options[-4:] == ["-n", "auto", "--dist", "loadgroup"]
+
+
+def _read_pyproject() -> dict:
+    from hatch_kinmodels.options import read_toml
+
+    return read_toml(REPO / "pyproject.toml", "pyproject.toml")
 
 
 def test_readme_names_the_golden_update_command() -> None:
