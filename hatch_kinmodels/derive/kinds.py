@@ -8,8 +8,8 @@ the printers paste the runtime helpers a kind names. A derivation part and a doc
 bullet carry a place (``order``), so that kinds interleave in one fixed order whatever set
 of them a robot asks for.
 
-Adding a kind (``coriolis``, ``ik``, ``derivatives``) is its derivation part (a function
-over :class:`Context`), one entry in ``KINDS`` and its routine builder.
+Adding a kind (``coriolis``, ``ik``, ``derivatives``, ``centroidal``) is its derivation part
+(a function over :class:`Context`), one entry in ``KINDS`` and its routine builder.
 """
 
 from __future__ import annotations
@@ -130,6 +130,12 @@ def _dynamics(c: Context) -> None:
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
 
 
+def _centroidal(c: Context) -> None:
+    from .centroidal import centroidal
+
+    c.out.update(centroidal(c))
+
+
 def _ik(c: Context) -> None:
     from .ik import ik_geometry
 
@@ -217,7 +223,19 @@ IK = ModelKind(
 """No docstring bullets: every module states every kind's bullets, and ``ik`` documents
 itself in its function's docstring, so modules without it keep their bytes."""
 
-KINDS: dict[str, ModelKind] = {k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, DERIVATIVES, IK)}
+CENTROIDAL = ModelKind(
+    name="centroidal",
+    parts=(Part(45, _centroidal),),
+    runtime=("payload",),
+    bench="centroidal_momentum_matrix",
+)
+"""The centre of mass and the centroidal momentum (``derive/centroidal.py``): a kind of its
+own, so that modules without it keep their bytes and their generation time; no docstring
+bullet (the functions' docstrings state the conventions) and no verify check yet."""
+
+KINDS: dict[str, ModelKind] = {
+    k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, DERIVATIVES, IK, CENTROIDAL)
+}
 """Every kind by name, in the order messages and modules list them."""
 
 

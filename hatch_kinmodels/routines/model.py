@@ -534,7 +534,9 @@ def jacobian_dot_routine(d: Derivation, nj: int) -> ModelFunction:
 # -- the module --------------------------------------------------------------------------
 
 
-KindFunctions = tuple[list[str], list["ModelFunction | SeedPose | SeedGravity | IkFunction"]]
+KindFunctions = tuple[
+    list[str], list["ModelFunction | SeedPose | SeedGravity | IkFunction | Constant"]
+]
 """(exported names, functions) of one kind in a module."""
 
 
@@ -635,15 +637,31 @@ def derivatives_functions(d: Derivation, nj: int, names: tuple[str, str]) -> Kin
     return [f.single.name for f in functions], [*functions]
 
 
+def centroidal_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
+    """``TOTAL_MASS`` and the centroidal functions (``routines.centroidal``)."""
+    from .centroidal import centroidal_specs
+
+    functions: list[Any] = [Constant("TOTAL_MASS", float(d.output("total_mass")))]
+    functions += [
+        model_function(d, name, args, output, doc, zero_load)
+        for name, args, output, doc, zero_load in centroidal_specs(
+            d, nj, _payload(d), _PAYLOAD_DOCS
+        )
+    ]
+    return ["TOTAL_MASS", *(f.single.name for f in functions[1:])], functions
+
+
 KIND_FUNCTIONS: dict[str, Callable[[Derivation, int, tuple[str, str]], KindFunctions]] = {
     "kinematics": kinematics_functions,
     "gravity": gravity_functions,
     "dynamics": dynamics_functions,
     "ik": ik_functions,
     "derivatives": derivatives_functions,
+    "centroidal": centroidal_functions,
 }
 """The routines of each model kind (``derive.kinds.KINDS``; a test checks both hold the
-same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions."""
+same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions; a
+``Constant`` among the functions becomes a module constant (``TOTAL_MASS``)."""
 
 
 def model_module(request: ModelRequest, derivation: Derivation | None = None) -> ModelModule:
@@ -657,10 +675,12 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
     exports += ["NAME", "NJ"]
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
     functions: list[ModelFunction | SeedPose | SeedGravity | IkFunction] = []
+    kind_constants: list[Constant] = []
     for kind in ordered(request.kinds):
         more, made = KIND_FUNCTIONS[kind.name](d, nj, names)
         exports += more
-        functions += made
+        functions += [f for f in made if not isinstance(f, Constant)]
+        kind_constants += [f for f in made if isinstance(f, Constant)]
     constants = (
         Constant("NAME", request.name),
         Constant("DESCRIPTION", request.description),
@@ -675,6 +695,7 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         Constant("SOURCES", tuple((str(n), str(h)) for n, h in request.sources)),
         Constant("SOURCE_SHA256", request.sources[0][1] if request.sources else ""),
         Constant("GENERATOR_VERSION", __version__),
+        *kind_constants,
     )
     return ModelModule(
         name=request.name,

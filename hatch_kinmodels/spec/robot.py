@@ -526,7 +526,8 @@ class RobotSpec:
                     "kinematics, and gravity when any link has mass",
                     'not empty, no duplicates; `"dynamics"` brings gravity with it, '
                     '`"derivatives"` dynamics, `"ik"` kinematics (see [Inverse '
-                    "kinematics](#inverse-kinematics))",
+                    'kinematics](#inverse-kinematics)); `"centroidal"` (centre of mass, '
+                    "centroidal momentum) needs links with mass",
                 ),
             ),
         ),

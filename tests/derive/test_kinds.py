@@ -20,6 +20,7 @@ def test_every_kind_has_its_routines_and_the_spec_accepts_it():
             "dynamics",
             "derivatives",
             "ik",
+            "centroidal",
         )
         == MODEL_KINDS
     )
@@ -29,6 +30,7 @@ def test_every_kind_has_its_routines_and_the_spec_accepts_it():
 def test_dynamics_brings_gravity_and_unknown_kinds_are_refused():
     assert closure({"dynamics"}) == {"dynamics", "gravity"}
     assert closure({"kinematics"}) == {"kinematics"}
+    assert closure({"centroidal"}) == {"centroidal"}
     assert closure({"derivatives"}) == {"derivatives", "dynamics", "gravity"}
     assert [k.name for k in ordered({"dynamics", "kinematics"})] == ["kinematics", "dynamics"]
     model, base, tip = panda_model()
