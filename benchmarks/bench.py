@@ -928,6 +928,143 @@ def derivatives_report(result: dict[str, Any], n_batch: int) -> str:
     return text + "\n"
 
 
+# -- centroidal ------------------------------------------------------------------------
+
+CENTROIDAL_ROWS = ("com", "com_jacobian", "centroidal_momentum_matrix", "centroidal_bias")
+"""Ours, against Pinocchio's centerOfMass, jacobianCenterOfMass, ccrba and
+computeCentroidalMomentumTimeVariation (a = 0)."""
+
+
+def bench_centroidal(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) -> dict[str, Any]:
+    """One call and a batch of each centroidal function (the ``centroidal`` kind alone,
+    Python and C backends) against Pinocchio's, one call and a Python loop over the batch;
+    generation times, operation counts and the largest difference from Pinocchio."""
+    from hatch_kinmodels.derive import ModelRequest
+    from hatch_kinmodels.describe import get_format
+
+    rng = np.random.default_rng(17)
+    qds, big_qd = rng.uniform(-1, 1, qs.shape), rng.uniform(-1, 1, big.shape)
+    model = get_format("urdf").load_file(urdf, shown=urdf.name)
+    out: dict[str, Any] = {"times": {}, "generation": {}}
+    mods = {}
+    for backend in ("python", "c"):
+        request = ModelRequest(
+            f"pandacen{backend}", model, BASE, TIP, kinds=frozenset({"centroidal"})
+        )
+        _clear_sympy_cache()
+        start = time.perf_counter()
+        try:
+            source, path = write_module(request, backend, tmp)
+        except Exception as exc:  # no C compiler here: the column says so
+            print(f"  {backend} backend unavailable: {exc}", file=sys.stderr)
+            continue
+        out["generation"][backend] = time.perf_counter() - start
+        mods[backend] = import_file(path, f"cen_panda_{backend}")
+        if backend == "python":
+            counts = {n: count_ops(source, (n,)) for n in CENTROIDAL_ROWS}
+            counts["com"] -= counts["com_jacobian"]  # the prefix "com" counts both
+            out["ops"] = counts
+    q, qd = qs[0], qds[0]
+
+    def args(name: str, q: np.ndarray, qd: np.ndarray) -> tuple[np.ndarray, ...]:
+        return (q, qd) if name == "centroidal_bias" else (q,)
+
+    for backend, mod in mods.items():
+        for name in CENTROIDAL_ROWS:
+            fn, one, many = getattr(mod, name), args(name, q, qd), args(name, big, big_qd)
+            call = per_call(lambda fn=fn, one=one: fn(*one))
+            batch = once(lambda fn=fn, many=many: fn(*many)) / len(big)
+            out["times"][(backend, name)] = (call, batch)
+    arm = _pinocchio_arm(urdf)
+    if arm is not None:
+        pin, pm = arm
+        data = pm.createData()
+        zero = np.zeros(pm.nv)
+
+        def dhg(a: np.ndarray, b: np.ndarray) -> Any:
+            pin.computeCentroidalMomentumTimeVariation(pm, data, a, b, zero)
+            return data.dhg.vector
+
+        refs = {
+            "com": lambda a, b: pin.centerOfMass(pm, data, a),
+            "com_jacobian": lambda a, b: pin.jacobianCenterOfMass(pm, data, a),
+            "centroidal_momentum_matrix": lambda a, b: pin.ccrba(pm, data, a, b),
+            "centroidal_bias": dhg,
+        }
+        for name, fn in refs.items():
+
+            def loop(fn: Callable[..., Any] = fn) -> None:
+                for k in range(len(big)):
+                    fn(big[k], big_qd[k])
+
+            out["times"][("pinocchio", name)] = (
+                per_call(lambda fn=fn: fn(q, qd)),
+                once(loop) / len(big),
+            )
+        if "python" in mods:
+            mod = mods["python"]
+            out["diff"] = float(
+                max(
+                    np.abs(
+                        getattr(mod, name)(*args(name, qs[i], qds[i])) - refs[name](qs[i], qds[i])
+                    ).max()
+                    for name in CENTROIDAL_ROWS
+                    for i in range(len(qs))
+                )
+            )
+    if "c" in mods and "python" in mods:
+        out["c_diff"] = float(
+            max(
+                np.abs(
+                    getattr(mods["c"], name)(*args(name, big[:50], big_qd[:50]))
+                    - getattr(mods["python"], name)(*args(name, big[:50], big_qd[:50]))
+                ).max()
+                for name in CENTROIDAL_ROWS
+            )
+        )
+    return out
+
+
+def centroidal_report(result: dict[str, Any], n_batch: int) -> str:
+    """The centroidal table: per call and per configuration of a batch, with the ratios."""
+    times = result["times"]
+    columns = [
+        ("python", BACKEND_NAMES["python"]),
+        ("c", BACKEND_NAMES["c"]),
+        ("pinocchio", "Pinocchio"),
+    ]
+    lines = ["| | " + " | ".join(label for _, label in columns) + " |", "|---" * 4 + "|"]
+    for name in CENTROIDAL_ROWS:
+        for i, what in ((0, "one call"), (1, f"batch of {n_batch} (Pinocchio: Python loop)")):
+            cells = [us(times[(k, name)][i]) if (k, name) in times else NA for k, _ in columns]
+            lines.append(f"| {name}, {what} (us per config) | " + " | ".join(cells) + " |")
+    gen = result["generation"]
+    lines.append(
+        "| generation, centroidal kind alone (+ compilation) (s) | "
+        + " | ".join(f"{gen[k]:.2f}" if k in gen else "-" for k, _ in columns)
+        + " |"
+    )
+    text = "\n".join(lines) + "\n"
+    for name in CENTROIDAL_ROWS:
+        pin, c = times.get(("pinocchio", name)), times.get(("c", name))
+        if pin and c:
+            text += (
+                f"\n- {name}: Pinocchio / C {pin[0] / c[0]:.2f}x one call, "
+                f"Pinocchio loop / C batch {pin[1] / c[1]:.1f}x"
+            )
+    if "ops" in result:
+        ops = ", ".join(f"{name} {n}" for name, n in result["ops"].items())
+        text += (
+            f"\n\nOperations in the one-configuration functions: {ops} (``com`` and "
+            "``com_jacobian`` hold a payload-free variant too, counted with the other)."
+        )
+    if "diff" in result:
+        text += f"\nMax abs difference from Pinocchio (5 configurations): {_sci(result['diff'])}"
+    if "c_diff" in result:
+        text += f"; C from Python: {_sci(result['c_diff'])}"
+    return text + "\n"
+
+
 # -- report ---------------------------------------------------------------------------
 
 
@@ -1037,11 +1174,14 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--only-derivatives", action="store_true", help="only the derivatives' rows"
     )
+    parser.add_argument("--only-centroidal", action="store_true", help="only the centroidal rows")
     parser.add_argument("--quick", action="store_true", help="batch 1000, chains 2,7")
     parser.add_argument("--ik", action="store_true", help="only the inverse-kinematics table")
     args = parser.parse_args(argv)
     if args.only_derivatives:
         return main_derivatives(args)
+    if args.only_centroidal:
+        return main_centroidal(args)
     n_batch = 1000 if args.quick else args.batch
     if args.ik:
         print(f"Machine: {machine()}\n")
@@ -1073,6 +1213,7 @@ def main(argv: list[str] | None = None) -> int:
         rows = scaling(tmp, sizes)
         dyn_rows = scaling(tmp, dyn_sizes, dynamics=True)
         derivatives = bench_derivatives(urdf, tmp, qs, big)
+        centroidal = bench_centroidal(urdf, tmp, qs, big)
         der_rows = scaling(tmp, [2, 7] if args.quick else [2, 4, 7, 10], derivatives=True)
     print(f"Machine: {machine()}\n")
     print(f"Franka Panda, {BASE} -> {TIP}, 7 joints ({urdf.name}); best of repeated runs.\n")
@@ -1145,7 +1286,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"| {n} | {seconds} | {ops} |")
     print("\nDerivatives, the same Panda; best of repeated runs:\n")
     print_derivatives(derivatives, der_rows, n_batch)
-    print()
+    print("\nCentroidal quantities, the same Panda; best of repeated runs:\n")
+    print(centroidal_report(centroidal, n_batch))
     print(_ik_section(n_batch))
     return 0
 
@@ -1162,6 +1304,21 @@ def main_derivatives(args: argparse.Namespace) -> int:
     print(f"Machine: {machine()}\n")
     print(f"Derivatives, Franka Panda {BASE} -> {TIP} ({urdf.name}); best of repeated runs:\n")
     print_derivatives(result, rows, n_batch)
+    return 0
+
+
+def main_centroidal(args: argparse.Namespace) -> int:
+    """The centroidal report alone (``--only-centroidal``)."""
+    n_batch = 1000 if args.quick else args.batch
+    with tempfile.TemporaryDirectory() as folder:
+        tmp = Path(folder)
+        urdf, qs, big = panda_inputs(tmp, n_batch)
+        warm = warm_up_urdf(tmp)
+        generate_ours(warm, "warm", "l0", "l2", "c", out=tmp)  # imports, compiler: not timed
+        result = bench_centroidal(urdf, tmp, qs, big)
+    print(f"Machine: {machine()}\n")
+    print(f"Centroidal quantities, Franka Panda {BASE} -> {TIP} ({urdf.name}); best of runs:\n")
+    print(centroidal_report(result, n_batch))
     return 0
 
 
