@@ -230,3 +230,34 @@ def test_c_backend_equals_python(tmp_path):
             for extra in ((), payload):
                 ours, theirs = getattr(py, name)(*given, *extra), getattr(c, name)(*given, *extra)
                 np.testing.assert_allclose(theirs, ours, rtol=1e-12, atol=1e-12, err_msg=name)
+
+
+MASSLESS_URDF = """\
+<robot name="bare">
+  <link name="base"/><link name="a"/><link name="b"/>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="a"/></joint>
+  <joint name="j2" type="continuous"><parent link="a"/><child link="b"/>
+    <origin xyz="0.3 0 0"/></joint>
+</robot>
+"""
+
+
+def test_a_spec_asks_for_it_and_a_massless_robot_is_one_error_line(tmp_path, run_cli):
+    from tests.helpers import write
+    from tests.helpers.random_files import random_urdf
+    from tests.helpers.robots import import_path
+
+    text, base, tip = random_urdf(11, n_joints=3)
+    write(tmp_path / "arm.urdf", text)
+    spec = f'urdf = "arm.urdf"\nbase = "{base}"\ntip = "{tip}"\nmodels = ["centroidal"]\n'
+    write(tmp_path / "arm.toml", spec)
+    result = run_cli("generate", "arm.toml", "--output", tmp_path / "out", cwd=tmp_path)
+    assert result.status == 0, result.stderr
+    mod = import_path(tmp_path / "out" / "arm.py", "cli_arm")
+    assert {"TOTAL_MASS", "com", "centroidal_bias"} <= set(mod.__all__) and mod.TOTAL_MASS > 0
+    assert "fk" not in mod.__all__ and mod.com(np.zeros(mod.NJ)).shape == (3,)
+    write(tmp_path / "bare.urdf", MASSLESS_URDF)
+    write(tmp_path / "bare.toml", 'urdf = "bare.urdf"\ntip = "b"\nmodels = ["centroidal"]\n')
+    line = run_cli("generate", "bare.toml", "--output", tmp_path / "bad", cwd=tmp_path).error_line()
+    assert "bare.urdf" in line and "move no mass" in line and '"centroidal"' in line, line
+    assert not (tmp_path / "bad").exists()
