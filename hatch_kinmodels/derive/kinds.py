@@ -227,11 +227,12 @@ CENTROIDAL = ModelKind(
     name="centroidal",
     parts=(Part(45, _centroidal),),
     runtime=("payload",),
+    checks=("centre of mass and centroidal momentum",),
     bench="centroidal_momentum_matrix",
 )
 """The centre of mass and the centroidal momentum (``derive/centroidal.py``): a kind of its
 own, so that modules without it keep their bytes and their generation time; no docstring
-bullet (the functions' docstrings state the conventions) and no verify check yet."""
+bullet (the functions' docstrings state the conventions)."""
 
 KINDS: dict[str, ModelKind] = {
     k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, DERIVATIVES, IK, CENTROIDAL)

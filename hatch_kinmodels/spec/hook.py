@@ -162,10 +162,13 @@ class HookConfig:
                     "xacro and MJCF) or a closed-form DH product, at seeded random "
                     "configurations; the build fails naming the robot, the function, the joint "
                     "or frame and the error when pose, Jacobian, gravity, a frame's pose or "
-                    "Jacobian, the mass matrix, the bias torques or the Jacobian's derivative "
-                    "differ by more than 1e-9, or when the dynamics functions disagree with "
-                    "each other (`inverse_dynamics` = `M qdd + bias`, `forward_dynamics` its "
-                    'inverse, `C qd` = `bias - g`), or when a derivative (`"derivatives"`) '
+                    "Jacobian, the mass matrix, the bias torques, the Jacobian's derivative or "
+                    '(`"centroidal"`) the centre of mass and the centroidal momentum (MuJoCo\'s '
+                    "subtrees) differ by more than 1e-9, or when the dynamics functions "
+                    "disagree with each other (`inverse_dynamics` = `M qdd + bias`, "
+                    "`forward_dynamics` its inverse, `C qd` = `bias - g`), or when a "
+                    'derivative (`"derivatives"`, and the centroidal functions\' '
+                    "`com_jacobian` and `centroidal_bias`) "
                     "differs from fourth-order central differences of the module's own "
                     "functions by more than 1e-7 of their scale",
                 ),

@@ -238,6 +238,65 @@ def _compare_derivatives(
             )
 
 
+def _compare_centroidal(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    q: np.ndarray,
+    qd: np.ndarray,
+    com_ref: np.ndarray | None,
+    h_ref: np.ndarray | None,
+) -> None:
+    """The centroidal functions (``centroidal`` kind) against the reference's centre of
+    mass and centroidal momentum ``h = A_G qd`` (base frame), and against each other and
+    central differences: ``com_jacobian`` is d com / dq, the linear rows of A_G are the mass
+    times it, ``centroidal_bias`` is d/dt (A_G qd) at constant qd."""
+    if not hasattr(module, "centroidal_momentum_matrix"):
+        return
+    names = list(module.JOINT_NAMES)
+    at = np.concatenate([q, qd])
+    A = np.asarray(module.centroidal_momentum_matrix(q))
+    Jc = np.asarray(module.com_jacobian(q))
+    if com_ref is not None:
+        _check(spec, names, "centre of mass", module.com(q), com_ref, q)
+    if h_ref is not None:
+        _check(spec, names, "centroidal momentum", A @ qd, h_ref, at)
+    linear = module.TOTAL_MASS * Jc
+    _check(spec, names, "centroidal momentum matrix column", A[:3], linear, q, "column")
+    pairs = [
+        ("centre-of-mass Jacobian", Jc, _central(module.com, q)),
+        (
+            "centroidal bias",
+            np.asarray(module.centroidal_bias(q, qd))[:, None],
+            _central(lambda t: module.centroidal_momentum_matrix(q + t[0] * qd) @ qd, np.zeros(1)),
+        ),
+    ]
+    for what, ours, reference in pairs:
+        scale = max(1.0, float(np.abs(reference).max()))
+        error = float(np.abs(np.asarray(ours) - reference).max() / scale)
+        if error > DERIVATIVE_TOLERANCE:
+            raise DescriptionError(
+                f"{spec.origin}: verify: robot {spec.name!r}: {what} differs from central "
+                f"differences of the module's own functions by {error * scale:.3g} (> "
+                f"{DERIVATIVE_TOLERANCE:g} of {scale:.3g}) at (q, qd) = "
+                f"{np.array2string(at, precision=6)}"
+            )
+
+
+def _subtree_momentum(mujoco: Any, m: Any, d: Any, roots: list[int], T_wb: np.ndarray):
+    """MuJoCo's centre of mass and centroidal momentum of the subtrees ``roots`` (the moving
+    bodies nearest the base), in the base frame, after ``mj_subtreeVel``."""
+    mujoco.mj_subtreeVel(m, d)
+    mass = np.array([m.body_subtreemass[b] for b in roots])
+    coms = np.array([d.subtree_com[b] for b in roots])
+    com = mass @ coms / mass.sum()
+    p = np.array([mb * d.subtree_linvel[b] for mb, b in zip(mass, roots, strict=True)])
+    L = sum(
+        d.subtree_angmom[b] + np.cross(c - com, pb) for b, c, pb in zip(roots, coms, p, strict=True)
+    )
+    R = T_wb[:3, :3]
+    return R.T @ (com - T_wb[:3, 3]), np.concatenate([R.T @ p.sum(axis=0), R.T @ L])
+
+
 # -- MuJoCo reference ---------------------------------------------------------------------
 
 
@@ -301,6 +360,7 @@ def verify_mujoco(
     variables = list(module.JOINT_NAMES)
     # every movable joint of the description: (mujoco qpos adr, dof adr, leader, mult, offset)
     coupled: list[tuple[int, int, str, float, float]] = []
+    moved: set[int] = set()  # the bodies they move
     for j in robot.joints:
         if not j.movable:
             continue
@@ -308,6 +368,7 @@ def verify_mujoco(
         if leader in variables:
             jid = joint(j.name)
             coupled.append((int(m.jnt_qposadr[jid]), int(m.jnt_dofadr[jid]), leader, mult, off))
+            moved.add(int(m.jnt_bodyid[jid]))
     tcp = np.eye(4) if spec.tcp is None else np.array(spec.tcp.matrix())
     g_base = np.array(spec.gravity)
     jacp = np.zeros((3, m.nv))
@@ -318,6 +379,14 @@ def verify_mujoco(
     for _, dof, leader, mult, _ in coupled:
         G[dof, variables.index(leader)] += mult
     armature = np.diag(np.asarray(spec.armature or [0.0] * n, dtype=float))
+
+    def under_moved(b: int) -> bool:
+        b = int(m.body_parentid[b])
+        while b > 0 and b not in moved:
+            b = int(m.body_parentid[b])
+        return b > 0
+
+    roots = sorted(b for b in moved if not under_moved(b))  # the moving bodies nearest the base
     rng = np.random.default_rng(zlib.crc32(f"{spec.name}/rates".encode()))
     for q in sample_configurations(module, spec.name, samples):
         values = dict(zip(variables, q, strict=True))
@@ -374,6 +443,9 @@ def verify_mujoco(
         M_ref = G.T @ full @ G + armature
         _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref)
         _compare_derivatives(spec, module, q, qd, qdd)
+        if hasattr(module, "com"):
+            com_ref, h_ref = _subtree_momentum(mujoco, m, d, roots, T_wb)
+            _compare_centroidal(spec, module, q, qd, com_ref, h_ref)
     return samples
 
 
@@ -467,6 +539,7 @@ def verify_dh(
         qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
         _compare_dynamics(spec, module, q, qd, qdd, None, None, None)
         _compare_derivatives(spec, module, q, qd, qdd)
+        _compare_centroidal(spec, module, q, qd, None, None)
     return samples
 
 

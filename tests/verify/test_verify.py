@@ -159,3 +159,41 @@ def test_derivatives_are_checked_against_central_differences(tmp_path):
     )
     with pytest.raises(DescriptionError, match=rf"robot 'r': d tau / d qd, variable '{first}'"):
         verify_all(spec, bad)
+
+
+@pytest.mark.parametrize("kind", ["urdf", "mjcf"])
+def test_centroidal_quantities_are_checked_against_mujocos_subtrees(kind, tmp_path):
+    """``models`` with centroidal: verify compares the centre of mass and the momentum with
+    MuJoCo's subtrees and passes, says so, and catches a centre of mass off by 1e-8 and a
+    centroidal bias off by 1e-5 (central differences)."""
+    if kind == "urdf":
+        text, base, tip = random_urdf(13, 3)
+        (tmp_path / "r.urdf").write_text(text)
+        path = "r.urdf"
+    else:
+        files, base, tip = random_mjcf(22, 3, files=True)
+        (tmp_path / "d").mkdir()
+        path = f"d/{write_files(tmp_path / 'd', files).name}"
+    spec = robot_spec(tmp_path, kind, path, base, tip, models=["kinematics", "centroidal"])
+    good = generate_one(spec).text
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert "centre of mass and centroidal momentum" in shown[-1]
+    off_com = good + (
+        "\n_good = com\n"
+        "def com(q, load=0.0, com=(0.0, 0.0, 0.0)):\n"
+        "    c = _good(q, load, com)\n"
+        "    c[2] += 1e-8\n"
+        "    return c\n"
+    )
+    with pytest.raises(DescriptionError, match=r"robot 'r': centre of mass differs"):
+        verify_all(spec, off_com)
+    off_bias = good + (
+        "\n_good = centroidal_bias\n"
+        "def centroidal_bias(q, qd, load=0.0, com=(0.0, 0.0, 0.0)):\n"
+        "    dh = _good(q, qd, load, com)\n"
+        "    dh[4] += 1e-5\n"
+        "    return dh\n"
+    )
+    with pytest.raises(DescriptionError, match=r"robot 'r': centroidal bias differs from central"):
+        verify_all(spec, off_bias)
