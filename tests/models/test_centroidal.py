@@ -122,6 +122,49 @@ def test_mjcf_trees_with_pivots_against_mujoco_subtrees(tmp_path, seed):
         check_finite_differences(mod, q, qd, 0.0, (0.0, 0.0, 0.0))
 
 
+def two_arms(seed: int):
+    """Two random trees side by side on one base (``b_`` names the second): a model whose
+    moving bodies hang from the base in two subtrees; (model, base, tip, frames)."""
+    from hatch_kinmodels.model import RobotModel
+
+    a, base, tip = random_model(seed, n=3)
+    b, _, b_tip = random_model(seed + 1, n=2)
+
+    def name(n: str) -> str:
+        return n if n == "world" else f"b_{n}"
+
+    joints = [
+        replace(
+            j,
+            name=name(j.name),
+            parent=name(j.parent),
+            child=name(j.child),
+            mimic=None if j.mimic is None else replace(j.mimic, leader=name(j.mimic.leader)),
+        )
+        for j in b.joints
+    ]
+    links = [replace(link, name=name(link.name)) for link in b.links if link.name != "world"]
+    model = RobotModel("two", "two.urdf", (*a.links, *links), (*a.joints, *joints))
+    return model, base, tip, (name(b_tip),)
+
+
+@pytest.mark.parametrize("seed", [0, pytest.param(6, marks=pytest.mark.seeds)])
+def test_two_subtrees_on_the_base_against_pinocchio_and_mujoco(tmp_path, seed):
+    model, base, tip, frames = two_arms(seed)
+    mod = generate(tmp_path, model, base, tip, f"two{seed}", frames=frames)
+    load, com = 0.8, (0.0, 0.02, 0.03)
+    ref = PinocchioCentroidal(with_payload(model, tip, load, com), base, tip, mod.JOINT_NAMES)
+    mj = MujocoCentroidal(model, to_mjcf(model), base, tip, mod.JOINT_NAMES)
+    assert len(mj.roots) == 2
+    assert abs(mod.TOTAL_MASS - mj.total_mass) < 1e-12
+    for q, qd in zip(*states(mod.NJ, seed), strict=True):
+        check_against_pinocchio(mod, ref, q, qd, load, com, "two arms")
+        r = mj(q, qd)
+        assert_close(mod.com(q), r["com"], "two arms: com (MuJoCo)")
+        assert_close(mod.centroidal_momentum_matrix(q) @ qd, r["h"], "two arms: A qd (MuJoCo)")
+        check_finite_differences(mod, q, qd, load, com)
+
+
 def _spec_request(name: str, kinds=KINDS) -> ModelRequest:
     """The request of ``robot_specs/<name>.toml`` with ``kinds``."""
     from hatch_kinmodels.pipeline.generate import build_request
