@@ -31,9 +31,13 @@ How (Featherstone's spatial algebra, in each step's own frame, everything bound)
 
 Joints enter only through their motion subspace (``motion_subspace``: one column for a
 revolute or prismatic joint, a mimic follower's column scaled into its leader's), so a
-joint of several degrees of freedom (a floating base: six columns, the identity in the
-base frame) adds its columns without another rule: ``_columns`` takes any frame pose,
-inertia and subspace.
+joint of several degrees of freedom adds its columns without another rule: ``_columns``
+takes any frame pose, inertia and subspace, and the bias's forward pass adds ``S qd`` of
+any subspace. A floating base as the root step (its frame the base's, placed in the world
+by ``step_poses``, moved by ``ChainDynamics.to_child``/``to_parent``/``inertia_to_parent``
+like any step) needs here only its branch in ``motion_subspace``: six unit columns
+(linear, then angular, in the base frame) of the variables ``v[0:6]``; its composite
+inertia is then the whole robot's, and the world is the frame every output is in.
 """
 
 from __future__ import annotations

@@ -174,8 +174,16 @@ def _spec_request(name: str, kinds=KINDS) -> ModelRequest:
     return replace(request, kinds=frozenset(kinds))
 
 
-@pytest.mark.parametrize("name", ["panda", pytest.param("ur5", marks=pytest.mark.seeds)])
-def test_repository_urdf_robots_against_pinocchio(tmp_path, name):
+@pytest.mark.parametrize(
+    "name",
+    [
+        "panda",
+        pytest.param("ur5", marks=pytest.mark.seeds),
+        pytest.param("puma560", marks=pytest.mark.seeds),
+    ],
+)
+def test_repository_robots_against_pinocchio(tmp_path, name):
+    """The URDF robots and the DH Puma (its model written to URDF for Pinocchio)."""
     request = _spec_request(name)
     mod = import_source(emit_module(request), tmp_path / f"{name}.py", f"spec_{name}")
     ref = PinocchioCentroidal(request.model, request.base, request.tip, mod.JOINT_NAMES)
