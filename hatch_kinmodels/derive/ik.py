@@ -5,7 +5,7 @@ reference) in the product-of-exponentials form: the unit axis ``h_j`` and a poin
 ``o_j`` of each joint in the base frame, the tip's pose, from the plan's numeric steps
 (products exact and rounded once, ``model.floats``). It then names the first class that
 fits, in this order, and picks the points so that the runtime's subproblems read them
-directly (``emit/runtime/ik.py``):
+directly (``routines/ik.py``):
 
 - ``spherical_wrist_parallel``: axes 4, 5, 6 meet in one point and axes 2, 3 are
   parallel (Puma, KUKA KR, ABB, Fanuc, Staubli): SP4, SP3, SP1, then the wrist (SP2, SP1);
@@ -40,13 +40,13 @@ __all__ = ["ANGLE_TOL", "CLASSES", "DISTANCE_TOL", "IkGeometry", "ik_geometry"]
 ANGLE_TOL = 1e-9
 DISTANCE_TOL = 1e-9
 
-CLASSES = {
-    "spherical_wrist_parallel": "_sw_parallel",
-    "spherical_wrist_intersecting": "_sw_intersecting",
-    "three_parallel": "_three_parallel",
-    "spherical_wrist_prismatic": "_sw_prismatic",
-}
-"""Class name -> the runtime function that solves it (``emit/runtime/ik.py``)."""
+CLASSES = (
+    "spherical_wrist_parallel",
+    "spherical_wrist_intersecting",
+    "three_parallel",
+    "spherical_wrist_prismatic",
+)
+"""The classes, in the order they are tried (their solvers: ``routines/ik.py``)."""
 
 Vec = tuple[float, float, float]
 

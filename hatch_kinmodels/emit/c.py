@@ -32,6 +32,7 @@ from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import ArgumentKind, Output, Routine
+from .ik import c_solver
 from .python import HEADER
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
@@ -282,29 +283,23 @@ class CExtensionPrinter(Printer):
         return self._function(function.routine, batch=False, runner="km_pose")
 
     def _print_IkFunction(self, function: IkFunction) -> str:
-        """The chain's constants, the class's solver and the runtime's subproblems
-        (``emit/runtime/ik.c``), and the entry point ``ik``."""
+        """The chain's references and limits, the runtime (``emit/runtime/ik.c``: the
+        subproblems' helpers, the entry point ``ik``) and the class's solver with the
+        chain's constants folded in (``emit/ik.py``)."""
         g = function.geometry
 
         def number(v: float) -> str:
             return ("-INFINITY" if v < 0 else "INFINITY") if math.isinf(v) else repr(float(v))
 
-        def rows(values) -> str:
-            return ", ".join("{" + ", ".join(number(v) for v in row) + "}" for row in values)
-
-        flat = ", ".join(number(v) for row in g.R for v in row)
         lines = [
-            f"static const double KM_IK_H[6][3] = {{{rows(g.H)}}};",
-            f"static const double KM_IK_P[7][3] = {{{rows(g.P)}}};",
-            f"static const double KM_IK_R[9] = {{{flat}}};",
             *(
                 f"static const double KM_IK_{name}[6] = {{{', '.join(number(v) for v in values)}}};"
                 for name, values in (("REF", g.reference), ("LO", g.lower), ("HI", g.upper))
             ),
             f"static const int KM_IK_SLIDE[6] = {{{', '.join(str(int(v)) for v in g.slide)}}};",
-            f"#define KM_IK_SOLVE km_ik{function.solver}",
-            f"#define KM_IK_USE{function.solver}",
             c_helper("ik").text.rstrip("\n"),
+            "",
+            c_solver(function.program),
         ]
         self.entries.append('{"ik", (PyCFunction)(void (*)(void))py_ik, METH_FASTCALL, NULL},')
         return "\n".join(lines)

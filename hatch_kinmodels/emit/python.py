@@ -36,6 +36,7 @@ from ..routines.model import (
 )
 from ..routines.routine import Argument, ArgumentKind, Doc, Output, Routine
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
+from .ik import python_solver
 from .runtime import Helper, helper
 
 __all__ = ["PythonModulePrinter", "literal"]
@@ -261,8 +262,10 @@ class PythonModulePrinter(Printer):
         """The chain's constants (axes, offsets, tip rotation, references, limits, folded in
         as numbers) and ``ik``, which hands them to the pasted solver of its class."""
         free = ", free=None" if function.geometry.free else ""
+        solver = self._ik_solver(function)
         lines = [
             *self._ik_constants(function),
+            *(["", "", solver] if solver else []),
             "",
             "",
             f"def ik(T, q_near=None, limits=True{free}):",
@@ -298,9 +301,13 @@ class PythonModulePrinter(Printer):
             constants.append(Constant("_IK_SLIDE", g.slide))
         return [self._print(c) for c in constants]
 
+    def _ik_solver(self, function: IkFunction) -> str:
+        """``_ik_solve``: the class's solver with the chain's constants folded in."""
+        return python_solver(function.program, function.geometry)
+
     def _ik_solve(self, function: IkFunction) -> str:
         """The call that solves the (prepared) pose."""
-        return f"_ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)"
+        return "_ik(T, q_near, limits, _ik_solve, IK_MAX_SOLUTIONS)"
 
     def _shared_conversions(self, routine: Routine) -> list[str]:
         """``com0, com1, com2 = _com3(com)`` then ``load = float(load)``: vector arguments

@@ -40,6 +40,10 @@ class CWrapperPrinter(PythonModulePrinter):
         ik = [helper("ik_extension")] if "ik" in module.kinds else []
         return [*super()._helpers(module), helper("extension"), *ik, load]
 
+    def _ik_solver(self, function: IkFunction) -> str:
+        """None: the extension solves."""
+        return ""
+
     def _ik_solve(self, function: IkFunction) -> str:
         """The compiled solver (``emit/runtime/ik.c``); arguments in another form are
         converted and passed again, strictly (its errors are the Python solver's)."""

@@ -79,11 +79,11 @@ class SeedGravity:
 @dataclass(frozen=True)
 class IkFunction:
     """``ik(T, q_near=None, limits=True)``: every solution of a pose, from the chain's class
-    and constants (``derive.ik.IkGeometry``) and the runtime's subproblems
-    (``emit/runtime/ik.py``); ``solver`` names the runtime function of its class."""
+    and constants (``derive.ik.IkGeometry``): ``program`` is its class's solver with them
+    folded in (``routines.ik``), printed for each backend."""
 
     geometry: Any
-    solver: str
+    program: Any
     doc: Doc
 
 
@@ -615,11 +615,11 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
 
 def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
     """``ik`` and its constants ``IK_CLASS``, ``IK_MAX_SOLUTIONS``."""
-    from ..derive.ik import CLASSES
+    from .ik import ik_program
 
     geometry = d.output("ik")
     free = tuple(d.variables[j[0]] for j in geometry.free)
-    function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj, free))
+    function = IkFunction(geometry, ik_program(geometry), _ik_doc(nj, free))
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 
 

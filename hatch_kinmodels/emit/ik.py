@@ -1,0 +1,334 @@
+"""The printers of an ``ik`` solver (``routines.ik.IkProgram``) for both backends.
+
+:func:`python_solver` prints ``_ik_solve(T, hint, limits)`` (the rows of a checked pose,
+the hints, the flag; the list of solutions) and :func:`c_solver` its C twin
+``km_ik_solve`` (``emit/runtime/ik.c``), statement for statement, so that both compute
+the same operations in the same order (no fused multiply-add in C, the same libm
+functions, the same helpers: their numbers agree to the last bit). Python's keeps each
+candidate inline, with each joint's limits folded in (a joint whose limits hold all of
+(-pi, pi] is not tested); C's calls the runtime's ``km_ik_keep``.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+from ..derive.ik import IkGeometry
+from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, When
+
+__all__ = ["c_solver", "python_solver"]
+
+_TOL = 1e-9
+_DUPLICATE = 1e-9
+_SLACK = 1e-12
+_FAMILY = EPS * EPS
+
+_PY_CALLS = {"sqrt": "_sqrt", "atan2": "_atan2", "acos": "_acos"}
+_ROOT_SIZES = {"trig": 3, "arc": 3, "cone": 1, "halfcone": 2, "slide": 1}
+
+
+def _used(body, into: set[str]) -> set[str]:
+    """Every name some statement of ``body`` reads."""
+    for s in body:
+        if isinstance(s, Let):
+            atoms = s.args
+        elif isinstance(s, Angle):
+            atoms = (s.y, s.x, s.free)
+        elif isinstance(s, Roots):
+            _used(s.body, into)
+            atoms = s.args
+        elif isinstance(s, Guard):
+            _used(s.body, into)
+            atoms = s.residuals
+        elif isinstance(s, When):
+            _used(s.body, into)
+            atoms = (s.cond,)
+        else:
+            atoms = s.values + s.residuals
+        into.update(a.name for a in atoms if isinstance(a, Name))
+    return into
+
+
+def _atom(a) -> str:
+    return a.name if isinstance(a, Name) else repr(a.value)
+
+
+def _py_atom(inline: dict[str, str]):
+    """The text of an atom, an operation read once written where it is read."""
+
+    def text(a) -> str:
+        return inline.get(a.name, a.name) if isinstance(a, Name) else repr(a.value)
+
+    return text
+
+
+def _expr(s: Let, calls: dict[str, str], text=None) -> str:
+    args = [(text or _atom)(a) for a in s.args]
+    if s.op == "neg":
+        return f"-{args[0]}"
+    if s.op in calls:
+        return f"{calls[s.op]}({', '.join(args)})"
+    return f" {s.op} ".join(args)
+
+
+# -- Python ----------------------------------------------------------------------------------
+
+
+def _single_uses(body) -> set[str]:
+    """The names of operations read exactly once, by a statement of their own block that
+    prints each name once (the Python printer writes them into that statement)."""
+    uses: dict[str, int] = {}
+    home: dict[str, int] = {}
+    where: dict[str, int] = {}
+    blocks = itertools.count()
+
+    def read(atoms, block: int, times: int = 1) -> None:
+        for a in atoms:
+            if isinstance(a, Name):
+                uses[a.name] = uses.get(a.name, 0) + times
+                where[a.name] = block
+
+    def walk(statements, block: int) -> None:
+        for s in statements:
+            if isinstance(s, Let):
+                home[s.name] = block
+                read(s.args, block)
+            elif isinstance(s, Angle):
+                read((s.y, s.x, s.free), block, 2)
+            elif isinstance(s, Roots):
+                read(s.args, block)
+                walk(s.body, next(blocks))
+            elif isinstance(s, Guard):
+                read(s.residuals, block)
+                walk(s.body, next(blocks))
+            elif isinstance(s, When):
+                read((s.cond,), block)
+                walk(s.body, next(blocks))
+            else:
+                read(s.residuals + s.values, block)
+
+    walk(body, next(blocks))
+    return {n for n, b in home.items() if uses.get(n) == 1 and where[n] == b}
+
+
+def python_solver(program: IkProgram, g: IkGeometry) -> str:
+    """``def _ik_solve(T, hint, limits):`` of ``program``."""
+    used = _used(program.body, set())
+    inline: dict[str, str] = {}
+    once = _single_uses(program.body)
+    rows = ", ".join("(" + ", ".join(row) + ")" for row in program.rows)
+    lines = [
+        "def _ik_solve(T, hint, limits):",
+        '    """Every solution of the checked pose T (rows) with hints q_near - reference."""',
+        f"    {rows}, _ = T",
+        f"    {', '.join(program.hints)} = hint",
+        "    found = []",
+    ]
+    lines += _py_block(program.body, used, g, 1, once, inline)
+    lines.append("    return found")
+    return "\n".join(lines)
+
+
+def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
+    pad = "    " * depth
+    out: list[str] = []
+    _atom = _py_atom(inline)
+    for s in body:
+        if isinstance(s, Let):
+            text = _expr(s, _PY_CALLS, _atom)
+            if s.name in once:
+                inline[s.name] = f"({text})"
+            else:
+                out.append(f"{pad}{s.name} = {text}")
+        elif isinstance(s, Roots):
+            names = ", ".join(n if n in used else "_" for n in s.names)
+            args = ", ".join(_atom(a) for a in s.args)
+            out.append(f"{pad}for {names} in _ik_{s.helper}({args}):")
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
+        elif isinstance(s, Angle):
+            out += _py_angle(s, used, pad)
+        elif isinstance(s, Guard):
+            out.append(f"{pad}if {_py_within(s.residuals, _atom)}:")
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
+        elif isinstance(s, When):
+            out.append(f"{pad}if {_atom(s.cond)}:")
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
+        else:
+            out += _py_keep(s, g, pad, _atom)
+    return out
+
+
+def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
+    t, c, sn = s.names
+    y, x, free = _atom(s.y), _atom(s.x), _atom(s.free)
+    found = [f"{t} = _atan2({y}, {x})"] if t in used else []
+    family = [f"{t} = {free}"] if t in used else []
+    if c in used or sn in used:
+        found.append(f"{t}n = _sqrt({x} * {x} + {y} * {y})")
+        found += [f"{n} = {v} / {t}n" for n, v in ((c, x), (sn, y)) if n in used]
+        if isinstance(s.free, Num):
+            cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
+            family += [f"{n} = {v!r}" for n, v in cs if n in used]
+        else:
+            family += [f"{n} = {f}({free})" for n, f in ((c, "_cos"), (sn, "_sin")) if n in used]
+    return [
+        f"{pad}if abs({x}) + abs({y}) > {_FAMILY!r}:",
+        *(f"{pad}    {line}" for line in found),
+        f"{pad}else:",
+        *(f"{pad}    {line}" for line in family),
+    ]
+
+
+def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
+    """The candidate's residual test, its joint values wrapped and placed in the limits
+    (this chain's, folded in), and its append unless it is a duplicate."""
+    inner = []
+    shifts, bounds = [], []
+    for k, value in enumerate(s.values):
+        v, ref, lo, hi = _atom(value), g.reference[k], g.lower[k], g.upper[k]
+        q = f"q{k}"
+        plus = f"{v} + {ref!r}" if ref else v
+        if g.slide[k]:
+            inner.append(f"{q} = {plus}")
+            if math.isfinite(lo):
+                bounds.append(f"{q} >= {lo - _SLACK!r}")
+            if math.isfinite(hi):
+                bounds.append(f"{q} <= {hi + _SLACK!r}")
+            continue
+        inner += [  # (-pi, pi] as remainder() would (it keeps x of (-pi, pi] as it is)
+            f"{q} = {plus}",
+            f"if not -_PI < {q} <= _PI:",
+            f"    {q} = _remainder({q}, _TWO_PI)",
+            f"    if {q} <= -_PI:",
+            f"        {q} = _PI",
+        ]
+        if lo - _SLACK <= -math.pi and hi + _SLACK >= math.pi:
+            continue  # every wrapped angle is inside
+        if math.isfinite(hi):
+            shifts += [
+                f"if {q} > {hi + _SLACK!r}:",
+                f"    {q} -= _TWO_PI * _ceil(({q} - {hi!r} - {_SLACK!r}) / _TWO_PI)",
+            ]
+        if math.isfinite(lo):
+            shifts += [
+                f"if {q} < {lo - _SLACK!r}:",
+                f"    {q} += _TWO_PI * _ceil(({lo!r} - {_SLACK!r} - {q}) / _TWO_PI)",
+            ]
+        if math.isfinite(hi):
+            bounds.append(f"{q} <= {hi + _SLACK!r}")
+    if shifts:
+        inner += ["if limits:", *(f"    {line}" for line in shifts)]
+    gap = (-_DUPLICATE, _DUPLICATE)
+    same = " and ".join(f"{gap[0]!r} <= q{k} - o[{k}] <= {gap[1]!r}" for k in range(6))
+    append = [
+        "for o in found:",
+        f"    if {same}:",
+        "        break",
+        "else:",
+        "    found.append((q0, q1, q2, q3, q4, q5))",
+    ]
+    if bounds:
+        inner += [f"if not limits or ({' and '.join(bounds)}):", *(f"    {a}" for a in append)]
+    else:
+        inner += append
+    return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
+
+
+def _py_within(residuals, _atom) -> str:
+    return " and ".join(f"{-_TOL!r} <= {_atom(r)} <= {_TOL!r}" for r in residuals)
+
+
+def _c_within(residuals) -> str:
+    return " && ".join(f"fabs({_atom(r)}) <= KM_IK_TOL" for r in residuals)
+
+
+# -- C -----------------------------------------------------------------------------------------
+
+
+def c_solver(program: IkProgram) -> str:
+    """``static int km_ik_solve(...)`` of ``program`` (after the runtime's text)."""
+    used = _used(program.body, set())
+    inputs = [
+        f"{name} = T[{4 * i + j}]"
+        for i, row in enumerate(program.rows)
+        for j, name in enumerate(row)
+        if name in used
+    ]
+    inputs += [f"{name} = hint[{k}]" for k, name in enumerate(program.hints) if name in used]
+    lines = [
+        "static int km_ik_solve(const double *T, const double *hint, int limits, "
+        "double (*out)[6]) {",
+        *(f"    const double {item};" for item in inputs),
+        "    (void)hint;",
+        "    int count = 0;",
+    ]
+    lines += _c_block(program.body, used, 1)
+    lines += ["    return count;", "}"]
+    return "\n".join(lines)
+
+
+def _c_block(body, used: set[str], depth: int) -> list[str]:
+    pad = "    " * depth
+    out: list[str] = []
+    for s in body:
+        if isinstance(s, Let):
+            out.append(f"{pad}const double {s.name} = {_expr(s, {})};")
+        elif isinstance(s, Roots):
+            size = _ROOT_SIZES[s.helper]
+            first = s.names[0]
+            args = ", ".join([*(_atom(a) for a in s.args), f"{first}r"])
+            out += [
+                f"{pad}{{",
+                f"{pad}    double {first}r[2][{size}];",
+                f"{pad}    const int {first}n = km_{s.helper}({args});",
+                f"{pad}    for (int {first}i = 0; {first}i < {first}n; {first}i++) {{",
+            ]
+            take = [f"{n} = {first}r[{first}i][{j}]" for j, n in enumerate(s.names) if n in used]
+            if take:
+                out.append(f"{pad}        const double {', '.join(take)};")
+            out += _c_block(s.body, used, depth + 2)
+            out += [f"{pad}    }}", f"{pad}}}"]
+        elif isinstance(s, Angle):
+            out += _c_angle(s, used, pad)
+        elif isinstance(s, Guard):
+            out.append(f"{pad}if ({_c_within(s.residuals)}) {{")
+            out += _c_block(s.body, used, depth + 1)
+            out.append(f"{pad}}}")
+        elif isinstance(s, When):
+            out.append(f"{pad}if ({_atom(s.cond)} != 0.0) {{")
+            out += _c_block(s.body, used, depth + 1)
+            out.append(f"{pad}}}")
+        else:
+            values = ", ".join(_atom(v) for v in s.values)
+            out += [
+                f"{pad}if ({_c_within(s.residuals)}) {{",
+                f"{pad}    const double kt[6] = {{{values}}};",
+                f"{pad}    count = km_ik_keep(kt, limits, out, count);",
+                f"{pad}}}",
+            ]
+    return out
+
+
+def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:
+    t, c, sn = s.names
+    y, x, free = _atom(s.y), _atom(s.x), _atom(s.free)
+    names = [n for n in s.names if n in used]
+    found = [f"{t} = atan2({y}, {x});"] if t in used else []
+    family = [f"{t} = {free};"] if t in used else []
+    if c in used or sn in used:
+        found.append(f"const double {t}n = sqrt({x} * {x} + {y} * {y});")
+        found += [f"{n} = {v} / {t}n;" for n, v in ((c, x), (sn, y)) if n in used]
+        if isinstance(s.free, Num):
+            cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
+            family += [f"{n} = {v!r};" for n, v in cs if n in used]
+        else:
+            family += [f"{n} = {f}({free});" for n, f in ((c, "cos"), (sn, "sin")) if n in used]
+    return [
+        f"{pad}double {', '.join(names)};",
+        f"{pad}if (fabs({x}) + fabs({y}) > {_FAMILY!r}) {{",
+        *(f"{pad}    {line}" for line in found),
+        f"{pad}}} else {{",
+        *(f"{pad}    {line}" for line in family),
+        f"{pad}}}",
+    ]

@@ -1,0 +1,773 @@
+"""What a generated ``ik`` computes: the class's solver as a straight-line program.
+
+:func:`ik_program` runs the solver of the chain's class (``derive.ik``) once at build
+time on symbols (the pose's entries, the ``q_near`` hints) with the chain's constants as
+numbers, and records each operation as a statement of a small program: the constants
+folded in (a product with an exact 0 or 1 of a unit axis disappears, products of
+constants are computed once, here, as the C and Python runtimes would), every result
+bound to its own name, read by the printers of both backends (``emit/ik.py``), so that
+both compute the same operations in the same order. Its statements:
+
+- :class:`Let`: one operation on names and numbers;
+- :class:`Roots`: a loop over the up to two roots a runtime helper finds (``trig``:
+  every t with a cos t + b sin t = c, as (t, cos t, sin t); ``arc``: the same with a
+  and b constants; ``cone``: the up to two heights z of SP2; ``slide``: the up to two
+  slides of the Stanford arm's quadratic), with its body;
+- :class:`Angle`: SP1's angle of a cross and a dot product (and its cosine and sine),
+  ``free`` where both vanish (a family);
+- :class:`Keep`: a candidate's six joint values and its pose residuals (the chain's
+  forward kinematics from the candidate's cosines and sines, minus T), kept when every
+  residual is within the tolerance.
+
+The subproblems are IK-Geo's (SP1-SP4), computed as cosine-sine pairs: no sine or
+cosine is taken at run time, and an angle's arc function only once, where it is found.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import operator
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+
+from ..derive.ik import IkGeometry
+
+__all__ = [
+    "EPS",
+    "Angle",
+    "Guard",
+    "IkProgram",
+    "Keep",
+    "Let",
+    "Name",
+    "Num",
+    "Roots",
+    "When",
+    "ik_program",
+    "unit_normal",
+]
+
+EPS = 1e-10
+"""Slack of a subproblem's existence test (|cos| <= 1 + EPS) and of the family test."""
+
+
+@dataclass(frozen=True)
+class Num:
+    value: float
+
+
+@dataclass(frozen=True)
+class Name:
+    name: str
+
+
+Atom = Num | Name
+
+
+@dataclass(frozen=True)
+class Let:
+    """``name = op(args)``; ``op`` one of + - * / neg sqrt atan2 acos."""
+
+    name: str
+    op: str
+    args: tuple[Atom, ...]
+
+
+@dataclass(frozen=True)
+class Roots:
+    """``for names in helper(args): body``."""
+
+    helper: str
+    args: tuple[Atom, ...]
+    names: tuple[str, ...]
+    body: tuple[Statement, ...]
+
+
+@dataclass(frozen=True)
+class Angle:
+    """(t, cos t, sin t) = the angle of (x, y), or (free, cos free, sin free) when
+    |x| + |y| <= EPS^2."""
+
+    names: tuple[str, str, str]
+    y: Atom
+    x: Atom
+    free: Atom
+
+
+@dataclass(frozen=True)
+class Guard:
+    """``if every residual is within the tolerance: body`` (a part of the pose that the
+    candidates of ``body`` share, checked once)."""
+
+    residuals: tuple[Atom, ...]
+    body: tuple[Statement, ...]
+
+
+@dataclass(frozen=True)
+class When:
+    """``if cond is not 0: body``."""
+
+    cond: Atom
+    body: tuple[Statement, ...]
+
+
+@dataclass(frozen=True)
+class Keep:
+    """A candidate: its six joint values and its twelve pose residuals."""
+
+    values: tuple[Atom, ...]
+    residuals: tuple[Atom, ...]
+
+
+Statement = Let | Roots | Angle | Guard | When | Keep
+
+
+@dataclass(frozen=True)
+class IkProgram:
+    """The solver of one chain: the pose ``T`` as ``rows`` (3 rows of 4 names: R | p),
+    the hints (``q_near`` minus the references, solver order) and the statements."""
+
+    rows: tuple[tuple[str, ...], ...]
+    hints: tuple[str, ...]
+    body: tuple[Statement, ...]
+
+    def lets(self) -> int:
+        """The number of operations (for the benchmark's report)."""
+        return _count(self.body)
+
+
+def _count(body) -> int:
+    n = 0
+    for s in body:
+        n += 1 if isinstance(s, (Let, Angle)) else 0
+        if isinstance(s, (Roots, Guard, When)):
+            n += _count(s.body)
+    return n
+
+
+# -- the recorder --------------------------------------------------------------------------
+
+
+@dataclass
+class _Recorder:
+    """The statements being recorded, one block per open loop, and the operations each
+    open block has recorded (an operation asked for again, there or in a block inside,
+    is the name it got: a * b and b * a alike, exact in IEEE arithmetic)."""
+
+    blocks: list[list[Statement]] = field(default_factory=lambda: [[]])
+    names: Iterator[int] = field(default_factory=itertools.count)
+    known: list[dict] = field(default_factory=lambda: [{}])
+
+    def fresh(self) -> str:
+        return f"v{next(self.names)}"
+
+    def emit(self, statement: Statement) -> None:
+        self.blocks[-1].append(statement)
+
+    def let(self, op: str, *args: Atom) -> Name:
+        key = (op, tuple(sorted(args, key=repr)) if op in "+*" else args)
+        for known in reversed(self.known):
+            if key in known:
+                return known[key]
+        name = Name(self.fresh())
+        self.emit(Let(name.name, op, args))
+        self.known[-1][key] = name
+        return name
+
+    def push(self) -> None:
+        self.blocks.append([])
+        self.known.append({})
+
+    def pop(self) -> list[Statement]:
+        self.known.pop()
+        return self.blocks.pop()
+
+    def negation(self, a: Name) -> Name:
+        """The name of -a, recorded where it is first needed."""
+        return self.let("neg", a)
+
+    @contextmanager
+    def roots(self, helper: str, args: tuple, count: int):
+        atoms = tuple(atom(a) for a in args)
+        names = tuple(self.fresh() for _ in range(count))
+        self.push()
+        yield tuple(X(self, Name(n)) for n in names)
+        body = self.pop()
+        self.emit(Roots(helper, atoms, names, tuple(body)))
+
+    @contextmanager
+    def guard(self, residuals):
+        atoms = tuple(atom(v) for v in residuals)
+        self.push()
+        yield
+        body = self.pop()
+        self.emit(Guard(atoms, tuple(body)))
+
+    @contextmanager
+    def when(self, cond):
+        a = atom(cond)
+        self.push()
+        yield
+        body = self.pop()
+        self.emit(When(a, tuple(body)))
+
+    def angle(self, y, x, free) -> tuple[X, X, X]:
+        names = (self.fresh(), self.fresh(), self.fresh())
+        self.emit(Angle(names, atom(y), atom(x), atom(free)))  # type: ignore[arg-type]
+        return tuple(X(self, Name(n)) for n in names)  # type: ignore[return-value]
+
+
+def atom(v) -> Atom:
+    """The atom of a scalar (a negated name's negation recorded once)."""
+    if isinstance(v, X):
+        if not v.n:
+            return v.a
+        return v.r.negation(v.a)  # type: ignore[arg-type]
+    return Num(float(v))
+
+
+class X:
+    """A recorded scalar: arithmetic on it records statements, constants folded; a sign
+    rides along (``n``: the value is minus the name) and costs nothing until a statement
+    needs the value itself (a + -b is a - b, -a * -b is a * b: exact in IEEE arithmetic)."""
+
+    __slots__ = ("a", "n", "r")
+
+    def __init__(self, r: _Recorder, a: Atom, n: bool = False):
+        if isinstance(a, Num) and n:
+            a, n = Num(-a.value), False
+        self.r, self.a, self.n = r, a, n
+
+    def _num(self) -> float | None:
+        return self.a.value if isinstance(self.a, Num) else None
+
+    def __add__(self, other):
+        return _binary(self.r, "+", self, other)
+
+    def __radd__(self, other):
+        return _binary(self.r, "+", other, self)
+
+    def __sub__(self, other):
+        return _binary(self.r, "-", self, other)
+
+    def __rsub__(self, other):
+        return _binary(self.r, "-", other, self)
+
+    def __mul__(self, other):
+        return _binary(self.r, "*", self, other)
+
+    def __rmul__(self, other):
+        return _binary(self.r, "*", other, self)
+
+    def __truediv__(self, other):
+        return _binary(self.r, "/", self, other)
+
+    def __neg__(self):
+        return X(self.r, self.a, not self.n)
+
+
+def _value(v) -> float | None:
+    if isinstance(v, X):
+        return v._num()
+    return float(v)
+
+
+_ARITHMETIC = {"+": operator.add, "-": operator.sub, "*": operator.mul, "/": operator.truediv}
+
+
+def _signed(r: _Recorder, v) -> tuple[Atom, bool]:
+    if isinstance(v, X):
+        return v.a, v.n
+    return Num(float(v)), False
+
+
+def _binary(r: _Recorder, op: str, a, b) -> X:
+    """a op b, folded: numbers computed here (IEEE doubles, as at run time), x * 0 and
+    0 * x are 0, x * 1, x + 0, x - 0 and x / 1 are x, signs carried (x * -1 is -x,
+    a - -b is a + b)."""
+    va, vb = _value(a), _value(b)
+    if va is not None and vb is not None:
+        return X(r, Num(_ARITHMETIC[op](va, vb)))
+    (ta, na), (tb, nb) = _signed(r, a), _signed(r, b)
+    if op in "*/":
+        if (op == "*" and (va == 0.0 or vb == 0.0)) or (op == "/" and va == 0.0):
+            return X(r, Num(0.0))
+        neg = na != nb
+        if vb is not None and vb < 0:
+            tb, neg = Num(-vb), not neg
+        if va is not None and va < 0:
+            ta, neg = Num(-va), not neg
+        if isinstance(tb, Num) and tb.value == 1.0:
+            return X(r, ta, neg)
+        if op == "*" and isinstance(ta, Num) and ta.value == 1.0:
+            return X(r, tb, neg)
+        return X(r, r.let(op, ta, tb), neg)
+    if op == "-":
+        nb = not nb
+    if vb == 0.0:
+        return X(r, ta, na)
+    if va == 0.0:
+        return X(r, tb, nb)
+    if isinstance(ta, Num) and ta.value < 0:
+        ta, na = Num(-ta.value), not na
+    if isinstance(tb, Num) and tb.value < 0:
+        tb, nb = Num(-tb.value), not nb
+    if na == nb:  # a + b or -(a + b)
+        return X(r, r.let("+", ta, tb), na)
+    if nb:  # a - b
+        return X(r, r.let("-", ta, tb))
+    return X(r, r.let("-", tb, ta))  # b - a
+
+
+# -- vectors and rotations ----------------------------------------------------------------
+
+Vec = tuple
+Mat = tuple
+
+
+def dot(a: Vec, b: Vec):
+    out = _mul(a[0], b[0])
+    for i in (1, 2):
+        out = _add(out, _mul(a[i], b[i]))
+    return out
+
+
+def _mul(a, b):
+    if isinstance(a, X) or isinstance(b, X):
+        r = a.r if isinstance(a, X) else b.r
+        return _binary(r, "*", a, b)
+    return a * b
+
+
+def _add(a, b):
+    if isinstance(a, X) or isinstance(b, X):
+        r = a.r if isinstance(a, X) else b.r
+        return _binary(r, "+", a, b)
+    return a + b
+
+
+def _sub(a, b):
+    if isinstance(a, X) or isinstance(b, X):
+        r = a.r if isinstance(a, X) else b.r
+        return _binary(r, "-", a, b)
+    return a - b
+
+
+def _div(a, b):
+    if isinstance(a, X) or isinstance(b, X):
+        r = a.r if isinstance(a, X) else b.r
+        return _binary(r, "/", a, b)
+    return a / b
+
+
+def cross(a: Vec, b: Vec) -> Vec:
+    return (
+        _sub(_mul(a[1], b[2]), _mul(a[2], b[1])),
+        _sub(_mul(a[2], b[0]), _mul(a[0], b[2])),
+        _sub(_mul(a[0], b[1]), _mul(a[1], b[0])),
+    )
+
+
+def vadd(a: Vec, b: Vec) -> Vec:
+    return tuple(_add(x, y) for x, y in zip(a, b, strict=True))
+
+
+def vsub(a: Vec, b: Vec) -> Vec:
+    return tuple(_sub(x, y) for x, y in zip(a, b, strict=True))
+
+
+def scale(s, a: Vec) -> Vec:
+    return tuple(_mul(s, x) for x in a)
+
+
+def mv(m: Mat, v: Vec) -> Vec:
+    return tuple(dot(row, v) for row in m)
+
+
+def mtv(m: Mat, v: Vec) -> Vec:
+    return mv(tr(m), v)
+
+
+def tr(m: Mat) -> Mat:
+    return tuple(tuple(m[j][i] for j in range(3)) for i in range(3))
+
+
+def mm(a: Mat, b: Mat) -> Mat:
+    bt = tr(b)
+    return tuple(tuple(dot(row, col) for col in bt) for row in a)
+
+
+IDENTITY: Mat = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
+
+
+def rot(k: Vec, c, s) -> Mat:
+    """Rodrigues' rotation about the constant unit axis k with cos c and sin s; a
+    diagonal entry of an axis component +-1 is 1 (c + 1 (1 - c))."""
+    v = _sub(1.0, c)
+    x, y, z = k
+
+    def diag(u):
+        return 1.0 if u * u == 1.0 else _add(c, _mul(u * u, v))
+
+    return (
+        (diag(x), _sub(_mul(x * y, v), _mul(z, s)), _add(_mul(x * z, v), _mul(y, s))),
+        (_add(_mul(x * y, v), _mul(z, s)), diag(y), _sub(_mul(y * z, v), _mul(x, s))),
+        (_sub(_mul(x * z, v), _mul(y, s)), _add(_mul(y * z, v), _mul(x, s)), diag(z)),
+    )
+
+
+def unit_normal(k: Vec) -> Vec:
+    """A unit vector normal to the unit vector k (a constant)."""
+    a = (1.0, 0.0, 0.0) if abs(k[0]) < 0.9 else (0.0, 1.0, 0.0)
+    n = cross(k, a)
+    s = math.sqrt(dot(n, n))
+    return (n[0] / s, n[1] / s, n[2] / s)
+
+
+# -- the subproblems ------------------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class _Joint:
+    """A solved joint's value and its motion: (t, cos t, sin t), or a slide d."""
+
+    t: X
+    c: X | None = None
+    s: X | None = None
+
+
+def _neg(j: tuple) -> _Joint:
+    """The joint at minus the found angle (the solvers find -t1, -t4)."""
+    t, c, s = j
+    return _Joint(-t, c, -s)
+
+
+def _trig(r: _Recorder, a, b, c, free):
+    """Every (t, cos t, sin t) with a cos t + b sin t = c: ``arc`` when a and b are
+    constants (their radius, angle, cosine and sine computed here), else ``trig``."""
+    va, vb = _value(a), _value(b)
+    if va is not None and vb is not None:
+        rad = math.sqrt(va * va + vb * vb)
+        if rad > EPS:
+            ratio = _binary(r, "/", c, rad)
+            return r.roots("arc", (ratio, math.atan2(vb, va), va / rad, vb / rad), 3)
+    return r.roots("trig", (a, b, c, free), 3)
+
+
+def _sp4(r, h, k, p, d, free):
+    """Every t with h . rot(k, t) p = d (SP4): a cos t + b sin t = c."""
+    kp = dot(k, p)
+    hk = dot(h, k)
+    a = _sub(dot(h, p), _mul(hk, kp))
+    b = dot(cross(h, k), p)
+    return _trig(r, a, b, _sub(d, _mul(hk, kp)), free)
+
+
+def _sp3(r, k, p, q, dd):
+    """Every t with |rot(k, t) p - q|^2 = dd (SP3), as SP4 over q."""
+    return _sp4(r, q, k, p, _mul(0.5, _sub(_add(dot(p, p), dot(q, q)), dd)), 0.0)
+
+
+def _sp1(r, k, p, q, free):
+    """(t, cos t, sin t) with rot(k, t) p = q (SP1)."""
+    y = dot(k, cross(p, q))
+    x = _sub(dot(p, q), _mul(dot(k, p), dot(k, q)))
+    return r.angle(y, x, free)
+
+
+@contextmanager
+def _sp2(r, k1, p1, k2, p2, free, half: bool = False):
+    """Each (t1, t2) with rot(k1, t1) p1 = rot(k2, t2) p2 (k1, k2 constant, not
+    parallel), as joints; t1 = ``free`` where p1 lies on k1 (a family). ``half``: only
+    the first, with a third value, not 0 when the cones meet in a second point too."""
+    c12 = dot(k1, k2)
+    a1, a2 = dot(k1, p1), dot(k2, p2)
+    det = 1.0 - c12 * c12
+    x = _div(_sub(a1, _mul(c12, a2)), det)
+    y = _div(_sub(a2, _mul(c12, a1)), det)
+    base = vadd(scale(x, k1), scale(y, k2))
+    n = cross(k1, k2)
+    size = _mul(0.5, _add(dot(p1, p1), dot(p2, p2)))
+    gap = _sub(size, dot(base, base))
+    if half:
+        with r.roots("halfcone", (gap, size, dot(n, n)), 2) as (z, pair):
+            v = vadd(base, scale(z, n))
+            yield _sp1(r, k1, p1, v, free), _sp1(r, k2, p2, v, 0.0), pair
+        return
+    with r.roots("cone", (gap, size, dot(n, n)), 1) as (z,):
+        v = vadd(base, scale(z, n))
+        yield _sp1(r, k1, p1, v, free), _sp1(r, k2, p2, v, 0.0)
+
+
+# -- the forward kinematics of a candidate, in pieces ---------------------------------------
+
+
+@dataclass(frozen=True)
+class _Chain:
+    g: IkGeometry
+
+    def rot(self, k: int, j: _Joint) -> Mat:
+        return rot(self.g.H[k], j.c, j.s)
+
+    def head(self, k: int, j: _Joint, A: Mat, pos: Vec) -> tuple[Mat, Vec]:
+        """The base-side product after joint k: A rot_k, pos + A rot_k P_{k+1}."""
+        if self.g.slide[k]:
+            return A, vadd(pos, mv(A, vadd(scale(j.t, self.g.H[k]), self.g.P[k + 1])))
+        A = mm(A, self.rot(k, j))
+        return A, vadd(pos, mv(A, self.g.P[k + 1]))
+
+    def tail(self, k: int, j: _Joint, S: Mat, w: Vec) -> tuple[Mat, Vec]:
+        """The tip-side product from joint k: rot_k S, rot_k (P_{k+1} + w)."""
+        if self.g.slide[k]:
+            return S, vadd(scale(j.t, self.g.H[k]), vadd(self.g.P[k + 1], w))
+        R = self.rot(k, j)
+        return mm(R, S), mv(R, vadd(self.g.P[k + 1], w))
+
+    def start(self) -> tuple[Mat, Vec]:
+        """The empty tip side: the tip's rotation, no offset."""
+        return self.g.R, (0.0, 0.0, 0.0)
+
+
+def _rotation_residuals(R: Mat, T) -> list:
+    return [_sub(R[i][j], T[i][j]) for i in range(3) for j in range(3)]
+
+
+def _keep(r: _Recorder, joints: list[_Joint], A: Mat, pos: Vec, S: Mat | None, u: Vec, T) -> None:
+    """The candidate ``joints`` with its pose (A S, pos + A u: the base side A, pos of
+    the joints before the tip side S, u) against T's rows (``S`` None: the rotation was
+    checked by a guard around it)."""
+    res = [] if S is None else _rotation_residuals(mm(A, S), T)
+    p = vadd(pos, mv(A, u))
+    res += [_sub(p[i], T[i][3]) for i in range(3)]
+    r.emit(Keep(tuple(atom(j.t) for j in joints), tuple(atom(v) for v in res)))
+
+
+# -- the classes ------------------------------------------------------------------------------
+
+
+def _wrist(r, ch: _Chain, arm: list[_Joint], A3: Mat, pos3: Vec, R06: Mat, hint, T) -> None:
+    """Every (t4, t5, t6) of a spherical wrist after the arm: rot4 rot5 rot6 = R03^T R06."""
+    H = ch.g.H
+    M = mm(tr(A3), R06)
+    target = mv(M, H[5])
+    x = unit_normal(H[5])
+
+    def keep(J4, J5, J6) -> None:
+        S, u = ch.start()
+        for k, j in ((5, J6), (4, J5), (3, J4)):
+            S, u = ch.tail(k, j, S, u)
+        _keep(r, [*arm, J4, J5, J6], A3, pos3, S, u, T)
+
+    if not _flips(H[3], H[4], H[5]):
+        with _sp2(r, H[3], target, H[4], H[5], -hint[3]) as (j4, j5):
+            J4, J5 = _neg(j4), _Joint(*j5)
+            N = mm(tr(mm(ch.rot(3, J4), ch.rot(4, J5))), M)
+            keep(J4, J5, _Joint(*_sp1(r, H[5], x, mv(N, x), 0.0)))
+        return
+    with _sp2(r, H[3], target, H[4], H[5], -hint[3], half=True) as (j4, j5, pair):
+        J4, J5 = _neg(j4), _Joint(*j5)
+        N = mm(tr(mm(ch.rot(3, J4), ch.rot(4, J5))), M)
+        J6 = _Joint(*_sp1(r, H[5], x, mv(N, x), 0.0))
+        keep(J4, J5, J6)
+        with r.when(pair):  # the other wrist: (t4 + pi, -t5, t6 + pi)
+            keep(
+                _Joint(J4.t + math.pi, -J4.c, -J4.s),
+                _Joint(-J5.t, J5.c, -J5.s),
+                _Joint(J6.t + math.pi, -J6.c, -J6.s),
+            )
+
+
+def _flips(h4: Vec, h5: Vec, h6: Vec) -> bool:
+    """Whether a wrist's second solution is its first flipped, (t4 + pi, -t5, t6 + pi):
+    axis 5 normal to axes 4 and 6, axes 4 and 6 the same line's direction (exactly, as
+    numbers), so rot(h4, pi) rot(h5, -t5) rot(h6, pi) = rot(h5, t5)."""
+    return dot(h4, h5) == 0.0 and dot(h5, h6) == 0.0 and _same_axis(h4, h6)
+
+
+def _arm_head(ch: _Chain, joints: list[_Joint]) -> tuple[Mat, Vec]:
+    A, pos = IDENTITY, ch.g.P[0]
+    for k, j in enumerate(joints):
+        A, pos = ch.head(k, j, A, pos)
+    return A, pos
+
+
+def _sw_parallel(r, ch, R06, w, hint, T) -> None:
+    """Spherical wrist, axes 2 and 3 parallel: SP4 (t1), SP3 (t3), SP1 (t2), the wrist."""
+    H, P = ch.g.H, ch.g.P
+    w1 = vsub(w, P[0])
+    d = dot(H[1], vadd(vadd(P[1], P[2]), P[3]))
+    with _sp4(r, H[1], H[0], w1, d, -hint[0]) as a:
+        J1 = _neg(a)
+        g = vsub(mtv(ch.rot(0, J1), w1), P[1])
+        with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(g, g)) as j3:
+            J3 = _Joint(*j3)
+            v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
+            J2 = _Joint(*_sp1(r, H[1], v, g, 0.0))
+            A3, pos3 = _arm_head(ch, [J1, J2, J3])
+            _wrist(r, ch, [J1, J2, J3], A3, pos3, R06, hint, T)
+
+
+def _sw_intersecting(r, ch, R06, w, hint, T) -> None:
+    """Spherical wrist, axes 1 and 2 intersecting: SP3 (t3), SP2 (t1, t2), the wrist."""
+    H, P = ch.g.H, ch.g.P
+    w1 = vsub(w, P[0])
+    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
+        J3 = _Joint(*j3)
+        v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
+        with _sp2(r, H[0], w1, H[1], v, -hint[0]) as (a, j2):
+            J1, J2 = _neg(a), _Joint(*j2)
+            A3, pos3 = _arm_head(ch, [J1, J2, J3])
+            _wrist(r, ch, [J1, J2, J3], A3, pos3, R06, hint, T)
+
+
+def _sw_prismatic(r, ch, R06, w, hint, T) -> None:
+    """Spherical wrist, axes 1 and 2 intersecting, joint 3 prismatic (Stanford arm): the
+    slide from the distance to the shoulder (a quadratic), SP2 (t1, t2), the wrist."""
+    H, P = ch.g.H, ch.g.P
+    u = vadd(P[2], P[3])
+    w1 = vsub(w, P[0])
+    ww = dot(w1, w1)
+    b = dot(H[2], u)
+    with r.roots("slide", (b, _sub(dot(u, u), ww), ww), 1) as (d,):
+        J3 = _Joint(d)
+        v = vadd(u, scale(d, H[2]))
+        with _sp2(r, H[0], w1, H[1], v, -hint[0]) as (a, j2):
+            J1, J2 = _neg(a), _Joint(*j2)
+            A3, pos3 = _arm_head(ch, [J1, J2, J3])
+            _wrist(r, ch, [J1, J2, J3], A3, pos3, R06, hint, T)
+
+
+def _three_parallel(r, ch, R06, e, hint, T) -> None:
+    """Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR): SP4 (t1), SP4 (t5), SP1
+    (t6), SP1 (t2 + t3 + t4), SP3 (t3), SP1 (t2)."""
+    H, P = ch.g.H, ch.g.P
+    s3 = 1.0 if dot(H[1], H[2]) > 0 else -1.0  # the sense of axes 3 and 4 along axis 2
+    s4 = 1.0 if dot(H[1], H[3]) > 0 else -1.0
+    e1 = vsub(e, P[0])
+    x = unit_normal(H[1])
+    d = dot(H[1], vadd(vadd(vadd(P[1], P[2]), P[3]), P[4]))
+    with _sp4(r, H[1], H[0], e1, d, -hint[0]) as a:
+        J1 = _neg(a)
+        R1 = ch.rot(0, J1)
+        A1, pos1 = ch.head(0, J1, IDENTITY, P[0])
+        M = mm(tr(R1), R06)  # rot2 rot3 rot4 rot5 rot6
+        with _sp4(r, H[1], H[4], H[5], dot(H[1], mv(M, H[5])), 0.0) as j5:
+            J5 = _Joint(*j5)
+            R5 = ch.rot(4, J5)
+            J6 = _Joint(*_sp1(r, H[5], mtv(M, H[1]), mtv(R5, H[1]), hint[5]))
+            N = mm(M, tr(mm(R5, ch.rot(5, J6))))  # rot2 rot3 rot4
+            total = _Joint(*_sp1(r, H[1], x, mv(N, x), 0.0))  # t2 + s3 t3 + s4 t4
+            g = vsub(vsub(mtv(R1, e1), P[1]), mv(N, P[4]))
+            S, u = ch.start()
+            for k, j in ((5, J6), (4, J5)):
+                S, u = ch.tail(k, j, S, u)
+            if _same_axis(H[1], H[2]) and _same_axis(H[1], H[3]):
+                # rot2 rot3 rot4 is rot(h2, total): the candidates' rotation, checked once
+                with r.guard(_rotation_residuals(mm(mm(R1, ch.rot(1, total)), S), T)):
+                    _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (None, u), T)
+            else:
+                _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (S, u), T)
+
+
+def _same_axis(a: Vec, b: Vec) -> bool:
+    """Whether b is a or -a exactly (as numbers)."""
+    return tuple(a) == tuple(b) or tuple(a) == tuple(-v for v in b)
+
+
+def _elbows(r, ch, g, total, senses, head, joints, tail, T) -> None:
+    """The elbows (t3, t2) of a three-parallel arm and the t4 that completes the total,
+    each a candidate with its forward kinematics (the tip side ``tail`` from joint 5;
+    its rotation None: checked by a guard, the product of joints 2-4 is rot(h2, total))."""
+    H, P = ch.g.H, ch.g.P
+    s3, s4 = senses
+    J1, J5, J6 = joints
+    S, u = tail
+    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(g, g)) as j3:
+        J3 = _Joint(*j3)
+        v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
+        J2 = _Joint(*_sp1(r, H[1], v, g, 0.0))
+        # t4 = s4 (total - t2 - s3 t3), its cosine and sine by the angle sums
+        ca = total.c * J2.c + total.s * J2.s
+        sa = total.s * J2.c - total.c * J2.s
+        cb = ca * J3.c + sa * (s3 * J3.s)
+        sb = sa * J3.c - ca * (s3 * J3.s)
+        J4 = _Joint((total.t - J2.t - s3 * J3.t) * s4, cb, s4 * sb)
+        for k, j in ((3, J4), (2, J3), (1, J2)):
+            S, u = ch.tail(k, j, S, u) if S is not None else (None, ch.tail(k, j, IDENTITY, u)[1])
+        _keep(r, [J1, J2, J3, J4, J5, J6], *head, S, u, T)
+
+
+_SOLVERS = {
+    "spherical_wrist_parallel": _sw_parallel,
+    "spherical_wrist_intersecting": _sw_intersecting,
+    "three_parallel": _three_parallel,
+    "spherical_wrist_prismatic": _sw_prismatic,
+}
+
+
+def ik_program(g: IkGeometry) -> IkProgram:
+    """The solver of ``g``'s class with its constants, as a program (dead operations
+    dropped)."""
+    r = _Recorder()
+    rows = (
+        ("T00", "T01", "T02", "T03"),
+        ("T10", "T11", "T12", "T13"),
+        ("T20", "T21", "T22", "T23"),
+    )
+    hints = tuple(f"h{k}" for k in range(6))
+    T = tuple(tuple(X(r, Name(n)) for n in row) for row in rows)
+    hint = tuple(X(r, Name(n)) for n in hints)
+    R = tuple(row[:3] for row in T)
+    R06 = mm(R, tr(g.R))
+    w = vsub(tuple(row[3] for row in T), mv(R06, g.P[6]))
+    _SOLVERS[g.ik_class](r, _Chain(g), R06, w, hint, T)
+    return IkProgram(rows, hints, _live(tuple(r.blocks[0])))
+
+
+def _live(body: tuple[Statement, ...]) -> tuple[Statement, ...]:
+    """``body`` without the operations nothing reads (names are bound once)."""
+    used: set[str] = set()
+
+    def reads(atoms) -> None:
+        used.update(a.name for a in atoms if isinstance(a, Name))
+
+    def mark(block) -> None:
+        for s in reversed(block):
+            if isinstance(s, Let):
+                if s.name in used:
+                    reads(s.args)
+            elif isinstance(s, Angle):
+                if used.intersection(s.names):
+                    reads((s.y, s.x, s.free))
+            elif isinstance(s, Roots):
+                mark(s.body)
+                reads(s.args)
+            elif isinstance(s, Guard):
+                mark(s.body)
+                reads(s.residuals)
+            elif isinstance(s, When):
+                mark(s.body)
+                reads((s.cond,))
+            else:
+                reads(s.values + s.residuals)
+
+    def prune(block) -> tuple[Statement, ...]:
+        out: list[Statement] = []
+        for s in block:
+            if isinstance(s, Let) and s.name not in used:
+                continue
+            if isinstance(s, Angle) and not used.intersection(s.names):
+                continue
+            if isinstance(s, Roots):
+                s = Roots(s.helper, s.args, s.names, prune(s.body))
+            elif isinstance(s, Guard):
+                s = Guard(s.residuals, prune(s.body))
+            elif isinstance(s, When):
+                s = When(s.cond, prune(s.body))
+            out.append(s)
+        return tuple(out)
+
+    mark(body)
+    return prune(body)
