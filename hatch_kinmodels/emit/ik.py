@@ -17,7 +17,7 @@ import math
 from ..derive.ik import IkGeometry
 from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, When
 
-__all__ = ["c_solver", "python_solver"]
+__all__ = ["c_solver", "py_wrap", "python_solver"]
 
 _TOL = 1e-9
 _DUPLICATE = 1e-9
@@ -196,13 +196,7 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
             if math.isfinite(hi):
                 bounds.append(f"{q} <= {hi + _SLACK!r}")
             continue
-        inner += [  # (-pi, pi] as remainder() would (it keeps x of (-pi, pi] as it is)
-            f"{q} = {plus}",
-            f"if not -_PI < {q} <= _PI:",
-            f"    {q} = _remainder({q}, _TWO_PI)",
-            f"    if {q} <= -_PI:",
-            f"        {q} = _PI",
-        ]
+        inner += py_wrap(q, plus)
         if lo - _SLACK <= -math.pi and hi + _SLACK >= math.pi:
             continue  # every wrapped angle is inside
         if math.isfinite(hi):
@@ -233,6 +227,24 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
     else:
         inner += append
     return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
+
+
+def py_wrap(q: str, value: str) -> list[str]:
+    """``q = value`` put into (-pi, pi] as km_wrap (``emit/runtime/ik.c``) puts it: as
+    remainder(value, 2 pi) would, -pi as pi (x of (-pi, pi] is kept, x -+ 2 pi is exact
+    for pi < |x| < 9)."""
+    return [
+        f"{q} = {value}",
+        f"if not -_PI < {q} <= _PI:",
+        f"    if _PI < {q} < 9.0:",
+        f"        {q} -= _TWO_PI",
+        f"    elif -9.0 < {q} <= -_PI:",
+        f"        {q} += _TWO_PI",
+        "    else:",
+        f"        {q} = _remainder({q}, _TWO_PI)",
+        f"    if {q} <= -_PI:",
+        f"        {q} = _PI",
+    ]
 
 
 def _py_within(residuals, _atom) -> str:

@@ -275,8 +275,12 @@ class PythonModulePrinter(Printer):
             body = ["T, q_near, values = _ik_prepare(T, q_near, free)"]
             body += [f"return _ik_place({self._ik_solve(function)}, values)"]
         else:
-            body = [f"return {self._ik_solve(function)}"]
+            body = self._ik_direct(function)
         return "\n".join(lines + indent(body))
+
+    def _ik_direct(self, function: IkFunction) -> list[str]:
+        """The body of ``ik`` of a chain solved as it is (no free joints, not reversed)."""
+        return [f"return {self._ik_solve(function)}"]
 
     def _ik_constants(self, function: IkFunction) -> list[str]:
         """``IK_CLASS``, ``IK_MAX_SOLUTIONS`` and the chain's numbers (``_IK_H`` ...)."""

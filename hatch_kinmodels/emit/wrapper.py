@@ -44,6 +44,15 @@ class CWrapperPrinter(PythonModulePrinter):
         """None: the extension solves."""
         return ""
 
+    def _ik_direct(self, function: IkFunction) -> list[str]:
+        """One C call when T (and q_near) are float64 arrays already."""
+        return [
+            "res = _c.ik(T, q_near, limits, False)",
+            "if res is None:  # not float64 arrays: converted, then passed strictly",
+            f"    res = {self._ik_solve(function)}",
+            "return res",
+        ]
+
     def _ik_solve(self, function: IkFunction) -> str:
         """The compiled solver (``emit/runtime/ik.c``); arguments in another form are
         converted and passed again, strictly (its errors are the Python solver's)."""

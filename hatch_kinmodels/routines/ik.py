@@ -404,17 +404,25 @@ IDENTITY: Mat = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 def rot(k: Vec, c, s) -> Mat:
     """Rodrigues' rotation about the constant unit axis k with cos c and sin s; a
-    diagonal entry of an axis component +-1 is 1 (c + 1 (1 - c))."""
-    v = _sub(1.0, c)
+    diagonal entry of an axis component +-1 is 1 (c + 1 (1 - c)), and 1 - c is
+    recorded only where a component multiplies it."""
     x, y, z = k
+    one_minus_c: list = []
+
+    def v(u: float):
+        if u == 0.0:
+            return 0.0
+        if not one_minus_c:
+            one_minus_c.append(_sub(1.0, c))
+        return _mul(u, one_minus_c[0])
 
     def diag(u):
-        return 1.0 if u * u == 1.0 else _add(c, _mul(u * u, v))
+        return 1.0 if u * u == 1.0 else _add(c, v(u * u))
 
     return (
-        (diag(x), _sub(_mul(x * y, v), _mul(z, s)), _add(_mul(x * z, v), _mul(y, s))),
-        (_add(_mul(x * y, v), _mul(z, s)), diag(y), _sub(_mul(y * z, v), _mul(x, s))),
-        (_sub(_mul(x * z, v), _mul(y, s)), _add(_mul(y * z, v), _mul(x, s)), diag(z)),
+        (diag(x), _sub(v(x * y), _mul(z, s)), _add(v(x * z), _mul(y, s))),
+        (_add(v(x * y), _mul(z, s)), diag(y), _sub(v(y * z), _mul(x, s))),
+        (_sub(v(x * z), _mul(y, s)), _add(v(y * z), _mul(x, s)), diag(z)),
     )
 
 

@@ -223,6 +223,97 @@ def test_random_arms_of_each_class_round_trip(kind, convention, seed):
         assert worst <= 1e-10 and furthest <= 1e-8, (worst, furthest)
 
 
+def _eaik_agrees(module, rng, count: int) -> None:
+    """EAIK's exact solutions of ``count`` random poses are ours (to 1e-8, wrapped)."""
+    eaik = require("eaik.IK_HP")
+    robot = eaik.HPRobot(np.array(module._IK_H), np.array(module._IK_P))
+    for q in samples(module, rng, count, grid=False):
+        T = module.fk(q)
+        pose = T.copy()
+        pose[:3, :3] = T[:3, :3] @ np.array(module._IK_R).T
+        result = robot.IK(pose)
+        exact = [s for s, ls in zip(result.Q, result.is_LS, strict=True) if not ls]
+        theirs = [s + module._IK_REF for s in exact]
+        ours = module.ik(T, limits=False)
+        assert len(ours) == len(theirs), q
+        for s in theirs:
+            assert min(wrapped_gap(o, s).max() for o in ours) <= 1e-8
+
+
+def _program(request: ModelRequest):
+    import dataclasses
+
+    from hatch_kinmodels.derive import derive
+    from hatch_kinmodels.derive.kinds import closure
+    from hatch_kinmodels.routines.ik import ik_program
+
+    g = derive(dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))).output("ik")
+    return ik_program(g)
+
+
+def _statements(body, kind) -> int:
+    return sum(isinstance(s, kind) + _statements(getattr(s, "body", ()), kind) for s in body)
+
+
+@pytest.mark.parametrize("convention", ["standard", "modified"])
+@pytest.mark.parametrize(
+    "kind", ["three_parallel", "spherical_wrist_parallel", "spherical_wrist_intersecting"]
+)
+def test_random_arms_of_each_class_equal_eaik_after_specialisation(kind, convention):
+    """The solver printed with a random arm's constants folded in finds EAIK's solutions:
+    the three-parallel arms' rotation checked once per wrist (their axes 2-4 exactly
+    parallel), the wrists solved both ways (none of these flips)."""
+    from hatch_kinmodels.routines.ik import Guard, When
+
+    rng = np.random.default_rng([21, len(kind), len(convention)])
+    request = _random_arm(rng, kind, convention)
+    program = _program(request)
+    assert _statements(program.body, Guard) == (kind == "three_parallel")
+    assert _statements(program.body, When) == 0
+    _eaik_agrees(module_of(request), rng, 20)
+
+
+def test_a_three_parallel_arm_parallel_only_within_rounding_round_trips():
+    """Axis 3 parallel to axes 2 and 4 within 2e-12 (inside the class's 1e-9) but not as
+    numbers: every candidate's rotation is checked through the chain, not through
+    rot(h2, t2 + t3 + t4). (EAIK refuses this arm; at 3e-10 the poses are off by 6e-10,
+    at 2e-11 the joints by 7e-8: the class's tolerance is wider than the accuracy goal.)"""
+    from hatch_kinmodels.routines.ik import Guard
+
+    p = UR5_DH
+    a = (0.0, p["a2"], p["a3"], 0.0, 0.0, 0.0)
+    d = (p["d1"], 0.0, 0.0, p["d4"], p["d5"], p["d6"])
+    alpha = (math.pi / 2, 2e-12, -2e-12, math.pi / 2, -math.pi / 2, 0.0)
+    request = dh_request("ur_skewed", a, alpha, d)
+    assert _statements(_program(request).body, Guard) == 0
+    module = module_of(request)
+    assert module.IK_CLASS == "three_parallel"
+    rng = np.random.default_rng(12)
+    for grid in (False, True):
+        worst, furthest, _ = round_trip(module, samples(module, rng, 30, grid))
+        assert worst <= 1e-10 and furthest <= 1e-8, (grid, worst, furthest)
+
+
+def test_a_flipped_wrist_gives_the_solutions_of_the_wrist_solved_both_ways(monkeypatch):
+    """The Puma's second wrist solution is its first flipped (t4 + pi, -t5, t6 + pi): the
+    same solutions as the wrist solved for both meeting points of SP2."""
+    from hatch_kinmodels.routines import ik
+    from hatch_kinmodels.routines.ik import When
+
+    request = spec_request("puma560")
+    assert _statements(_program(request).body, When) == 1
+    flipped = module_of(request)
+    monkeypatch.setattr(ik, "_flips", lambda *axes: False)
+    assert _statements(_program(request).body, When) == 0
+    both = module_of(request)
+    rng = np.random.default_rng(4)
+    for q in samples(flipped, rng, 40, grid=True):
+        T = flipped.fk(q)
+        ours, theirs = flipped.ik(T, q_near=q), both.ik(T, q_near=q)
+        assert ours.shape == theirs.shape
+        assert wrapped_gap(ours, theirs).max(initial=0.0) <= 1e-12
+
+
 # -- what the function returns ------------------------------------------------------------
 
 
@@ -324,7 +415,7 @@ def _same_solutions(ours: np.ndarray, theirs: np.ndarray, slide: tuple[int, ...]
 
 
 @pytest.mark.compiler
-@pytest.mark.parametrize("name", ["ur5", "arm6"])
+@pytest.mark.parametrize("name", ["ur5", "arm6", "puma560"])
 def test_the_c_backend_gives_the_python_solutions(name, tmp_path):
     import dataclasses
 
@@ -341,6 +432,8 @@ def test_the_c_backend_gives_the_python_solutions(name, tmp_path):
     T = py.fk(q)
     for row, pose in zip(q, T, strict=True):
         _same_solutions(c.ik(pose, q_near=row), py.ik(pose, q_near=row))
+        # the same operations in the same order: the same numbers
+        np.testing.assert_array_equal(c.ik(pose, limits=False), py.ik(pose, limits=False))
     (s_py, n_py), (s_c, n_c) = py.ik(T), c.ik(T.tolist())  # a list: converted, then strict
     np.testing.assert_array_equal(n_py, n_c)
     _same_solutions(s_c, s_py)

@@ -100,8 +100,15 @@ static inline int km_slide(double b, double c, double scale, double r[2][1]) {
     return 1;
 }
 
+/* x in (-pi, pi], as remainder(x, 2 pi) gives it (which keeps x of (-pi, pi] and, for
+   pi < |x| < 9, is x -+ 2 pi, exact there by Sterbenz's lemma), -pi as pi. */
 static inline double km_wrap(double x) {
-    if (x > -KM_IK_PI && x <= KM_IK_PI) return x; /* remainder() keeps it as it is */
+    if (x > -KM_IK_PI && x <= KM_IK_PI) return x;
+    if (x > KM_IK_PI && x < 9.0) return x - KM_IK_TWO_PI;
+    if (x <= -KM_IK_PI && x > -9.0) {
+        x += KM_IK_TWO_PI;
+        return x <= -KM_IK_PI ? KM_IK_PI : x;
+    }
     const double r = remainder(x, KM_IK_TWO_PI);
     return r <= -KM_IK_PI ? KM_IK_PI : r;
 }

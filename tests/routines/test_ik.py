@@ -1,0 +1,117 @@
+"""The ik solver as a recorded program (``routines/ik.py``) and its printers
+(``emit/ik.py``): constants folded exactly, signs carried for free, an operation asked
+for twice recorded once where that is valid, dead operations dropped, the printed
+wrap equal to remainder()'s, and the printed Python solver run on its own."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from hatch_kinmodels.derive import derive
+from hatch_kinmodels.derive.kinds import closure
+from hatch_kinmodels.emit.ik import py_wrap, python_solver
+from hatch_kinmodels.emit.runtime import helper
+from hatch_kinmodels.routines import ik
+from hatch_kinmodels.routines.ik import Let, Name, Num, Roots, X, _live, _Recorder
+from tests.helpers.ik import ik_module, spec_request
+
+
+def _names(r: _Recorder, *names: str) -> list[X]:
+    return [X(r, Name(n)) for n in names]
+
+
+def _lets(r: _Recorder) -> list[Let]:
+    return [s for s in r.blocks[-1] if isinstance(s, Let)]
+
+
+def test_products_with_exact_zeros_and_ones_and_constants_fold_to_nothing():
+    r = _Recorder()
+    (a,) = _names(r, "a")
+    assert (a * 0.0).a == Num(0.0) and (0.0 * a).a == Num(0.0)
+    assert (a * 1.0).a == Name("a") and (a + 0.0).a == Name("a") and (a - 0.0).a == Name("a")
+    assert (X(r, Num(0.1)) * 3.0).a == Num(0.1 * 3.0)  # computed here, as IEEE doubles
+    assert not _lets(r)
+    rot = ik.rot((0.0, 0.0, 1.0), a, X(r, Name("s")))
+    assert [ik.atom(v) for v in rot[2]] == [Num(0.0), Num(0.0), Num(1.0)]  # about z
+    assert all(v.a == Name("a") and not v.n for v in (rot[0][0], rot[1][1]))  # c, -s; s, c
+    assert [type(v) for v in rot[0][:2]] == [X, X] and rot[0][1].n
+    assert not _lets(r)  # no operation recorded for a rotation about a coordinate axis
+
+
+def test_signs_ride_along_until_a_value_is_needed():
+    r = _Recorder()
+    a, b = _names(r, "a", "b")
+    na = -a
+    assert na.a == Name("a") and na.n and not _lets(r)
+    s = b - na  # b - -a = a + b
+    assert [(x.op, x.args) for x in _lets(r)] == [("+", (Name("b"), Name("a")))]
+    p = na * -b  # -a * -b = a * b
+    assert not p.n and _lets(r)[-1].op == "*"
+    q = na * b
+    assert q.n and q.a == Name(_lets(r)[-1].name)
+    assert ik.atom(na) == Name(_lets(r)[-1].name) and _lets(r)[-1].op == "neg"
+    assert s.a != p.a
+
+
+def test_an_operation_asked_twice_is_one_name_in_its_block_and_blocks_inside():
+    r = _Recorder()
+    a, b = _names(r, "a", "b")
+    ab = a * b
+    assert (b * a).a == ab.a  # a * b is b * a in IEEE arithmetic
+    assert (a - b).a != (b - a).a
+    with r.roots("cone", (a, b, 1.0), 1) as (z,):
+        inside = a * b
+        zz = z * a
+    assert inside.a == ab.a
+    with r.roots("cone", (a, b, 1.0), 1) as (w,):
+        again = w * a  # a sibling block does not see the first one's operations
+        assert again.a != zz.a
+    loops = [s for s in r.blocks[0] if isinstance(s, Roots)]
+    assert len(loops) == 2 and all(len(s.body) == 1 for s in loops)
+
+
+def test_operations_nothing_reads_are_dropped():
+    r = _Recorder()
+    a, b = _names(r, "a", "b")
+    _ = a * b
+    kept = a + b
+    with r.roots("cone", (kept, 1.0, 1.0), 1) as (z,):
+        _ = z * z
+    body = _live(tuple(r.blocks[0]))
+    assert [s.op for s in body if isinstance(s, Let)] == ["+"]
+    assert body[-1].body == ()
+
+
+@pytest.mark.parametrize("scale", [1.0, 3.0, 1e3])
+def test_the_printed_wrap_is_remainders_with_minus_pi_as_pi(scale):
+    namespace = {"_PI": math.pi, "_TWO_PI": 2 * math.pi, "_remainder": math.remainder}
+    code = "\n".join(py_wrap("q", "x"))
+    rng = np.random.default_rng(int(scale))
+    values = [*rng.uniform(-10 * scale, 10 * scale, 2000), math.pi, -math.pi, 3 * math.pi]
+    values += [-3 * math.pi, 9.0, -9.0, 0.0, -0.0, np.nextafter(math.pi, 4.0)]
+    for x in values:
+        exec(code, namespace, local := {"x": float(x)})
+        expected = math.remainder(x, 2 * math.pi)
+        expected = math.pi if expected <= -math.pi else expected
+        assert local["q"] == expected and -math.pi < local["q"] <= math.pi, x
+
+
+def test_the_printed_solver_runs_with_the_runtime_alone():
+    """A UR-like chain's printed ``_ik_solve`` with only the pasted runtime: the pose
+    of each solution is T, and the configuration that made T is among them."""
+    module = ik_module("ur5")
+    request = dataclasses.replace(spec_request("ur5"), kinds=closure({"kinematics", "ik"}))
+    g = derive(request).output("ik")
+    source = python_solver(ik.ik_program(g), g)
+    namespace: dict = {"math": math}
+    exec("import math as _math\n" + helper("ik").text + "\n" + source, namespace)
+    q = np.array([0.3, -1.1, 1.4, -0.2, 0.9, 2.1])
+    T = module.fk(q)
+    found = namespace["_ik_solve"](T.tolist(), (0.0,) * 6, False)
+    assert len(found) == 8
+    assert max(float(np.abs(module.fk(np.array(s)) - T).max()) for s in found) <= 1e-12
+    assert min(float(np.abs(np.array(s) - q).max()) for s in found) <= 1e-12
