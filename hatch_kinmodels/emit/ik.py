@@ -22,7 +22,8 @@ __all__ = ["c_solver", "py_wrap", "python_solver"]
 _TOL = 1e-9
 _DUPLICATE = 1e-9
 _SLACK = 1e-12
-_FAMILY = EPS * EPS
+_FAMILY = EPS**4
+"""An angle of (x, y) is a family's (the free joint's value) where x^2 + y^2 <= this."""
 
 _PY_CALLS = {"sqrt": "_sqrt", "atan2": "_atan2", "acos": "_acos"}
 _ROOT_SIZES = {"trig": 3, "arc": 3, "cone": 1, "halfcone": 2, "slide": 1}
@@ -165,7 +166,7 @@ def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
     found = [f"{t} = _atan2({y}, {x})"] if t in used else []
     family = [f"{t} = {free}"] if t in used else []
     if c in used or sn in used:
-        found.append(f"{t}n = _sqrt({x} * {x} + {y} * {y})")
+        found.append(f"{t}n = _sqrt({t}q)")
         found += [f"{n} = {v} / {t}n" for n, v in ((c, x), (sn, y)) if n in used]
         if isinstance(s.free, Num):
             cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
@@ -173,7 +174,8 @@ def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
         else:
             family += [f"{n} = {f}({free})" for n, f in ((c, "_cos"), (sn, "_sin")) if n in used]
     return [
-        f"{pad}if abs({x}) + abs({y}) > {_FAMILY!r}:",
+        f"{pad}{t}q = {x} * {x} + {y} * {y}",
+        f"{pad}if {t}q > {_FAMILY!r}:",
         *(f"{pad}    {line}" for line in found),
         f"{pad}else:",
         *(f"{pad}    {line}" for line in family),
@@ -329,7 +331,7 @@ def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:
     found = [f"{t} = atan2({y}, {x});"] if t in used else []
     family = [f"{t} = {free};"] if t in used else []
     if c in used or sn in used:
-        found.append(f"const double {t}n = sqrt({x} * {x} + {y} * {y});")
+        found.append(f"const double {t}n = sqrt({t}q);")
         found += [f"{n} = {v} / {t}n;" for n, v in ((c, x), (sn, y)) if n in used]
         if isinstance(s.free, Num):
             cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
@@ -338,7 +340,8 @@ def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:
             family += [f"{n} = {f}({free});" for n, f in ((c, "cos"), (sn, "sin")) if n in used]
     return [
         f"{pad}double {', '.join(names)};",
-        f"{pad}if (fabs({x}) + fabs({y}) > {_FAMILY!r}) {{",
+        f"{pad}const double {t}q = {x} * {x} + {y} * {y};",
+        f"{pad}if ({t}q > {_FAMILY!r}) {{",
         *(f"{pad}    {line}" for line in found),
         f"{pad}}} else {{",
         *(f"{pad}    {line}" for line in family),

@@ -88,7 +88,7 @@ class Roots:
 @dataclass(frozen=True)
 class Angle:
     """(t, cos t, sin t) = the angle of (x, y), or (free, cos free, sin free) when
-    |x| + |y| <= EPS^2."""
+    x^2 + y^2 <= EPS^4 (a family: both vanish)."""
 
     names: tuple[str, str, str]
     y: Atom
