@@ -14,7 +14,9 @@ directly (``routines/ik.py``):
 - ``three_parallel``: axes 2, 3, 4 parallel and axes 5, 6 meet (UR): SP4, SP4, SP1, SP1,
   SP3, SP1;
 - ``spherical_wrist_prismatic``: joint 3 prismatic, axes 1, 2 meet, axes 4, 5, 6 meet
-  (Stanford arm): the slide from a quadratic, SP2, then the wrist.
+  (Stanford arm): the slide from a quadratic, SP2, then the wrist;
+- a 3-joint chain, for the position of its tip alone: ``position_parallel`` (axes 2, 3
+  parallel: SP4, SP3, SP1) or ``position_intersecting`` (axes 1, 2 meet: SP3, SP2).
 
 Two axes are parallel when the sine of their angle is at most ``ANGLE_TOL``; two lines
 meet when they are at most ``DISTANCE_TOL`` (m) apart. When no class fits, the chain is
@@ -45,18 +47,21 @@ CLASSES = (
     "spherical_wrist_intersecting",
     "three_parallel",
     "spherical_wrist_prismatic",
+    "position_parallel",
+    "position_intersecting",
 )
-"""The classes, in the order they are tried (their solvers: ``routines/ik.py``)."""
+"""The classes, in the order they are tried (their solvers: ``routines/ik.py``); the last
+two are 3-joint chains', solved for the position of the tip alone."""
 
 Vec = tuple[float, float, float]
 
 
 @dataclass(frozen=True)
 class IkGeometry:
-    """A chain ready for the runtime solver: its class, the six axes ``H``, the seven
-    offsets ``P`` (base origin to the first point, point to point, last point to the tip,
-    base frame at the reference), the tip's rotation ``R`` there, each joint's reference
-    and limits (radians)."""
+    """A chain ready for the runtime solver: its class, the six (or three) axes ``H``, the
+    seven (four) offsets ``P`` (base origin to the first point, point to point, last point
+    to the tip, base frame at the reference), the tip's rotation ``R`` there, each joint's
+    reference and limits (radians)."""
 
     robot: str
     ik_class: str
@@ -200,13 +205,15 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
         raise _refuse(robot, f"[ik] free names {unknown[0]!r}, which is no joint of the chain")
     if len(plan.variables) != len(path):
         raise _refuse(robot, "the chain has joints off the path to the tip")
-    if len(plan.variables) - len(free) != 6:
+    if len(plan.variables) - len(free) != 6 and (free or len(plan.variables) != 3):
         raise _refuse(
             robot,
             f"the chain has {len(plan.variables)} joint variables and {len(free)} free, "
-            "not 6 to solve",
+            "not 6 to solve (or 3, none free, for the position of the tip alone)",
         )
     H_all, points_all, tip = _frames(plan)
+    if len(path) == 3:
+        return _position_geometry(robot, plan, H_all, points_all, tip)
     names = [plan.variables[step.variable] for step in path]
     held = [k for k, name in enumerate(names) if name in free]
     n_lead = next((k for k in range(len(path)) if k not in held), len(path))
@@ -249,13 +256,11 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
             )
         reverse, H, tip = True, rH, rtip
         order, joints = order[::-1], joints[::-1]
-    tip_p = tuple(float(v) for v in tip[:3, 3])
-    P = [points[0], *(_sub(points[k + 1], points[k]) for k in range(5)), _sub(tip_p, points[5])]
     return IkGeometry(
         robot=robot,
         ik_class=name,
         H=tuple(H),
-        P=tuple(P),
+        P=_offsets(points, tip),
         R=tuple(tuple(float(v) for v in row) for row in tip[:3, :3]),  # type: ignore[arg-type]
         reference=tuple(float(j.reference) for j in joints),
         lower=tuple(float(j.lower) for j in joints),
@@ -264,6 +269,60 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
         reversed=reverse,
         free=holds,
         slide=slide,
+    )
+
+
+def _offsets(points: list[Vec], tip: np.ndarray) -> tuple[Vec, ...]:
+    """The base origin to the first point, point to point, the last point to the tip."""
+    tip_p = tuple(float(v) for v in tip[:3, 3])
+    n = len(points)
+    inner = (_sub(points[k + 1], points[k]) for k in range(n - 1))
+    return (points[0], *inner, _sub(tip_p, points[n - 1]))  # type: ignore[return-value]
+
+
+def _position_geometry(robot: str, plan: Plan, H: list[Vec], pts: list[Vec], tip) -> IkGeometry:
+    """A 3-joint chain solved for the position of its tip: axes 2 and 3 parallel
+    (``position_parallel``: SP4 for t1, SP3, SP1) or axes 1 and 2 meeting
+    (``position_intersecting``: SP3, SP2), axis 1 not parallel to axis 2 (three
+    parallel axes reach a point along a family of configurations)."""
+    path = plan.tip_path
+    joints = [step.joint for step in path]
+    if not all(j.revolute for j in joints):
+        raise _refuse(robot, "a 3-joint chain is solved for its position only with revolute joints")
+    tip_p = tuple(float(v) for v in tip[:3, 3])
+    off = _sub(tip_p, pts[2])
+    along = dot(off, H[2])
+    rest = _sub(off, tuple(along * x for x in H[2]))
+    if math.sqrt(dot(rest, rest)) <= DISTANCE_TOL:
+        raise _refuse(robot, "the tip lies on axis 3: its angle does not move the tip")
+    par12, par23 = _sine(H[0], H[1]), _sine(H[1], H[2])
+    d12, c12 = _meet(pts[0], H[0], pts[1], H[1])
+    points = list(pts)
+    if par23 <= ANGLE_TOL and par12 > ANGLE_TOL:
+        name = "position_parallel"
+    elif d12 <= DISTANCE_TOL and par12 > ANGLE_TOL:
+        name = "position_intersecting"
+        points[0:2] = [c12] * 2
+    else:
+        names = ", ".join(j.name for j in joints)
+        raise _refuse(
+            robot,
+            f"of its joints {names} (1-3, the position of the tip alone), axes 2, 3 are "
+            f"{par23:.3g} from parallel (sine), axes 1, 2 miss by {d12:.3g} m, axes 1, 2 "
+            f"are {par12:.3g} from parallel",
+        )
+    return IkGeometry(
+        robot=robot,
+        ik_class=name,
+        H=tuple(H),
+        P=_offsets(points, tip),
+        R=tuple(tuple(float(v) for v in row) for row in tip[:3, :3]),  # type: ignore[arg-type]
+        reference=tuple(float(j.reference) for j in joints),
+        lower=tuple(float(j.lower) for j in joints),
+        upper=tuple(float(j.upper) for j in joints),
+        max_solutions=4,
+        order=tuple(step.variable for step in path),
+        slide=(False,) * 3,
     )
 
 

@@ -291,12 +291,16 @@ class CExtensionPrinter(Printer):
         def number(v: float) -> str:
             return ("-INFINITY" if v < 0 else "INFINITY") if math.isinf(v) else repr(float(v))
 
+        n = len(g.H)
         lines = [
+            f"#define KM_IK_N {n}",
+            f"#define KM_IK_MAX {g.max_solutions}",
             *(
-                f"static const double KM_IK_{name}[6] = {{{', '.join(number(v) for v in values)}}};"
+                f"static const double KM_IK_{name}[{n}] = "
+                f"{{{', '.join(number(v) for v in values)}}};"
                 for name, values in (("REF", g.reference), ("LO", g.lower), ("HI", g.upper))
             ),
-            f"static const int KM_IK_SLIDE[6] = {{{', '.join(str(int(v)) for v in g.slide)}}};",
+            f"static const int KM_IK_SLIDE[{n}] = {{{', '.join(str(int(v)) for v in g.slide)}}};",
             c_helper("ik").text.rstrip("\n"),
             "",
             c_solver(function.program),

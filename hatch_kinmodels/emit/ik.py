@@ -216,13 +216,14 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
     if shifts:
         inner += ["if limits:", *(f"    {line}" for line in shifts)]
     gap = (-_DUPLICATE, _DUPLICATE)
-    same = " and ".join(f"{gap[0]!r} <= q{k} - o[{k}] <= {gap[1]!r}" for k in range(6))
+    n = len(s.values)
+    same = " and ".join(f"{gap[0]!r} <= q{k} - o[{k}] <= {gap[1]!r}" for k in range(n))
     append = [
         "for o in found:",
         f"    if {same}:",
         "        break",
         "else:",
-        "    found.append((q0, q1, q2, q3, q4, q5))",
+        f"    found.append(({', '.join(f'q{k}' for k in range(n))},))",
     ]
     if bounds:
         inner += [f"if not limits or ({' and '.join(bounds)}):", *(f"    {a}" for a in append)]
@@ -270,9 +271,10 @@ def c_solver(program: IkProgram) -> str:
         if name in used
     ]
     inputs += [f"{name} = hint[{k}]" for k, name in enumerate(program.hints) if name in used]
+    # (hint has KM_IK_N entries: a program reads only its solved joints' hints)
     lines = [
         "static int km_ik_solve(const double *T, const double *hint, int limits, "
-        "double (*out)[6]) {",
+        "double (*out)[KM_IK_N]) {",
         *(f"    const double {item};" for item in inputs),
         "    (void)hint;",
         "    int count = 0;",
@@ -317,7 +319,7 @@ def _c_block(body, used: set[str], depth: int) -> list[str]:
             values = ", ".join(_atom(v) for v in s.values)
             out += [
                 f"{pad}if ({_c_within(s.residuals)}) {{",
-                f"{pad}    const double kt[6] = {{{values}}};",
+                f"{pad}    const double kt[KM_IK_N] = {{{values}}};",
                 f"{pad}    count = km_ik_keep(kt, limits, out, count);",
                 f"{pad}}}",
             ]

@@ -291,6 +291,7 @@ class PythonModulePrinter(Printer):
             Constant("_IK_H", g.H),
             Constant("_IK_P", g.P),
             Constant("_IK_R", g.R),
+            Constant("_IK_N", len(g.H)),
             Constant("_IK_REF", g.reference),
             Constant("_IK_LO", g.lower),
             Constant("_IK_HI", g.upper),
@@ -429,7 +430,7 @@ class PythonModulePrinter(Printer):
 def _ik_general(function: IkFunction) -> bool:
     """Whether ``ik`` prepares T first: free joints held, or the chain solved reversed."""
     g = function.geometry
-    return bool(g.free) or g.reversed or g.order != tuple(range(6))
+    return bool(g.free) or g.reversed or g.order != tuple(range(len(g.order)))
 
 
 def _shared_value(argument: Argument) -> str:

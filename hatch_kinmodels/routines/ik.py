@@ -707,6 +707,42 @@ def _elbows(r, ch, g, total, senses, head, joints, tail, T) -> None:
         _keep(r, [J1, J2, J3, J4, J5, J6], *head, S, u, T)
 
 
+def _position_parallel(r, ch, w, hint, T) -> None:
+    """The tip's position of 3 joints, axes 2 and 3 parallel: SP4 (t1), SP3 (t3), SP1 (t2)
+    (``_sw_parallel``'s arm, the tip for the wrist centre)."""
+    H, P = ch.g.H, ch.g.P
+    w1 = vsub(w, P[0])
+    d = dot(H[1], vadd(vadd(P[1], P[2]), P[3]))
+    with _sp4(r, H[1], H[0], w1, d, -hint[0]) as a:
+        J1 = _neg(a)
+        g = vsub(mtv(ch.rot(0, J1), w1), P[1])
+        with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(g, g)) as j3:
+            J3 = _Joint(*j3)
+            v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
+            J2 = _Joint(*_sp1(r, H[1], v, g, 0.0))
+            A, pos = _arm_head(ch, [J1, J2, J3])
+            _keep(r, [J1, J2, J3], A, pos, None, (0.0, 0.0, 0.0), T)
+
+
+def _position_intersecting(r, ch, w, hint, T) -> None:
+    """The tip's position of 3 joints, axes 1 and 2 meeting: SP3 (t3), SP2 (t1, t2)."""
+    H, P = ch.g.H, ch.g.P
+    w1 = vsub(w, P[0])
+    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
+        J3 = _Joint(*j3)
+        v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
+        with _sp2(r, H[0], w1, H[1], v, -hint[0]) as (a, j2):
+            J1, J2 = _neg(a), _Joint(*j2)
+            A, pos = _arm_head(ch, [J1, J2, J3])
+            _keep(r, [J1, J2, J3], A, pos, None, (0.0, 0.0, 0.0), T)
+
+
+_POSITION = {
+    "position_parallel": _position_parallel,
+    "position_intersecting": _position_intersecting,
+}
+
+
 _SOLVERS = {
     "spherical_wrist_parallel": _sw_parallel,
     "spherical_wrist_intersecting": _sw_intersecting,
@@ -724,13 +760,15 @@ def ik_program(g: IkGeometry) -> IkProgram:
         ("T10", "T11", "T12", "T13"),
         ("T20", "T21", "T22", "T23"),
     )
-    hints = tuple(f"h{k}" for k in range(6))
+    hints = tuple(f"h{k}" for k in range(len(g.H)))
     T = tuple(tuple(X(r, Name(n)) for n in row) for row in rows)
     hint = tuple(X(r, Name(n)) for n in hints)
-    R = tuple(row[:3] for row in T)
-    R06 = mm(R, tr(g.R))
-    w = vsub(tuple(row[3] for row in T), mv(R06, g.P[6]))
-    _SOLVERS[g.ik_class](r, _Chain(g), R06, w, hint, T)
+    p = tuple(row[3] for row in T)
+    if g.ik_class in _POSITION:
+        _POSITION[g.ik_class](r, _Chain(g), p, hint[:3], T)
+    else:
+        R06 = mm(tuple(row[:3] for row in T), tr(g.R))
+        _SOLVERS[g.ik_class](r, _Chain(g), R06, vsub(p, mv(R06, g.P[6])), hint, T)
     return IkProgram(rows, hints, _live(tuple(r.blocks[0])))
 
 

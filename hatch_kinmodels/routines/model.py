@@ -563,7 +563,7 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return [f.single.name for f in dynamics], [*dynamics]
 
 
-def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
+def _ik_doc(nj: int, free: tuple[str, ...], position: bool = False) -> Doc:
     held = (
         (
             DocEntry(
@@ -581,6 +581,11 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
     return Doc(
         (
             "Every joint configuration whose ``fk`` is the pose T (closed form, ``IK_CLASS``).",
+            *(
+                ("The chain has three joints: they are solved for T's position alone.",)
+                if position
+                else ()
+            ),
             "",
             "Revolute angles are wrapped into (-pi, pi]; with ``limits`` each solution is",
             "shifted by multiples of 2 pi into [Q_MIN, Q_MAX] where it can be, dropped where",
@@ -619,7 +624,11 @@ def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunction
 
     geometry = d.output("ik")
     free = tuple(d.variables[j[0]] for j in geometry.free)
-    function = IkFunction(geometry, ik_program(geometry), _ik_doc(nj, free))
+    function = IkFunction(
+        geometry,
+        ik_program(geometry),
+        _ik_doc(nj, free, geometry.ik_class.startswith("position")),
+    )
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 
 

@@ -472,12 +472,14 @@ def verify_dh(
 
 def verify_ik(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES) -> None:
     """``ik`` against the module's ``fk`` (itself just compared with the reference): at
-    each sampled configuration every solution reproduces the pose and the configuration is
-    among the solutions (revolute angles modulo 2 pi)."""
+    each sampled configuration every solution reproduces the pose (the position, for a
+    3-joint chain) and the configuration is among the solutions (revolute angles modulo
+    2 pi)."""
     for q in sample_configurations(module, f"{spec.name}/ik", samples):
         T = module.fk(q)
         solutions = module.ik(T, q_near=q, limits=False)
-        errors = [float(np.abs(module.fk(s) - T).max()) for s in solutions]
+        part = (slice(0, 3), 3) if module.IK_CLASS.startswith("position") else ...
+        errors = [float(np.abs((module.fk(s) - T)[part]).max()) for s in solutions]
         if errors and max(errors) > TOLERANCE:
             _fail(spec, "the pose of an ik solution", max(errors), q)
         gaps = np.abs((solutions - q + math.pi) % (2 * math.pi) - math.pi)

@@ -314,6 +314,113 @@ def test_a_flipped_wrist_gives_the_solutions_of_the_wrist_solved_both_ways(monke
         assert wrapped_gap(ours, theirs).max(initial=0.0) <= 1e-12
 
 
+# -- three joints: the position of the tip -------------------------------------------------
+
+
+def _three_joint_arm(rng: np.random.Generator, kind: str) -> ModelRequest:
+    """A random 3R chain (standard DH): axes 2, 3 parallel (a shoulder offset, two links)
+    or axes 1, 2 meeting (an elbow off the plane of the shoulder)."""
+    L = lambda: float(rng.uniform(0.05, 0.6) * rng.choice((-1, 1)))  # noqa: E731
+    half = math.pi / 2
+    theta = tuple(float(v) for v in rng.uniform(-math.pi, math.pi, 3))
+    if kind == "position_parallel":
+        a, alpha, d = (L(), L(), L()), (half, 0.0, 0.0), (L(), L(), L())
+    else:
+        a, alpha, d = (0.0, L(), L()), (-half, half, 0.0), (L(), 0.0, L())
+    table = DHTable(a=a, alpha=alpha, d=d, theta=theta, joints="RRR", convention="standard")
+    name = f"random_{kind}"
+    model = dh_model(table, name=name)
+    return ModelRequest(name, model, "base", "tool", kinds=frozenset({"kinematics"}))
+
+
+def _position_round_trip(module, q: np.ndarray) -> tuple[float, float]:
+    worst, furthest = 0.0, 0.0
+    for row in q:
+        T = module.fk(row)
+        solutions = module.ik(T, q_near=row, limits=False)
+        for s in solutions:
+            worst = max(worst, float(np.abs(module.fk(s)[:3, 3] - T[:3, 3]).max()))
+        furthest = max(
+            furthest, min((wrapped_gap(s, row).max() for s in solutions), default=math.inf)
+        )
+    return worst, furthest
+
+
+@pytest.mark.parametrize("kind", ["position_parallel", "position_intersecting"])
+@pytest.mark.parametrize("seed", seeds(2, 6))
+def test_three_joint_chains_are_solved_for_the_position_of_the_tip(kind, seed):
+    rng = np.random.default_rng([seed, len(kind)])
+    module = module_of(_three_joint_arm(rng, kind))
+    assert kind == module.IK_CLASS and module.IK_MAX_SOLUTIONS == 4 and module.NJ == 3
+    for grid in (False, True):
+        worst, furthest = _position_round_trip(module, samples(module, rng, 30, grid))
+        assert worst <= 1e-10 and furthest <= 1e-8, (grid, worst, furthest)
+    q = samples(module, rng, 5, grid=False)
+    sols, counts = module.ik(module.fk(q), limits=False)
+    assert sols.shape == (5, 4, 3) and counts.min() >= 1
+    T = module.fk(q[0])
+    T[:3, :3] = np.eye(3)  # the rotation is not solved for: any rotation reaches it
+    assert len(module.ik(T, limits=False)) == counts[0]
+    far = T.copy()
+    far[:3, 3] = 10.0
+    assert module.ik(far).shape == (0, 3)
+
+
+def test_a_planar_three_joint_chain_stops_the_build_in_one_line():
+    table = DHTable(
+        a=(0.3, 0.2, 0.1),
+        alpha=(0.0, 0.0, 0.0),
+        d=(0.0, 0.0, 0.0),
+        theta=(0.0,) * 3,
+        joints="RRR",
+        convention="standard",
+    )
+    request = ModelRequest(
+        "planar", dh_model(table, name="planar"), "base", "tool", kinds=frozenset({"kinematics"})
+    )
+    with pytest.raises(DescriptionError) as info:
+        module_of(request)
+    text = str(info.value)
+    assert "\n" not in text and "the position of the tip alone" in text
+    assert "axes 1, 2 are 0 from parallel" in text
+    table = DHTable(
+        a=(0.0, 0.3, 0.0),
+        alpha=(math.pi / 2, 0.0, 0.0),
+        d=(0.2, 0.0, 0.1),
+        theta=(0.0,) * 3,
+        joints="RRR",
+        convention="standard",
+    )  # the tip on axis 3: its angle does not move the tip
+    request = ModelRequest(
+        "on_axis", dh_model(table, name="on_axis"), "base", "tool", kinds=frozenset({"kinematics"})
+    )
+    with pytest.raises(DescriptionError, match="the tip lies on axis 3"):
+        module_of(request)
+
+
+@pytest.mark.compiler
+def test_the_c_backend_solves_three_joint_chains_as_python_does(tmp_path):
+    from tests.helpers.compiled import both
+
+    rng = np.random.default_rng(3)
+    for kind in ("position_parallel", "position_intersecting"):
+        request = _three_joint_arm(rng, kind)
+        import dataclasses
+
+        from hatch_kinmodels.derive.kinds import closure
+
+        request = dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
+        py, c = both(request, tmp_path / kind)
+        q = samples(py, rng, 30, grid=True)
+        for row in q:
+            T = py.fk(row)
+            np.testing.assert_array_equal(c.ik(T, q_near=row), py.ik(T, q_near=row))
+        (s_py, n_py), (s_c, n_c) = py.ik(py.fk(q)), c.ik(py.fk(q))
+        np.testing.assert_array_equal(n_py, n_c)
+        np.testing.assert_array_equal(s_py, s_c)
+        assert s_c.shape == (30, 4, 3)
+
+
 # -- what the function returns ------------------------------------------------------------
 
 

@@ -2,16 +2,17 @@
    helpers of ik.py operation for operation (emit/runtime: c_helper; pasted after
    extension.c's runtime into the extension of a module with "ik").
 
-   The extension defines the chain's references and limits (KM_IK_REF/LO/HI, KM_IK_SLIDE)
-   and, after this text, km_ik_solve: its class's solver printed as straight-line code
+   The extension defines the number of solved joints KM_IK_N (6, or 3 for position only),
+   the largest number of solutions KM_IK_MAX, the chain's references and limits
+   (KM_IK_REF/LO/HI, KM_IK_SLIDE) and, after this text, km_ik_solve: its class's solver printed as straight-line code
    with the chain's constants folded in (routines/ik.py records it, emit/ik.py prints it,
    the same operations as the Python module's _ik_solve). py_ik below is the module's
    `ik`:
 
    - _c.ik(T, q_near, limits, strict): T a C-contiguous native float64 ndarray (4, 4) or
-     (N, 4, 4), q_near None or such an array (6,) (or (N, 6) for a batch), in the solver's
-     order, limits a bool. One pose: a new (K, 6) array; a batch: (solutions (N, 8, 6)
-     NaN-padded, counts (N,) intp). Arguments in another form return None (strict = 0:
+     (N, 4, 4), q_near None or such an array (KM_IK_N,) (or (N, KM_IK_N) for a batch), in
+     the solver's order, limits a bool. One pose: a new (K, KM_IK_N) array; a batch:
+     (solutions (N, KM_IK_MAX, KM_IK_N) NaN-padded, counts (N,) intp). Arguments in another form return None (strict = 0:
      the wrapper converts them and calls again) or raise ValueError (strict = 1); a pose
      that holds NaN or is no rigid transform raises ValueError, as the Python solver
      does. km_ik_rows solves a block of poses without the GIL (a batch's loop). */
@@ -28,9 +29,10 @@ static const double KM_IK_REF[6] = {0};
 static const double KM_IK_LO[6] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY, -INFINITY};
 static const double KM_IK_HI[6] = {INFINITY, INFINITY, INFINITY, INFINITY, INFINITY, INFINITY};
 static const int KM_IK_SLIDE[6] = {0, 0, 0, 0, 0, 0};
+#define KM_IK_N 6
+#define KM_IK_MAX 8
 
 /* == section runtime: pasted after the extension's constants == */
-#define KM_IK_MAX 8
 #define KM_IK_TOL 1e-9
 #define KM_IK_EPS 1e-10
 #define KM_IK_PI 3.141592653589793
@@ -141,9 +143,9 @@ static int km_ik_check(const double *T) {
 
 /* The checked candidate t (solver order, from the references) into out[count] when it
    is new: wrapped, shifted into the limits or dropped; the new count. */
-static int km_ik_keep(const double *t, int limits, double (*out)[6], int count) {
-    double q[6];
-    for (int k = 0; k < 6; k++) {
+static int km_ik_keep(const double *t, int limits, double (*out)[KM_IK_N], int count) {
+    double q[KM_IK_N];
+    for (int k = 0; k < KM_IK_N; k++) {
         double v = t[k] + KM_IK_REF[k];
         if (KM_IK_SLIDE[k]) {
             if (limits && !(v >= KM_IK_LO[k] - 1e-12 && v <= KM_IK_HI[k] + 1e-12)) return count;
@@ -161,8 +163,8 @@ static int km_ik_keep(const double *t, int limits, double (*out)[6], int count) 
     }
     for (int o = 0; o < count; o++) {
         int k = 0;
-        while (k < 6 && fabs(q[k] - out[o][k]) <= 1e-9) k++;
-        if (k == 6) return count; /* a duplicate */
+        while (k < KM_IK_N && fabs(q[k] - out[o][k]) <= 1e-9) k++;
+        if (k == KM_IK_N) return count; /* a duplicate */
     }
     if (count < KM_IK_MAX) memcpy(out[count++], q, sizeof q);
     return count;
@@ -170,23 +172,23 @@ static int km_ik_keep(const double *t, int limits, double (*out)[6], int count) 
 
 /* The class's solver (printed by each extension after this text): every solution of the
    pose T (row-major 4x4) with hints (q_near - references) into out, their count. */
-static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[6]);
+static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[KM_IK_N]);
 
 /* Every solution of the checked pose T into out (at most KM_IK_MAX): their count. */
-static int km_ik_one(const double *T, const double *near, int limits, double (*out)[6]) {
-    double hint[6] = {0, 0, 0, 0, 0, 0};
+static int km_ik_one(const double *T, const double *near, int limits, double (*out)[KM_IK_N]) {
+    double hint[KM_IK_N] = {0};
     if (near != NULL)
-        for (int k = 0; k < 6; k++) hint[k] = near[k] - KM_IK_REF[k];
+        for (int k = 0; k < KM_IK_N; k++) hint[k] = near[k] - KM_IK_REF[k];
     const int count = km_ik_solve(T, hint, limits, out);
     if (near != NULL) { /* stable insertion sort by squared distance to near */
         double key[KM_IK_MAX];
         for (int o = 0; o < count; o++) {
             key[o] = 0.0;
-            for (int k = 0; k < 6; k++) key[o] += (out[o][k] - near[k]) * (out[o][k] - near[k]);
+            for (int k = 0; k < KM_IK_N; k++) key[o] += (out[o][k] - near[k]) * (out[o][k] - near[k]);
         }
         for (int i = 1; i < count; i++)
             for (int j = i; j > 0 && key[j - 1] > key[j]; j--) {
-                double row[6], kk = key[j];
+                double row[KM_IK_N], kk = key[j];
                 memcpy(row, out[j], sizeof row);
                 memcpy(out[j], out[j - 1], sizeof row);
                 memcpy(out[j - 1], row, sizeof row);
@@ -202,10 +204,11 @@ static int km_ik_one(const double *T, const double *near, int limits, double (*o
 static void km_ik_rows(const double *t, const double *near, int each, int limits,
                        npy_intp start, npy_intp stop, double *s, npy_intp *c) {
     for (npy_intp i = start; i < stop; i++) {
-        double (*rows)[6] = (double (*)[6])(s + i * KM_IK_MAX * 6);
-        const int count = km_ik_one(t + 16 * i, near == NULL ? NULL : near + (each ? i * 6 : 0),
+        double (*rows)[KM_IK_N] = (double (*)[KM_IK_N])(s + i * KM_IK_MAX * KM_IK_N);
+        const int count = km_ik_one(t + 16 * i, near == NULL ? NULL : near + (each ? i * KM_IK_N : 0),
                                     limits, rows);
-        for (int k = count * 6; k < KM_IK_MAX * 6; k++) s[i * KM_IK_MAX * 6 + k] = NAN;
+        for (int k = count * KM_IK_N; k < KM_IK_MAX * KM_IK_N; k++)
+            s[i * KM_IK_MAX * KM_IK_N + k] = NAN;
         c[i] = count;
     }
 }
@@ -230,7 +233,7 @@ static PyObject *km_ik_refuse(int strict, const char *message) {
 
 static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) {
     (void)self;
-    static const npy_intp pose[2] = {4, 4}, joints[1] = {6};
+    static const npy_intp pose[2] = {4, 4}, joints[1] = {KM_IK_N};
     if (nargs != 4) {
         PyErr_SetString(PyExc_TypeError, "ik() takes 4 arguments");
         return NULL;
@@ -246,18 +249,18 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
     if (near != Py_None) {
         each = batch && km_ik_fits(near, 2, joints, 1) && PyArray_DIM((PyArrayObject *)near, 0) == n;
         if (!each && !km_ik_fits(near, 1, joints, 1))
-            return km_ik_refuse(strict, "q_near must hold 6 finite joint values per pose");
+            return km_ik_refuse(strict, "q_near must hold one finite value per solved joint, per pose");
         const double *v = PyArray_DATA((PyArrayObject *)near);
-        for (npy_intp i = 0; i < (each ? n : 1) * 6; i++)
+        for (npy_intp i = 0; i < (each ? n : 1) * KM_IK_N; i++)
             if (!isfinite(v[i])) return km_ik_refuse(1, "q_near must hold finite joint values");
     }
     const double *t = PyArray_DATA((PyArrayObject *)T);
     const double *q = near == Py_None ? NULL : PyArray_DATA((PyArrayObject *)near);
-    double out[KM_IK_MAX][6];
+    double out[KM_IK_MAX][KM_IK_N];
     if (!batch) {
         if (km_ik_check(t) < 0) return NULL;
         const int count = km_ik_one(t, q, limits, out);
-        npy_intp dims[2] = {count, 6};
+        npy_intp dims[2] = {count, KM_IK_N};
         PyObject *result = PyArray_SimpleNew(2, dims, NPY_DOUBLE);
         if (result != NULL && count)
             memcpy(PyArray_DATA((PyArrayObject *)result), out, (size_t)count * sizeof out[0]);
@@ -265,7 +268,7 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
     }
     for (npy_intp i = 0; i < n; i++)
         if (km_ik_check(t + 16 * i) < 0) return NULL;
-    npy_intp dims[3] = {n, KM_IK_MAX, 6};
+    npy_intp dims[3] = {n, KM_IK_MAX, KM_IK_N};
     PyObject *solutions = PyArray_SimpleNew(3, dims, NPY_DOUBLE);
     PyObject *counts = PyArray_SimpleNew(1, dims, NPY_INTP);
     if (solutions == NULL || counts == NULL) {
@@ -285,7 +288,7 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
 }
 
 /* == section solver: not pasted, each extension prints its own after the runtime == */
-static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[6]) {
-    const double t[6] = {hint[0], 0, 0, 0, 0, 0};
+static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[KM_IK_N]) {
+    const double t[KM_IK_N] = {hint[0]};
     return T[0] > 0.0 ? km_ik_keep(t, limits, out, 0) : 0;
 }

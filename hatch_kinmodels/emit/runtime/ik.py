@@ -31,6 +31,7 @@ import numpy as _np
 NJ = 6  # defined by the generated module
 JOINT_NAMES = ()  # defined by the generated module
 _IK_REF = ()  # defined by the generated module
+_IK_N = 6  # the number of solved joints (3: position only): defined by the generated module
 _IK_ORDER = _IK_FREE = ()  # defined by a generated module with free joints or reversed
 _IK_REVERSED = False
 
@@ -135,16 +136,16 @@ def _check_pose(T):
 
 
 def _ik_one(m, q_near, limits, solve):
-    """Every solution of one checked pose (rows ``m``), as an (K, 6) array."""
-    hint = (0.0,) * 6
+    """Every solution of one checked pose (rows ``m``), as an (K, _IK_N) array."""
+    hint = (0.0,) * _IK_N
     if q_near is not None:
         near = _np.asarray(q_near, dtype=float)
-        if near.shape != (6,) or not _np.isfinite(near).all():
+        if near.shape != (_IK_N,) or not _np.isfinite(near).all():
             raise ValueError(f"q_near must hold {NJ} finite joint values, got shape {near.shape}")
         hint = tuple(v - ref for v, ref in zip(near.tolist(), _IK_REF, strict=True))
     found = solve(m, hint, limits)
     if not found:
-        return _np.empty((0, 6))
+        return _np.empty((0, _IK_N))
     out = _np.array(found, dtype=float)
     if q_near is not None and len(found) > 1:
         out = out[_np.argsort(((out - near) ** 2).sum(axis=1), kind="stable")]
@@ -152,12 +153,12 @@ def _ik_one(m, q_near, limits, solve):
 
 
 def _ik(T, q_near, limits, solve, kmax):
-    """One pose: (K, 6); a batch (N, 4, 4): (solutions (N, kmax, 6) NaN-padded, counts);
+    """One pose: (K, _IK_N); a batch (N, 4, 4): (solutions (N, kmax, _IK_N) NaN-padded, counts);
     a batch's ``q_near`` is one configuration for all, or one per pose."""
     a = _np.asarray(T, dtype=float)
     if a.ndim == 3:
         n = a.shape[0]
-        sols = _np.full((n, kmax, 6), _np.nan)
+        sols = _np.full((n, kmax, _IK_N), _np.nan)
         counts = _np.zeros(n, dtype=_np.intp)
         near = None if q_near is None else _np.asarray(q_near, dtype=float)
         each = near is not None and near.ndim == 2 and near.shape[0] == n
