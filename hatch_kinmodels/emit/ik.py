@@ -183,22 +183,31 @@ def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
 
 
 def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
-    """The candidate's residual test, its joint values wrapped and placed in the limits
-    (this chain's, folded in), and its append unless it is a duplicate."""
-    inner = []
+    """The candidate's residual test, its joint values (one line) wrapped where one is
+    outside (-pi, pi] (one test for all) and placed in the limits (this chain's, folded
+    in), and its append unless it is a duplicate."""
+    n = len(s.values)
+    names = [f"q{k}" for k in range(n)]
+    values = [
+        f"{_atom(v)} + {ref!r}" if ref else _atom(v)
+        for v, ref in zip(s.values, g.reference, strict=True)
+    ]
+    inner = [f"{', '.join(names)}, = {', '.join(values)}"]
+    turning = [k for k in range(n) if not g.slide[k]]
+    if turning:
+        inside = " and ".join(f"-_PI < q{k} <= _PI" for k in turning)
+        inner.append(f"if not ({inside}):")
+        for k in turning:
+            inner += [f"    {line}" for line in py_wrap(f"q{k}")]
     shifts, bounds = [], []
-    for k, value in enumerate(s.values):
-        v, ref, lo, hi = _atom(value), g.reference[k], g.lower[k], g.upper[k]
-        q = f"q{k}"
-        plus = f"{v} + {ref!r}" if ref else v
+    for k in range(n):
+        q, lo, hi = f"q{k}", g.lower[k], g.upper[k]
         if g.slide[k]:
-            inner.append(f"{q} = {plus}")
             if math.isfinite(lo):
                 bounds.append(f"{q} >= {lo - _SLACK!r}")
             if math.isfinite(hi):
                 bounds.append(f"{q} <= {hi + _SLACK!r}")
             continue
-        inner += py_wrap(q, plus)
         if lo - _SLACK <= -math.pi and hi + _SLACK >= math.pi:
             continue  # every wrapped angle is inside
         if math.isfinite(hi):
@@ -216,14 +225,13 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
     if shifts:
         inner += ["if limits:", *(f"    {line}" for line in shifts)]
     gap = (-_DUPLICATE, _DUPLICATE)
-    n = len(s.values)
     same = " and ".join(f"{gap[0]!r} <= q{k} - o[{k}] <= {gap[1]!r}" for k in range(n))
     append = [
         "for o in found:",
         f"    if {same}:",
         "        break",
         "else:",
-        f"    found.append(({', '.join(f'q{k}' for k in range(n))},))",
+        f"    found.append(({', '.join(names)},))",
     ]
     if bounds:
         inner += [f"if not limits or ({' and '.join(bounds)}):", *(f"    {a}" for a in append)]
@@ -232,12 +240,11 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
     return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
 
 
-def py_wrap(q: str, value: str) -> list[str]:
-    """``q = value`` put into (-pi, pi] as km_wrap (``emit/runtime/ik.c``) puts it: as
-    remainder(value, 2 pi) would, -pi as pi (x of (-pi, pi] is kept, x -+ 2 pi is exact
-    for pi < |x| < 9)."""
+def py_wrap(q: str) -> list[str]:
+    """``q`` put into (-pi, pi] as km_wrap (``emit/runtime/ik.c``) puts it: as
+    remainder(q, 2 pi) would, -pi as pi (x of (-pi, pi] is kept, x -+ 2 pi is exact for
+    pi < |x| < 9)."""
     return [
-        f"{q} = {value}",
         f"if not -_PI < {q} <= _PI:",
         f"    if _PI < {q} < 9.0:",
         f"        {q} -= _TWO_PI",

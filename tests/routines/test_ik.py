@@ -89,7 +89,7 @@ def test_operations_nothing_reads_are_dropped():
 @pytest.mark.parametrize("scale", [1.0, 3.0, 1e3])
 def test_the_printed_wrap_is_remainders_with_minus_pi_as_pi(scale):
     namespace = {"_PI": math.pi, "_TWO_PI": 2 * math.pi, "_remainder": math.remainder}
-    code = "\n".join(py_wrap("q", "x"))
+    code = "\n".join(["q = x", *py_wrap("q")])
     rng = np.random.default_rng(int(scale))
     values = [*rng.uniform(-10 * scale, 10 * scale, 2000), math.pi, -math.pi, 3 * math.pi]
     values += [-3 * math.pi, 9.0, -9.0, 0.0, -0.0, np.nextafter(math.pi, 4.0)]
