@@ -26,7 +26,15 @@ _FAMILY = EPS**4
 """An angle of (x, y) is a family's (the free joint's value) where x^2 + y^2 <= this."""
 
 _PY_CALLS = {"sqrt": "_sqrt", "atan2": "_atan2", "acos": "_acos"}
-_ROOT_SIZES = {"trig": 3, "arc": 3, "cone": 1, "halfcone": 2, "slide": 1}
+_ROOT_SIZES = {
+    "trig": 3,
+    "arc": 3,
+    "halftrig": 4,
+    "halfarc": 4,
+    "cone": 1,
+    "halfcone": 2,
+    "slide": 1,
+}
 
 
 def _used(body, into: set[str]) -> set[str]:

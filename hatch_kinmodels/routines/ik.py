@@ -452,25 +452,28 @@ def _neg(j: tuple) -> _Joint:
     return _Joint(-t, c, -s)
 
 
-def _trig(r: _Recorder, a, b, c, free):
+def _trig(r: _Recorder, a, b, c, free, half: bool = False):
     """Every (t, cos t, sin t) with a cos t + b sin t = c: ``arc`` when a and b are
-    constants (their radius, angle, cosine and sine computed here), else ``trig``."""
+    constants (their radius, angle, cosine and sine computed here), else ``trig``;
+    ``half``: the first root only, with a fourth value not 0 when there is a second."""
     va, vb = _value(a), _value(b)
+    prefix, size = ("half", 4) if half else ("", 3)
     if va is not None and vb is not None:
         rad = math.sqrt(va * va + vb * vb)
         if rad > EPS:
             ratio = _binary(r, "/", c, rad)
-            return r.roots("arc", (ratio, math.atan2(vb, va), va / rad, vb / rad), 3)
-    return r.roots("trig", (a, b, c, free), 3)
+            args = (ratio, math.atan2(vb, va), va / rad, vb / rad)
+            return r.roots(prefix + "arc", args, size)
+    return r.roots(prefix + "trig", (a, b, c, free), size)
 
 
-def _sp4(r, h, k, p, d, free):
+def _sp4(r, h, k, p, d, free, half: bool = False):
     """Every t with h . rot(k, t) p = d (SP4): a cos t + b sin t = c."""
     kp = dot(k, p)
     hk = dot(h, k)
     a = _sub(dot(h, p), _mul(hk, kp))
     b = dot(cross(h, k), p)
-    return _trig(r, a, b, _sub(d, _mul(hk, kp)), free)
+    return _trig(r, a, b, _sub(d, _mul(hk, kp)), free, half)
 
 
 def _sp3(r, k, p, q, dd):
@@ -661,12 +664,11 @@ def _three_parallel(r, ch, R06, e, hint, T) -> None:
         R1 = ch.rot(0, J1)
         A1, pos1 = ch.head(0, J1, IDENTITY, P[0])
         M = mm(tr(R1), R06)  # rot2 rot3 rot4 rot5 rot6
-        with _sp4(r, H[1], H[4], H[5], dot(H[1], mv(M, H[5])), 0.0) as j5:
-            J5 = _Joint(*j5)
-            R5 = ch.rot(4, J5)
-            J6 = _Joint(*_sp1(r, H[5], mtv(M, H[1]), mtv(R5, H[1]), hint[5]))
-            N = mm(M, tr(mm(R5, ch.rot(5, J6))))  # rot2 rot3 rot4
-            total = _Joint(*_sp1(r, H[1], x, mv(N, x), 0.0))  # t2 + s3 t3 + s4 t4
+        d5 = dot(H[1], mv(M, H[5]))
+
+        def wrist(J5, J6, total) -> None:
+            """The elbows of (t1, t5, t6, t2 + s3 t3 + s4 t4 = total)."""
+            N = mm(M, tr(mm(ch.rot(4, J5), ch.rot(5, J6))))  # rot2 rot3 rot4
             g = vsub(vsub(mtv(R1, e1), P[1]), mv(N, P[4]))
             S, u = ch.start()
             for k, j in ((5, J6), (4, J5)):
@@ -677,6 +679,35 @@ def _three_parallel(r, ch, R06, e, hint, T) -> None:
                     _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (None, u), T)
             else:
                 _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (S, u), T)
+
+        def first(j5) -> tuple[_Joint, _Joint, _Joint]:
+            J5 = _Joint(*j5)
+            R5 = ch.rot(4, J5)
+            J6 = _Joint(*_sp1(r, H[5], mtv(M, H[1]), mtv(R5, H[1]), hint[5]))
+            N = mm(M, tr(mm(R5, ch.rot(5, J6))))
+            return J5, J6, _Joint(*_sp1(r, H[1], x, mv(N, x), 0.0))
+
+        if not _t5_flips(H[1], H[4], H[5]):
+            with _sp4(r, H[1], H[4], H[5], d5, 0.0) as j5:
+                wrist(*first(j5))
+            return
+        # axis 5 normal to axis 2, axis 6 along it: the other t5 is -t5, with t6 + pi and
+        # the total + pi (rot(h5, -t5) = rot(h2, pi) rot(h5, t5) rot(h2, -pi))
+        with _sp4(r, H[1], H[4], H[5], d5, 0.0, half=True) as (t5, c5, s5, pair):
+            J5, J6, total = first((t5, c5, s5))
+            wrist(J5, J6, total)
+            with r.when(pair):
+                wrist(
+                    _Joint(-J5.t, J5.c, -J5.s),
+                    _Joint(J6.t + math.pi, -J6.c, -J6.s),
+                    _Joint(total.t + math.pi, -total.c, -total.s),
+                )
+
+
+def _t5_flips(h2: Vec, h5: Vec, h6: Vec) -> bool:
+    """Whether a three-parallel arm's second t5 is its first flipped, (-t5, t6 + pi, the
+    total + pi): axis 5 normal to axis 2, axis 6 along it (exactly, as numbers)."""
+    return dot(h2, h5) == 0.0 and _same_axis(h2, h6)
 
 
 def _same_axis(a: Vec, b: Vec) -> bool:

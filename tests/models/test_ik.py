@@ -294,16 +294,20 @@ def test_a_three_parallel_arm_parallel_only_within_rounding_round_trips():
         assert worst <= 1e-10 and furthest <= 1e-8, (grid, worst, furthest)
 
 
-def test_a_flipped_wrist_gives_the_solutions_of_the_wrist_solved_both_ways(monkeypatch):
-    """The Puma's second wrist solution is its first flipped (t4 + pi, -t5, t6 + pi): the
-    same solutions as the wrist solved for both meeting points of SP2."""
+@pytest.mark.parametrize("name, flip", [("puma560", "_flips"), ("ur5", "_t5_flips")])
+def test_a_flipped_branch_gives_the_solutions_of_the_branch_solved_both_ways(
+    name, flip, monkeypatch
+):
+    """The Puma's second wrist solution is its first flipped (t4 + pi, -t5, t6 + pi), the
+    UR's second t5 its first's (-t5, t6 + pi, t2 + t3 + t4 + pi): the same solutions as
+    the subproblem solved for both of its roots."""
     from hatch_kinmodels.routines import ik
     from hatch_kinmodels.routines.ik import When
 
-    request = spec_request("puma560")
+    request = spec_request(name)
     assert _statements(_program(request).body, When) == 1
     flipped = module_of(request)
-    monkeypatch.setattr(ik, "_flips", lambda *axes: False)
+    monkeypatch.setattr(ik, flip, lambda *axes: False)
     assert _statements(_program(request).body, When) == 0
     both = module_of(request)
     rng = np.random.default_rng(4)

@@ -67,6 +67,21 @@ static inline int km_trig(double a, double b, double c, double free, double r[2]
     return km_arc(c / rad, atan2(b, a), a / rad, b / rad, r);
 }
 
+/* The first root of km_arc (km_trig), with 1 when there is a second (else 0). */
+static inline int km_halfarc(double ratio, double phi, double ca, double sa, double r[2][4]) {
+    double all[2][3];
+    const int n = km_arc(ratio, phi, ca, sa, all);
+    if (n) r[0][0] = all[0][0], r[0][1] = all[0][1], r[0][2] = all[0][2], r[0][3] = n - 1;
+    return n ? 1 : 0;
+}
+
+static inline int km_halftrig(double a, double b, double c, double free, double r[2][4]) {
+    double all[2][3];
+    const int n = km_trig(a, b, c, free, all);
+    if (n) r[0][0] = all[0][0], r[0][1] = all[0][1], r[0][2] = all[0][2], r[0][3] = n - 1;
+    return n ? 1 : 0;
+}
+
 /* SP2's heights z (gap = z^2 nn): none, one (tangent cones) or two. */
 static inline int km_cone(double gap, double size, double nn, double r[2][1]) {
     if (gap < -KM_IK_EPS * (1.0 + size)) return 0;

@@ -78,6 +78,18 @@ def _ik_trig(a, b, c, free):
     return _ik_arc(c / r, _atan2(b, a), a / r, b / r)
 
 
+def _ik_halfarc(ratio, phi, ca, sa):
+    """``_ik_arc``'s first root, with 1.0 when there is a second (else 0.0)."""
+    roots = _ik_arc(ratio, phi, ca, sa)
+    return ((*roots[0], float(len(roots) - 1)),) if roots else ()
+
+
+def _ik_halftrig(a, b, c, free):
+    """``_ik_trig``'s first root, with 1.0 when there is a second (else 0.0)."""
+    roots = _ik_trig(a, b, c, free)
+    return ((*roots[0], float(len(roots) - 1)),) if roots else ()
+
+
 def _ik_cone(gap, size, nn):
     """SP2's heights z (gap = z^2 nn): none, one (tangent cones) or two."""
     if gap < -_IK_EPS * (1.0 + size):
