@@ -220,7 +220,9 @@ class _Recorder:
 
 
 def atom(v) -> Atom:
-    """The atom of a scalar (a negated name's negation recorded once)."""
+    """The atom of a scalar (a negated name's negation recorded once), or an atom."""
+    if isinstance(v, (Num, Name)):
+        return v
     if isinstance(v, X):
         if not v.n:
             return v.a
@@ -545,14 +547,26 @@ def _rotation_residuals(R: Mat, T) -> list:
     return [_sub(R[i][j], T[i][j]) for i in range(3) for j in range(3)]
 
 
-def _keep(r: _Recorder, joints: list[_Joint], A: Mat, pos: Vec, S: Mat | None, u: Vec, T) -> None:
+def _keep(r: _Recorder, joints: list[_Joint], A: Mat, pos: Vec, S: Mat | None, u: Vec, T):
     """The candidate ``joints`` with its pose (A S, pos + A u: the base side A, pos of
     the joints before the tip side S, u) against T's rows (``S`` None: the rotation was
-    checked by a guard around it)."""
+    checked by a guard around it); its residuals."""
     res = [] if S is None else _rotation_residuals(mm(A, S), T)
     p = vadd(pos, mv(A, u))
     res += [_sub(p[i], T[i][3]) for i in range(3)]
-    r.emit(Keep(tuple(atom(j.t) for j in joints), tuple(atom(v) for v in res)))
+    atoms = tuple(atom(v) for v in res)
+    r.emit(Keep(tuple(atom(j.t) for j in joints), atoms))
+    return atoms
+
+
+def _twin(j4: _Joint, j5: _Joint, j6: _Joint) -> tuple[_Joint, _Joint, _Joint]:
+    """(t4 + pi, -t5, t6 + pi): the flipped twin of three joints (``_flips``,
+    ``_t5_flips``), with the same rotation rot4 rot5 rot6."""
+    return (
+        _Joint(j4.t + math.pi, -j4.c, -j4.s),
+        _Joint(-j5.t, j5.c, -j5.s),
+        _Joint(j6.t + math.pi, -j6.c, -j6.s),
+    )
 
 
 # -- the classes ------------------------------------------------------------------------------
@@ -565,11 +579,11 @@ def _wrist(r, ch: _Chain, arm: list[_Joint], A3: Mat, pos3: Vec, R06: Mat, hint,
     target = mv(M, H[5])
     x = unit_normal(H[5])
 
-    def keep(J4, J5, J6) -> None:
+    def keep(J4, J5, J6):
         S, u = ch.start()
         for k, j in ((5, J6), (4, J5), (3, J4)):
             S, u = ch.tail(k, j, S, u)
-        _keep(r, [*arm, J4, J5, J6], A3, pos3, S, u, T)
+        return _keep(r, [*arm, J4, J5, J6], A3, pos3, S, u, T)
 
     if not _flips(H[3], H[4], H[5]):
         with _sp2(r, H[3], target, H[4], H[5], -hint[3]) as (j4, j5):
@@ -581,13 +595,9 @@ def _wrist(r, ch: _Chain, arm: list[_Joint], A3: Mat, pos3: Vec, R06: Mat, hint,
         J4, J5 = _neg(j4), _Joint(*j5)
         N = mm(tr(mm(ch.rot(3, J4), ch.rot(4, J5))), M)
         J6 = _Joint(*_sp1(r, H[5], x, mv(N, x), 0.0))
-        keep(J4, J5, J6)
-        with r.when(pair):  # the other wrist: (t4 + pi, -t5, t6 + pi)
-            keep(
-                _Joint(J4.t + math.pi, -J4.c, -J4.s),
-                _Joint(-J5.t, J5.c, -J5.s),
-                _Joint(J6.t + math.pi, -J6.c, -J6.s),
-            )
+        checked = keep(J4, J5, J6)
+        with r.when(pair):  # the other wrist, the same pose: checked with its twin
+            r.emit(Keep(tuple(atom(j.t) for j in (*arm, *_twin(J4, J5, J6))), checked))
 
 
 def _flips(h4: Vec, h5: Vec, h6: Vec) -> bool:
@@ -666,19 +676,24 @@ def _three_parallel(r, ch, R06, e, hint, T) -> None:
         M = mm(tr(R1), R06)  # rot2 rot3 rot4 rot5 rot6
         d5 = dot(H[1], mv(M, H[5]))
 
-        def wrist(J5, J6, total) -> None:
-            """The elbows of (t1, t5, t6, t2 + s3 t3 + s4 t4 = total)."""
+        def wrist(J5, J6, total, checked=None):
+            """The elbows of (t1, t5, t6, t2 + s3 t3 + s4 t4 = total); the rotation's
+            residuals of its guard (``checked``: a twin's, the same rotation)."""
             N = mm(M, tr(mm(ch.rot(4, J5), ch.rot(5, J6))))  # rot2 rot3 rot4
             g = vsub(vsub(mtv(R1, e1), P[1]), mv(N, P[4]))
             S, u = ch.start()
             for k, j in ((5, J6), (4, J5)):
                 S, u = ch.tail(k, j, S, u)
-            if _same_axis(H[1], H[2]) and _same_axis(H[1], H[3]):
-                # rot2 rot3 rot4 is rot(h2, total): the candidates' rotation, checked once
-                with r.guard(_rotation_residuals(mm(mm(R1, ch.rot(1, total)), S), T)):
-                    _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (None, u), T)
-            else:
+            if not (_same_axis(H[1], H[2]) and _same_axis(H[1], H[3])):
                 _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (S, u), T)
+                return None
+            # rot2 rot3 rot4 is rot(h2, total): the candidates' rotation, checked once
+            if checked is None:
+                rotation = mm(mm(R1, ch.rot(1, total)), S)
+                checked = tuple(atom(v) for v in _rotation_residuals(rotation, T))
+            with r.guard(checked):
+                _elbows(r, ch, g, total, (s3, s4), (A1, pos1), (J1, J5, J6), (None, u), T)
+            return checked
 
         def first(j5) -> tuple[_Joint, _Joint, _Joint]:
             J5 = _Joint(*j5)
@@ -695,13 +710,10 @@ def _three_parallel(r, ch, R06, e, hint, T) -> None:
         # the total + pi (rot(h5, -t5) = rot(h2, pi) rot(h5, t5) rot(h2, -pi))
         with _sp4(r, H[1], H[4], H[5], d5, 0.0, half=True) as (t5, c5, s5, pair):
             J5, J6, total = first((t5, c5, s5))
-            wrist(J5, J6, total)
-            with r.when(pair):
-                wrist(
-                    _Joint(-J5.t, J5.c, -J5.s),
-                    _Joint(J6.t + math.pi, -J6.c, -J6.s),
-                    _Joint(total.t + math.pi, -total.c, -total.s),
-                )
+            checked = wrist(J5, J6, total)
+            with r.when(pair):  # the same rotation as its twin's: checked with it
+                total2, J5b, J6b = _twin(total, J5, J6)
+                wrist(J5b, J6b, total2, checked)
 
 
 def _t5_flips(h2: Vec, h5: Vec, h6: Vec) -> bool:
