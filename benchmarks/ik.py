@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ("ur5", "puma560")
 
 
-def _interleaved(timed: dict, rounds: int = 7) -> dict[str, float]:
+def _interleaved(timed: dict, rounds: int = 15) -> dict[str, float]:
     """Best time per call (us) of each ``name: (fn, number)``, the candidates measured in
     turn in each round, so that a change of the machine's load meets them all alike."""
     best = dict.fromkeys(timed, float("inf"))
