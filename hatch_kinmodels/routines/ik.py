@@ -12,12 +12,17 @@ both compute the same operations in the same order. Its statements:
 - :class:`Roots`: a loop over the up to two roots a runtime helper finds (``trig``:
   every t with a cos t + b sin t = c, as (t, cos t, sin t); ``arc``: the same with a
   and b constants; ``cone``: the up to two heights z of SP2; ``slide``: the up to two
-  slides of the Stanford arm's quadratic), with its body;
+  slides of the Stanford arm's quadratic; ``half...``: the first root only, and whether
+  there is a second, for a branch whose second root is its first flipped), with its body;
 - :class:`Angle`: SP1's angle of a cross and a dot product (and its cosine and sine),
   ``free`` where both vanish (a family);
-- :class:`Keep`: a candidate's six joint values and its pose residuals (the chain's
+- :class:`Guard`: the residuals of a part of the pose its body's candidates share
+  (a UR's rotation, per wrist), checked once; :class:`When`: a body run when a value is
+  not 0 (the flipped twin of a branch);
+- :class:`Keep`: a candidate's joint values and its pose residuals (the chain's
   forward kinematics from the candidate's cosines and sines, minus T), kept when every
-  residual is within the tolerance.
+  residual is within the tolerance (a flipped twin reuses its twin's: the same pose by an
+  identity).
 
 The subproblems are IK-Geo's (SP1-SP4), computed as cosine-sine pairs: no sine or
 cosine is taken at run time, and an angle's arc function only once, where it is found.
