@@ -79,11 +79,11 @@ class SeedGravity:
 @dataclass(frozen=True)
 class IkFunction:
     """``ik(T, q_near=None, limits=True)``: every solution of a pose, from the chain's class
-    and constants (``derive.ik.IkGeometry``) and the runtime's subproblems
-    (``emit/runtime/ik.py``); ``solver`` names the runtime function of its class."""
+    and constants (``derive.ik.IkGeometry``): ``program`` is its class's solver with them
+    folded in (``routines.ik``), printed for each backend."""
 
     geometry: Any
-    solver: str
+    program: Any
     doc: Doc
 
 
@@ -565,7 +565,7 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return [f.single.name for f in dynamics], [*dynamics]
 
 
-def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
+def _ik_doc(nj: int, free: tuple[str, ...], position: bool = False) -> Doc:
     held = (
         (
             DocEntry(
@@ -583,6 +583,11 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
     return Doc(
         (
             "Every joint configuration whose ``fk`` is the pose T (closed form, ``IK_CLASS``).",
+            *(
+                ("The chain has three joints: they are solved for T's position alone.",)
+                if position
+                else ()
+            ),
             "",
             "Revolute angles are wrapped into (-pi, pi]; with ``limits`` each solution is",
             "shifted by multiples of 2 pi into [Q_MIN, Q_MAX] where it can be, dropped where",
@@ -617,11 +622,15 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
 
 def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
     """``ik`` and its constants ``IK_CLASS``, ``IK_MAX_SOLUTIONS``."""
-    from ..derive.ik import CLASSES
+    from .ik import ik_program
 
     geometry = d.output("ik")
     free = tuple(d.variables[j[0]] for j in geometry.free)
-    function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj, free))
+    function = IkFunction(
+        geometry,
+        ik_program(geometry),
+        _ik_doc(nj, free, geometry.ik_class.startswith("position")),
+    )
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 
 
