@@ -8,8 +8,8 @@ the printers paste the runtime helpers a kind names. A derivation part and a doc
 bullet carry a place (``order``), so that kinds interleave in one fixed order whatever set
 of them a robot asks for.
 
-Adding a kind (``coriolis``, ``ik``, ``derivatives``) is its derivation part (a function
-over :class:`Context`), one entry in ``KINDS`` and its routine builder.
+Adding a kind (``coriolis``, ``ik``, ``derivatives`` were added so) is its derivation part
+(a function over :class:`Context`), one entry in ``KINDS`` and its routine builder.
 """
 
 from __future__ import annotations
@@ -67,7 +67,8 @@ class ModelKind:
     ``requires``: kinds it brings with it; ``parts``: its derivation; ``docs``: (place,
     text) of its bullets in the module docstring; ``runtime``: the runtime helpers
     (``emit/runtime``) its functions use; ``checks``: what verify compares against the
-    reference, as its message names them; ``bench``: its benchmark row.
+    reference, as its message names them; ``bench``: its benchmark row; ``split_from``
+    and ``names``: see below.
     """
 
     name: str
@@ -77,6 +78,12 @@ class ModelKind:
     runtime: tuple[str, ...] = ()
     checks: tuple[str, ...] = ()
     bench: str = ""
+    split_from: str = ""
+    """The kind that gave this kind's functions before it was a kind of its own: a module
+    of that kind without this one explains, when one of ``names`` is asked for, how to
+    get it."""
+    names: tuple[str, ...] = ()
+    """The public functions this kind adds (for that explanation)."""
 
 
 def _pose(c: Context) -> None:
@@ -107,26 +114,43 @@ def _gravity(c: Context) -> None:
 
 
 def _dynamics(c: Context) -> None:
+    """M (the composite-rigid-body algorithm), the bias and inverse dynamics (RNEA)."""
+    import sympy as sp
+
+    from .dynamics import ChainDynamics
+
+    n, load, com = len(c.q), c.load, c.com
+    dyn = ChainDynamics(c.request, c.plan, c.bindings, c.trig)
+    armature = c.request.armature
+    c.out["mass_matrix"] = dyn.mass_matrix(load, com, armature)
+    c.out["bias"] = dyn.rnea(c.qd, [sp.Integer(0)] * n, load, com)
+    c.out["inverse_dynamics"] = dyn.rnea(c.qd, c.qdd, load, com, armature)
+
+
+def _coriolis(c: Context) -> None:
+    """C = (1/2) d(bias)/d(qd): the bias is quadratic in qd (Christoffel symbols)."""
     import sympy as sp
 
     from .autodiff import Differentiator, bound_trig
-    from .dynamics import ChainDynamics, solve_ldlt
     from .passes import prune
 
-    n, b, qd, load, com = len(c.q), c.bindings, c.qd, c.load, c.com
-    dyn = ChainDynamics(c.request, c.plan, b, c.trig)
-    armature = c.request.armature
-    M = dyn.mass_matrix(load, com, armature)
-    bias = dyn.rnea(qd, [sp.Integer(0)] * n, load, com)
-    c.out["mass_matrix"], c.out["bias"] = M, bias
-    c.out["inverse_dynamics"] = dyn.rnea(qd, c.qdd, load, com, armature)
-    # C = (1/2) d(bias)/d(qd): the bias is quadratic in qd (Christoffel symbols)
-    entries = list(bias)
+    n, b, qd = len(c.q), c.bindings, c.qd
+    entries = list(c.out["bias"])
     ad = Differentiator(b, prune(b.assignments, entries), bound_trig(c.bindings))
     columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
     c.out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
+
+
+def _forward_dynamics(c: Context) -> None:
+    """qdd from an unrolled L D L^T of M (after the Coriolis matrix, when asked for, so
+    that a module with both binds in the order it always did)."""
+    import sympy as sp
+
+    from .dynamics import solve_ldlt
+
+    n, M, bias = len(c.q), c.out["mass_matrix"], c.out["bias"]
     rhs = [c.tau[i] - bias[i] for i in range(n)]
-    solution = solve_ldlt(b, M, rhs, c.plan.variables, c.request.model.source)
+    solution = solve_ldlt(c.bindings, M, rhs, c.plan.variables, c.request.model.source)
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
 
 
@@ -189,12 +213,24 @@ GRAVITY = ModelKind(
 DYNAMICS = ModelKind(
     name="dynamics",
     requires=("gravity",),
-    parts=(Part(40, _dynamics),),
+    parts=(Part(40, _dynamics), Part(44, _forward_dynamics)),
     docs=((60, _DYNAMICS_DOC),),
     runtime=("payload",),
     checks=("dynamics",),
     bench="mass_matrix",
 )
+CORIOLIS = ModelKind(
+    name="coriolis",
+    requires=("dynamics",),
+    parts=(Part(42, _coriolis),),
+    runtime=("payload",),
+    checks=("Coriolis matrix",),
+    bench="coriolis_matrix",
+    split_from="dynamics",
+    names=("coriolis_matrix",),
+)
+"""Its own kind since its n^2 entries cost more than the rest of the dynamics together
+(``dynamics`` brought it before). No docstring bullet: the dynamics bullet names it."""
 
 DERIVATIVES = ModelKind(
     name="derivatives",
@@ -217,7 +253,9 @@ IK = ModelKind(
 """No docstring bullets: every module states every kind's bullets, and ``ik`` documents
 itself in its function's docstring, so modules without it keep their bytes."""
 
-KINDS: dict[str, ModelKind] = {k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, DERIVATIVES, IK)}
+KINDS: dict[str, ModelKind] = {
+    k.name: k for k in (KINEMATICS, GRAVITY, DYNAMICS, CORIOLIS, DERIVATIVES, IK)
+}
 """Every kind by name, in the order messages and modules list them."""
 
 

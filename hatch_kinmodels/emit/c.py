@@ -32,6 +32,7 @@ from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import ArgumentKind, Output, Routine
+from .fastprint import FastText
 from .python import HEADER
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
@@ -64,6 +65,8 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
         super().__init__({"strict": True, "order": "none", **(settings or {})})
         self.known_functions = {name: name for name in FUNCTIONS}
         self._printed: dict = {}
+        self.fast = FastText(self)
+        """sympy's text of the derivations' expressions, without its per-node dispatch."""
 
     def doprint(self, expr, assign_to=None) -> str:  # type: ignore[override]
         """The text of ``expr``, remembered (one module prints the same bindings often)."""
@@ -71,7 +74,7 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
             return super().doprint(expr, assign_to)
         text = self._printed.get(expr)
         if text is None:
-            text = self._printed[expr] = super().doprint(expr)
+            text = self._printed[expr] = self.fast.text(expr)
         return text
 
     # -- the target's syntax (the rules are ExactRules') ------------------------

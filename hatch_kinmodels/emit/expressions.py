@@ -17,6 +17,7 @@ from typing import ClassVar
 from sympy.printing.precedence import PRECEDENCE
 from sympy.printing.pycode import PythonCodePrinter
 
+from .fastprint import FastText
 from .rules import ExactRules
 
 __all__ = ["BatchPrinter", "ScalarPrinter", "float_literal"]
@@ -64,6 +65,8 @@ class _Printer(ExactRules, PythonCodePrinter):
         self.known_functions = {}
         self.known_constants = {}
         self._printed: dict = {}
+        self.fast = FastText(self)
+        """sympy's text of the derivations' expressions, without its per-node dispatch."""
 
     # -- the target's syntax (the rules are ExactRules') ------------------------
     def _func(self, name: str) -> str:
@@ -100,7 +103,7 @@ class _Printer(ExactRules, PythonCodePrinter):
         if text is None:
             text = self._borrow(expr)
             if text is None:
-                text = super().doprint(expr)
+                text = self.fast.text(expr)
             self._printed[expr] = text
         return text
 

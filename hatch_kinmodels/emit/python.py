@@ -114,6 +114,9 @@ class PythonModulePrinter(Printer):
         constants.append(self._print(Constant("BACKEND", self.backend)))
         exports = sorted([*module.exports, "BACKEND"])
         constants.append("__all__ = [" + ", ".join(ascii(n) for n in exports) + "]")
+        if module.absent:
+            items = ", ".join(f"{n!a}: {m!a}" for n, m in module.absent)
+            constants.append(f"_ABSENT = {{{items}}}")
         top = [*self._header(module.digests), f'"""{module.doc}"""', "", *self._imports(), ""]
         code = [
             "\n".join(self._prelude()),
@@ -126,6 +129,8 @@ class PythonModulePrinter(Printer):
         """The runtime helpers the module's functions use (``emit/runtime``): the argument
         checks, and those its kinds name; in name order."""
         names = {"arguments", *(h for kind in ordered(module.kinds) for h in kind.runtime)}
+        if module.absent:
+            names.add("absent")
         return [helper(name) for name in sorted(names)]
 
     def _header(self, digests: Sequence[str]) -> list[str]:
@@ -457,12 +462,14 @@ def _with_dels(lines: list[tuple[str, set[Any]]], keep: set[Any]) -> list[str]:
         for symbol in names:
             if symbol not in keep:
                 last[symbol] = i
+    dying: dict[int, list[str]] = {}  # line -> the symbols last used there
+    for symbol, i in last.items():
+        dying.setdefault(i, []).append(str(symbol))
     out: list[str] = []
     for i, (line, _) in enumerate(lines):
         out.append(line)
-        dead = sorted((str(s) for s, j in last.items() if j == i), key=_name_order)
-        if dead:
-            out.append("del " + ", ".join(dead))
+        if i in dying:
+            out.append("del " + ", ".join(sorted(dying[i], key=_name_order)))
     return out
 
 

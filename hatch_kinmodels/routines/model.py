@@ -104,6 +104,9 @@ class ModelModule:
     functions: tuple[ModelFunction | SeedPose | SeedGravity | IkFunction, ...]
     kinds: frozenset[str] = frozenset()
     """The model kinds it holds (``derive.kinds``)."""
+    absent: tuple[tuple[str, str], ...] = ()
+    """(function, message) of the functions a kind it holds used to give and no longer
+    does (``ModelKind.split_from``): asking for one raises AttributeError with the message."""
 
 
 # -- names and inputs ------------------------------------------------------------------
@@ -440,8 +443,8 @@ _PAYLOAD_DOCS = (
 
 
 def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
-    """``mass_matrix``, ``coriolis_matrix``, ``bias``, ``inverse_dynamics`` and
-    ``forward_dynamics``, each for one configuration or a batch."""
+    """``mass_matrix``, ``bias``, ``inverse_dynamics`` and ``forward_dynamics``, each for
+    one configuration or a batch."""
     q = Argument("q", tuple(d.q))
     qd = Argument("qd", tuple(d.qd), ArgumentKind.VELOCITY)
     qdd = Argument("qdd", tuple(d.qdd), ArgumentKind.ACCELERATION)
@@ -461,17 +464,6 @@ def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
             ),
             (_q_entry(nj), *_PAYLOAD_DOCS),
             DocEntry("M", "ndarray", (square,)),
-        ),
-        (
-            "coriolis_matrix",
-            (q, qd, *payload),
-            Output("C", (nj, nj), _entries(d.coriolis, range(nj), range(nj))),
-            (
-                "Coriolis and centrifugal matrix C(q, qd) from the Christoffel symbols:",
-                "``C(q, qd) qd`` is the velocity part of ``bias`` and dM/dt - 2C is skew.",
-            ),
-            (_q_entry(nj), rate, *_PAYLOAD_DOCS),
-            DocEntry("C", "ndarray", (square,)),
         ),
         (
             "bias",
@@ -503,16 +495,26 @@ def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
         ),
     ]
     return [
-        model_function(
-            d,
-            name,
-            args,
-            output,
-            Doc(summary, params, (returns,)),
-            inline=name != "coriolis_matrix",
-        )
+        model_function(d, name, args, output, Doc(summary, params, (returns,)))
         for name, args, output, summary, params, returns in specs
     ]
+
+
+def coriolis_routine(d: Derivation, nj: int) -> ModelFunction:
+    """``coriolis_matrix(q, qd)``: a large routine (n^2 entries), so one configuration runs
+    the batch's bindings as they are (``model_function``'s ``inline``)."""
+    q = Argument("q", tuple(d.q))
+    qd = Argument("qd", tuple(d.qd), ArgumentKind.VELOCITY)
+    doc = Doc(
+        (
+            "Coriolis and centrifugal matrix C(q, qd) from the Christoffel symbols:",
+            "``C(q, qd) qd`` is the velocity part of ``bias`` and dM/dt - 2C is skew.",
+        ),
+        (_q_entry(nj), _vector_entry("qd", nj, "Joint velocities"), *_PAYLOAD_DOCS),
+        (DocEntry("C", "ndarray", (f"Shape ({nj}, {nj}), or (N, {nj}, {nj}) for a batch.",)),),
+    )
+    output = Output("C", (nj, nj), _entries(d.coriolis, range(nj), range(nj)))
+    return model_function(d, "coriolis_matrix", (q, qd, *_payload(d)), output, doc, inline=False)
 
 
 def jacobian_dot_routine(d: Derivation, nj: int) -> ModelFunction:
@@ -561,6 +563,11 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     """The dynamics functions (``dynamics_routines``)."""
     dynamics = dynamics_routines(d, nj)
     return [f.single.name for f in dynamics], [*dynamics]
+
+
+def coriolis_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
+    """``coriolis_matrix``."""
+    return ["coriolis_matrix"], [coriolis_routine(d, nj)]
 
 
 def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
@@ -639,6 +646,7 @@ KIND_FUNCTIONS: dict[str, Callable[[Derivation, int, tuple[str, str]], KindFunct
     "kinematics": kinematics_functions,
     "gravity": gravity_functions,
     "dynamics": dynamics_functions,
+    "coriolis": coriolis_functions,
     "ik": ik_functions,
     "derivatives": derivatives_functions,
 }
@@ -685,4 +693,20 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         exports=tuple(sorted(exports)),
         functions=tuple(functions),
         kinds=request.kinds,
+        absent=absent_functions(request.kinds),
     )
+
+
+def absent_functions(kinds: frozenset[str]) -> tuple[tuple[str, str], ...]:
+    """(function, message) for each function of a kind split from one of ``kinds`` (and
+    not among them): ``coriolis_matrix`` in a module with ``dynamics`` and no ``coriolis``."""
+    out = []
+    for kind in KINDS.values():
+        if kind.split_from in kinds and kind.name not in kinds:
+            for name in kind.names:
+                message = (
+                    f"{name} is in model kind {kind.name!r}, which {kind.split_from!r} no "
+                    f"longer brings: build with {kind.name!r} among the robot's models"
+                )
+                out.append((name, message))
+    return tuple(out)

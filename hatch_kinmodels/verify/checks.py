@@ -168,8 +168,9 @@ def _compare_dynamics(
     _check(spec, names, "bias at zero velocity", module.bias(q, 0.0 * qd), g, q, "entry")
     if bias_ref is not None:
         _check(spec, names, "bias torque", bias, bias_ref, at, "entry")
-    C = np.asarray(module.coriolis_matrix(q, qd))
-    _check(spec, names, "Coriolis matrix times qd, row", C @ qd + g, bias, at, "entry")
+    if "coriolis_matrix" in module.__all__:
+        C = np.asarray(module.coriolis_matrix(q, qd))
+        _check(spec, names, "Coriolis matrix times qd, row", C @ qd + g, bias, at, "entry")
     tau = np.asarray(module.inverse_dynamics(q, qd, qdd))
     _check(spec, names, "inverse dynamics torque", tau, M @ qdd + bias, at, "entry")
     _check(spec, names, "forward dynamics", module.forward_dynamics(q, qd, tau), qdd, at, "entry")

@@ -18,6 +18,7 @@ def test_every_kind_has_its_routines_and_the_spec_accepts_it():
             "kinematics",
             "gravity",
             "dynamics",
+            "coriolis",
             "derivatives",
             "ik",
         )
@@ -30,6 +31,7 @@ def test_dynamics_brings_gravity_and_unknown_kinds_are_refused():
     assert closure({"dynamics"}) == {"dynamics", "gravity"}
     assert closure({"kinematics"}) == {"kinematics"}
     assert closure({"derivatives"}) == {"derivatives", "dynamics", "gravity"}
+    assert closure({"coriolis"}) == {"coriolis", "dynamics", "gravity"}
     assert [k.name for k in ordered({"dynamics", "kinematics"})] == ["kinematics", "dynamics"]
     model, base, tip = panda_model()
     assert ModelRequest("p", model, base, tip, kinds=frozenset({"dynamics"})).kinds == {
@@ -37,7 +39,7 @@ def test_dynamics_brings_gravity_and_unknown_kinds_are_refused():
         "gravity",
     }
     with pytest.raises(KeyError):
-        ModelRequest("p", model, base, tip, kinds=frozenset({"coriolis"}))
+        ModelRequest("p", model, base, tip, kinds=frozenset({"coriolus"}))
 
 
 @pytest.mark.parametrize(
@@ -55,6 +57,34 @@ def test_a_module_holds_exactly_its_kinds_functions(kinds):
     assert ("fk" in exports) == ("kinematics" in kinds)
     assert ("gravity" in exports) == ("gravity" in request.kinds)
     assert ("mass_matrix" in exports) == ("dynamics" in kinds)
+    assert "coriolis_matrix" not in exports and d.coriolis is None
+
+
+def test_dynamics_without_coriolis_explains_where_the_coriolis_matrix_went(tmp_path):
+    from hatch_kinmodels.emit import emit_module
+    from tests.helpers.robots import import_source
+
+    model, base, tip = panda_model()
+    request = ModelRequest("p", model, base, tip, kinds=frozenset({"dynamics"}))
+    mod = import_source(emit_module(request), tmp_path / "p.py", "p_no_coriolis")
+    with pytest.raises(AttributeError, match=r"model kind 'coriolis'.*among the robot's models"):
+        mod.coriolis_matrix  # noqa: B018
+    with pytest.raises(AttributeError, match="has no attribute 'nothing'"):
+        mod.nothing  # noqa: B018
+    assert not hasattr(mod, "coriolis_matrix") and hasattr(mod, "forward_dynamics")
+
+
+def test_the_coriolis_kind_binds_as_dynamics_did_and_changes_no_other_function():
+    """A module with ``coriolis`` holds the same bindings as one without, plus C's: the
+    Coriolis part runs between inverse and forward dynamics."""
+    model, base, tip = panda_model()
+    both = derive(ModelRequest("p", model, base, tip, kinds=frozenset({"coriolis"})))
+    alone = derive(ModelRequest("p", model, base, tip, kinds=frozenset({"dynamics"})))
+    assert both.coriolis is not None and both.coriolis.shape == (7, 7)
+    assert alone.mass_matrix == both.mass_matrix and alone.bias == both.bias
+    assert len(alone.assignments) < len(both.assignments)
+    exports = model_module(ModelRequest("p", model, base, tip, kinds=frozenset({"coriolis"})))
+    assert "coriolis_matrix" in exports.exports and not exports.absent
 
 
 def test_the_module_docstring_holds_every_kinds_bullets_in_their_places():

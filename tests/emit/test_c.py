@@ -24,7 +24,7 @@ from hatch_kinmodels.emit import emit_sources
 from hatch_kinmodels.emit.c import CExpressionPrinter, extension_name
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers.compiled import both
-from tests.helpers.robots import DYNAMICS as ALL_KINDS
+from tests.helpers.robots import CORIOLIS as ALL_KINDS
 from tests.helpers.robots import GRAVITY, KINEMATICS, dh_robot, panda_model, random_model
 
 TOL = 1e-12

@@ -565,4 +565,6 @@ def panda_request(**kwargs: Any) -> Any:
 KINEMATICS = frozenset({"kinematics"})
 GRAVITY = frozenset({"gravity"})
 DYNAMICS = frozenset({"kinematics", "gravity", "dynamics"})
-"""Model kinds of a ModelRequest (``derive.kinds``): kinematics only, gravity only, all."""
+CORIOLIS = DYNAMICS | {"coriolis"}
+"""Model kinds of a ModelRequest (``derive.kinds``): kinematics only, gravity only, with
+dynamics, with the Coriolis matrix too."""

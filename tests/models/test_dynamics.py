@@ -29,14 +29,14 @@ from tests.helpers.dynamics import (
     mjcf_with_armature,
     with_payload,
 )
-from tests.helpers.robots import DYNAMICS, dh_robot, import_source, random_model
+from tests.helpers.robots import CORIOLIS, dh_robot, import_source, random_model
 
 TOL = 1e-9
 require("pinocchio")
 
 
 def generate(tmp_path, model, base, tip, name, **kw):
-    request = ModelRequest(name=name, model=model, base=base, tip=tip, kinds=DYNAMICS, **kw)
+    request = ModelRequest(name=name, model=model, base=base, tip=tip, kinds=CORIOLIS, **kw)
     return import_source(emit_module(request), tmp_path / f"{name}.py", name)
 
 

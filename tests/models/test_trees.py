@@ -22,7 +22,7 @@ from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
 from tests.helpers import require
 from tests.helpers.dynamics import MujocoDynamics, PinocchioDynamics, assert_frames_like_mujoco
-from tests.helpers.robots import DYNAMICS, import_source, random_model, to_mjcf
+from tests.helpers.robots import CORIOLIS, import_source, random_model, to_mjcf
 
 TOL = 1e-9
 require("pinocchio")
@@ -96,7 +96,7 @@ def test_bimanual_hands_against_pinocchio(tmp_path):
     variable moves both of its fingers."""
     model = bimanual()
     frames = ("left_hand", "right_hand", "left_finger2", "right_finger2")
-    mod = generate(tmp_path, model, "world", "left_hand", "bim", frames, kinds=DYNAMICS)
+    mod = generate(tmp_path, model, "world", "left_hand", "bim", frames, kinds=CORIOLIS)
     assert mod.JOINT_NAMES == (
         "waist", "left_j0", "left_j1", "left_j2", "left_finger_joint1",
         "right_j0", "right_j1", "right_j2", "right_finger_joint1",
@@ -143,7 +143,7 @@ def test_random_trees_all_frames_against_mujoco(tmp_path, seed):
     require("mujoco")
     model, base, tip = random_model(seed, n=3, branches=3, pivots=True)
     frames = tuple(name for name in model.subtree(base)[1:])
-    mod = generate(tmp_path, model, base, tip, f"t{seed}", frames, kinds=DYNAMICS)
+    mod = generate(tmp_path, model, base, tip, f"t{seed}", frames, kinds=CORIOLIS)
     assert frames == mod.FRAMES
     xml = to_mjcf(model)
     ref = MujocoDynamics(model, xml, base, tip, mod.JOINT_NAMES)
