@@ -37,7 +37,13 @@ from .python import HEADER
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
 
-__all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+__all__ = ["ZERO_FILL", "CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+
+ZERO_FILL = 16
+"""An output with at least this many structural zeros (the Jacobian columns of joints
+that do not move a frame, M between branches) is zero-filled by one ``memset`` and only
+its other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and
+one store each doubled the kernel the compiler has to optimise."""
 
 
 def within_limits(routine: str, **sizes: int) -> None:
@@ -198,8 +204,12 @@ class CExtensionPrinter(Printer):
         for symbol, expr in routine.bindings:
             lines.append(f"    const double {symbol} = {self.expr.doprint(expr)};")
         for k, output in enumerate(routine.outputs):
+            fill = sum(1 for e in output.entries if e == 0) >= ZERO_FILL
+            if fill:
+                lines.append(f"    memset(o[{k}], 0, {len(output.entries)} * sizeof(double));")
             for i, entry in enumerate(output.entries):
-                lines.append(f"    o[{k}][{i}] = {self.expr.doprint(entry)};")
+                if not (fill and entry == 0):
+                    lines.append(f"    o[{k}][{i}] = {self.expr.doprint(entry)};")
         lines.append("}")
         return "\n".join(lines)
 

@@ -381,6 +381,23 @@ def test_c_source_is_deterministic_ascii_and_names_no_path():
     assert "/tmp" not in first and "/work" not in first
 
 
+def test_structural_zeros_are_one_memset_not_one_store_each():
+    """The frames Jacobian of a tree is mostly the zero columns of joints off each frame's
+    path: its kernel zero-fills the output and stores only the rest (the numbers are the
+    Python module's: the tests above run the same robot)."""
+    from hatch_kinmodels.emit.c import ZERO_FILL
+
+    _, source = emit_sources(REQUESTS["frames"], "c")
+    kernel = source.split("static void k_jacobian_frames(", 1)[1].split("\n}\n", 1)[0]
+    assert "memset(o[0], 0, " in kernel
+    assert "] = 0.0;" not in kernel
+    stores = len(re.findall(r"o\[0\]\[\d+\] = ", kernel))
+    size = int(re.search(r"memset\(o\[0\], 0, (\d+) \* sizeof", kernel).group(1))
+    assert size - stores >= ZERO_FILL
+    small = source.split("static void k_gravity(", 1)[1].split("\n}\n", 1)[0]
+    assert "memset" not in small  # a few zeros: stored one by one
+
+
 def test_wrapper_has_no_arithmetic_in_python():
     text, _ = emit_sources(REQUESTS["panda"], "c")
     assert "_math." not in text.split("def fk(", 1)[1]
