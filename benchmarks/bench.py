@@ -145,6 +145,7 @@ def generate_ours(
     *,
     out: Path,
     derivatives: bool = False,
+    coriolis: bool = False,
 ) -> tuple[str, Path]:
     """(module source, module path) for ``urdf`` from base to tip: kinematics and gravity
     (and dynamics; with ``frames``, every link below the base is a frame), for ``backend``,
@@ -165,6 +166,7 @@ def generate_ours(
                 "kinematics",
                 "gravity",
                 *(["dynamics"] if dynamics else []),
+                *(["coriolis"] if coriolis else []),
                 *(["derivatives"] if derivatives else []),
             }
         ),
@@ -494,6 +496,12 @@ def bench_dynamics(
         f"{name} {count_ops(source, (name,))}"
         for name in ("mass_matrix", "bias", "inverse_dynamics", "forward_dynamics")
     )
+    _clear_sympy_cache()
+    start = time.perf_counter()
+    with_c, _ = generate_ours(urdf, "pandacc", BASE, TIP, dynamics=True, coriolis=True, out=tmp)
+    with_coriolis = time.perf_counter() - start
+    ops += f"; with coriolis: {with_coriolis:.2f} s, coriolis_matrix "
+    ops += str(count_ops(with_c, ("coriolis_matrix",)))
     mod = import_file(path, "dyn_panda")
     results = [_ours_dynamics(BACKEND_NAMES["python"], mod, qs, qds, qdds, big, big_qd, big_x)]
     try:
@@ -790,6 +798,7 @@ def scaling(
             dynamics=dynamics or derivatives,
             out=tmp,
             derivatives=derivatives,
+            coriolis=dynamics and not derivatives,
         )
         seconds = time.perf_counter() - start
         if derivatives:
@@ -810,6 +819,132 @@ def scaling(
         what = "with derivatives " if derivatives else "with dynamics " if dynamics else ""
         print(f"  generated {n} joints {what}in {seconds:.2f} s", file=sys.stderr)
     return rows
+
+
+# -- growth by number of joints --------------------------------------------------------
+
+GROWTH_FUNCTIONS = ("mass_matrix", "bias", "inverse_dynamics", "forward_dynamics")
+"""The functions of ``"dynamics"`` whose operations the growth table counts (with the frames'
+``fk_jacobian_frames`` for a family whose every link is a frame)."""
+
+
+@dataclass(frozen=True)
+class Family:
+    """Random robots of one shape for the growth table: ``urdf(n, seed)`` writes one with
+    ``n`` joints; ``frames``: every link a frame; ``compile``: the C backend's compilation
+    is timed too. A floating-base family is one more entry of ``FAMILIES``."""
+
+    name: str
+    urdf: Callable[[int, int], str]
+    frames: bool = False
+    compile: bool = False
+
+
+FAMILIES = (
+    Family("chain", random_chain_urdf),
+    Family("tree", random_tree_urdf, frames=True, compile=True),
+)
+"""The columns of the growth table: serial chains (tip only) and fixed-base trees with
+every link a frame (``random_tree_urdf``)."""
+
+
+@dataclass
+class GrowthCell:
+    """One family at one size: generation seconds (CPU), operations, compile seconds (CPU)."""
+
+    seconds: float
+    ops: int
+    compile: float | None = None
+
+
+def _child_cpu() -> float:
+    import resource
+
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def growth_cell(tmp: Path, family: Family, n: int) -> GrowthCell:
+    """Generate (and compile) one random robot of ``family`` with ``n`` joints, dynamics."""
+    from hatch_kinmodels.derive import ModelRequest
+    from hatch_kinmodels.describe import get_format
+    from hatch_kinmodels.emit import emit_sources
+
+    path = tmp / f"{family.name}{n}.urdf"
+    path.write_text(family.urdf(n, n), encoding="utf-8")
+    _clear_sympy_cache()
+    start = time.process_time()  # CPU: the machine is shared, the wall clock is not ours
+    model = get_format("urdf").load_file(path, shown=path.name)
+    request = ModelRequest(
+        name=f"{family.name}{n}",
+        model=model,
+        base="l0",
+        tip=f"l{n}",
+        kinds=frozenset({"kinematics", "gravity", "dynamics"}),
+        frames=tuple(model.subtree("l0")[1:]) if family.frames else (),
+    )
+    source, _ = emit_sources(request, "python")
+    seconds = time.process_time() - start
+    names = (*GROWTH_FUNCTIONS, *(("fk_jacobian_frames",) if family.frames else ()))
+    ops = sum(count_ops(source, (name,)) for name in names)
+    compiled = None
+    if family.compile:
+        from hatch_kinmodels.emit.backends import extension_name
+        from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
+
+        _, c_source = emit_sources(request, "c")
+        before = _child_cpu()
+        compile_extension(find_toolchain(), extension_name(request.name), c_source)
+        compiled = _child_cpu() - before
+    print(f"  {family.name} {n} joints: {seconds:.2f} s, {ops} operations", file=sys.stderr)
+    return GrowthCell(seconds, ops, compiled)
+
+
+def growth_exponent(sizes: list[int], values: list[float]) -> float:
+    """The k of ``value ~ n^k``: the least-squares slope of log(value) over log(n)."""
+    xs = [math.log(n) for n in sizes]
+    ys = [math.log(max(v, 1e-9)) for v in values]
+    mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+    sxx = sum((x - mx) ** 2 for x in xs)
+    return sum((x - mx) * (y - my) for x, y in zip(xs, ys, strict=True)) / sxx
+
+
+def growth(tmp: Path, sizes: list[int], families: tuple[Family, ...] = FAMILIES) -> str:
+    """The growth table: per number of joints, each family's generation time (CPU), its
+    operations and (where timed) its compilation, then how each grows (``n^k``)."""
+    generate_ours(warm_up_urdf(tmp), "warm", "l0", "l2", "c", out=tmp)  # imports not timed
+    cells = {f.name: [growth_cell(tmp, f, n) for n in sizes] for f in families}
+    head, rule = ["joints"], ["---"]
+    for f in families:
+        head += [f"{f.name}: generation (s)", f"{f.name}: operations"]
+        head += [f"{f.name}: C compile (s)"] if f.compile else []
+    rule = ["---"] * len(head)
+    lines = ["| " + " | ".join(head) + " |", "|" + "|".join(rule) + "|"]
+    for k, n in enumerate(sizes):
+        row = [str(n)]
+        for f in families:
+            cell = cells[f.name][k]
+            row += [f"{cell.seconds:.2f}", str(cell.ops)]
+            row += [f"{cell.compile:.2f}"] if f.compile and cell.compile is not None else []
+        lines.append("| " + " | ".join(row) + " |")
+    big = [n for n in sizes if n >= 7]  # the small sizes are mostly overheads
+    big = big if len(big) >= 2 else sizes
+    if len(big) < 2:
+        return "\n".join(lines)
+    notes = []
+    for f in families:
+        chosen = [cells[f.name][sizes.index(n)] for n in big]
+        parts = [
+            f"generation ~ n^{growth_exponent(big, [c.seconds for c in chosen]):.2f}",
+            f"operations ~ n^{growth_exponent(big, [float(c.ops) for c in chosen]):.2f}",
+        ]
+        if f.compile:
+            parts.append(
+                f"compilation ~ n^{growth_exponent(big, [c.compile or 0.0 for c in chosen]):.2f}"
+            )
+        fitted = f" (fitted over {big[0]}-{big[-1]} joints)"
+        notes.append(f"- {f.name}: " + ", ".join(parts) + fitted)
+    return "\n".join(lines) + "\n\nHow each grows:\n\n" + "\n".join(notes)
 
 
 # -- derivatives ----------------------------------------------------------------------
@@ -1030,6 +1165,12 @@ def main(argv: list[str] | None = None) -> int:
         help="chain sizes for the dynamics generation table (default 2,4,7,10,15,20,30)",
     )
     parser.add_argument(
+        "--growth-joints",
+        default="2,4,7,10,15,20,30",
+        help="sizes of the growth table, chains and trees (default 2,4,7,10,15,20,30)",
+    )
+    parser.add_argument("--only-growth", action="store_true", help="only the growth table")
+    parser.add_argument(
         "--derivatives-joints",
         default="2,4,7,10",
         help="chain sizes for the generation-with-derivatives table (default 2,4,7,10)",
@@ -1042,6 +1183,12 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     if args.only_derivatives:
         return main_derivatives(args)
+    growth_sizes = [2, 7] if args.quick else [int(s) for s in args.growth_joints.split(",")]
+    if args.only_growth:
+        print(f"Machine: {machine()}\n")
+        with tempfile.TemporaryDirectory() as folder:
+            print(growth_section(Path(folder), growth_sizes))
+        return 0
     n_batch = 1000 if args.quick else args.batch
     if args.ik:
         print(f"Machine: {machine()}\n")
@@ -1072,6 +1219,7 @@ def main(argv: list[str] | None = None) -> int:
         tree_seconds, tree_ops = tree_generation(tmp, tree_links)
         rows = scaling(tmp, sizes)
         dyn_rows = scaling(tmp, dyn_sizes, dynamics=True)
+        growth_text = growth_section(tmp, growth_sizes)
         derivatives = bench_derivatives(urdf, tmp, qs, big)
         der_rows = scaling(tmp, [2, 7] if args.quick else [2, 4, 7, 10], derivatives=True)
     print(f"Machine: {machine()}\n")
@@ -1102,7 +1250,7 @@ def main(argv: list[str] | None = None) -> int:
             if parts:
                 print(f"- {other.name} / {ours_dyn.name}: " + "; ".join(parts))
     print(
-        f"\nGeneration with dynamics (all functions): {dyn_generation:.2f} s; operations in the "
+        f'\nGeneration with "dynamics": {dyn_generation:.2f} s; operations in the '
         f"one-configuration functions: {dyn_ops}."
     )
     print(
@@ -1138,16 +1286,29 @@ def main(argv: list[str] | None = None) -> int:
     print("|---|---|---|")
     for n, seconds, ops in rows:
         print(f"| {n} | {seconds} | {ops} |")
-    print("\nGeneration with dynamics (every function) by chain length:\n")
+    print("\nGeneration with dynamics by chain length (wall clock):\n")
     print("| joints | generation (s) | operations (M / C / inverse / forward dynamics) |")
     print("|---|---|---|")
     for n, seconds, ops in dyn_rows:
         print(f"| {n} | {seconds} | {ops} |")
+    print()
+    print(growth_text)
     print("\nDerivatives, the same Panda; best of repeated runs:\n")
     print_derivatives(derivatives, der_rows, n_batch)
     print()
     print(_ik_section(n_batch))
     return 0
+
+
+def growth_section(tmp: Path, sizes: list[int]) -> str:
+    """The growth table with its heading."""
+    return (
+        'Generation with "dynamics" (M, bias, inverse and forward dynamics, J-dot; no '
+        "Coriolis matrix) by number of joints, random chains (tip only) and random fixed-base "
+        "trees (every link a frame); seconds of CPU (load + derive + emit, Python backend; "
+        "compilation: the C compiler's CPU), operations in M, bias, ID and FD (and "
+        "fk_jacobian_frames for the trees):\n\n" + growth(tmp, sizes)
+    )
 
 
 def main_derivatives(args: argparse.Namespace) -> int:

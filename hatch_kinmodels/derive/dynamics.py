@@ -324,30 +324,46 @@ def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> li
     """``x`` with ``M x = rhs`` for a symmetric positive definite M, by an unrolled
     ``M = L D L^T`` (unit lower L, no square roots) and two triangular solves.
 
+    The variables are eliminated last first (children before their parents, the variables
+    being parents first): Featherstone's ``L^T D L`` ("Efficient factorization of the
+    joint-space inertia matrix for branched kinematic trees", 2005). Eliminating a leaf
+    couples only its ancestors, which M couples already, so L keeps M's branch-induced
+    zeros (no fill-in) and they are never multiplied: a tree's solve costs what its
+    branches do, not n^3.
+
     A pivot that is exactly zero (a joint variable that moves no mass and no inertia:
     M is singular whatever q) is a DescriptionError naming the joint (``variables``) and
     the description (``source``)."""
     n = M.rows
+    order = list(range(n - 1, -1, -1))  # position -> variable: children first
+    A = [[M[order[i], order[j]] for j in range(n)] for i in range(n)]
     L: dict[tuple[int, int], Any] = {}
     D: list[Any] = []
     inv: list[Any] = []
+
+    def row(i: int, j: int) -> list[int]:
+        """The columns k < j where row i of L is not zero."""
+        return [k for k in range(j) if L[(i, k)] != 0]
+
     for j in range(n):
-        e = [b.let(L[(j, k)] * D[k]) for k in range(j)]  # L_jk D_k
-        D.append(b.let(M[j, j] - sum((L[(j, k)] * e[k] for k in range(j)), start=0)))
+        known = row(j, j)
+        e = {k: b.let(L[(j, k)] * D[k]) for k in known}  # L_jk D_k
+        D.append(b.let(A[j][j] - sum((L[(j, k)] * e[k] for k in known), start=0)))
         if D[j] == 0:
             raise DescriptionError(
-                f"{source}: joint {variables[j]!r} moves no mass and no inertia, so the mass "
-                "matrix is singular and forward dynamics has no solution; give the links it "
-                "moves an <inertial> (or the joint an armature, [dynamics] armature)"
+                f"{source}: joint {variables[order[j]]!r} moves no mass and no inertia, so "
+                "the mass matrix is singular and forward dynamics has no solution; give the "
+                "links it moves an <inertial> (or the joint an armature, [dynamics] armature)"
             )
         inv.append(b.let(1 / D[j]))
         for i in range(j + 1, n):
-            rest = sum((L[(i, k)] * e[k] for k in range(j)), start=0)
-            L[(i, j)] = b.let((M[i, j] - rest) * inv[j])
+            rest = sum((L[(i, k)] * e[k] for k in known if L[(i, k)] != 0), start=0)
+            L[(i, j)] = b.let((A[i][j] - rest) * inv[j])
     y: list[Any] = []
     for i in range(n):
-        y.append(b.let(rhs[i] - sum((L[(i, k)] * y[k] for k in range(i)), start=0)))
+        y.append(b.let(rhs[order[i]] - sum((L[(i, k)] * y[k] for k in row(i, i)), start=0)))
     x: list[Any] = [0] * n
     for i in range(n - 1, -1, -1):
-        x[i] = b.let(y[i] * inv[i] - sum((L[(k, i)] * x[k] for k in range(i + 1, n)), start=0))
-    return x
+        below = [k for k in range(i + 1, n) if L[(k, i)] != 0]
+        x[i] = b.let(y[i] * inv[i] - sum((L[(k, i)] * x[k] for k in below), start=0))
+    return [x[order.index(v)] for v in range(n)]
