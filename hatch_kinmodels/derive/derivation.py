@@ -8,9 +8,10 @@ frame, rows 0-2 the linear velocity of the tip origin, rows 3-5 the angular velo
 potential energy in the request's gravity vector (the sign of Pinocchio's
 ``computeGeneralizedGravity`` and MuJoCo's ``qfrc_bias``); ``mass_matrix``,
 ``coriolis``, ``bias``, ``inverse_dynamics`` and ``forward_dynamics`` are the rigid-body
-dynamics (``dynamics``). Which are derived is the request's kinds' choice (``kinds``:
-each kind names its parts, run in their fixed order). The tip is the request's tool
-frame when ``request.tcp`` is given. No ``simplify``/``trigsimp`` runs.
+dynamics (``dynamics``; ``coriolis`` is a kind of its own). Which are derived is the
+request's kinds' choice (``kinds``: each kind names its parts, run in their fixed order).
+The tip is the request's tool frame when ``request.tcp`` is given. No ``simplify`` or
+``trigsimp`` runs.
 """
 
 from __future__ import annotations

@@ -165,7 +165,8 @@ class HookConfig:
                     "Jacobian, the mass matrix, the bias torques or the Jacobian's derivative "
                     "differ by more than 1e-9, or when the dynamics functions disagree with "
                     "each other (`inverse_dynamics` = `M qdd + bias`, `forward_dynamics` its "
-                    'inverse, `C qd` = `bias - g`), or when a derivative (`"derivatives"`) '
+                    'inverse, `C qd` = `bias - g` with `"coriolis"`), or when a derivative '
+                    '(`"derivatives"`) '
                     "differs from fourth-order central differences of the module's own "
                     "functions by more than 1e-7 of their scale",
                 ),

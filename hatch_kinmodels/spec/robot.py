@@ -428,7 +428,7 @@ class RobotSpec:
     format, the file relative to the project root, or the inline table). ``base`` and
     ``tip`` are None where the format's default applies; ``models`` is None for the
     default (kinematics, plus gravity when the description has masses); "dynamics"
-    brings gravity with it, "derivatives" dynamics. ``armature`` is ``[dynamics]
+    brings gravity with it, "coriolis" and "derivatives" dynamics. ``armature`` is ``[dynamics]
     armature``: one rotor inertia per joint variable (None: none given).
     ``frames`` are the links whose poses and Jacobians the module reports too: names,
     or ``"all"`` (every link below the base); without a ``tip`` the first frame is the
@@ -525,7 +525,9 @@ class RobotSpec:
                     f"array of {_code_list(MODEL_KINDS)}",
                     "kinematics, and gravity when any link has mass",
                     'not empty, no duplicates; `"dynamics"` brings gravity with it, '
-                    '`"derivatives"` dynamics, `"ik"` kinematics (see [Inverse '
+                    '`"coriolis"` (the Coriolis matrix, n^2 entries: its own kind since it '
+                    "cost more than the rest of the dynamics together) and "
+                    '`"derivatives"` bring dynamics, `"ik"` kinematics (see [Inverse '
                     "kinematics](#inverse-kinematics))",
                 ),
             ),
