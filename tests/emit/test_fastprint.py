@@ -86,3 +86,34 @@ def test_the_cases_sympy_treats_specially_are_printed_by_sympy():
     for printer, sympys in printers:
         for e in cases:
             assert printer.fast.text(e) == sympys(printer, e), e
+
+
+def test_the_routines_count_operations_as_sympy_does():
+    """The inlining pass decides by operation count (``_count_ops``): it counts the
+    derivations' nodes itself, exactly as ``sympy.count_ops`` (or hands them to it)."""
+    from hatch_kinmodels.routines.passes import _ops, _Unsupported
+
+    x, y, z = sp.symbols("x y z")
+    special = [
+        -x - y,
+        -x + y,
+        x - 2 * y,
+        sp.Float(-2.5) * x * y - sp.Float(0.5),
+        -x * y * z,
+        sp.Integer(-1) * x,
+        -(x**2) + sp.cos(-x),
+        sp.Float(-1.0) * x * y,
+        sp.Add(sp.Float(-1.5), -x, evaluate=False),
+        x**-1 + (x + y) ** -1,
+        sp.sin(sp.Float(-0.25) * x) ** 2,
+    ]
+    expressions = special + _expressions(REQUESTS[0][1])[:4000]
+    counted = 0
+    for e in expressions:
+        try:
+            mine = _ops(e)
+        except _Unsupported:
+            continue
+        counted += 1
+        assert mine == sp.count_ops(e), e
+    assert counted > 0.9 * len(expressions)
