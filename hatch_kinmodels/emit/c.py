@@ -32,12 +32,19 @@ from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import ArgumentKind, Output, Routine
+from .fastprint import FastText
 from .ik import c_solver
 from .python import HEADER
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
 
-__all__ = ["CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+__all__ = ["ZERO_FILL", "CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+
+ZERO_FILL = 16
+"""An output with at least this many structural zeros (the Jacobian columns of joints
+that do not move a frame, M between branches) is zero-filled by one ``memset`` and only
+its other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and
+one store each doubled the kernel the compiler has to optimise."""
 
 
 def within_limits(routine: str, **sizes: int) -> None:
@@ -65,6 +72,8 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
         super().__init__({"strict": True, "order": "none", **(settings or {})})
         self.known_functions = {name: name for name in FUNCTIONS}
         self._printed: dict = {}
+        self.fast = FastText(self)
+        """sympy's text of the derivations' expressions, without its per-node dispatch."""
 
     def doprint(self, expr, assign_to=None) -> str:  # type: ignore[override]
         """The text of ``expr``, remembered (one module prints the same bindings often)."""
@@ -72,7 +81,7 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
             return super().doprint(expr, assign_to)
         text = self._printed.get(expr)
         if text is None:
-            text = self._printed[expr] = super().doprint(expr)
+            text = self._printed[expr] = self.fast.text(expr)
         return text
 
     # -- the target's syntax (the rules are ExactRules') ------------------------
@@ -196,8 +205,12 @@ class CExtensionPrinter(Printer):
         for symbol, expr in routine.bindings:
             lines.append(f"    const double {symbol} = {self.expr.doprint(expr)};")
         for k, output in enumerate(routine.outputs):
+            fill = sum(1 for e in output.entries if e == 0) >= ZERO_FILL
+            if fill:
+                lines.append(f"    memset(o[{k}], 0, {len(output.entries)} * sizeof(double));")
             for i, entry in enumerate(output.entries):
-                lines.append(f"    o[{k}][{i}] = {self.expr.doprint(entry)};")
+                if not (fill and entry == 0):
+                    lines.append(f"    o[{k}][{i}] = {self.expr.doprint(entry)};")
         lines.append("}")
         return "\n".join(lines)
 

@@ -166,8 +166,8 @@ class HookConfig:
                     '(`"centroidal"`) the centre of mass and the centroidal momentum (MuJoCo\'s '
                     "subtrees) differ by more than 1e-9, or when the dynamics functions "
                     "disagree with each other (`inverse_dynamics` = `M qdd + bias`, "
-                    "`forward_dynamics` its inverse, `C qd` = `bias - g`), or when a "
-                    'derivative (`"derivatives"`, and the centroidal functions\' '
+                    '`forward_dynamics` its inverse, `C qd` = `bias - g` with `"coriolis"`), '
+                    'or when a derivative (`"derivatives"`, and the centroidal functions\' '
                     "`com_jacobian` and `centroidal_bias`) "
                     "differs from fourth-order central differences of the module's own "
                     "functions by more than 1e-7 of their scale",

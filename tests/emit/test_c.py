@@ -24,7 +24,7 @@ from hatch_kinmodels.emit import emit_sources
 from hatch_kinmodels.emit.c import CExpressionPrinter, extension_name
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers.compiled import both
-from tests.helpers.robots import DYNAMICS as ALL_KINDS
+from tests.helpers.robots import CORIOLIS as ALL_KINDS
 from tests.helpers.robots import GRAVITY, KINEMATICS, dh_robot, panda_model, random_model
 
 TOL = 1e-12
@@ -379,6 +379,23 @@ def test_c_source_is_deterministic_ascii_and_names_no_path():
     assert first == second and first.isascii()
     assert f"PyInit_{extension_name('dh')}(void)" in first
     assert "/tmp" not in first and "/work" not in first
+
+
+def test_structural_zeros_are_one_memset_not_one_store_each():
+    """The frames Jacobian of a tree is mostly the zero columns of joints off each frame's
+    path: its kernel zero-fills the output and stores only the rest (the numbers are the
+    Python module's: the tests above run the same robot)."""
+    from hatch_kinmodels.emit.c import ZERO_FILL
+
+    _, source = emit_sources(REQUESTS["frames"], "c")
+    kernel = source.split("static void k_jacobian_frames(", 1)[1].split("\n}\n", 1)[0]
+    assert "memset(o[0], 0, " in kernel
+    assert "] = 0.0;" not in kernel
+    stores = len(re.findall(r"o\[0\]\[\d+\] = ", kernel))
+    size = int(re.search(r"memset\(o\[0\], 0, (\d+) \* sizeof", kernel).group(1))
+    assert size - stores >= ZERO_FILL
+    small = source.split("static void k_gravity(", 1)[1].split("\n}\n", 1)[0]
+    assert "memset" not in small  # a few zeros: stored one by one
 
 
 def test_wrapper_has_no_arithmetic_in_python():
