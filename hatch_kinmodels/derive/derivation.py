@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .chain import Trig, plan_chain
+from .floating import NQ_BASE, NV_BASE, floating_base
 from .kinds import Context, ordered
 from .request import ModelRequest
 from .symbols import Bindings, rate_symbols, symbols
@@ -67,14 +68,17 @@ def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Deriva
     ``rates`` adds time derivatives (the Jacobian's)."""
     plan = plan_chain(request)
     n = len(plan.variables)
-    q, load, com = symbols(n)
-    qd, qdd, tau = rate_symbols(n)
+    floating = request.floating
+    q, load, com = symbols(n + NQ_BASE if floating else n)
+    qd, qdd, tau = rate_symbols(n + NV_BASE if floating else n)
     b = Bindings()
+    base = floating_base(b, q) if floating else None
+    joint_q = q[NQ_BASE:] if floating else q
     context = Context(
         request=request,
         plan=plan,
         bindings=b,
-        trig=Trig(b, request.model, q),
+        trig=Trig(b, request.model, joint_q),
         q=q,
         load=load,
         com=com,
@@ -83,6 +87,7 @@ def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Deriva
         tau=tau,
         out={},
         rates=rates,
+        base=base,
     )
     parts = sorted((p for kind in ordered(kinds) for p in kind.parts), key=lambda p: p.order)
     for part in parts:

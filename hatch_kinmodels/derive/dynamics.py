@@ -21,6 +21,14 @@ A rigid body's inertia is ``(m, h, J)``: mass, first moment ``m c`` and rotation
 inertia about the origin. Motion ``(v, w)`` gives momentum ``(m v + w x h, h x v +
 J w)``. Mimic joints move with their leader (rate ``multiplier * qd_leader``), and
 each joint's rotor inertia (``armature``, MuJoCo's meaning) adds to M's diagonal.
+
+A floating base (``floating.FloatingBase``) is one more joint above the root steps, of
+six degrees of freedom whose motion subspace is the identity in the base frame
+(Pinocchio's free-flyer): its body is what the base carries rigidly, its rates and
+accelerations the first six of ``qd``/``qdd``, gravity the base accelerating at
+``-R^T g``; its "torque" is the wrench at the base origin in the base frame, and M's
+first six rows and columns pair the base's composite inertia and every joint's column
+force carried down to the base.
 """
 
 from __future__ import annotations
@@ -33,7 +41,7 @@ import numpy as np
 
 from ..errors import DescriptionError
 from .chain import Plan, Step, Trig, apply_motion, let3, motion_terms
-from .inertia import rigid_groups
+from .inertia import base_group, rigid_groups
 from .request import ModelRequest
 from .symbols import Bindings, mmul, nmul, num, smat
 
@@ -88,10 +96,14 @@ class ChainDynamics:
     """The recursions over one plan (a tree of steps, parents first; a chain is one),
     sharing bindings and joint trigonometry."""
 
-    def __init__(self, request: ModelRequest, plan: Plan, b: Bindings, trig: Trig) -> None:
+    def __init__(
+        self, request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, base=None
+    ) -> None:
         self.request, self.plan, self.b, self.trig = request, plan, b, trig
         self.steps = plan.steps
         self.groups = rigid_groups(request, plan)
+        self.base = base
+        self.offset = 0 if base is None else 6  # the joints' place in v
         self._motions: dict[int, Any] = {}
 
     # -- one joint ------------------------------------------------------------------------
@@ -162,10 +174,13 @@ class ChainDynamics:
 
     # -- bodies -----------------------------------------------------------------------------
     def bodies(self, load, com) -> list[_Inertia]:
-        """Each step's rigid group as a spatial inertia; the payload (``load`` kg at ``com``
-        in the tip frame) joins the last one."""
+        """Each step's rigid group as a spatial inertia, then (floating base) the base's;
+        the payload (``load`` kg at ``com`` in the tip frame) joins the tip's."""
         import sympy as sp
 
+        groups = [*self.groups]
+        if self.base is not None:
+            groups.append(base_group(self.request, self.plan))
         out = [
             _Inertia(
                 num(g.mass),
@@ -174,37 +189,54 @@ class ChainDynamics:
                 smat(np.array(g.com).reshape(3, 1)),
                 smat(g.inertia_com),
             )
-            for g in self.groups
+            for g in groups
         ]
-        if self.plan.tip_step >= 0:  # the payload, in the tip's step frame
+        tip_step = self.plan.tip_step if self.plan.tip_step >= 0 or self.base is None else -1
+        if self.plan.tip_step >= 0 or self.base is not None:  # the payload, in its frame
             rest = self.plan.rest
             r = let3(self.b, smat(rest[:3, :3]) * sp.Matrix(com) + smat(rest[:3, 3].reshape(3, 1)))
-            tip = out[self.plan.tip_step]
-            out[self.plan.tip_step] = _Inertia(
+            tip = out[tip_step]
+            out[tip_step] = _Inertia(
                 tip.m + load,
                 let3(self.b, tip.h + load * r),
                 _matrix3(self.b, tip.J + load * _k(r)),
             )
         return out
 
-    def _joint_matrix(self, entries: dict[tuple[int, int], Any], armature, n: int):
+    def _joint_matrix(self, entries: dict[tuple[int, int], Any], armature, n: int, base=None):
         """Joint-level symmetric ``entries`` summed into the variables (mimic multipliers),
-        with each joint's and each variable's armature on the diagonal."""
+        with each joint's and each variable's armature on the diagonal; ``base`` (floating:
+        ``(M_bb, {step: 6 column entries})``) fills the first six rows and columns."""
         import sympy as sp
 
+        o = self.offset
+        n += o
         M = [[sp.Integer(0)] * n for _ in range(n)]
         for (i, j), e in entries.items():
             si, sj = self.steps[i], self.steps[j]
             term = num(si.multiplier * sj.multiplier) * e
-            M[si.variable][sj.variable] += term
+            M[o + si.variable][o + sj.variable] += term
             if i != j:
-                M[sj.variable][si.variable] += term
+                M[o + sj.variable][o + si.variable] += term
         for step in self.steps:
             if step.joint.armature:
-                M[step.variable][step.variable] += num(step.joint.armature * step.multiplier**2)
+                M[o + step.variable][o + step.variable] += num(
+                    step.joint.armature * step.multiplier**2
+                )
         for a, value in enumerate(armature):
             if value:
-                M[a][a] += num(value)
+                M[o + a][o + a] += num(value)
+        if base is not None:
+            M_bb, columns = base
+            for r in range(6):
+                for c in range(6):
+                    M[r][c] = M_bb[r][c]
+            for i, column in columns.items():
+                step = self.steps[i]
+                for r, e in enumerate(column):
+                    term = num(step.multiplier) * e
+                    M[r][o + step.variable] += term
+                    M[o + step.variable][r] += term
         return sp.Matrix(n, n, lambda a, c: M[a][c])
 
     # -- mass matrix --------------------------------------------------------------------------
@@ -212,10 +244,13 @@ class ChainDynamics:
         """M(q) (n x n) by the composite-rigid-body algorithm."""
         b = self.b
         composite = self.bodies(load, com)
+        root = len(self.steps)  # the floating base's body, when there is one
         for i in range(len(self.steps) - 1, -1, -1):  # children before their parent
             j = self.steps[i].parent
             if j < 0:
-                continue
+                if self.base is None:
+                    continue
+                j = root
             moved = self.inertia_to_parent(self.steps[i], composite[i])
             parent = composite[j]
             composite[j] = _Inertia(
@@ -224,6 +259,7 @@ class ChainDynamics:
                 _matrix3(b, parent.J + moved.J),
             )
         entries: dict[tuple[int, int], Any] = {}
+        base_columns: dict[int, tuple[Any, ...]] = {}
         for i, step in enumerate(self.steps):
             k, inertia = self._axis(step), composite[i]
             if step.joint.revolute:
@@ -236,7 +272,28 @@ class ChainDynamics:
                 f, n = self.to_parent(self.steps[child], f, n)
                 child = self.steps[child].parent
                 entries[(child, i)] = self._pair(self.steps[child], f, n)
-        return self._joint_matrix(entries, armature, len(self.plan.variables))
+            if self.base is not None:  # down to the base frame: its six entries
+                f, n = self.to_parent(self.steps[child], f, n)
+                base_columns[i] = (*f, *n)
+        base = None
+        if self.base is not None:
+            base = (self._base_inertia(composite[root]), base_columns)
+        return self._joint_matrix(entries, armature, len(self.plan.variables), base)
+
+    def _base_inertia(self, inertia: _Inertia) -> list[list[Any]]:
+        """The 6x6 spatial inertia of the base's composite body (linear rows first): the
+        momentum ``(m v + w x h, h x v + J w)`` of each unit base motion."""
+        import sympy as sp
+
+        m, h, J = inertia.m, inertia.h, inertia.J
+        columns = []
+        for k in range(3):
+            e = sp.Matrix([1 if i == k else 0 for i in range(3)])
+            columns.append((*(m * e), *let3(self.b, h.cross(e))))
+        for k in range(3):
+            e = sp.Matrix([1 if i == k else 0 for i in range(3)])
+            columns.append((*let3(self.b, e.cross(h)), *J[:, k]))
+        return [[columns[c][r] for c in range(6)] for r in range(6)]
 
     def _pair(self, step: Step, f, n) -> Any:
         """The joint's motion axis paired with a force: ``k . n`` or ``k . f``."""
@@ -251,15 +308,23 @@ class ChainDynamics:
         """
         import sympy as sp
 
-        b = self.b
+        b, o = self.b, self.offset
         zero = sp.zeros(3, 1)
-        base = (zero, zero, sp.Matrix([num(-x) for x in self.request.gravity_vector]), zero)
+        g = sp.Matrix([num(x) for x in self.request.gravity_vector])
+        bodies = self.bodies(load, com)
+        if self.base is None:
+            base = (zero, zero, -g, zero)
+        else:
+            gb = self.base.gravity_in_base(b, g)
+            v, w = sp.Matrix(qd[0:3]), sp.Matrix(qd[3:6])
+            base = (v, w, let3(b, sp.Matrix(qdd[0:3]) - gb), sp.Matrix(qdd[3:6]))
+            base_force = self._body_force(bodies[-1], *base)
         motions: list[tuple[Any, Any, Any, Any]] = []  # (v, w, a, al) of every step frame
         forces = []
-        for step, body in zip(self.steps, self.bodies(load, com), strict=True):
+        for step, body in zip(self.steps, bodies, strict=False):
             k = self._axis(step)
-            rate = num(step.multiplier) * qd[step.variable]
-            acc = num(step.multiplier) * qdd[step.variable]
+            rate = num(step.multiplier) * qd[o + step.variable]
+            acc = num(step.multiplier) * qdd[o + step.variable]
             v, w, a, al = base if step.parent < 0 else motions[step.parent]
             v, w = self.to_child(step, v, w)
             a, al = self.to_child(step, a, al)
@@ -273,9 +338,9 @@ class ChainDynamics:
                 v = let3(b, v + kq)
             motions.append((v, w, a, al))
             forces.append(self._body_force(body, v, w, a, al))
-        n = len(self.plan.variables)
+        n = len(self.plan.variables) + o
         tau = [sp.Integer(0)] * n
-        carried: list[list[tuple[Any, Any]]] = [[] for _ in self.steps]
+        carried: list[list[tuple[Any, Any]]] = [[] for _ in range(len(self.steps) + 1)]
         for i in range(len(self.steps) - 1, -1, -1):  # children before their parent
             step = self.steps[i]
             f, nn = forces[i]
@@ -284,13 +349,18 @@ class ChainDynamics:
                 nn = let3(b, nn + sum((c[1] for c in carried[i]), sp.zeros(3, 1)))
             joint_tau = self._pair(step, f, nn)
             if step.joint.armature:  # the rotor: armature * the joint's acceleration
-                joint_tau += num(step.joint.armature * step.multiplier) * qdd[step.variable]
-            tau[step.variable] += num(step.multiplier) * joint_tau
-            if step.parent >= 0:
+                joint_tau += num(step.joint.armature * step.multiplier) * qdd[o + step.variable]
+            tau[o + step.variable] += num(step.multiplier) * joint_tau
+            if step.parent >= 0 or self.base is not None:  # the base's list is the last
                 carried[step.parent].append(self.to_parent(step, f, nn))
         for a_index, value in enumerate(armature):
             if value:
-                tau[a_index] += num(value) * qdd[a_index]
+                tau[o + a_index] += num(value) * qdd[o + a_index]
+        if self.base is not None:
+            f, nn = base_force
+            f = f + sum((c[0] for c in carried[-1]), sp.zeros(3, 1))
+            nn = nn + sum((c[1] for c in carried[-1]), sp.zeros(3, 1))
+            tau[0:6] = [*f, *nn]
         return sp.Matrix(n, 1, tau)
 
     def _body_force(self, body: _Inertia, v, w, a, al):

@@ -20,7 +20,7 @@ from ..model.transforms import rotate_inertia, translation
 from .chain import Plan
 from .request import ModelRequest
 
-__all__ = ["RigidGroup", "rigid_groups"]
+__all__ = ["RigidGroup", "base_group", "rigid_groups"]
 
 
 @dataclass(frozen=True)
@@ -49,42 +49,52 @@ def _k(c: np.ndarray) -> np.ndarray:
 
 def rigid_groups(request: ModelRequest, plan: Plan) -> list[RigidGroup]:
     """The rigid group of every step of ``plan`` (see the module docstring)."""
-    model = request.model
-    chain_movable = {s.joint.name for s in plan.steps}
+    chain_movable = frozenset(s.joint.name for s in plan.steps)
     groups: list[RigidGroup] = []
     for step in plan.steps:
-        joint = step.joint
-        pivot = np.asarray(joint.pivot, dtype=float)
+        pivot = np.asarray(step.joint.pivot, dtype=float)
         start = translation(-pivot) if pivot.any() else np.eye(4)
-        mass, moment, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
-        parts: list[tuple[float, np.ndarray, np.ndarray]] = []  # (mass, com, R I R^T)
-        stack: list[tuple[str, np.ndarray]] = [(joint.child, start)]
-        while stack:
-            name, pose = stack.pop()
-            link = model.link(name)
-            if request.include_link_masses and not link.inert:
-                com = matmul(pose[:3, :3], link.com) + pose[:3, 3]
-                mass += link.mass
-                moment += link.mass * com
-                rotated = rotate_inertia(pose[:3, :3], link.inertia)
-                parts.append((link.mass, com, rotated))
-                inertia += rotated + link.mass * _k(com)
-            for child in model.child_joints(name):
-                if child.name in chain_movable:
-                    continue
-                stack.append((child.child, matmul(pose, child.transform())))
-        centre = parts[0][1] if len(parts) == 1 else (moment / mass if mass else np.zeros(3))
-        about_centre = sum((r + m * _k(c - centre) for m, c, r in parts), np.zeros((3, 3)))
-        groups.append(
-            RigidGroup(
-                mass=mass,
-                moment=_vector(moment),
-                inertia=_symmetric(inertia),
-                com=_vector(centre),
-                inertia_com=_symmetric(about_centre),
-            )
-        )
+        groups.append(_group(request, step.joint.child, start, chain_movable))
     return groups
+
+
+def base_group(request: ModelRequest, plan: Plan) -> RigidGroup:
+    """What a floating base carries rigidly: the base link and every link reached from it
+    without crossing a moving joint, in the base frame."""
+    chain_movable = frozenset(s.joint.name for s in plan.steps)
+    return _group(request, request.base, np.eye(4), chain_movable)
+
+
+def _group(request: ModelRequest, first: str, start: np.ndarray, chain_movable) -> RigidGroup:
+    """The links reached from ``first`` (at pose ``start`` in the group's frame) without
+    crossing a joint of ``chain_movable``, as one rigid group."""
+    model = request.model
+    mass, moment, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
+    parts: list[tuple[float, np.ndarray, np.ndarray]] = []  # (mass, com, R I R^T)
+    stack: list[tuple[str, np.ndarray]] = [(first, start)]
+    while stack:
+        name, pose = stack.pop()
+        link = model.link(name)
+        if request.include_link_masses and not link.inert:
+            com = matmul(pose[:3, :3], link.com) + pose[:3, 3]
+            mass += link.mass
+            moment += link.mass * com
+            rotated = rotate_inertia(pose[:3, :3], link.inertia)
+            parts.append((link.mass, com, rotated))
+            inertia += rotated + link.mass * _k(com)
+        for child in model.child_joints(name):
+            if child.name in chain_movable:
+                continue
+            stack.append((child.child, matmul(pose, child.transform())))
+    centre = parts[0][1] if len(parts) == 1 else (moment / mass if mass else np.zeros(3))
+    about_centre = sum((r + m * _k(c - centre) for m, c, r in parts), np.zeros((3, 3)))
+    return RigidGroup(
+        mass=mass,
+        moment=_vector(moment),
+        inertia=_symmetric(inertia),
+        com=_vector(centre),
+        inertia_com=_symmetric(about_centre),
+    )
 
 
 def _vector(v: np.ndarray) -> tuple[float, float, float]:

@@ -49,6 +49,14 @@ class Context:
     tau: tuple[Any, ...]
     out: dict[str, Any]
     rates: bool = True
+    base: Any = None
+    """The floating base's pose (``floating.FloatingBase``), None for a fixed base: then
+    ``q`` starts with the base's 7 entries, ``qd``, ``qdd`` and ``tau`` with its 6."""
+
+    @property
+    def joint_q(self) -> tuple[Any, ...]:
+        """The joint variables' symbols (after the base's entries of ``q``)."""
+        return self.q if self.base is None else self.q[7:]
 
 
 @dataclass(frozen=True)
@@ -82,7 +90,7 @@ class ModelKind:
 def _pose(c: Context) -> None:
     from .kinematics import kinematics
 
-    (T, J), frames = kinematics(c.plan, c.request.model, c.bindings, c.trig)
+    (T, J), frames = kinematics(c.plan, c.request.model, c.bindings, c.trig, c.base)
     c.out["pose"], c.out["jacobian"], c.out["frames"] = T, J, tuple(frames)
 
 
@@ -96,14 +104,17 @@ def _jacobian_dot(c: Context) -> None:
 
     entries = list(c.out["jacobian"])
     ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), bound_trig(c.bindings))
-    seeds = dict(zip(c.q, c.qd, strict=True))
-    c.out["jacobian_dot"] = sp.Matrix(6, len(c.q), ad.along(seeds, entries))
+    if c.base is None:
+        seeds = dict(zip(c.q, c.qd, strict=True))
+    else:  # the base pose moves with its twist, each joint with its rate
+        seeds = {**c.base.rates(c.bindings, c.qd), **dict(zip(c.joint_q, c.qd[6:], strict=True))}
+    c.out["jacobian_dot"] = sp.Matrix(6, len(c.qd), ad.along(seeds, entries))
 
 
 def _gravity(c: Context) -> None:
     from .gravity import gravity
 
-    c.out["gravity"] = gravity(c.request, c.plan, c.bindings, c.trig, c.load, c.com)
+    c.out["gravity"] = gravity(c.request, c.plan, c.bindings, c.trig, c.load, c.com, c.base)
 
 
 def _dynamics(c: Context) -> None:
@@ -113,8 +124,8 @@ def _dynamics(c: Context) -> None:
     from .dynamics import ChainDynamics, solve_ldlt
     from .passes import prune
 
-    n, b, qd, load, com = len(c.q), c.bindings, c.qd, c.load, c.com
-    dyn = ChainDynamics(c.request, c.plan, b, c.trig)
+    n, b, qd, load, com = len(c.qd), c.bindings, c.qd, c.load, c.com
+    dyn = ChainDynamics(c.request, c.plan, b, c.trig, c.base)
     armature = c.request.armature
     M = dyn.mass_matrix(load, com, armature)
     bias = dyn.rnea(qd, [sp.Integer(0)] * n, load, com)
@@ -124,10 +135,41 @@ def _dynamics(c: Context) -> None:
     entries = list(bias)
     ad = Differentiator(b, prune(b.assignments, entries), bound_trig(c.bindings))
     columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
+    if c.base is not None:  # Pinocchio's C of a free-flyer: + (1/2) M[:, :6] crm(v_base)
+        columns = _lie_columns(b, M, qd, columns)
     c.out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
     rhs = [c.tau[i] - bias[i] for i in range(n)]
-    solution = solve_ldlt(b, M, rhs, c.plan.variables, c.request.model.source)
+    names = c.plan.variables if c.base is None else (*_BASE_NAMES, *c.plan.variables)
+    solution = solve_ldlt(b, M, rhs, names, c.request.model.source)
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
+
+
+def _lie_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list[list[Any]]) -> list:
+    """The Coriolis columns of a floating base as Pinocchio's ``computeCoriolisMatrix``
+    gives them: the base's velocity is not the derivative of coordinates, so half the
+    derivative of the bias along it misses ``(1/2) M[:, :6] crm(v_b)`` (``crm`` the
+    motion cross product of the base twist, linear first), which keeps ``dM/dt - 2C``
+    skew."""
+    v, w = qd[0:3], qd[3:6]
+
+    def skew(x):
+        return ((0, -x[2], x[1]), (x[2], 0, -x[0]), (-x[1], x[0], 0))
+
+    crm = [[0] * 6 for _ in range(6)]
+    for i in range(3):
+        for j in range(3):
+            crm[i][j] = crm[3 + i][3 + j] = skew(w)[i][j]
+            crm[i][3 + j] = skew(v)[i][j]
+    out = [list(col) for col in columns]
+    for col in range(6):
+        for row in range(M.rows):
+            extra = sum(M[row, k] * crm[k][col] for k in range(6) if crm[k][col] != 0)
+            out[col][row] = b.let(out[col][row] + extra / 2)
+    return out
+
+
+_BASE_NAMES = tuple(f"base {x}" for x in ("vx", "vy", "vz", "wx", "wy", "wz"))
+"""The floating base's velocity entries, as messages name them."""
 
 
 def _ik(c: Context) -> None:

@@ -76,9 +76,13 @@ def frame_kinematics(
     return T, J
 
 
-def kinematics(plan: Plan, model: RobotModel, b: Bindings, trig: Trig):
-    """``(T_base_tip, J)`` of the tip, and ``[(T, J)]`` of each frame of the plan."""
+def kinematics(plan: Plan, model: RobotModel, b: Bindings, trig: Trig, base=None):
+    """``(T_base_tip, J)`` of the tip, and ``[(T, J)]`` of each frame of the plan; with a
+    floating ``base`` (``floating.FloatingBase``) the poses in the world and the
+    Jacobians with the base's six columns first, in world axes."""
     poses = step_poses(plan, b, trig)
-    tip = frame_kinematics(plan, poses, b, Target("tip", plan.tip_step, plan.rest))
-    frames = [frame_kinematics(plan, poses, b, target) for target in plan.frames]
-    return tip, frames
+    targets = (Target("tip", plan.tip_step, plan.rest), *plan.frames)
+    out = [frame_kinematics(plan, poses, b, target) for target in targets]
+    if base is not None:
+        out = [(base.world_pose(b, T), base.world_jacobian(b, T, J)) for T, J in out]
+    return out[0], out[1:]

@@ -43,9 +43,23 @@ class ModelRequest:
     frames: tuple[str, ...] = ()
     ik_free: tuple[str, ...] = ()
     """Joint variables ``ik`` holds as parameters (``[ik] free``)."""
+    floating: bool = False
+    """The base moves freely in the world (``derive.floating``): ``q`` starts with its
+    position and quaternion, the velocities with its twist in the base frame, and
+    ``gravity_vector`` is in the world frame."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kinds", closure(self.kinds))  # also refuses unknown kinds
+
+    @property
+    def nq(self) -> int:
+        """Entries of ``q``: the joint variables, and the base's 7 when floating."""
+        return len(self.variables) + (7 if self.floating else 0)
+
+    @property
+    def nv(self) -> int:
+        """Entries of a velocity: the joint variables, and the base's 6 when floating."""
+        return len(self.variables) + (6 if self.floating else 0)
 
     @property
     def variables(self) -> tuple[str, ...]:

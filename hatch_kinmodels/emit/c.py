@@ -150,6 +150,8 @@ class CExtensionPrinter(Printer):
             runtime.head.rstrip("\n"),
             "",
             f"#define KM_NJ {module.nj}",
+            f"#define KM_NQ {module.nq}",
+            f"#define KM_NV {module.nv}",
             *(["#define KM_POSE"] if pose else []),
             "",
             runtime.text.rstrip("\n"),

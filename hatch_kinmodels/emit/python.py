@@ -124,8 +124,10 @@ class PythonModulePrinter(Printer):
 
     def _helpers(self, module: ModelModule) -> list[Helper]:
         """The runtime helpers the module's functions use (``emit/runtime``): the argument
-        checks, and those its kinds name; in name order."""
+        checks, those its kinds name and a floating base's; in name order."""
         names = {"arguments", *(h for kind in ordered(module.kinds) for h in kind.runtime)}
+        if module.floating:
+            names.add("floating")
         return [helper(name) for name in sorted(names)]
 
     def _header(self, digests: Sequence[str]) -> list[str]:
@@ -212,9 +214,8 @@ class PythonModulePrinter(Printer):
     def _fast_path(self, routine: Routine) -> str:
         """``if`` some per-configuration argument is not already a float array of one
         configuration (the fast path skips every check)."""
-        nj = routine.configuration.size
         tests = [
-            f"type({a.name}) is not _np.ndarray or {a.name}.shape != ({nj},)"
+            f"type({a.name}) is not _np.ndarray or {a.name}.shape != ({a.size},)"
             for a in routine.arguments
             if a.per_configuration
         ]

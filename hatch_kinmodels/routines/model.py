@@ -104,6 +104,12 @@ class ModelModule:
     functions: tuple[ModelFunction | SeedPose | SeedGravity | IkFunction, ...]
     kinds: frozenset[str] = frozenset()
     """The model kinds it holds (``derive.kinds``)."""
+    nq: int = 0
+    """Entries of a configuration ``q`` (``NQ``: ``nj``, or ``nj + 7`` when floating)."""
+    nv: int = 0
+    """Entries of a velocity (``NV``: ``nj``, or ``nj + 6`` when floating)."""
+    floating: bool = False
+    """The base floats (its configuration helpers, ``emit/runtime/floating.py``, are pasted)."""
 
 
 # -- names and inputs ------------------------------------------------------------------
@@ -646,26 +652,63 @@ KIND_FUNCTIONS: dict[str, Callable[[Derivation, int, tuple[str, str]], KindFunct
 same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions."""
 
 
+_FLOATING_Q = (
+    "Configuration: base position (3), base quaternion x, y, z, w (4, normalised",
+    "here), then the joint variables; shape ({nq},), or (N, {nq}) for a batch.",
+)
+_FLOATING_EXPORTS = ("difference", "from_mujoco", "integrate", "neutral", "to_mujoco")
+"""The configuration helpers of a floating module (``emit/runtime/floating.py``)."""
+
+
+def _floating_docs(function: Any, nq: int) -> Any:
+    """``function`` with its ``q`` entry saying what a floating configuration holds."""
+    from dataclasses import replace
+
+    def doc(d: Doc | None) -> Doc | None:
+        if d is None:
+            return None
+        text = tuple(line.format(nq=nq) for line in _FLOATING_Q)
+        params = tuple(replace(e, text=text) if e.name == "q" else e for e in d.parameters)
+        return replace(d, parameters=params)
+
+    def routine(r: Routine) -> Routine:
+        return replace(r, doc=doc(r.doc))
+
+    if isinstance(function, ModelFunction):
+        return ModelFunction(routine(function.single), routine(function.batch))
+    if isinstance(function, (SeedPose, SeedGravity)):
+        return type(function)(routine(function.routine))
+    return function
+
+
 def model_module(request: ModelRequest, derivation: Derivation | None = None) -> ModelModule:
     """The module of ``request`` (derived here unless ``derivation`` is given): the
-    functions of each of its kinds, in registry order."""
+    functions of each of its kinds, in registry order. Shapes are the velocity's (``NV``:
+    the joints', after the base's six when floating), the configuration's ``NQ``."""
     names = function_names(request)  # fail early on a bad name
     d = derive(request) if derivation is None else derivation
     model = request.model
     nj = len(d.variables)
-    exports = ["BASE", "DESCRIPTION", "FRAMES", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES"]
-    exports += ["NAME", "NJ"]
+    nq, nv = len(d.q), len(d.qd)
+    exports = ["BASE", "DESCRIPTION", "FLOATING", "FRAMES", "GENERATOR_VERSION", "GRAVITY"]
+    exports += ["JOINT_NAMES", "NAME", "NJ", "NQ", "NV"]
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
     functions: list[ModelFunction | SeedPose | SeedGravity | IkFunction] = []
     for kind in ordered(request.kinds):
-        more, made = KIND_FUNCTIONS[kind.name](d, nj, names)
+        more, made = KIND_FUNCTIONS[kind.name](d, nv, names)
         exports += more
         functions += made
+    if request.floating:
+        functions = [_floating_docs(f, nq) for f in functions]
+        exports += _FLOATING_EXPORTS
     constants = (
         Constant("NAME", request.name),
         Constant("DESCRIPTION", request.description),
         Constant("JOINT_NAMES", tuple(d.variables)),
         Constant("NJ", nj),
+        Constant("FLOATING", bool(request.floating)),
+        Constant("NQ", nq),
+        Constant("NV", nv),
         Constant("BASE", request.base),
         Constant("TIP", request.tip),
         Constant("FRAMES", tuple(request.frames)),
@@ -685,4 +728,7 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         exports=tuple(sorted(exports)),
         functions=tuple(functions),
         kinds=request.kinds,
+        nq=nq,
+        nv=nv,
+        floating=request.floating,
     )

@@ -45,7 +45,8 @@ def random_rotation(rng: np.random.Generator) -> np.ndarray:
 @pytest.fixture
 def nj3(monkeypatch: pytest.MonkeyPatch) -> None:
     """``arguments`` as pasted into a module with 3 joint variables."""
-    monkeypatch.setattr(arguments, "NJ", 3)
+    monkeypatch.setattr(arguments, "NQ", 3)
+    monkeypatch.setattr(arguments, "NV", 3)
 
 
 @pytest.mark.parametrize("q", [[1, 2, 3], (1.0, 2.0, 3.0), np.array([1, 2, 3])])
@@ -88,7 +89,7 @@ def test_array_names_both_shapes(nj3: None, q: object, shape: str) -> None:
 
 
 def test_arguments_read_nj_of_the_module(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(arguments, "NJ", 7)
+    monkeypatch.setattr(arguments, "NQ", 7)
     assert arguments._vector(range(7)).shape == (7,)
     with pytest.raises(ValueError, match=r"^q must have shape \(7,\), got shape \(3,\)$"):
         arguments._vector([1, 2, 3])
@@ -328,7 +329,7 @@ def test_helper_pastes_what_follows_the_mark(name: str, imports: tuple) -> None:
     args = {a.arg for node in tree.body for a in node.args.args}
     args |= {node.args.vararg.arg for node in tree.body if node.args.vararg}
     free = loaded - defined - assigned - args - set(dir(builtins))
-    assert free <= {alias for _, alias in imports} | {"NJ"}, free
+    assert free <= {alias for _, alias in imports} | {"NQ", "NV"}, free
     # the linting stand-in for the module's NJ stays above the mark
     assert ("NJ = 1" in head) == (name == "arguments") and "NJ = 1" not in h.text
 

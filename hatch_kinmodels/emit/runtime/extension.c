@@ -8,8 +8,10 @@
    only read memory and write results, through NumPy's C API:
 
    - one configuration: each per-configuration argument must be an ndarray (exactly,
-     no subclass) of float64 in native byte order, of shape (KM_NJ,), C-contiguous (its
-     KM_NJ numbers are copied out, so it need not be aligned), the payload mass a float
+     no subclass) of float64 in native byte order, of shape (KM_SIZE(k),): KM_NQ for the
+     configuration (the first), KM_NV for velocities, accelerations and torques (both
+     KM_NJ for a fixed base), C-contiguous (its numbers are copied out, so it need not be
+     aligned), the payload mass a float
      or int (None too for the seed's gravity function, the Python module's "no
      payload") and the centre of mass a tuple or list of 3 floats or ints; a payload
      mass of 0 runs the payload-free kernel (the centre of mass is not read). Then each
@@ -26,7 +28,7 @@
      (w, x, y, z), w >= 0, computed as the wrapper's _quaternion does (the same
      operations in the same order, so the same numbers), (p, J) or (R, J). Anything
      else returns None (the wrapper applies the tool and `out` itself, and raises).
-   - a batch: arrays of shape (N, KM_NJ), used as they are when C-contiguous, aligned,
+   - a batch: arrays of shape (N, KM_SIZE(k)), used as they are when C-contiguous, aligned,
      native float64 ndarrays, else converted (PyArray_FROMANY); each output is a new
      C-contiguous (N, ...) array that owns its data (PyArray_SimpleNew); a payload mass
      of 0 runs the payload-free kernel, as one configuration does, so a batch equals
@@ -56,9 +58,14 @@
 
 /* == section stand-ins: not pasted, each extension defines its own == */
 #define KM_NJ 1
+#define KM_NQ 1
+#define KM_NV 1
 #define KM_POSE /* as an extension with the seed's pose function does */
 
 /* == section runtime: pasted after the extension's KM_NJ == */
+
+#define KM_SIZE(k) ((k) == 0 ? KM_NQ : KM_NV) /* numbers of per-configuration argument k */
+#define KM_NMAX (KM_NQ > KM_NV ? KM_NQ : KM_NV)
 
 #define KM_MAX_ARRAYS 4
 #define KM_MAX_SHARED 4
@@ -73,7 +80,7 @@ typedef void (*km_kernel)(const double *const *a, const double *s, double *const
 typedef struct km_function {
     const char *name;
     km_kernel kernel;
-    int arrays;             /* per-configuration arguments, KM_NJ numbers each */
+    int arrays;             /* per-configuration arguments, KM_SIZE(k) numbers each */
     int shared;             /* shared numbers after the arrays: 0, or 4 (mass, com) */
     int outputs;            /* outputs, each `sizes[k]` numbers per configuration */
     const npy_intp *sizes;
@@ -211,21 +218,22 @@ static int km_arity(const km_function *f, const char *suffix, Py_ssize_t nargs,
     return -1;
 }
 
-/* An ndarray (exactly) of native float64 with `nd` dimensions, the last KM_NJ (and the
+/* An ndarray (exactly) of native float64 with `nd` dimensions, the last `size` (and the
    first n when nd is 2 and n >= 0), C-contiguous, and aligned when `aligned`. */
-static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned) {
+static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned, npy_intp size) {
     if (!PyArray_CheckExact(obj)) return 0;
     PyArrayObject *a = (PyArrayObject *)obj;
     int flags = NPY_ARRAY_C_CONTIGUOUS | (aligned ? NPY_ARRAY_ALIGNED : 0);
-    return PyArray_NDIM(a) == nd && PyArray_DIM(a, nd - 1) == KM_NJ &&
+    return PyArray_NDIM(a) == nd && PyArray_DIM(a, nd - 1) == size &&
            (nd == 1 || n < 0 || PyArray_DIM(a, 0) == n) && PyArray_TYPE(a) == NPY_DOUBLE &&
            PyArray_CHKFLAGS(a, flags) && PyArray_ISNOTSWAPPED(a);
 }
 
-/* KM_NJ numbers of `obj` into `dst` when it is one configuration in the fast form: 1, else 0. */
-static int km_vector(PyObject *obj, double *dst) {
-    if (!km_fits(obj, 1, -1, 0)) return 0;
-    memcpy(dst, PyArray_DATA((PyArrayObject *)obj), KM_NJ * sizeof(double));
+/* `size` numbers of `obj` into `dst` when it is one configuration in the fast form: 1,
+   else 0. */
+static int km_vector(PyObject *obj, double *dst, npy_intp size) {
+    if (!km_fits(obj, 1, -1, 0, size)) return 0;
+    memcpy(dst, PyArray_DATA((PyArrayObject *)obj), (size_t)size * sizeof(double));
     return 1;
 }
 
@@ -264,13 +272,13 @@ static int km_shared(const km_function *f, PyObject *const *args, double *s) {
    wrapper then checks and converts it). Arguments: the arrays, then (payload functions)
    the mass and the centre of mass. */
 static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    double in[KM_MAX_ARRAYS][KM_NJ];
+    double in[KM_MAX_ARRAYS][KM_NMAX];
     const double *a[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     double *o[KM_MAX_OUTPUTS];
     if (km_arity(f, "", nargs, f->arrays + (f->shared ? 2 : 0)) < 0) return NULL;
     for (int k = 0; k < f->arrays; k++) {
-        if (!km_vector(args[k], in[k])) Py_RETURN_NONE;
+        if (!km_vector(args[k], in[k], KM_SIZE(k))) Py_RETURN_NONE;
         a[k] = in[k];
     }
     if (f->shared) {
@@ -329,13 +337,13 @@ static int km_quaternion(const double *R, double *wxyz) {
 /* The seed's pose function (outputs p (3,), R (3, 3), J) with its `tcp` and `out`: the
    result when tcp is None and out is one of "pR", "T", "x", "p", "R", else None. */
 static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    double q[KM_NJ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
+    double q[KM_NQ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     const double *a[1] = {q};
     double *o[3] = {p, R, NULL}, *data[3];
     PyObject *items[3];
     Py_ssize_t len = 0;
     if (km_arity(f, "", nargs, 3) < 0) return NULL;
-    if (!km_vector(args[0], q) || args[1] != Py_None || !PyUnicode_CheckExact(args[2]))
+    if (!km_vector(args[0], q, KM_NQ) || args[1] != Py_None || !PyUnicode_CheckExact(args[2]))
         Py_RETURN_NONE;
     const char *out = PyUnicode_AsUTF8AndSize(args[2], &len);
     if (out == NULL) {
@@ -389,7 +397,7 @@ static void km_run(const km_range *r) {
     const double *a[KM_MAX_ARRAYS];
     double *o[KM_MAX_OUTPUTS];
     for (Py_ssize_t i = r->start; i < r->stop; i++) {
-        for (int k = 0; k < f->arrays; k++) a[k] = r->a[k] + i * KM_NJ;
+        for (int k = 0; k < f->arrays; k++) a[k] = r->a[k] + i * KM_SIZE(k);
         for (int k = 0; k < f->outputs; k++) o[k] = r->o[k] + i * f->sizes[k];
         f->kernel(a, r->s, o);
     }
@@ -446,20 +454,20 @@ static void km_split(const km_range *all, Py_ssize_t n, long threads) {
 #endif
 }
 
-/* `obj` as a C-contiguous, aligned float64 array of shape (N, KM_NJ) (a new reference: `obj`
+/* `obj` as a C-contiguous, aligned float64 array of shape (N, size) (a new reference: `obj`
    itself when it is one, else a converted copy), N the first array's; NULL on error. */
-static PyObject *km_batch_array(PyObject *obj, npy_intp *n) {
+static PyObject *km_batch_array(PyObject *obj, npy_intp *n, npy_intp size) {
     PyObject *array;
-    if (km_fits(obj, 2, *n, 1)) {
+    if (km_fits(obj, 2, *n, 1, size)) {
         Py_INCREF(obj);
         array = obj;
     } else {
         array = PyArray_FROMANY(obj, NPY_DOUBLE, 2, 2, NPY_ARRAY_IN_ARRAY | NPY_ARRAY_ENSUREARRAY);
         if (array == NULL) return NULL;
-        if (!km_fits(array, 2, *n, 1)) {
+        if (!km_fits(array, 2, *n, 1, size)) {
             Py_DECREF(array);
-            PyErr_Format(PyExc_ValueError, "expected float64 arrays of one shape (N, %d)",
-                         KM_NJ);
+            PyErr_Format(PyExc_ValueError, "expected float64 arrays of shape (N, %d)",
+                         (int)size);
             return NULL;
         }
     }
@@ -483,7 +491,7 @@ static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_
         return NULL;
     }
     for (; held < f->arrays; held++) {
-        inputs[held] = km_batch_array(args[held], &n);
+        inputs[held] = km_batch_array(args[held], &n, KM_SIZE(held));
         if (inputs[held] == NULL) goto done;
         all.a[held] = km_data(inputs[held]);
     }

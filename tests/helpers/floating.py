@@ -1,0 +1,81 @@
+"""References for floating-base modules: Pinocchio's free-flyer and MuJoCo's free joint.
+
+Pinocchio builds the URDF of the model with ``JointModelFreeFlyer`` at the root (its q and
+v are the module's for the base); the joint variables map to Pinocchio's joints through
+``G`` (mimic multipliers), as ``dynamics.PinocchioDynamics`` does for a fixed base.
+MuJoCo's free joint has its quaternion w first and its linear velocity in the world frame:
+``qvel = T v`` with ``T = blockdiag(R, 1, G)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hatch_kinmodels.model import RobotModel
+from tests.helpers.robots import full_values, moving_joints, pinocchio_q, to_urdf
+
+
+def random_state(rng: np.random.Generator, nj: int, nv: int):
+    """A configuration with an unnormalised quaternion, a velocity and an acceleration."""
+    q = np.concatenate([rng.normal(size=3), rng.normal(size=4) * 1.7, rng.uniform(-1, 1, nj)])
+    return q, rng.normal(size=nv), rng.normal(size=nv)
+
+
+def unit_q(q) -> np.ndarray:
+    """``q`` with its quaternion normalised (what Pinocchio and MuJoCo need)."""
+    out = np.array(q, dtype=float)
+    out[3:7] /= np.linalg.norm(out[3:7])
+    return out
+
+
+class PinocchioFloating:
+    """Pinocchio's free-flyer model of ``model`` (base: its root link)."""
+
+    def __init__(self, model: RobotModel, variables, gravity=(0.0, 0.0, -9.81)) -> None:
+        import pinocchio as pin
+
+        self.pin, self.robot, self.variables = pin, model, tuple(variables)
+        self.m = pin.buildModelFromXML(to_urdf(model), pin.JointModelFreeFlyer())
+        self.d = self.m.createData()
+        self.m.gravity.linear = np.asarray(gravity, dtype=float)
+        nv = 6 + len(self.variables)
+        self.G = np.zeros((self.m.nv, nv))
+        self.G[:6, :6] = np.eye(6)
+        column = {v: i for i, v in enumerate(self.variables)}
+        for joint in moving_joints(model, self.variables):
+            leader, mult, _ = model.mimic_root(joint) if joint.mimic else (joint.name, 1.0, 0.0)
+            idx = self.m.joints[self.m.getJointId(joint.name)].idx_v
+            self.G[idx, 6 + column[leader]] += mult
+
+    def q(self, q) -> np.ndarray:
+        q = unit_q(q)
+        out = pinocchio_q(self.pin, self.m, full_values(self.robot, (), self.variables, q[7:]))
+        out[:7] = q[:7]
+        return out
+
+    def __call__(self, q, v, a, frames) -> dict[str, np.ndarray]:
+        pin, m, d, G = self.pin, self.m, self.d, self.G
+        qq, vv, aa = self.q(q), G @ v, G @ a
+        M = pin.crba(m, d, qq)
+        M = np.triu(M) + np.triu(M, 1).T
+        out = {
+            "M": G.T @ M @ G,
+            "bias": G.T @ pin.nonLinearEffects(m, d, qq, vv),
+            "tau": G.T @ pin.rnea(m, d, qq, vv, aa),
+            "C": G.T @ pin.computeCoriolisMatrix(m, d, qq, vv) @ G,
+            "g": G.T @ pin.computeGeneralizedGravity(m, d, qq),
+        }
+        pin.computeJointJacobians(m, d, qq)
+        pin.computeJointJacobiansTimeVariation(m, d, qq, vv)
+        pin.framesForwardKinematics(m, d, qq)
+        lwa = pin.LOCAL_WORLD_ALIGNED
+        ids = [m.getFrameId(f) for f in frames]
+        out["T"] = np.array([d.oMf[i].homogeneous for i in ids])
+        out["J"] = np.array([pin.getFrameJacobian(m, d, i, lwa) @ G for i in ids])
+        out["Jdot"] = np.array([pin.getFrameJacobianTimeVariation(m, d, i, lwa) @ G for i in ids])
+        return out
+
+    def aba(self, q, v, tau) -> np.ndarray:
+        """``aba`` (models without mimic joints, variables in Pinocchio's order: G = 1)."""
+        assert np.array_equal(self.G, np.eye(self.m.nv))
+        return self.pin.aba(self.m, self.d, self.q(q), np.asarray(v), np.asarray(tau))
