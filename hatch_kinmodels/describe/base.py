@@ -82,6 +82,8 @@ class DescriptionFormat:
     """The README spec-table rows of its option keys (key, type, default, rules): the
     options table (``spec.robot``) lists them under the description."""
     """Whether a spec may give the description inline as a table."""
+    can_float: ClassVar[bool] = True
+    """Whether a spec may make its base floating (``floating = true``; DH: no)."""
     own_armature: ClassVar[bool] = False
     """Whether the description gives each joint's rotor inertia (then a spec may not)."""
     option_keys: ClassVar[tuple[str, ...]] = ()

@@ -339,6 +339,7 @@ class DHFormat(DescriptionFormat):
     title = "DH"
     default_tip = "tool"
     accepts_table = True
+    can_float = False
 
     def default_base(self, model: RobotModel) -> str:
         return "base"

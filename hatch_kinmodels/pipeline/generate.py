@@ -180,10 +180,17 @@ def _key_error(spec: RobotSpec, key: str, exc: DescriptionError) -> DescriptionE
 def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
     """(base, tip) with the defaults applied, checked against the model.
 
-    Defaults are the format's: the root link (MJCF: the world body), DH ``base``/``tool``.
+    Defaults are the format's: the root link (MJCF: the world body), DH ``base``/``tool``;
+    a floating base defaults to the body a free (MJCF) or floating (URDF) joint carries
+    from the root, when there is one such joint, else the root.
     Errors name the spec file and key as well as the description's links.
     """
-    base = spec.base if spec.base is not None else spec.format.default_base(model)
+    if spec.base is not None:
+        base = spec.base
+    elif spec.floating:
+        base = floating_body(model)
+    else:
+        base = spec.format.default_base(model)
     tip = spec.tip if spec.tip is not None else spec.format.default_tip
     assert tip is not None, "specs without a tip are refused for formats without a default"
     for key, link in (("base", base), ("tip", tip)):
@@ -196,6 +203,13 @@ def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
     except DescriptionError as exc:
         raise _key_error(spec, "tip", exc) from None
     return base, tip
+
+
+def floating_body(model: RobotModel) -> str:
+    """The default floating base: the child of the one free or floating joint on the root
+    (the description's own floating base), else the root link."""
+    held = [j for j in model.child_joints(model.root) if j.held in ("free", "floating")]
+    return held[0].child if len(held) == 1 else model.root
 
 
 def resolve_frames(spec: RobotSpec, model: RobotModel, base: str, tip: str) -> tuple[str, ...]:
@@ -306,6 +320,7 @@ def build_request(
         armature=armature,
         frames=frames,
         ik_free=spec.ik_free,
+        floating=spec.floating,
     )
 
 

@@ -301,6 +301,41 @@ def _read_ik_free(
     return _ik_free(table, where, values["models"])
 
 
+FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives")
+"""Model kinds not built for a floating base yet."""
+
+
+def _floating(
+    table: Mapping[str, Any], where: Where, source: Description, models: tuple[str, ...] | None
+) -> bool:
+    """``floating``: a boolean; not for a description that cannot float (a DH table), nor
+    with the model kinds a floating base does not have yet."""
+    if "floating" not in table:
+        return False
+    value = table["floating"]
+    what = where.option("floating")
+    if not isinstance(value, bool):
+        raise SpecError(f"{what} must be true or false, not {describe_type(value)}")
+    if not value:
+        return False
+    if not get_format(source.format).can_float:
+        raise SpecError(
+            f"{what} is true, but a {source.format} description is a fixed chain from its "
+            "base; describe a floating robot in URDF or MJCF"
+        )
+    refused = [k for k in FLOATING_REFUSED if models is not None and k in models]
+    if refused:
+        raise SpecError(
+            f"{what} is true, but `{where.key('models')}` asks for {refused[0]!r}, which "
+            "floating-base modules do not have yet; remove it"
+        )
+    return True
+
+
+def _read_floating(table: Mapping[str, Any], where: Where, c: RobotContext, values: dict) -> bool:
+    return _floating(table, where, values["source"], values["models"])
+
+
 def _read_backend(table: Mapping[str, Any], where: Where, c: RobotContext, _: dict) -> str:
     return _backend(table, where) if "backend" in table else c.default_backend
 
@@ -595,6 +630,26 @@ class RobotSpec:
                     "`[]`",
                     'joints held as parameters of `ik(T, free=...)` (a 7-joint arm); needs `"ik"` '
                     "in `models`; the first or the last joints of the chain",
+                ),
+            ),
+        ),
+    )
+    floating: bool = field(
+        default=False,
+        metadata=option(
+            keys=("floating",),
+            read=_read_floating,
+            # the default leaves the canonical spec as it was before floating bases existed
+            canonical=lambda v: {"floating": True} if v else {},
+            rows=(
+                (
+                    "`floating`",
+                    "boolean",
+                    "`false`",
+                    "the base moves freely in the world (Pinocchio's free-flyer; [Floating "
+                    "bases](#floating-bases)): `q` starts with its position and quaternion, "
+                    "velocities with its twist; URDF or MJCF only; not with "
+                    '`"ik"` or `"derivatives"`',
                 ),
             ),
         ),

@@ -76,6 +76,14 @@ class PinocchioFloating:
         return out
 
     def aba(self, q, v, tau) -> np.ndarray:
-        """``aba`` (models without mimic joints, variables in Pinocchio's order: G = 1)."""
-        assert np.array_equal(self.G, np.eye(self.m.nv))
-        return self.pin.aba(self.m, self.d, self.q(q), np.asarray(v), np.asarray(tau))
+        """``aba`` on the model reduced to the free-flyer and the variables' joints (the
+        others locked at their reference; models without mimic joints, whose variables
+        are in Pinocchio's order)."""
+        pin, m = self.pin, self.m
+        keep = set(self.variables)
+        locked = [i for i in range(2, m.njoints) if m.names[i] not in keep]
+        reduced = pin.buildReducedModel(m, locked, self.q(q))
+        assert reduced.nv == len(self.variables) + 6, "aba sees mimic joints as free"
+        assert list(reduced.names[2:]) == list(self.variables)
+        qq = np.concatenate([unit_q(q)[:7], np.asarray(q)[7:]])
+        return pin.aba(reduced, reduced.createData(), qq, np.asarray(v), np.asarray(tau))

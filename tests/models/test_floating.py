@@ -1,0 +1,353 @@
+"""Floating-base modules against Pinocchio's free-flyer and MuJoCo's free joint.
+
+Every function of a floating module (poses and Jacobians in the world frame, gravity, M,
+bias, Coriolis matrix, inverse and forward dynamics, J-dot) on random floating trees with
+prismatic and mimic joints (Pinocchio: the URDF with ``JointModelFreeFlyer``) and on the
+example project's quadruped (MuJoCo: its MJCF, velocities converted: MuJoCo's free joint
+has its linear velocity in the world frame). Quaternions are given unnormalised: the
+module normalises them. Batches equal their rows; the C backend equals the Python one.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hatch_kinmodels.derive import ModelRequest
+from hatch_kinmodels.emit import emit_module
+from hatch_kinmodels.errors import KinModelsError
+from hatch_kinmodels.verify.checks import full_inertia
+from tests.helpers import require
+from tests.helpers.floating import PinocchioFloating, random_state, unit_q
+from tests.helpers.robots import import_source, random_model
+
+TOL = 1e-9
+REPO = Path(__file__).resolve().parents[2]
+EXAMPLE = REPO / "example_project"
+DYNAMICS = frozenset({"kinematics", "dynamics"})
+
+
+def floating_request(seed: int, n: int, branches: int, **kw) -> ModelRequest:
+    model, base, tip = random_model(seed, n, branches, **kw)
+    frames = tuple(j.child for j in model.joints if j.child != tip)[-2:]
+    return ModelRequest(
+        name=f"float{seed}",
+        model=model,
+        base=base,
+        tip=tip,
+        frames=frames,
+        kinds=DYNAMICS,
+        floating=True,
+        gravity_vector=(0.3, -0.2, -9.81),
+    )
+
+
+REQUESTS = {
+    "mimic": lambda: floating_request(3, 4, 2),
+    "plain": lambda: floating_request(11, 3, 2, mimic=False),
+}
+
+
+@pytest.fixture(scope="module", params=sorted(REQUESTS))
+def floating(request, tmp_path_factory):
+    """(request, module) of a random floating tree (prismatic joints, mimic joints)."""
+    req = REQUESTS[request.param]()
+    folder = tmp_path_factory.mktemp(req.name)
+    return req, import_source(emit_module(req), folder / f"{req.name}.py", req.name)
+
+
+def test_constants_say_what_q_and_v_hold(floating):
+    _, mod = floating
+    assert mod.FLOATING is True
+    assert (mod.NQ, mod.NV) == (mod.NJ + 7, mod.NJ + 6)
+    assert {"integrate", "difference", "neutral", "from_mujoco", "to_mujoco"} <= set(mod.__all__)
+    assert "quaternion x, y, z, w" in mod.mass_matrix.__doc__
+
+
+def test_every_function_like_pinocchio(floating):
+    require("pinocchio")
+    req, mod = floating
+    ref = PinocchioFloating(req.model, mod.JOINT_NAMES, req.gravity_vector)
+    rng = np.random.default_rng(7)
+    names = (mod.TIP, *mod.FRAMES)
+    for _ in range(3):
+        q, v, a = random_state(rng, mod.NJ, mod.NV)
+        r = ref(q, v, a, names)
+        T, J = mod.fk_jacobian(q)
+        Tf, Jf = mod.fk_jacobian_frames(q)
+        Jdf = mod.jacobian_dot(q, v)
+        checks = {
+            "fk": (T, r["T"][0]),
+            "jacobian": (J, r["J"][0]),
+            "fk_frames": (Tf, r["T"][1:]),
+            "jacobian_frames": (Jf, r["J"][1:]),
+            "jacobian_dot": (Jdf, r["Jdot"][0]),
+            "gravity": (mod.gravity(q), r["g"]),
+            "mass_matrix": (mod.mass_matrix(q), r["M"]),
+            "bias": (mod.bias(q, v), r["bias"]),
+            "coriolis_matrix": (mod.coriolis_matrix(q, v), r["C"]),
+            "inverse_dynamics": (mod.inverse_dynamics(q, v, a), r["tau"]),
+            "forward_dynamics": (mod.forward_dynamics(q, v, r["tau"]), a),
+        }
+        for name, (got, want) in checks.items():
+            scale = max(1.0, float(np.abs(want).max()))
+            np.testing.assert_allclose(got, want, rtol=0, atol=TOL * scale, err_msg=name)
+        if not any(j.mimic for j in req.model.joints):
+            tau = rng.normal(size=mod.NV)
+            np.testing.assert_allclose(
+                mod.forward_dynamics(q, v, tau), ref.aba(q, v, tau), rtol=0, atol=1e-8
+            )
+
+
+def test_the_quaternion_is_normalised(floating):
+    _, mod = floating
+    rng = np.random.default_rng(3)
+    q, v, _ = random_state(rng, mod.NJ, mod.NV)
+    scaled = q.copy()
+    scaled[3:7] *= 3.5
+    for name, args in (("fk", (q,)), ("mass_matrix", (q,)), ("bias", (q, v))):
+        f = getattr(mod, name)
+        np.testing.assert_allclose(
+            f(*((scaled, *args[1:]))), f(*args), rtol=0, atol=1e-12, err_msg=name
+        )
+
+
+def test_a_batch_equals_its_rows(floating):
+    _, mod = floating
+    rng = np.random.default_rng(5)
+    rows = [random_state(rng, mod.NJ, mod.NV) for _ in range(4)]
+    Q, V, A = (np.array([r[k] for r in rows]) for k in range(3))
+    for name, args in (
+        ("fk_frames", (Q,)),
+        ("jacobian", (Q,)),
+        ("gravity", (Q,)),
+        ("mass_matrix", (Q,)),
+        ("coriolis_matrix", (Q, V)),
+        ("inverse_dynamics", (Q, V, A)),
+        ("forward_dynamics", (Q, V, A)),
+        ("jacobian_dot", (Q, V)),
+    ):
+        f = getattr(mod, name)
+        batch = f(*args)
+        for k in range(len(rows)):
+            one = f(*(x[k] for x in args))
+            np.testing.assert_allclose(batch[k], one, rtol=0, atol=1e-12, err_msg=name)
+
+
+def test_arguments_have_the_configuration_and_velocity_sizes(floating):
+    _, mod = floating
+    q, v = mod.neutral(), np.zeros(mod.NV)
+    with pytest.raises(ValueError, match=rf"^q must have shape \({mod.NQ},\) or \(N, {mod.NQ}\)"):
+        mod.bias(v, v)
+    with pytest.raises(ValueError, match=rf"^qd must have shape \({mod.NV},\) or \(N, {mod.NV}\)"):
+        mod.bias(q, q)
+    with pytest.raises(ValueError, match="must have the same number of configurations"):
+        mod.bias(np.array([q, q]), v)
+    with pytest.raises(ValueError, match=rf"^q must have shape \({mod.NQ},\)"):
+        getattr(mod, f"kinmodel_{mod.NAME}")(v)
+
+
+# -- configuration helpers ---------------------------------------------------------------------
+
+
+def test_integrate_and_difference_like_pinocchio(floating):
+    """The base's entries against Pinocchio's free-flyer; the joints' are ``q + v dt``."""
+    pin = require("pinocchio")
+    req, mod = floating
+    ref = PinocchioFloating(req.model, mod.JOINT_NAMES)
+    rng = np.random.default_rng(11)
+    neutral = pin.neutral(ref.m)
+    assert np.array_equal(mod.neutral()[:7], neutral[:7]) and not mod.neutral()[7:].any()
+    for scale in (1e-9, 0.3, 2.5):
+        q, v, _ = random_state(rng, mod.NJ, mod.NV)
+        q = unit_q(q)
+        v = v * scale
+        want = pin.integrate(ref.m, ref.q(q), ref.G @ v * 0.7)
+        got = mod.integrate(q, v, 0.7)
+        np.testing.assert_allclose(got[:7], want[:7], rtol=0, atol=1e-12)
+        np.testing.assert_allclose(got[7:], q[7:] + 0.7 * v[6:], rtol=0, atol=1e-15)
+        q1 = unit_q(random_state(rng, mod.NJ, mod.NV)[0])
+        want = pin.difference(ref.m, ref.q(q), ref.q(q1))
+        np.testing.assert_allclose(mod.difference(q, q1)[:6], want[:6], rtol=0, atol=1e-10)
+        if np.linalg.norm(v[3:6]) < 3.0:  # past pi, log6 gives the shorter rotation
+            back = mod.difference(q, mod.integrate(q, v))
+            np.testing.assert_allclose(back, v, rtol=0, atol=1e-10)
+    batch = np.array([unit_q(random_state(rng, mod.NJ, mod.NV)[0]) for _ in range(3)])
+    vs = rng.normal(size=(3, mod.NV))
+    stepped = mod.integrate(batch, vs, 0.1)
+    for k in range(3):
+        np.testing.assert_allclose(stepped[k], mod.integrate(batch[k], vs[k], 0.1), atol=1e-15)
+
+
+def test_mujoco_conversions_round_trip(floating):
+    _, mod = floating
+    rng = np.random.default_rng(2)
+    q, v, _ = random_state(rng, mod.NJ, mod.NV)
+    q = unit_q(q)
+    qpos, qvel = mod.to_mujoco(q, v)
+    assert np.array_equal(qpos[3:7], [q[6], q[3], q[4], q[5]])
+    back_q, back_v = mod.from_mujoco(qpos, qvel)
+    np.testing.assert_allclose(back_q, q, rtol=0, atol=1e-15)
+    np.testing.assert_allclose(back_v, v, rtol=0, atol=1e-14)
+    # MuJoCo's linear velocity is the world-frame one: the base origin's dp/dt
+    h = 1e-7
+    rate = (mod.integrate(q, v, h)[:3] - mod.integrate(q, v, -h)[:3]) / (2 * h)
+    np.testing.assert_allclose(qvel[:3], rate, rtol=0, atol=1e-7)
+    np.testing.assert_allclose(qvel[3:], v[3:], rtol=0, atol=0)
+
+
+# -- the quadruped against MuJoCo --------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def quadruped(tmp_path_factory):
+    """The example project's quadruped (MJCF, free joint on the trunk, floating = true)."""
+    from hatch_kinmodels.pipeline.generate import build_request
+    from hatch_kinmodels.spec import load_spec_file
+
+    spec = load_spec_file(EXAMPLE / "robot_specs" / "quadruped.toml", root=EXAMPLE)
+    req = build_request(spec)
+    folder = tmp_path_factory.mktemp("quadruped")
+    return req, import_source(emit_module(req), folder / "quadruped.py", "quadruped")
+
+
+def test_the_free_joint_body_is_the_base(quadruped):
+    _, mod = quadruped
+    assert mod.BASE == "trunk" and mod.FLOATING and mod.NJ == 12
+    assert mod.JOINT_NAMES[:3] == ("fl_abduction", "fl_hip", "fl_knee")
+
+
+def test_quadruped_like_mujoco(quadruped):
+    mujoco = require("mujoco")
+    _, mod = quadruped
+    m = mujoco.MjModel.from_xml_path(str(EXAMPLE / "descriptions" / "quadruped.xml"))
+    d = mujoco.MjData(m)
+    rng = np.random.default_rng(4)
+    for _ in range(3):
+        q, v, a = random_state(rng, mod.NJ, mod.NV)
+        u = unit_q(q)
+        xyzw = u[3:7]
+        d.qpos[:] = np.concatenate([u[:3], [xyzw[3]], xyzw[:3], u[7:]])
+        mujoco.mj_kinematics(m, d)
+        R = d.xmat[1].reshape(3, 3)  # the trunk's rotation
+        T_mj = np.eye(mod.NV)  # qvel = T v
+        T_mj[:3, :3] = R
+        d.qvel[:] = T_mj @ v
+        mujoco.mj_forward(m, d)
+        M_mj = full_inertia(mujoco, m, d)
+        # d(T v)/dt = T a + [R (w x v_lin), 0]: the world-frame velocity turns with the base
+        turn = np.zeros(mod.NV)
+        turn[:3] = R @ np.cross(v[3:6], v[:3])
+        checks = {
+            "mass_matrix": (mod.mass_matrix(q), T_mj.T @ M_mj @ T_mj),
+            "bias": (mod.bias(q, v), T_mj.T @ (M_mj @ turn + d.qfrc_bias)),
+        }
+        Tf, Jf = mod.fk_jacobian_frames(q)
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        for k, name in enumerate(mod.FRAMES):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
+            checks[f"{name} position"] = (Tf[k][:3, 3], d.xpos[b])
+            checks[f"{name} rotation"] = (Tf[k][:3, :3], d.xmat[b].reshape(3, 3))
+            checks[f"{name} jacobian"] = (Jf[k], np.vstack([jacp, jacr]) @ T_mj)
+        d.qvel[:] = 0.0
+        mujoco.mj_forward(m, d)
+        checks["gravity"] = (mod.gravity(q), T_mj.T @ d.qfrc_bias)
+        for name, (got, want) in checks.items():
+            scale = max(1.0, float(np.abs(want).max()))
+            np.testing.assert_allclose(got, want, rtol=0, atol=TOL * scale, err_msg=name)
+        tau = mod.inverse_dynamics(q, v, a)
+        np.testing.assert_allclose(mod.forward_dynamics(q, v, tau), a, rtol=0, atol=1e-8)
+
+
+# -- errors ------------------------------------------------------------------------------------
+
+
+def _spec(tmp_path: Path, text: str):
+    from hatch_kinmodels.pipeline.generate import build_request
+    from hatch_kinmodels.spec import load_spec_file
+
+    (tmp_path / "descriptions").mkdir(exist_ok=True)
+    xml = (EXAMPLE / "descriptions" / "quadruped.xml").read_text(encoding="utf-8")
+    (tmp_path / "descriptions" / "quadruped.xml").write_text(xml, encoding="utf-8")
+    (tmp_path / "robot.toml").write_text(text, encoding="utf-8")
+    return build_request(load_spec_file(tmp_path / "robot.toml", root=tmp_path))
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        (
+            'floating = true\n[dh]\njoints = "RR"\na = [0.1, 0.1]\nalpha = [0, 0]\nd = [0, 0]\n',
+            r"^option `floating` in robot.toml is true, but a dh description is a fixed chain",
+        ),
+        (
+            'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\nfloating = "yes"\n',
+            r"^option `floating` in robot.toml must be true or false, not a string$",
+        ),
+        (
+            'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\nfloating = true\n'
+            'models = ["kinematics", "ik"]\n',
+            r"asks for 'ik', which floating-base modules do not have yet; remove it$",
+        ),
+        (
+            'mjcf = "descriptions/quadruped.xml"\ntip = "trunk"\nbase = "fl_shank"\n'
+            "floating = true\n",
+            r"^robot.toml: option `tip` of robot 'robot': .*'trunk'",
+        ),
+        (
+            'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\n',  # not floating
+            r"joint 'root' is a free joint on the chain",
+        ),
+    ],
+)
+def test_errors_are_one_line(tmp_path, text, message):
+    with pytest.raises(KinModelsError, match=message) as info:
+        _spec(tmp_path, text)
+    assert "\n" not in str(info.value)
+
+
+def test_a_fixed_base_module_says_so(tmp_path):
+    model, base, tip = random_model(1, 2, 1)
+    req = ModelRequest(name="fixed", model=model, base=base, tip=tip)
+    mod = import_source(emit_module(req), tmp_path / "fixed.py", "fixed")
+    assert mod.FLOATING is False and mod.NQ == mod.NV == mod.NJ
+    assert "integrate" not in mod.__all__
+
+
+# -- the C backend -----------------------------------------------------------------------------
+
+
+@pytest.mark.compiler
+def test_c_backend_equals_python(tmp_path):
+    from tests.helpers.compiled import both
+
+    req = dataclasses.replace(REQUESTS["mimic"](), name="floatc")
+    py, c = both(req, tmp_path)
+    rng = np.random.default_rng(9)
+    rows = [random_state(rng, py.NJ, py.NV) for _ in range(3)]
+    Q, V, A = (np.array([r[k] for r in rows]) for k in range(3))
+    for name, args in (
+        ("fk", (Q,)),
+        ("jacobian_frames", (Q,)),
+        ("gravity", (Q,)),
+        ("mass_matrix", (Q,)),
+        ("bias", (Q, V)),
+        ("coriolis_matrix", (Q, V)),
+        ("inverse_dynamics", (Q, V, A)),
+        ("forward_dynamics", (Q, V, A)),
+        ("jacobian_dot", (Q, V)),
+    ):
+        want = getattr(py, name)(*args)
+        np.testing.assert_allclose(getattr(c, name)(*args), want, rtol=0, atol=1e-12)
+        one = getattr(c, name)(*(x[0] for x in args))
+        np.testing.assert_allclose(one, want[0], rtol=0, atol=1e-12, err_msg=name)
+    np.testing.assert_allclose(c.integrate(Q[0], V[0]), py.integrate(Q[0], V[0]))
+    p, R, J = c.kinmodel_floatc(Q[0], out="pR")
+    T = py.fk(Q[0])
+    np.testing.assert_allclose(J, py.jacobian(Q[0]), rtol=0, atol=1e-12)
+    np.testing.assert_allclose(p, T[:3, 3], rtol=0, atol=1e-12)
+    np.testing.assert_allclose(R, T[:3, :3], rtol=0, atol=1e-12)
