@@ -1,5 +1,6 @@
 """Use the generated models: pose, Jacobian, gravity, frames, dynamics, analytic IK, Newton
-steps of IK and a Gauss-Newton step of optimal control on the dynamics' derivatives.
+steps of IK, a Gauss-Newton step of optimal control on the dynamics' derivatives, and the
+feet of a quadruped on a floating base.
 
 Run with ``python -m kinmodels_example`` after ``pip install .``.
 """
@@ -86,17 +87,44 @@ def gauss_newton_control(model, q, qd, qd_goal, dt: float = 0.02, weight: float 
     return tau + du
 
 
+def legged(model) -> None:
+    """A robot on a floating base (``FLOATING``): q = (trunk position, quaternion x y z w,
+    joints), velocities = (trunk twist in the trunk frame, joint rates). Prints where the
+    feet are in the world standing, after turning the trunk, and what holding it up takes."""
+    q = model.neutral()
+    q[2] = 0.32  # the trunk 32 cm up, level: the feet near the ground
+    for k, name in enumerate(model.JOINT_NAMES):  # a crouched stance
+        q[7 + k] = {"hip": 0.7, "knee": -1.4}.get(name.rsplit("_", 1)[1], 0.0)
+    print(f"feet in the world frame ({model.NQ} configuration entries, {model.NV} velocities):")
+    for name, T_foot in zip(model.FRAMES, model.fk_frames(q), strict=True):
+        print(f"  {name:10s}", T_foot[:3, 3])
+    turn = np.zeros(model.NV)
+    turn[5] = 0.5  # yaw at 0.5 rad/s about the trunk's z axis
+    turned = model.integrate(q, turn, 1.0)  # the SE(3) exponential, as pinocchio.integrate
+    print("after yawing the trunk by 0.5 rad:", model.fk_frames(turned)[0][:3, 3], "(first foot)")
+    g = model.gravity(q)
+    print(f"holding it up: a base force of {g[:3]} N (its weight), joint torques", g[6:])
+    a = model.forward_dynamics(q, np.zeros(model.NV), np.zeros(model.NV))
+    print("falling with no torque: trunk acceleration", a[:3], "m/s^2 (trunk frame)")
+    qpos, qvel = model.to_mujoco(q, turn)  # MuJoCo's free joint: w first, world velocity
+    print("as MuJoCo's qpos:", qpos[:7], "and qvel:", qvel[:6])
+
+
 def main() -> None:
     np.set_printoptions(precision=4, suppress=True)
     rng = np.random.default_rng(0)
     for name in models.ROBOTS:
         model = getattr(models, name)
-        q = rng.uniform(-1.0, 1.0, model.NJ)
         chain = f"{model.BASE} -> {model.TIP}"
         print(
             f"== {model.NAME}: {model.NJ} joints {model.JOINT_NAMES}, {chain}, "
             f"backend {model.BACKEND}"
         )
+        if model.FLOATING:
+            legged(model)
+            print()
+            continue
+        q = rng.uniform(-1.0, 1.0, model.NJ)
         T = model.fk(q)
         print("pose T_base_tip at q =", q, "\n", T)
         print("Jacobian (6 x n), base frame:\n", model.jacobian(q))

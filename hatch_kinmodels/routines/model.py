@@ -162,6 +162,21 @@ _DOC_BULLETS: tuple[tuple[int, str], ...] = (
   moves every joint it drives (its mimic followers, on a path or not).
 """,
     ),
+    (
+        15,
+        """\
+- With ``FLOATING`` the base moves freely in the world (Pinocchio's free-flyer):
+  ``q`` = (base position in the world (3), base quaternion x, y, z, w (4,
+  normalised here), joint variables), ``NQ = NJ + 7``; velocities = (linear
+  velocity of the base origin in the base frame (3), angular velocity in the base
+  frame (3), joint rates), ``NV = NJ + 6``; accelerations and torques likewise,
+  the first six torques the wrench on the base in the base frame. Poses and
+  Jacobians are then in the world frame (6 x NV), gravity ``GRAVITY`` too;
+  ``integrate``, ``difference``, ``neutral``, ``from_mujoco`` and ``to_mujoco``
+  convert. A shape written with NJ below is then NQ for a configuration and NV
+  for the rest (a fixed base has ``NQ = NV = NJ``).
+""",
+    ),
     (20, "- Lengths in metres, masses in kilograms, torques in N m (forces in N).\n"),
     (
         90,

@@ -36,11 +36,12 @@ def test_header_constants_and_all(panda_source, tmp_path):
     assert mod.SOURCES == (("descriptions/panda.urdf", SHA),) and mod.SOURCE_SHA256 == SHA
     assert __version__ == mod.GENERATOR_VERSION and mod.GRAVITY == (0.0, 0.0, -9.81)
     assert mod.BACKEND == "python"
+    assert mod.FLOATING is False and mod.NQ == mod.NV == 7
     assert mod.__all__ == sorted(mod.__all__)
     assert set(mod.__all__) == {
-        "BACKEND", "BASE", "DESCRIPTION", "FRAMES", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES",
-        "NAME",
-        "NJ", "Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP", "fk", "fk_jacobian", "gravity",
+        "BACKEND", "BASE", "DESCRIPTION", "FLOATING", "FRAMES", "GENERATOR_VERSION", "GRAVITY",
+        "JOINT_NAMES", "NAME", "NJ", "NQ", "NV", "Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256",
+        "TIP", "fk", "fk_jacobian", "gravity",
         "gravmodel_panda", "jacobian", "jacobian_dot", "kinmodel_panda",
     }  # fmt: skip
     for name in mod.__all__:

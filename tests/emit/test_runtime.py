@@ -304,6 +304,7 @@ def test_select_every_output_form() -> None:
     ("name", "imports"),
     [
         ("arguments", (("numpy", "_np"),)),
+        ("floating", (("numpy", "_np"),)),
         ("payload", (("numpy", "_np"),)),
         ("tool", (("math", "_math"), ("numpy", "_np"))),
     ],
@@ -329,9 +330,10 @@ def test_helper_pastes_what_follows_the_mark(name: str, imports: tuple) -> None:
     args = {a.arg for node in tree.body for a in node.args.args}
     args |= {node.args.vararg.arg for node in tree.body if node.args.vararg}
     free = loaded - defined - assigned - args - set(dir(builtins))
-    assert free <= {alias for _, alias in imports} | {"NQ", "NV"}, free
-    # the linting stand-in for the module's NJ stays above the mark
-    assert ("NJ = 1" in head) == (name == "arguments") and "NJ = 1" not in h.text
+    assert free <= {alias for _, alias in imports} | {"NQ", "NV", "_array"}, free
+    # the linting stand-ins for the module's NQ and NV stay above the mark
+    stand_in = "NQ = NV = 1"
+    assert (stand_in in head) == (name in ("arguments", "floating")) and stand_in not in h.text
 
 
 def test_helper_of_another_package_and_a_file_without_mark(

@@ -249,6 +249,7 @@ def test_example_project_builds_and_runs(build_env, runtime_python, tmp_path):
         "dual_arm",
         "panda_like",
         "puma560",
+        "quadruped",
         "ur5_like",
     ]
     (wheel,) = (tmp_path / "out").glob("*.whl")
@@ -256,8 +257,12 @@ def test_example_project_builds_and_runs(build_env, runtime_python, tmp_path):
         build_env)  # fmt: skip
     result = run([runtime_python, "-m", "kinmodels_example"], build_env, cwd=tmp_path)
     out = result.stdout
-    for name in ("dual_arm", "panda_like", "puma560", "ur5_like"):
+    for name in ("dual_arm", "panda_like", "puma560", "quadruped", "ur5_like"):
         assert f"== {name}:" in out
+    # the quadruped on its floating base: four feet in the world, its weight held
+    feet = re.findall(r"^  (\w\w_foot) +\[", out, re.MULTILINE)
+    assert feet == ["fl_foot", "fr_foot", "hl_foot", "hr_foot"], out
+    assert re.search(r"falling with no torque: trunk acceleration \[-?0\. +-?0\. +-9\.81\]", out)
     errors = [float(e) for e in re.findall(r"IK from a perturbed start: pose error (\S+) ", out)]
     assert len(errors) == 4 and max(errors) < 1e-9
     # the arms with "ik" print every solution of their pose with its error

@@ -40,7 +40,7 @@ def test_the_accepted_keys_are_the_options_keys():
     robot = {f.name for f, _ in options_of(RobotSpec)}
     assert robot == {
         "name", "description", "source", "base", "frames", "tip", "models", "tcp", "gravity",
-        "armature", "ik_free", "backend",
+        "armature", "ik_free", "floating", "backend",
     }  # fmt: skip
 
 
