@@ -96,7 +96,8 @@ def _fail(
     where = f", {label} {joint!r}" if joint else ""
     raise DescriptionError(
         f"{spec.origin}: verify: robot {spec.name!r}: {what}{where} differs from the reference "
-        f"by {error:.3g} (> {TOLERANCE:g}) at q = {np.array2string(q, precision=6)}"
+        f"by {error:.3g} (> {TOLERANCE:g}) at q = "
+        f"{np.array2string(q, precision=6, max_line_width=1 << 20)}"
     )
 
 
@@ -263,7 +264,153 @@ def verify_mujoco(
     samples: int = SAMPLES,
 ) -> int:
     """Compare ``module`` (made from ``request``: its model and chain) with MuJoCo's model
-    of the description (``reference.model``) at ``samples`` configurations."""
+    of the description (``reference.model``) at ``samples`` configurations; a floating
+    module through :func:`verify_floating`."""
+    if request.floating:
+        return verify_floating(spec, module, reference, request, samples)
+    return _verify_fixed(spec, module, reference, request, samples)
+
+
+def _joint_view(module: types.ModuleType) -> types.SimpleNamespace:
+    """A floating module seen as a fixed-base one: the base at the world origin, at rest,
+    each function's joint rows and columns (what MuJoCo's model with the base held shows,
+    whether it has a free joint or not); only the functions the module has."""
+    base_q = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+
+    def q_(q):
+        return np.concatenate([base_q, q])
+
+    def v_(v):
+        return np.concatenate([np.zeros(6), v])
+
+    m = module
+    view = {name: getattr(m, name) for name in ("JOINT_NAMES", "NJ", "Q_MIN", "Q_MAX", "FRAMES")}
+    functions: dict[str, Callable[..., Any]] = {
+        "fk": lambda q: m.fk(q_(q)),
+        "jacobian": lambda q: m.jacobian(q_(q))[:, 6:],
+        "gravity": lambda q: m.gravity(q_(q))[6:],
+        "jacobian_dot": lambda q, qd: m.jacobian_dot(q_(q), v_(qd))[:, 6:],
+        "mass_matrix": lambda q: m.mass_matrix(q_(q))[6:, 6:],
+        "bias": lambda q, qd: m.bias(q_(q), v_(qd))[6:],
+        "coriolis_matrix": lambda q, qd: m.coriolis_matrix(q_(q), v_(qd))[6:, 6:],
+        "inverse_dynamics": lambda q, qd, qdd: m.inverse_dynamics(q_(q), v_(qd), v_(qdd))[6:],
+        # the joints' accelerations with the base held (the module's own forward dynamics
+        # lets the base move; it is checked over the whole state in verify_floating)
+        "forward_dynamics": lambda q, qd, tau: np.linalg.solve(
+            m.mass_matrix(q_(q))[6:, 6:], tau - m.bias(q_(q), v_(qd))[6:]
+        ),
+    }
+    if hasattr(m, "fk_jacobian_frames"):
+        functions["fk_jacobian_frames"] = lambda q: (
+            m.fk_jacobian_frames(q_(q))[0],
+            m.fk_jacobian_frames(q_(q))[1][:, :, 6:],
+        )
+    view.update({k: f for k, f in functions.items() if hasattr(m, k)})
+    return types.SimpleNamespace(**view)
+
+
+def verify_floating(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    reference: Reference,
+    request: ModelRequest,
+    samples: int = SAMPLES,
+) -> int:
+    """A floating module against MuJoCo: its joint rows and columns with the base held at
+    the world origin (``_JointView``, against the model as a fixed base), its own functions
+    against each other over the whole state, and, when MuJoCo's model has a free joint on
+    the base, every function over the whole state (MuJoCo's quaternion w first, its linear
+    velocity in the world frame: ``qvel = T v``, ``T = blockdiag(R, 1, G)``)."""
+    import mujoco
+
+    _verify_fixed(spec, _joint_view(module), reference, request, samples)  # type: ignore[arg-type]
+    m = reference.model
+    from ..describe.mjcf import mujoco_names
+
+    bodies, _ = mujoco_names(m)
+    base = bodies.index(request.base) if request.base in bodies else -1
+    free = base >= 0 and m.body_jntnum[base] >= 1
+    free = free and m.jnt_type[m.body_jntadr[base]] == mujoco.mjtJoint.mjJNT_FREE
+    names = ["base vx", "base vy", "base vz", "base wx", "base wy", "base wz"]
+    names += list(module.JOINT_NAMES)
+    rng = np.random.default_rng(zlib.crc32(f"{spec.name}/floating".encode()))
+    d = mujoco.MjData(m)
+    nv = int(module.NV)
+    for q_joints in sample_configurations(module, spec.name, samples):
+        quat = rng.normal(size=4)
+        q = np.concatenate([rng.uniform(-1.0, 1.0, 3), quat, q_joints])
+        v, a = rng.uniform(-1.0, 1.0, nv), rng.uniform(-1.0, 1.0, nv)
+        at = np.concatenate([q, v])
+        if hasattr(module, "mass_matrix"):
+            M, bias = np.asarray(module.mass_matrix(q)), np.asarray(module.bias(q, v))
+            C, g = np.asarray(module.coriolis_matrix(q, v)), np.asarray(module.gravity(q))
+            _check(spec, names, "Coriolis matrix times v, row", C @ v + g, bias, at, "entry")
+            tau = np.asarray(module.inverse_dynamics(q, v, a))
+            _check(spec, names, "inverse dynamics torque", tau, M @ a + bias, at, "entry")
+            fd = module.forward_dynamics(q, v, tau)
+            _check(spec, names, "forward dynamics", fd, a, at, "entry")
+        if free:
+            _compare_free(spec, module, m, d, base, names, q, v)
+    return samples
+
+
+def _compare_free(spec, module, m, d, base: int, names, q, v) -> None:
+    """Every function of a floating module over the whole state against MuJoCo's model with
+    a free joint on the base (the description's own joint order after it)."""
+    import mujoco
+
+    if m.nv != module.NV or m.nq != module.NQ:
+        raise DescriptionError(
+            f"{spec.origin}: verify: robot {spec.name!r}: MuJoCo's model has {m.nq} qpos and "
+            f"{m.nv} qvel, the module NQ = {module.NQ} and NV = {module.NV}; a floating module "
+            "is compared with a model of exactly its joints"
+        )
+    qpos, qvel = module.to_mujoco(q, v)
+    d.qpos[:], d.qvel[:] = qpos, 0.0
+    m.opt.gravity[:] = np.asarray(module.GRAVITY, dtype=float)
+    bias = np.zeros(m.nv)
+    mujoco.mj_kinematics(m, d)  # not mj_forward: see _verify_fixed
+    mujoco.mj_comPos(m, d)
+    mujoco.mj_comVel(m, d)
+    mujoco.mj_rne(m, d, 0, bias)  # at rest: gravity
+    R = d.xmat[base].reshape(3, 3).copy()
+    T = np.eye(module.NV)
+    T[:3, :3] = R
+    if hasattr(module, "fk_jacobian_frames") and module.FRAMES:
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        Ts, Js = module.fk_jacobian_frames(q)
+        for k, name in enumerate(module.FRAMES):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
+            ref = np.eye(4)
+            ref[:3, :3], ref[:3, 3] = d.xmat[b].reshape(3, 3), d.xpos[b]
+            _check(spec, list(module.FRAMES), "pose in the world", Ts[k], ref, q)
+            _check(spec, names, f"Jacobian of frame {name!r}", Js[k], np.vstack([jacp, jacr]) @ T,
+                   q, "column")  # fmt: skip
+    if hasattr(module, "gravity"):
+        _check(spec, names, "gravity", module.gravity(q), T.T @ bias, q, "entry")
+    if hasattr(module, "mass_matrix"):
+        d.qvel[:] = qvel
+        mujoco.mj_comVel(m, d)
+        mujoco.mj_crb(m, d)
+        M_mj = full_inertia(mujoco, m, d)
+        mujoco.mj_rne(m, d, 0, bias)
+        turn = np.zeros(module.NV)  # d(T v)/dt - T dv/dt: the world velocity turns
+        turn[:3] = R @ np.cross(v[3:6], v[:3])
+        at = np.concatenate([q, v])
+        _check(spec, names, "mass matrix row", module.mass_matrix(q), T.T @ M_mj @ T, q, "entry")
+        ref = T.T @ (M_mj @ turn + bias)
+        _check(spec, names, "bias", module.bias(q, v), ref, at, "entry")
+
+
+def _verify_fixed(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    reference: Reference,
+    request: ModelRequest,
+    samples: int = SAMPLES,
+) -> int:
+    """``verify_mujoco`` of a fixed-base module."""
     m = reference.model
     import mujoco
 

@@ -159,3 +159,60 @@ def test_derivatives_are_checked_against_central_differences(tmp_path):
     )
     with pytest.raises(DescriptionError, match=rf"robot 'r': d tau / d qd, variable '{first}'"):
         verify_all(spec, bad)
+
+
+# -- floating bases ------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def quadruped_spec():
+    """The example project's quadruped: MJCF, a free joint on the trunk, floating = true."""
+    from hatch_kinmodels.spec import load_spec_file
+
+    root = Path(__file__).resolve().parents[2] / "example_project"
+    spec = load_spec_file(root / "robot_specs" / "quadruped.toml", root=root)
+    return spec, generate_one(spec).text
+
+
+def test_a_floating_module_verifies_against_the_free_joint(quadruped_spec):
+    spec, good = quadruped_spec
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert shown[-1].startswith("kinmodels: verified quadruped against MuJoCo at 5")
+
+
+@pytest.mark.parametrize(
+    ("patch", "message"),
+    [
+        # a base column only: the joint view cannot see it, the free joint can
+        ("M[0, 3] += 1e-7; M[3, 0] += 1e-7", r"(mass matrix|inverse dynamics) \w+, joint 'base"),
+        ("M[7, 7] += 1e-7", r"mass matrix row, joint 'fl_hip'"),
+    ],
+)
+def test_a_wrong_floating_mass_matrix_is_named(quadruped_spec, patch, message):
+    spec, good = quadruped_spec
+    bad = good + (
+        "\n_good = mass_matrix\n"
+        "def mass_matrix(q, load=0.0, com=(0.0, 0.0, 0.0)):\n"
+        "    M = _good(q, load, com)\n"
+        f"    {patch}\n"
+        "    return M\n"
+    )
+    with pytest.raises(DescriptionError, match=rf"robot 'quadruped': {message}") as info:
+        verify_all(spec, bad)
+    assert "\n" not in str(info.value)
+
+
+def test_a_wrong_world_pose_is_caught_by_the_free_joint(quadruped_spec):
+    """Off only away from the world origin: the joint view (base at the origin) cannot see
+    it; the comparison over the whole state with MuJoCo's free joint does."""
+    spec, good = quadruped_spec
+    bad = good + (
+        "\n_good = fk_jacobian_frames\n"
+        "def fk_jacobian_frames(q):\n"
+        "    T, J = _good(q)\n"
+        "    T[:, 0, 3] += 1e-7 * q[0]\n"
+        "    return T, J\n"
+    )
+    with pytest.raises(DescriptionError, match=r"robot 'quadruped': pose in the world"):
+        verify_all(spec, bad)
