@@ -54,6 +54,13 @@ def _names(items: list[str] | tuple[str, ...], limit: int = 12) -> str:
     return shown + (f", ... ({len(items)} in all)" if len(items) > limit else "")
 
 
+def _floating_hint(joint: Joint) -> str:
+    """For a free or floating joint in the way: how its body becomes a floating base."""
+    if joint.held not in ("free", "floating"):
+        return ""
+    return f" (a floating base on {joint.child!r}: `floating = true`)"
+
+
 @dataclass(frozen=True)
 class Mimic:
     """The joint follows ``leader``: value = multiplier * q[leader] + offset."""
@@ -285,7 +292,7 @@ class RobotModel:
                 raise DescriptionError(
                     f"{self.source}: joint {joint.name!r} is a {joint.held} joint on the chain "
                     f"from {base!r} to {tip!r}; chains can hold revolute, continuous, prismatic "
-                    "and fixed joints only"
+                    f"and fixed joints only{_floating_hint(joint)}"
                 )
         variables: dict[str, None] = {}  # ordered set: first occurrence wins
         for joint in joints:
@@ -309,7 +316,7 @@ class RobotModel:
                     raise DescriptionError(
                         f"{self.source}: joint {joint.name!r} is a {joint.held} joint on "
                         f"{what} from {base!r}; paths can hold revolute, continuous, "
-                        "prismatic and fixed joints only"
+                        f"prismatic and fixed joints only{_floating_hint(joint)}"
                     )
                 on_paths.add(joint.child)
         variables: dict[str, None] = {}  # ordered set: first occurrence wins

@@ -351,3 +351,69 @@ def test_c_backend_equals_python(tmp_path):
     np.testing.assert_allclose(J, py.jacobian(Q[0]), rtol=0, atol=1e-12)
     np.testing.assert_allclose(p, T[:3, 3], rtol=0, atol=1e-12)
     np.testing.assert_allclose(R, T[:3, :3], rtol=0, atol=1e-12)
+
+
+# -- a URDF floating joint ---------------------------------------------------------------------
+
+URDF = """<robot name="hopper">
+  <link name="world"/>
+  <link name="pelvis"><inertial><origin xyz="0 0 0.02"/><mass value="3"/>
+    <inertia ixx="0.02" iyy="0.03" izz="0.04" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="thigh"><inertial><origin xyz="0 0.01 -0.2"/><mass value="1.5"/>
+    <inertia ixx="0.01" iyy="0.01" izz="0.002" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="shank"><inertial><origin xyz="0 0 -0.2"/><mass value="0.5"/>
+    <inertia ixx="0.004" iyy="0.004" izz="0.001" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="foot"/>
+  <joint name="root" type="floating"><parent link="world"/><child link="pelvis"/></joint>
+  <joint name="hip" type="revolute"><parent link="pelvis"/><child link="thigh"/>
+    <origin xyz="0 0.1 0" rpy="0.1 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="knee" type="prismatic"><parent link="thigh"/><child link="shank"/>
+    <origin xyz="0 0 -0.4"/><axis xyz="0 0 1"/>
+    <limit lower="-0.1" upper="0.1" effort="1" velocity="1"/></joint>
+  <joint name="ankle" type="fixed"><parent link="shank"/><child link="foot"/>
+    <origin xyz="0 0 -0.4"/></joint>
+</robot>
+"""
+
+
+def test_a_urdf_floating_joint_is_the_base(tmp_path):
+    """The floating joint on the root is read as the base (its child, ``pelvis``): the
+    module agrees with Pinocchio's URDF model (which reads the joint as its free-flyer) and
+    verifies against MuJoCo's (which reads it as a free joint)."""
+    pin = require("pinocchio")
+    require("mujoco")
+    from hatch_kinmodels.pipeline.generate import build_request, generate_one
+    from hatch_kinmodels.spec import load_spec_file
+    from hatch_kinmodels.verify.checks import load_module_text, verify_all
+
+    (tmp_path / "hopper.urdf").write_text(URDF, encoding="utf-8")
+    (tmp_path / "hopper.toml").write_text(
+        'urdf = "hopper.urdf"\ntip = "foot"\nfloating = true\n'
+        'models = ["kinematics", "dynamics"]\n',
+        encoding="utf-8",
+    )
+    spec = load_spec_file(tmp_path / "hopper.toml", root=tmp_path)
+    assert build_request(spec).base == "pelvis"
+    result = generate_one(spec)
+    shown: list[str] = []
+    verify_all(spec, result, shown.append)
+    assert shown[-1].startswith("kinmodels: verified hopper against MuJoCo")
+    mod = load_module_text("hopper", result.text)
+    m = pin.buildModelFromUrdf(str(tmp_path / "hopper.urdf"))
+    d = m.createData()
+    assert (m.nq, m.nv) == (mod.NQ, mod.NV)
+    rng = np.random.default_rng(8)
+    q, v, a = random_state(rng, mod.NJ, mod.NV)
+    u = unit_q(q)
+    M = pin.crba(m, d, u)
+    M = np.triu(M) + np.triu(M, 1).T
+    pin.framesForwardKinematics(m, d, u)
+    checks = {
+        "fk": (mod.fk(q), d.oMf[m.getFrameId("foot")].homogeneous),
+        "mass_matrix": (mod.mass_matrix(q), M),
+        "inverse_dynamics": (mod.inverse_dynamics(q, v, a), pin.rnea(m, d, u, v, a)),
+        "coriolis_matrix": (mod.coriolis_matrix(q, v), pin.computeCoriolisMatrix(m, d, u, v)),
+    }
+    for name, (got, want) in checks.items():
+        np.testing.assert_allclose(got, want, rtol=0, atol=TOL * 10, err_msg=name)
