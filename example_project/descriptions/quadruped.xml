@@ -12,7 +12,7 @@
         <joint name="fl_abduction" axis="1 0 0" range="-0.8 0.8"/>
         <body name="fl_thigh" pos="0 0.08 0">
           <inertial pos="0 0 -0.03" mass="1.0" diaginertia="0.005 0.005 0.001"/>
-          <joint name="fl_hip" axis="0 1 0" range="-1.0 3.0"/>
+          <joint name="fl_hip_pitch" axis="0 1 0" range="-1.0 3.0"/>
           <body name="fl_shank" pos="0 0 -0.21">
             <inertial pos="0 0 -0.1" mass="0.15" diaginertia="0.002 0.002 0.0001"/>
             <joint name="fl_knee" axis="0 1 0" range="-2.7 -0.9"/>
@@ -27,7 +27,7 @@
         <joint name="fr_abduction" axis="1 0 0" range="-0.8 0.8"/>
         <body name="fr_thigh" pos="0 -0.08 0">
           <inertial pos="0 0 -0.03" mass="1.0" diaginertia="0.005 0.005 0.001"/>
-          <joint name="fr_hip" axis="0 1 0" range="-1.0 3.0"/>
+          <joint name="fr_hip_pitch" axis="0 1 0" range="-1.0 3.0"/>
           <body name="fr_shank" pos="0 0 -0.21">
             <inertial pos="0 0 -0.1" mass="0.15" diaginertia="0.002 0.002 0.0001"/>
             <joint name="fr_knee" axis="0 1 0" range="-2.7 -0.9"/>
@@ -42,7 +42,7 @@
         <joint name="hl_abduction" axis="1 0 0" range="-0.8 0.8"/>
         <body name="hl_thigh" pos="0 0.08 0">
           <inertial pos="0 0 -0.03" mass="1.0" diaginertia="0.005 0.005 0.001"/>
-          <joint name="hl_hip" axis="0 1 0" range="-1.0 3.0"/>
+          <joint name="hl_hip_pitch" axis="0 1 0" range="-1.0 3.0"/>
           <body name="hl_shank" pos="0 0 -0.21">
             <inertial pos="0 0 -0.1" mass="0.15" diaginertia="0.002 0.002 0.0001"/>
             <joint name="hl_knee" axis="0 1 0" range="-2.7 -0.9"/>
@@ -57,7 +57,7 @@
         <joint name="hr_abduction" axis="1 0 0" range="-0.8 0.8"/>
         <body name="hr_thigh" pos="0 -0.08 0">
           <inertial pos="0 0 -0.03" mass="1.0" diaginertia="0.005 0.005 0.001"/>
-          <joint name="hr_hip" axis="0 1 0" range="-1.0 3.0"/>
+          <joint name="hr_hip_pitch" axis="0 1 0" range="-1.0 3.0"/>
           <body name="hr_shank" pos="0 0 -0.21">
             <inertial pos="0 0 -0.1" mass="0.15" diaginertia="0.002 0.002 0.0001"/>
             <joint name="hr_knee" axis="0 1 0" range="-2.7 -0.9"/>

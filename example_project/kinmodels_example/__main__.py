@@ -94,7 +94,7 @@ def legged(model) -> None:
     q = model.neutral()
     q[2] = 0.32  # the trunk 32 cm up, level: the feet near the ground
     for k, name in enumerate(model.JOINT_NAMES):  # a crouched stance
-        q[7 + k] = {"hip": 0.7, "knee": -1.4}.get(name.rsplit("_", 1)[1], 0.0)
+        q[7 + k] = 0.7 if name.endswith("hip_pitch") else -1.4 if name.endswith("knee") else 0.0
     print(f"feet in the world frame ({model.NQ} configuration entries, {model.NV} velocities):")
     for name, T_foot in zip(model.FRAMES, model.fk_frames(q), strict=True):
         print(f"  {name:10s}", T_foot[:3, 3])

@@ -82,7 +82,7 @@ def load_description(
 
 
 def _spec_view(args: argparse.Namespace):
-    """(model, base, tip, frames) of the spec file ``args.path``: what ``show``/``tree``
+    """(model, base, tip, frames, floating) of the spec file ``args.path``: what ``show``/``tree``
     mark. Its xacro arguments are the spec's own, so ``--arg`` is refused."""
     from ..pipeline.generate import build_request
 
@@ -90,15 +90,15 @@ def _spec_view(args: argparse.Namespace):
         raise UsageError(f"{args.path}: --arg applies to xacro files; a spec gives [xacro] args")
     (spec,) = load_specs([args.path], args.root, package_options(args.package))
     request = build_request(spec)
-    return request.model, request.base, request.tip, request.frames
+    return request.model, request.base, request.tip, request.frames, request.floating
 
 
 def cmd_show(args: argparse.Namespace) -> int:
     from ..model.views import format_joint_table, selection_marks
 
     if args.path.endswith(".toml"):
-        model, base, tip, frames = _spec_view(args)
-        print(format_joint_table(model, selection_marks(model, base, tip, frames)[1]))
+        model, base, tip, frames, floating = _spec_view(args)
+        print(format_joint_table(model, selection_marks(model, base, tip, frames, floating)[1]))
         return 0
     print(format_joint_table(load_description(args.path, args.arg, args.package)))
     return 0
@@ -110,8 +110,8 @@ def cmd_tree(args: argparse.Namespace) -> int:
     marks = None
     start = args.start
     if args.path.endswith(".toml"):
-        model, base, tip, frames = _spec_view(args)
-        marks = selection_marks(model, base, tip, frames)[0]
+        model, base, tip, frames, floating = _spec_view(args)
+        marks = selection_marks(model, base, tip, frames, floating)[0]
         start = base if start is None else start
     else:
         model = load_description(args.path, args.arg, args.package)

@@ -92,13 +92,19 @@ def format_tree(
 
 
 def selection_marks(
-    model: RobotModel, base: str, tip: str, frames: tuple[str, ...]
+    model: RobotModel, base: str, tip: str, frames: tuple[str, ...], floating: bool = False
 ) -> tuple[dict[str, str], dict[str, str]]:
     """What a model of ``base``, ``tip`` and ``frames`` makes of each joint and link:
-    (marks for :func:`format_tree`, roles for :func:`format_joint_table`)."""
+    (marks for :func:`format_tree`, roles for :func:`format_joint_table`). A floating base
+    takes q0-q6 (its pose: the joint that carries it, when the description has one), the
+    joints q7 on."""
     selection = model.select(base, tip, frames)
-    index = {name: i for i, name in enumerate(selection.variables)}
+    first = 7 if floating else 0
+    index = {name: first + i for i, name in enumerate(selection.variables)}
     roles: dict[str, str] = {}
+    above = model.parent_joint(base) if floating else None
+    if above is not None and above.held in ("free", "floating"):
+        roles[above.name] = "q0-q6 (floating base)"
     for joint in selection.moving:
         if joint.name in index:
             roles[joint.name] = f"q{index[joint.name]}"

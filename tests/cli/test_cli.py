@@ -143,6 +143,15 @@ def test_show_mjcf(tmp_path: Path, run_cli: RunCli) -> None:
             assert name in result.stdout
 
 
+def test_show_a_floating_spec_gives_the_base_q0_to_q6(run_cli: RunCli) -> None:
+    example = Path(__file__).resolve().parents[2] / "example_project"
+    result = run_cli("show", "robot_specs/quadruped.toml", cwd=example)
+    assert result.status == 0, result.stderr
+    rows = {line.split()[2]: line.split()[5:] for line in result.lines[1:]}
+    assert rows["root"] == ["q0-q6", "(floating", "base)"]
+    assert rows["fl_abduction"] == ["q7"] and rows["hr_knee"] == ["q18"]
+
+
 def test_tree_start_and_depth(tmp_path: Path, run_cli: RunCli) -> None:
     text, _, _ = random_urdf(4, n_joints=5, branches=0)
     write(tmp_path / "robot.urdf", text)

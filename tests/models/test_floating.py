@@ -217,7 +217,7 @@ def quadruped(tmp_path_factory):
 def test_the_free_joint_body_is_the_base(quadruped):
     _, mod = quadruped
     assert mod.BASE == "trunk" and mod.FLOATING and mod.NJ == 12
-    assert mod.JOINT_NAMES[:3] == ("fl_abduction", "fl_hip", "fl_knee")
+    assert mod.JOINT_NAMES[:3] == ("fl_abduction", "fl_hip_pitch", "fl_knee")
 
 
 def test_quadruped_like_mujoco(quadruped):
