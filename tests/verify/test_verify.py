@@ -186,7 +186,7 @@ def test_a_floating_module_verifies_against_the_free_joint(quadruped_spec):
     [
         # a base column only: the joint view cannot see it, the free joint can
         ("M[0, 3] += 1e-7; M[3, 0] += 1e-7", r"(mass matrix|inverse dynamics) \w+, joint 'base"),
-        ("M[7, 7] += 1e-7", r"mass matrix row, joint 'fl_hip'"),
+        ("M[7, 7] += 1e-7", r"mass matrix row, joint 'fl_hip_pitch'"),
     ],
 )
 def test_a_wrong_floating_mass_matrix_is_named(quadruped_spec, patch, message):
