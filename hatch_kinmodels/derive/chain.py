@@ -73,6 +73,14 @@ class Plan:
     rest: np.ndarray
     tip_step: int = -1
     frames: tuple[Target, ...] = ()
+    q_index: tuple[int, ...] = ()
+    """Where each variable starts in the joints' part of ``q`` (a ball joint takes 4)."""
+    v_index: tuple[int, ...] = ()
+    """Where each variable starts in the joints' part of a velocity (a ball joint takes 3)."""
+    nq: int = 0
+    """Entries of the joints' part of ``q``."""
+    nv: int = 0
+    """Entries of the joints' part of a velocity."""
 
     def path(self, step: int) -> list[int]:
         """The steps from the base to ``step`` (inclusive), root first."""
@@ -149,11 +157,21 @@ def plan_chain(request: ModelRequest) -> Plan:
     if request.tcp is not None:
         rest = matmul(rest, request.tcp)
     frames = tuple(Target(name, *above(name)) for name in request.frames)
-    return Plan(selection.variables, tuple(steps), rest, tip_step, frames)
+    q_index, v_index, nq, nv = [], [], 0, 0
+    for name in selection.variables:
+        joint = model.joint(name)
+        q_index.append(nq)
+        v_index.append(nv)
+        nq, nv = nq + joint.nq, nv + joint.nv
+    return Plan(
+        selection.variables, tuple(steps), rest, tip_step, frames, tuple(q_index),
+        tuple(v_index), nq, nv,
+    )  # fmt: skip
 
 
 def _joint_value(model: RobotModel, step: Step, q):
-    """``value - reference`` of the step's joint as a sympy expression in q."""
+    """``value - reference`` of the step's joint as a sympy expression in q (``q`` holds
+    one symbol per variable)."""
     joint = step.joint
     if joint.mimic is not None:
         _, mult, off = model.mimic_root(joint)
@@ -204,15 +222,35 @@ def apply_motion(b: Bindings, motion, v, transpose: bool):
 
 
 class Trig:
-    """Binds each movable joint's cos/sin (or displacement) once, on first use."""
+    """Binds each movable joint's cos/sin (or displacement) once, on first use; a ball
+    joint's rotation (its nine entries, from its quaternion) likewise.
 
-    def __init__(self, b: Bindings, model: RobotModel, q) -> None:
-        self.b, self.model, self.q = b, model, q
+    ``q`` holds the joints' configuration symbols; ``q_index`` where each variable starts
+    in it (default: one symbol each)."""
+
+    def __init__(self, b: Bindings, model: RobotModel, q, q_index=None) -> None:
+        self.b, self.model = b, model
+        self.q_all = tuple(q)
+        self.q_index = tuple(range(len(q))) if q_index is None else tuple(q_index)
+        self.q = tuple(self.q_all[k] if k < len(self.q_all) else None for k in self.q_index)
         self._done: dict[int, tuple[object, ...]] = {}
+
+    def rotation(self, step: Step):
+        """The bound 3x3 rotation of a ball joint (its quaternion ``x, y, z, w``)."""
+        from .floating import quaternion_rotation
+
+        if step.index not in self._done:
+            start = self.q_index[step.variable]
+            quat = self.q_all[start : start + 4]
+            R = quaternion_rotation(self.b, quat, 9 * step.index, "rb")
+            self._done[step.index] = (R,)
+        return self._done[step.index][0]
 
     def __call__(self, step: Step):
         import sympy as sp
 
+        if step.joint.ball:
+            return (self.rotation(step),)
         if step.index not in self._done:
             value = _joint_value(self.model, step, self.q)
             if step.joint.revolute:

@@ -67,10 +67,9 @@ def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Deriva
     """The outputs of ``kinds``: their derivation parts in order (``kinds.Part``);
     ``rates`` adds time derivatives (the Jacobian's)."""
     plan = plan_chain(request)
-    n = len(plan.variables)
     floating = request.floating
-    q, load, com = symbols(n + NQ_BASE if floating else n)
-    qd, qdd, tau = rate_symbols(n + NV_BASE if floating else n)
+    q, load, com = symbols(plan.nq + NQ_BASE if floating else plan.nq)
+    qd, qdd, tau = rate_symbols(plan.nv + NV_BASE if floating else plan.nv)
     b = Bindings()
     base = floating_base(b, q) if floating else None
     joint_q = q[NQ_BASE:] if floating else q
@@ -78,7 +77,7 @@ def _derive(request: ModelRequest, kinds: frozenset[str], rates: bool) -> Deriva
         request=request,
         plan=plan,
         bindings=b,
-        trig=Trig(b, request.model, joint_q),
+        trig=Trig(b, request.model, joint_q, plan.q_index),
         q=q,
         load=load,
         com=com,

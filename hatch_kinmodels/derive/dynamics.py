@@ -104,6 +104,8 @@ class ChainDynamics:
         self.groups = rigid_groups(request, plan)
         self.base = base
         self.offset = 0 if base is None else 6  # the joints' place in v
+        self.at = plan.v_index or tuple(range(len(plan.variables)))  # each variable's in v
+        self.nv = plan.nv if plan.v_index else len(plan.variables)
         self._motions: dict[int, Any] = {}
 
     # -- one joint ------------------------------------------------------------------------
@@ -129,6 +131,9 @@ class ChainDynamics:
         Rt, pp = step.P[:3, :3].T, smat(step.P[:3, 3].reshape(3, 1))
         w1 = let3(b, nmul(Rt, w))
         v1 = let3(b, nmul(Rt, v + w.cross(pp)))
+        if step.joint.ball:
+            Rb = self.trig.rotation(step).T
+            return let3(b, Rb * v1), let3(b, Rb * w1)
         motion = self._motion(step)
         if motion is not None:
             return apply_motion(b, motion, v1, True), apply_motion(b, motion, w1, True)
@@ -138,7 +143,10 @@ class ChainDynamics:
         """A force from the step's frame to the previous frame."""
         b = self.b
         motion = self._motion(step)
-        if motion is not None:
+        if step.joint.ball:
+            Rb = self.trig.rotation(step)
+            f, n = let3(b, Rb * f), let3(b, Rb * n)
+        elif motion is not None:
             f, n = apply_motion(b, motion, f, False), apply_motion(b, motion, n, False)
         else:
             n = let3(b, n + self._displacement(step).cross(f))
@@ -148,10 +156,17 @@ class ChainDynamics:
 
     def inertia_to_parent(self, step: Step, inertia: _Inertia) -> _Inertia:
         """A spatial inertia from the step's frame to the previous frame."""
+        import sympy as sp
+
         b = self.b
         m, h, J = inertia.m, inertia.h, inertia.J
         motion = self._motion(step)
-        if motion is not None:
+        if step.joint.ball:  # R h, R J R^T
+            Rb = self.trig.rotation(step)
+            h = let3(b, Rb * h)
+            X = sp.Matrix(3, 3, [b.let(e) for e in mmul(Rb, J)])
+            J = _matrix3(b, mmul(X, Rb.T))
+        elif motion is not None:
             h = apply_motion(b, motion, h, False)
             J = self._rotate(motion, J)
         else:
@@ -203,40 +218,50 @@ class ChainDynamics:
             )
         return out
 
-    def _joint_matrix(self, entries: dict[tuple[int, int], Any], armature, n: int, base=None):
-        """Joint-level symmetric ``entries`` summed into the variables (mimic multipliers),
-        with each joint's and each variable's armature on the diagonal; ``base`` (floating:
-        ``(M_bb, {step: 6 column entries})``) fills the first six rows and columns."""
+    def _joint_matrix(self, entries: dict[tuple[int, int, int], Any], armature, base=None):
+        """Joint-level ``entries`` summed into the velocity's columns (mimic multipliers):
+        ``(row step, column step, column dof) -> the row step's entries`` (one per dof of
+        the row step), each off-diagonal block mirrored, with each joint's and each
+        variable's armature on the diagonal; ``base`` (floating: ``(M_bb, {(step, dof):
+        6 column entries})``) fills the first six rows and columns."""
         import sympy as sp
 
-        o = self.offset
-        n += o
+        o, at = self.offset, self.at
+        n = self.nv + o
         M = [[sp.Integer(0)] * n for _ in range(n)]
-        for (i, j), e in entries.items():
+        for (i, j, c), values in entries.items():
             si, sj = self.steps[i], self.steps[j]
-            term = num(si.multiplier * sj.multiplier) * e
-            M[o + si.variable][o + sj.variable] += term
-            if i != j:
-                M[o + sj.variable][o + si.variable] += term
+            mult = num(si.multiplier * sj.multiplier)
+            col = o + at[sj.variable] + c
+            for r, e in enumerate(values):
+                row = o + at[si.variable] + r
+                if i == j and r < c:
+                    continue  # the diagonal block's upper part: mirrored below
+                term = mult * e
+                M[row][col] += term
+                if i != j or r != c:
+                    M[col][row] += term
         for step in self.steps:
             if step.joint.armature:
-                M[o + step.variable][o + step.variable] += num(
-                    step.joint.armature * step.multiplier**2
-                )
+                value = num(step.joint.armature * step.multiplier**2)
+                for k in range(step.joint.nv):
+                    index = o + at[step.variable] + k
+                    M[index][index] += value
         for a, value in enumerate(armature):
             if value:
-                M[o + a][o + a] += num(value)
+                M[o + at[a]][o + at[a]] += num(value)
         if base is not None:
             M_bb, columns = base
             for r in range(6):
                 for c in range(6):
                     M[r][c] = M_bb[r][c]
-            for i, column in columns.items():
+            for (i, dof), column in columns.items():
                 step = self.steps[i]
+                index = o + at[step.variable] + dof
                 for r, e in enumerate(column):
                     term = num(step.multiplier) * e
-                    M[r][o + step.variable] += term
-                    M[o + step.variable][r] += term
+                    M[r][index] += term
+                    M[index][r] += term
         return sp.Matrix(n, n, lambda a, c: M[a][c])
 
     # -- mass matrix --------------------------------------------------------------------------
@@ -258,27 +283,42 @@ class ChainDynamics:
                 let3(b, parent.h + moved.h),
                 _matrix3(b, parent.J + moved.J),
             )
-        entries: dict[tuple[int, int], Any] = {}
-        base_columns: dict[int, tuple[Any, ...]] = {}
+        entries: dict[tuple[int, int, int], Any] = {}
+        base_columns: dict[tuple[int, int], tuple[Any, ...]] = {}
         for i, step in enumerate(self.steps):
-            k, inertia = self._axis(step), composite[i]
-            if step.joint.revolute:
-                f, n = let3(b, k.cross(inertia.h)), let3(b, mmul(inertia.J, k))
-            else:
-                f, n = let3(b, inertia.m * k), let3(b, inertia.h.cross(k))
-            entries[(i, i)] = self._pair(step, f, n)
-            child = i
-            while self.steps[child].parent >= 0:  # the column's force, up the ancestors
-                f, n = self.to_parent(self.steps[child], f, n)
-                child = self.steps[child].parent
-                entries[(child, i)] = self._pair(self.steps[child], f, n)
-            if self.base is not None:  # down to the base frame: its six entries
-                f, n = self.to_parent(self.steps[child], f, n)
-                base_columns[i] = (*f, *n)
+            inertia = composite[i]
+            for c, k in enumerate(self._axes(step)):  # the force of each of its columns
+                if step.joint.revolute or step.joint.ball:
+                    f, n = let3(b, k.cross(inertia.h)), let3(b, mmul(inertia.J, k))
+                else:
+                    f, n = let3(b, inertia.m * k), let3(b, inertia.h.cross(k))
+                entries[(i, i, c)] = self._pairs(step, f, n)
+                child = i
+                while self.steps[child].parent >= 0:  # the column's force, up the ancestors
+                    f, n = self.to_parent(self.steps[child], f, n)
+                    child = self.steps[child].parent
+                    entries[(child, i, c)] = self._pairs(self.steps[child], f, n)
+                if self.base is not None:  # down to the base frame: its six entries
+                    f, n = self.to_parent(self.steps[child], f, n)
+                    base_columns[(i, c)] = (*f, *n)
         base = None
         if self.base is not None:
             base = (self._base_inertia(composite[root]), base_columns)
-        return self._joint_matrix(entries, armature, len(self.plan.variables), base)
+        return self._joint_matrix(entries, armature, base)
+
+    def _axes(self, step: Step) -> list[Any]:
+        """The joint's motion axes in its frame: its axis, or a ball joint's three."""
+        import sympy as sp
+
+        if step.joint.ball:
+            return [sp.Matrix([1 if r == c else 0 for r in range(3)]) for c in range(3)]
+        return [self._axis(step)]
+
+    def _pairs(self, step: Step, f, n) -> list[Any]:
+        """The joint's motion axes paired with a force (one value per degree of freedom)."""
+        if step.joint.ball:
+            return list(n)
+        return [self._pair(step, f, n)]
 
     def _base_inertia(self, inertia: _Inertia) -> list[list[Any]]:
         """The 6x6 spatial inertia of the base's composite body (linear rows first): the
@@ -323,11 +363,20 @@ class ChainDynamics:
         forces = []
         for step, body in zip(self.steps, bodies, strict=False):
             k = self._axis(step)
-            rate = num(step.multiplier) * qd[o + step.variable]
-            acc = num(step.multiplier) * qdd[o + step.variable]
+            at = o + self.at[step.variable]
             v, w, a, al = base if step.parent < 0 else motions[step.parent]
             v, w = self.to_child(step, v, w)
             a, al = self.to_child(step, a, al)
+            if step.joint.ball:  # the angular velocity and acceleration in the child frame
+                kq, kd = sp.Matrix(qd[at : at + 3]), sp.Matrix(qdd[at : at + 3])
+                a = let3(b, a + v.cross(kq))
+                al = let3(b, al + w.cross(kq) + kd)
+                w = let3(b, w + kq)
+                motions.append((v, w, a, al))
+                forces.append(self._body_force(body, v, w, a, al))
+                continue
+            rate = num(step.multiplier) * qd[at]
+            acc = num(step.multiplier) * qdd[at]
             kq = k * rate
             if step.joint.revolute:
                 a = let3(b, a + v.cross(kq))
@@ -338,7 +387,7 @@ class ChainDynamics:
                 v = let3(b, v + kq)
             motions.append((v, w, a, al))
             forces.append(self._body_force(body, v, w, a, al))
-        n = len(self.plan.variables) + o
+        n = self.nv + o
         tau = [sp.Integer(0)] * n
         carried: list[list[tuple[Any, Any]]] = [[] for _ in range(len(self.steps) + 1)]
         for i in range(len(self.steps) - 1, -1, -1):  # children before their parent
@@ -347,15 +396,21 @@ class ChainDynamics:
             if carried[i]:
                 f = let3(b, f + sum((c[0] for c in carried[i]), sp.zeros(3, 1)))
                 nn = let3(b, nn + sum((c[1] for c in carried[i]), sp.zeros(3, 1)))
-            joint_tau = self._pair(step, f, nn)
-            if step.joint.armature:  # the rotor: armature * the joint's acceleration
-                joint_tau += num(step.joint.armature * step.multiplier) * qdd[o + step.variable]
-            tau[o + step.variable] += num(step.multiplier) * joint_tau
+            at = o + self.at[step.variable]
+            if step.joint.ball:
+                for r, e in enumerate(nn):
+                    rotor = num(step.joint.armature) * qdd[at + r] if step.joint.armature else 0
+                    tau[at + r] += e + rotor
+            else:
+                joint_tau = self._pair(step, f, nn)
+                if step.joint.armature:  # the rotor: armature * the joint's acceleration
+                    joint_tau += num(step.joint.armature * step.multiplier) * qdd[at]
+                tau[at] += num(step.multiplier) * joint_tau
             if step.parent >= 0 or self.base is not None:  # the base's list is the last
                 carried[step.parent].append(self.to_parent(step, f, nn))
         for a_index, value in enumerate(armature):
             if value:
-                tau[o + a_index] += num(value) * qdd[o + a_index]
+                tau[o + self.at[a_index]] += num(value) * qdd[o + self.at[a_index]]
         if self.base is not None:
             f, nn = base_force
             f = f + sum((c[0] for c in carried[-1]), sp.zeros(3, 1))

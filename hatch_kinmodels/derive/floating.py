@@ -17,7 +17,14 @@ from typing import Any
 
 from .symbols import Bindings, mmul
 
-__all__ = ["NQ_BASE", "NV_BASE", "FloatingBase", "floating_base"]
+__all__ = [
+    "NQ_BASE",
+    "NV_BASE",
+    "FloatingBase",
+    "floating_base",
+    "quaternion_rotation",
+    "rotation_rates",
+]
 
 NQ_BASE = 7
 """Configuration entries of the base: position (3) and quaternion x, y, z, w (4)."""
@@ -83,22 +90,19 @@ class FloatingBase:
         ``dR/dt = R [w]x``, ``dp/dt = R v`` (the seeds of a derivative along the motion)."""
         import sympy as sp
 
-        R = self.R
-        v = sp.Matrix(qd[0:3])
-        w = qd[3:6]
-        skew = sp.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
-        Rd, pd = mmul(R, skew), mmul(R, v)
-        out = {R[i, j]: b.let(Rd[i, j]) for i in range(3) for j in range(3)}
+        out = rotation_rates(b, self.R, qd[3:6])
+        pd = mmul(self.R, sp.Matrix(qd[0:3]))
         out.update({self.p[i]: b.let(pd[i]) for i in range(3)})
         return out
 
 
-def floating_base(b: Bindings, q) -> FloatingBase:
-    """The base pose of configuration ``q`` (its first seven symbols): the rotation of the
-    normalised quaternion ``q[3:7]`` (x, y, z, w), ``R = 1 + (2 / |q|^2) (...)``, bound."""
+def quaternion_rotation(b: Bindings, quat, first: int = 0, prefix: str = "r") -> Any:
+    """The rotation of the normalised quaternion ``quat`` (x, y, z, w) as nine symbols
+    ``<prefix><first> .. <prefix><first + 8>`` bound once: ``R = 1 + (2 / |q|^2) (...)``,
+    no square root."""
     import sympy as sp
 
-    x, y, z, w = q[3:7]
+    x, y, z, w = quat
     s = b.let(2 / (x * x + y * y + z * z + w * w))
     xs, ys, zs = b.let(x * s), b.let(y * s), b.let(z * s)
     xx, yy, zz = b.let(x * xs), b.let(y * ys), b.let(z * zs)
@@ -111,5 +115,22 @@ def floating_base(b: Bindings, q) -> FloatingBase:
             [xz - wy, yz + wx, 1 - (xx + yy)],
         ]
     )
-    R = sp.Matrix(3, 3, [b.bind(f"r{i}", e) for i, e in enumerate(R)])
-    return FloatingBase(R=R, p=sp.Matrix(q[0:3]))
+    return sp.Matrix(3, 3, [b.bind(f"{prefix}{first + i}", e) for i, e in enumerate(R)])
+
+
+def rotation_rates(b: Bindings, R, w) -> dict[Any, Any]:
+    """``dR/dt = R [w]x`` for an angular velocity ``w`` in the rotated frame: the seeds of
+    a derivative along the motion, entries bound."""
+    import sympy as sp
+
+    skew = sp.Matrix([[0, -w[2], w[1]], [w[2], 0, -w[0]], [-w[1], w[0], 0]])
+    Rd = mmul(R, skew)
+    return {R[i, j]: b.let(Rd[i, j]) for i in range(3) for j in range(3)}
+
+
+def floating_base(b: Bindings, q) -> FloatingBase:
+    """The base pose of configuration ``q`` (its first seven symbols): the rotation of the
+    normalised quaternion ``q[3:7]`` (x, y, z, w), bound."""
+    import sympy as sp
+
+    return FloatingBase(R=quaternion_rotation(b, q[3:7]), p=sp.Matrix(q[0:3]))

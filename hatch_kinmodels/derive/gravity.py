@@ -32,7 +32,8 @@ def gravity(request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, load, co
     """
     import sympy as sp
 
-    n = len(plan.variables)
+    n = plan.nv if plan.v_index else len(plan.variables)
+    at = plan.v_index or tuple(range(n))
     steps = plan.steps
     groups = rigid_groups(request, plan)
     # gravity in each frame, forward: gv_i = R_i^T gv_parent
@@ -47,7 +48,12 @@ def gravity(request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, load, co
         tp = smat(step.P[:3, 3].reshape(3, 1))
         k = smat(np.asarray(step.axis).reshape(3, 1))
         gv = let3(b, Rp.T * (base_gv if step.parent < 0 else gvs[step.parent]))
-        if step.joint.revolute:
+        if step.joint.ball:  # gravity into the child frame: R^T gv
+            R = trig.rotation(step)
+            motion = ("ball", R)
+            gv = let3(b, R.T * gv)
+            t = tp
+        elif step.joint.revolute:
             c, s = trig(step)
             A, B, C = motion_terms(step.axis)
             motion = (A, B, C, c, s)
@@ -76,19 +82,23 @@ def gravity(request: ModelRequest, plan: Plan, b: Bindings, trig: Trig, load, co
         H = let3(b, H + sp.Matrix([num(v) for v in group.moment]))
         k = smat(np.asarray(step.axis).reshape(3, 1))
         g = gvs[i]
-        if step.joint.revolute:
-            cross = sp.Matrix(
-                [H[1] * g[2] - H[2] * g[1], H[2] * g[0] - H[0] * g[2], H[0] * g[1] - H[1] * g[0]]
-            )
-            tau = -(k.T * cross)[0]
+        cross = sp.Matrix(
+            [H[1] * g[2] - H[2] * g[1], H[2] * g[0] - H[0] * g[2], H[0] * g[1] - H[1] * g[0]]
+        )
+        if step.joint.ball:  # -(H x g) about each axis of the child frame
+            for a in range(3):
+                torques[at[step.variable] + a] = -cross[a]
         else:
-            tau = -total * (k.T * g)[0]
-        torques[step.variable] = torques[step.variable] + num(step.multiplier) * tau
+            tau = -(k.T * cross)[0] if step.joint.revolute else -total * (k.T * g)[0]
+            column = at[step.variable]
+            torques[column] = torques[column] + num(step.multiplier) * tau
         if step.parent < 0 and base is None:
             continue
         # first moment about the parent frame's origin, in the parent frame
         Rp, motion = motions[i]
-        if motion is not None:
+        if step.joint.ball:
+            H = let3(b, motion[1] * H)
+        elif motion is not None:
             H = apply_motion(b, motion, H, transpose=False)
         moved = (Rp * H + total * translations[i], total)
         (carried[step.parent] if step.parent >= 0 else on_base).append(moved)

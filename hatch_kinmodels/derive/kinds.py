@@ -55,7 +55,7 @@ class Context:
 
     @property
     def joint_q(self) -> tuple[Any, ...]:
-        """The joint variables' symbols (after the base's entries of ``q``)."""
+        """The joints' configuration symbols (after the base's entries of ``q``)."""
         return self.q if self.base is None else self.q[7:]
 
 
@@ -104,11 +104,29 @@ def _jacobian_dot(c: Context) -> None:
 
     entries = list(c.out["jacobian"])
     ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), bound_trig(c.bindings))
-    if c.base is None:
-        seeds = dict(zip(c.q, c.qd, strict=True))
-    else:  # the base pose moves with its twist, each joint with its rate
-        seeds = {**c.base.rates(c.bindings, c.qd), **dict(zip(c.joint_q, c.qd[6:], strict=True))}
+    seeds = _motion_seeds(c)
     c.out["jacobian_dot"] = sp.Matrix(6, len(c.qd), ad.along(seeds, entries))
+
+
+def _motion_seeds(c: Context) -> dict[Any, Any]:
+    """The time derivatives of the configuration's symbols along the velocity ``qd``: each
+    joint variable's rate; a floating base's rotation and position, and a ball joint's
+    rotation, by their angular (and linear) velocity (``floating.rotation_rates``)."""
+    from .floating import rotation_rates
+
+    plan, o = c.plan, 0 if c.base is None else 6
+    if c.base is None and plan.nq == plan.nv:  # one rate per variable
+        return dict(zip(c.q, c.qd, strict=True))
+    seeds = {} if c.base is None else c.base.rates(c.bindings, c.qd)
+    balls = {s.variable: s for s in plan.steps if s.joint.ball}
+    for i, start in enumerate(plan.q_index):
+        v = o + plan.v_index[i]
+        if i in balls:
+            R = c.trig.rotation(balls[i])
+            seeds.update(rotation_rates(c.bindings, R, c.qd[v : v + 3]))
+        else:
+            seeds[c.joint_q[start]] = c.qd[v]
+    return seeds
 
 
 def _gravity(c: Context) -> None:
@@ -137,9 +155,13 @@ def _dynamics(c: Context) -> None:
     columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
     if c.base is not None:  # Pinocchio's C of a free-flyer: + (1/2) M[:, :6] crm(v_base)
         columns = _lie_columns(b, M, qd, columns)
+    o = 0 if c.base is None else 6
+    for step in c.plan.steps:  # and of a spherical joint: + (1/2) M[:, ball] [w]x
+        if step.joint.ball:
+            columns = _ball_columns(b, M, qd, columns, o + c.plan.v_index[step.variable])
     c.out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
     rhs = [c.tau[i] - bias[i] for i in range(n)]
-    names = c.plan.variables if c.base is None else (*_BASE_NAMES, *c.plan.variables)
+    names = dof_names(c.request.model, c.plan.variables, c.base is not None)
     solution = solve_ldlt(b, M, rhs, names, c.request.model.source)
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
 
@@ -168,19 +190,59 @@ def _lie_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list[list[Any]]) 
     return out
 
 
+def _ball_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list, at: int) -> list:
+    """The Coriolis columns ``at .. at + 2`` of a ball joint as Pinocchio's spherical joint
+    has them: its angular velocity is not the derivative of coordinates either, so they
+    gain ``(1/2) M[:, at:at+3] [w]x`` (``w`` the joint's angular velocity)."""
+    w = qd[at : at + 3]
+    skew = ((0, -w[2], w[1]), (w[2], 0, -w[0]), (-w[1], w[0], 0))
+    out = [list(col) for col in columns]
+    for col in range(3):
+        for row in range(M.rows):
+            extra = sum(M[row, at + k] * skew[k][col] for k in range(3) if skew[k][col] != 0)
+            out[at + col][row] = b.let(out[at + col][row] + extra / 2)
+    return out
+
+
 _BASE_NAMES = tuple(f"base {x}" for x in ("vx", "vy", "vz", "wx", "wy", "wz"))
 """The floating base's velocity entries, as messages name them."""
+
+
+def dof_names(model: Any, variables: tuple[str, ...], floating: bool) -> tuple[str, ...]:
+    """The name of each velocity entry, as messages give them: the floating base's six,
+    then each variable (a ball joint's three as ``<name> wx``, ``wy``, ``wz``)."""
+    out = list(_BASE_NAMES) if floating else []
+    for name in variables:
+        if model.joint(name).ball:
+            out += [f"{name} {a}" for a in ("wx", "wy", "wz")]
+        else:
+            out.append(name)
+    return tuple(out)
+
+
+def _refuse_balls(c: Context, kind: str) -> None:
+    """A DescriptionError naming the first ball joint: ``kind`` is not built with one."""
+    from ..errors import DescriptionError
+
+    for step in c.plan.steps:
+        if step.joint.ball:
+            raise DescriptionError(
+                f"{c.request.model.source}: joint {step.joint.name!r} is a ball joint; "
+                f'models with ball joints do not have "{kind}" yet: remove it from `models`'
+            )
 
 
 def _ik(c: Context) -> None:
     from .ik import ik_geometry
 
+    _refuse_balls(c, "ik")
     c.out["ik"] = ik_geometry(c.request, c.plan)
 
 
 def _derivatives(c: Context) -> None:
     from .derivatives import derivatives
 
+    _refuse_balls(c, "derivatives")
     c.out.update(derivatives(c))
 
 

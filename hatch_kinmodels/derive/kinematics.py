@@ -30,8 +30,14 @@ def step_poses(plan: Plan, b: Bindings, trig: Trig) -> list[tuple[Any, Any, Any]
         T = sp.eye(4) if step.parent < 0 else out[step.parent][0]
         T = transform(b, T, step.P)  # joint frame at the pivot, before the motion
         k = smat(np.asarray(step.axis).reshape(3, 1))
-        z = sp.Matrix(3, 1, [b.let(e) for e in T[:3, :3] * k])
         o = T[:3, 3]
+        if step.joint.ball:  # its axes are the child frame's: z holds the rotation
+            R = T[:3, :3] * trig.rotation(step)
+            T = T.copy()
+            T[:3, :3] = sp.Matrix(3, 3, [b.let(e) for e in R])
+            out.append((T, T[:3, :3], o))
+            continue
+        z = sp.Matrix(3, 1, [b.let(e) for e in T[:3, :3] * k])
         if step.joint.revolute:
             c, s = trig(step)
             A, B, C = motion_terms(step.axis)
@@ -54,15 +60,27 @@ def frame_kinematics(
     steps on its path (each added into its variable's column, times the multiplier)."""
     import sympy as sp
 
-    n = len(plan.variables)
+    n = plan.nv if plan.v_index else len(plan.variables)
+    at = plan.v_index or tuple(range(n))
     T = sp.eye(4) if target.step < 0 else poses[target.step][0]
     T = transform(b, T, target.rest)
     p_tip = T[:3, 3]
     columns: list[list[object]] = [[sp.Integer(0)] * 6 for _ in range(n)]
     for i in plan.path(target.step):
         step, (_, z, o) = plan.steps[i], poses[i]
-        col = columns[step.variable]
+        col = columns[at[step.variable]]
         mult = num(step.multiplier)
+        if step.joint.ball:  # one revolute column per axis of the child frame
+            r = [b.let(p_tip[k] - o[k]) for k in range(3)]
+            for a in range(3):
+                axis = z[:, a]
+                lin = [
+                    axis[1] * r[2] - axis[2] * r[1],
+                    axis[2] * r[0] - axis[0] * r[2],
+                    axis[0] * r[1] - axis[1] * r[0],
+                ]
+                columns[at[step.variable] + a] = [*lin, *axis]
+            continue
         if step.joint.revolute:
             r = [b.let(p_tip[k] - o[k]) for k in range(3)]
             lin = [z[1] * r[2] - z[2] * r[1], z[2] * r[0] - z[0] * r[2], z[0] * r[1] - z[1] * r[0]]

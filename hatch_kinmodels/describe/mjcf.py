@@ -16,8 +16,10 @@ MuJoCo simulates:
   ``jnt_pos``, the axis ``jnt_axis`` and the reference ``qpos0``: the joint variable
   is MuJoCo's qpos, and a hinge turns by ``qpos - qpos0`` about the line through
   the pivot, as in ``mj_kinematics``; ``dof_armature`` is the joint's armature;
-- ball and free joints are fixed joints held at qpos0 (``Joint.held`` = "ball" or
-  "free"); a chain through one is refused;
+- ball joints are ``ball`` joints (a quaternion, 4 entries of q; the angular velocity in
+  the child frame, 3 of a velocity, as MuJoCo's qvel); free joints are fixed joints held
+  at qpos0 (``Joint.held`` = "free"): a chain through one is refused unless its body is a
+  floating base;
 - unnamed bodies and joints are named ``body<id>`` / ``joint<id>`` (MuJoCo ids),
   with ``_`` appended until the name is free (:func:`mujoco_names`, the one place
   that rule is written).
@@ -165,13 +167,23 @@ def model_from_mujoco(mj: Any, *, name: str, source: str) -> RobotModel:
                 links.append(Link(child))
             jtype = int(mj.jnt_type[j])
             qpos0 = float(mj.qpos0[int(mj.jnt_qposadr[j])])
-            if jtype in (ball, free):
-                held = "ball" if jtype == ball else "free"
-                if jtype == free:  # MuJoCo places a free body at qpos0 in the world frame
-                    adr = int(mj.jnt_qposadr[j])
-                    q0 = np.array(mj.qpos0[adr : adr + 7])
-                    origin = as_matrix4(make_transform(quat_to_matrix(q0[3:]), q0[:3]))
-                joints.append(Joint(jname, "fixed", parent, child, origin=origin, held=held))
+            if jtype == free:  # MuJoCo places a free body at qpos0 in the world frame
+                adr = int(mj.jnt_qposadr[j])
+                q0 = np.array(mj.qpos0[adr : adr + 7])
+                origin = as_matrix4(make_transform(quat_to_matrix(q0[3:]), q0[:3]))
+                joints.append(Joint(jname, "fixed", parent, child, origin=origin, held="free"))
+            elif jtype == ball:  # three rotations about its pos, from the body's own pose
+                joints.append(
+                    Joint(
+                        name=jname,
+                        type="ball",
+                        parent=parent,
+                        child=child,
+                        origin=origin,
+                        pivot=as_vector3(mj.jnt_pos[j]),
+                        armature=float(mj.dof_armature[int(mj.jnt_dofadr[j])]),
+                    )
+                )
             elif jtype in (hinge, slide):
                 limited = bool(mj.jnt_limited[j])
                 lower, upper = (

@@ -126,7 +126,7 @@ class PythonModulePrinter(Printer):
         """The runtime helpers the module's functions use (``emit/runtime``): the argument
         checks, those its kinds name and a floating base's; in name order."""
         names = {"arguments", *(h for kind in ordered(module.kinds) for h in kind.runtime)}
-        if module.floating:
+        if module.helpers:
             names.add("floating")
         return [helper(name) for name in sorted(names)]
 

@@ -40,9 +40,9 @@ from ..errors import DescriptionError
 from .floats import matmul
 from .transforms import IDENTITY4, Matrix4, Vector3, axis_angle_matrix, translation
 
-JointType = Literal["revolute", "continuous", "prismatic", "fixed"]
-JOINT_TYPES: tuple[str, ...] = ("revolute", "continuous", "prismatic", "fixed")
-MOVABLE_TYPES: tuple[str, ...] = ("revolute", "continuous", "prismatic")
+JointType = Literal["revolute", "continuous", "prismatic", "fixed", "ball"]
+JOINT_TYPES: tuple[str, ...] = ("revolute", "continuous", "prismatic", "fixed", "ball")
+MOVABLE_TYPES: tuple[str, ...] = ("revolute", "continuous", "prismatic", "ball")
 
 _ZERO3: Vector3 = (0.0, 0.0, 0.0)
 _ZERO33: tuple[Vector3, Vector3, Vector3] = (_ZERO3, _ZERO3, _ZERO3)
@@ -52,6 +52,18 @@ def _names(items: list[str] | tuple[str, ...], limit: int = 12) -> str:
     """Valid choices for an error message, cut after ``limit``."""
     shown = ", ".join(items[:limit])
     return shown + (f", ... ({len(items)} in all)" if len(items) > limit else "")
+
+
+def _quaternion_matrix(x: float, y: float, z: float, w: float) -> np.ndarray:
+    """The rotation of the normalised quaternion (x, y, z, w)."""
+    s = 2.0 / (x * x + y * y + z * z + w * w)
+    return np.array(
+        [
+            [1 - s * (y * y + z * z), s * (x * y - w * z), s * (x * z + w * y)],
+            [s * (x * y + w * z), 1 - s * (x * x + z * z), s * (y * z - w * x)],
+            [s * (x * z - w * y), s * (y * z + w * x), 1 - s * (x * x + y * y)],
+        ]
+    )
 
 
 def _floating_hint(joint: Joint) -> str:
@@ -116,11 +128,37 @@ class Joint:
     def revolute(self) -> bool:
         return self.type in ("revolute", "continuous")
 
+    @property
+    def ball(self) -> bool:
+        """A ball joint (MJCF ``ball``, Pinocchio's spherical joint): three rotations about
+        its pivot, a unit quaternion in ``q`` (4 entries) and the angular velocity in the
+        child frame in a velocity (3 entries)."""
+        return self.type == "ball"
+
+    @property
+    def nq(self) -> int:
+        """Entries of this joint's variable in ``q``: 4 for a ball joint, else 1."""
+        return 4 if self.ball else 1
+
+    @property
+    def nv(self) -> int:
+        """Entries of this joint's variable in a velocity: 3 for a ball joint, else 1."""
+        return 3 if self.ball else 1
+
     def transform(self, value: float | None = None) -> np.ndarray:
         """``T_parent_child`` at joint value ``value`` (default: the reference)."""
         t = np.array(self.origin, dtype=float)
         if not self.movable:
             return t
+        if self.ball:  # at its reference (the identity) unless given a quaternion x, y, z, w
+            if value is None or np.ndim(value) == 0:
+                return t
+            x, y, z, w = (float(v) for v in value)  # type: ignore[union-attr]
+            motion = np.eye(4)
+            motion[:3, :3] = _quaternion_matrix(x, y, z, w)
+            pivot = np.asarray(self.pivot, dtype=float)
+            motion = matmul(matmul(translation(pivot), motion), translation(-pivot))
+            return matmul(t, motion)
         dq = 0.0 if value is None else float(value) - self.reference
         if self.revolute:
             motion = np.eye(4)
@@ -461,6 +499,11 @@ def _validate(model: RobotModel) -> None:
             if not by_name[leader].movable:
                 raise DescriptionError(
                     f"{src}: joint {current.name!r} mimics joint {leader!r}, which is fixed"
+                )
+            if current.ball or by_name[leader].ball:
+                raise DescriptionError(
+                    f"{src}: joint {current.name!r} mimics joint {leader!r}; a ball joint can "
+                    "neither mimic nor be mimicked"
                 )
             if leader in seen:
                 raise DescriptionError(f"{src}: mimic joints form a loop through joint {leader!r}")

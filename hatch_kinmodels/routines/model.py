@@ -110,6 +110,14 @@ class ModelModule:
     """Entries of a velocity (``NV``: ``nj``, or ``nj + 6`` when floating)."""
     floating: bool = False
     """The base floats (its configuration helpers, ``emit/runtime/floating.py``, are pasted)."""
+    balls: tuple[tuple[int, int], ...] = ()
+    """Where each ball joint's quaternion starts in ``q`` and its angular velocity in a
+    velocity (the configuration helpers are pasted for these too)."""
+
+    @property
+    def helpers(self) -> bool:
+        """Whether the configuration helpers are pasted: a floating base or ball joints."""
+        return self.floating or bool(self.balls)
 
 
 # -- names and inputs ------------------------------------------------------------------
@@ -671,18 +679,23 @@ _FLOATING_Q = (
     "Configuration: base position (3), base quaternion x, y, z, w (4, normalised",
     "here), then the joint variables; shape ({nq},), or (N, {nq}) for a batch.",
 )
+_BALL_Q = (
+    "Joint variables (a ball joint's quaternion x, y, z, w: 4 entries, normalised",
+    "here); shape ({nq},), or (N, {nq}) for a batch.",
+)
 _FLOATING_EXPORTS = ("difference", "from_mujoco", "integrate", "neutral", "to_mujoco")
 """The configuration helpers of a floating module (``emit/runtime/floating.py``)."""
 
 
-def _floating_docs(function: Any, nq: int) -> Any:
-    """``function`` with its ``q`` entry saying what a floating configuration holds."""
+def _floating_docs(function: Any, nq: int, floating: bool = True) -> Any:
+    """``function`` with its ``q`` entry saying what a floating configuration (or one with
+    ball joints) holds."""
     from dataclasses import replace
 
     def doc(d: Doc | None) -> Doc | None:
         if d is None:
             return None
-        text = tuple(line.format(nq=nq) for line in _FLOATING_Q)
+        text = tuple(line.format(nq=nq) for line in (_FLOATING_Q if floating else _BALL_Q))
         params = tuple(replace(e, text=text) if e.name == "q" else e for e in d.parameters)
         return replace(d, parameters=params)
 
@@ -713,8 +726,9 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         more, made = KIND_FUNCTIONS[kind.name](d, nv, names)
         exports += more
         functions += made
-    if request.floating:
-        functions = [_floating_docs(f, nq) for f in functions]
+    balls = _balls(request, d)
+    if request.floating or balls:
+        functions = [_floating_docs(f, nq, request.floating) for f in functions]
         exports += _FLOATING_EXPORTS
     constants = (
         Constant("NAME", request.name),
@@ -734,6 +748,8 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         Constant("SOURCE_SHA256", request.sources[0][1] if request.sources else ""),
         Constant("GENERATOR_VERSION", __version__),
     )
+    if request.floating or balls:  # what the configuration helpers read
+        constants += _helper_constants(request, d, balls)
     return ModelModule(
         name=request.name,
         nj=nj,
@@ -746,4 +762,38 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         nq=nq,
         nv=nv,
         floating=request.floating,
+        balls=balls,
     )
+
+
+def _helper_constants(
+    request: ModelRequest, d: Derivation, balls: tuple[tuple[int, int], ...]
+) -> tuple[Constant, ...]:
+    """``_BALLS`` (each ball joint's start in q and in a velocity) and ``_LINEAR_Q``,
+    ``_LINEAR_V`` (the other joints' entries): what ``integrate`` and the others read."""
+    at_q, at_v = (7, 6) if request.floating else (0, 0)
+    linear_q, linear_v = [], []
+    for name in d.variables:
+        joint = request.model.joint(name)
+        if not joint.ball:
+            linear_q.append(at_q)
+            linear_v.append(at_v)
+        at_q, at_v = at_q + joint.nq, at_v + joint.nv
+    return (
+        Constant("_BALLS", balls),
+        Constant("_LINEAR_Q", tuple(linear_q)),
+        Constant("_LINEAR_V", tuple(linear_v)),
+    )
+
+
+def _balls(request: ModelRequest, d: Derivation) -> tuple[tuple[int, int], ...]:
+    """(start in q, start in a velocity) of each ball joint variable."""
+    model = request.model
+    q_at, v_at = (7, 6) if request.floating else (0, 0)
+    out = []
+    for name in d.variables:
+        joint = model.joint(name)
+        if joint.ball:
+            out.append((q_at, v_at))
+        q_at, v_at = q_at + joint.nq, v_at + joint.nv
+    return tuple(out)

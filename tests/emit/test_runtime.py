@@ -330,7 +330,8 @@ def test_helper_pastes_what_follows_the_mark(name: str, imports: tuple) -> None:
     args = {a.arg for node in tree.body for a in node.args.args}
     args |= {node.args.vararg.arg for node in tree.body if node.args.vararg}
     free = loaded - defined - assigned - args - set(dir(builtins))
-    assert free <= {alias for _, alias in imports} | {"NQ", "NV", "_array"}, free
+    given = {"NQ", "NV", "FLOATING", "_BALLS", "_LINEAR_Q", "_LINEAR_V", "_array"}
+    assert free <= {alias for _, alias in imports} | given, free
     # the linting stand-ins for the module's NQ and NV stay above the mark
     stand_in = "NQ = NV = 1"
     assert (stand_in in head) == (name in ("arguments", "floating")) and stand_in not in h.text
