@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..derive import ModelRequest
-from ..derive.kinds import ordered
+from ..derive.kinds import dof_names, ordered
 from ..describe import Reference
 from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
@@ -132,8 +132,11 @@ def _compare(
     T_ref: np.ndarray,
     J_ref: np.ndarray | None,
     g_ref: np.ndarray | None,
+    names: list[str] | None = None,
 ) -> None:
-    names = list(module.JOINT_NAMES)
+    """Pose, Jacobian and gravity; ``names`` of the velocity's entries (default: the
+    joint variables)."""
+    names = list(module.JOINT_NAMES) if names is None else names
     if hasattr(module, "fk"):
         _check(spec, names, "pose", module.fk(q), T_ref, q)
     if J_ref is not None and hasattr(module, "jacobian"):
@@ -151,9 +154,10 @@ def _compare_dynamics(
     M_ref: np.ndarray | None,
     bias_ref: np.ndarray | None,
     Jdot_ref: np.ndarray | None,
+    names: list[str] | None = None,
 ) -> None:
     """The dynamics functions against the reference, and against each other."""
-    names = list(module.JOINT_NAMES)
+    names = list(module.JOINT_NAMES) if names is None else names
     at = np.concatenate([q, qd])
     if Jdot_ref is not None and hasattr(module, "jacobian_dot"):
         ours = module.jacobian_dot(q, qd)
@@ -331,14 +335,17 @@ def verify_floating(
     base = bodies.index(request.base) if request.base in bodies else -1
     free = base >= 0 and m.body_jntnum[base] >= 1
     free = free and m.jnt_type[m.body_jntadr[base]] == mujoco.mjtJoint.mjJNT_FREE
-    names = ["base vx", "base vy", "base vz", "base wx", "base wy", "base wz"]
-    names += list(module.JOINT_NAMES)
+    names = list(dof_names(request.model, tuple(module.JOINT_NAMES), True))
     rng = np.random.default_rng(zlib.crc32(f"{spec.name}/floating".encode()))
     d = mujoco.MjData(m)
     nv = int(module.NV)
-    for q_joints in sample_configurations(module, spec.name, samples):
-        quat = rng.normal(size=4)
-        q = np.concatenate([rng.uniform(-1.0, 1.0, 3), quat, q_joints])
+    lines = [i for i, v in enumerate(module.JOINT_NAMES) if not request.model.joint(v).ball]
+    for sample in sample_configurations(module, spec.name, samples):
+        q = np.asarray(module.neutral(), dtype=float)  # (unnormalised quaternions: normalised)
+        q[:3], q[3:7] = rng.uniform(-1.0, 1.0, 3), rng.normal(size=4)
+        q[list(module._LINEAR_Q)] = sample[lines]
+        for qi, _ in module._BALLS:
+            q[qi : qi + 4] = rng.normal(size=4)
         v, a = rng.uniform(-1.0, 1.0, nv), rng.uniform(-1.0, 1.0, nv)
         at = np.concatenate([q, v])
         if hasattr(module, "mass_matrix"):
@@ -460,18 +467,42 @@ def _verify_fixed(
     jacp = np.zeros((3, m.nv))
     jacr = np.zeros((3, m.nv))
     bias = np.zeros(m.nv)
-    n = len(variables)
+    # where each variable is in q and in a velocity (a ball joint: 4 and 3 entries)
+    q_at, v_at, balls, nq, n = {}, {}, set(), 0, 0
+    for name in variables:
+        q_at[name], v_at[name] = nq, n
+        nq, n = nq + robot.joint(name).nq, n + robot.joint(name).nv
+        if robot.joint(name).ball:
+            balls.add(name)
     G = np.zeros((m.nv, n))  # dof rates from the variables' rates (mimic multipliers)
     for _, dof, leader, mult, _ in coupled:
-        G[dof, variables.index(leader)] += mult
-    armature = np.diag(np.asarray(spec.armature or [0.0] * n, dtype=float))
+        for k in range(3 if leader in balls else 1):
+            G[dof + k, v_at[leader] + k] += mult
+    armature = np.zeros((n, n))
+    for name, value in zip(variables, spec.armature or (), strict=False):
+        armature[v_at[name], v_at[name]] = value
+    names = list(dof_names(robot, tuple(variables), False))
     rng = np.random.default_rng(zlib.crc32(f"{spec.name}/rates".encode()))
-    for q in sample_configurations(module, spec.name, samples):
-        values = dict(zip(variables, q, strict=True))
+    for sample in sample_configurations(module, spec.name, samples):
+        values: dict[str, Any] = dict(zip(variables, sample, strict=True))
+        q = sample
+        if balls:  # a random unit quaternion (x, y, z, w) for each ball joint
+            q = np.zeros(nq)
+            for name in variables:
+                if name in balls:
+                    quat = rng.normal(size=4)
+                    values[name] = quat / math.sqrt(float(quat @ quat))
+                    q[q_at[name] : q_at[name] + 4] = values[name]
+                else:
+                    q[q_at[name]] = values[name]
         d.qpos[:] = m.qpos0
         d.qvel[:] = 0.0
         for qadr, _, leader, mult, off in coupled:
-            d.qpos[qadr] = mult * values[leader] + off
+            if leader in balls:  # MuJoCo's w first
+                x, y, z, w = values[leader]
+                d.qpos[qadr : qadr + 4] = (w, x, y, z)
+            else:
+                d.qpos[qadr] = mult * values[leader] + off
         mujoco.mj_kinematics(m, d)
         R_wb = d.xmat[base_id].reshape(3, 3).copy()
         T_wb = np.eye(4)
@@ -488,14 +519,9 @@ def _verify_fixed(
         mujoco.mj_comVel(m, d)  # zero velocity: no velocity left over from the last sample
         mujoco.mj_rne(m, d, 0, bias)
         mujoco.mj_jac(m, d, jacp, jacr, T_w_tool[:3, 3], tip_id)
-        J_ref = np.zeros((6, len(variables)))
-        g_ref = np.zeros(len(variables))
-        for _, dof, leader, mult, _ in coupled:
-            col = variables.index(leader)
-            J_ref[:3, col] += mult * (R_wb.T @ jacp[:, dof])
-            J_ref[3:, col] += mult * (R_wb.T @ jacr[:, dof])
-            g_ref[col] += mult * bias[dof]
-        _compare(spec, module, q, T_ref, J_ref, g_ref)
+        J_ref = np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G
+        g_ref = G.T @ bias
+        _compare(spec, module, q, T_ref, J_ref, g_ref, names)
         if frame_ids and hasattr(module, "fk_jacobian_frames"):
             Ts, Js = [], []
             for fid in frame_ids:
@@ -505,9 +531,9 @@ def _verify_fixed(
                 mujoco.mj_jac(m, d, jacp, jacr, d.xpos[fid], fid)
                 Js.append(np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G)
             T_frames, J_frames = module.fk_jacobian_frames(q)
-            names = list(module.FRAMES)
-            _check(spec, names, "pose", T_frames, np.array(Ts), q, "entry", "frame")
-            _check(spec, names, "Jacobian", J_frames, np.array(Js), q, "entry", "frame")
+            frames = list(module.FRAMES)
+            _check(spec, frames, "pose", T_frames, np.array(Ts), q, "entry", "frame")
+            _check(spec, frames, "Jacobian", J_frames, np.array(Js), q, "entry", "frame")
         qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
         d.qvel[:] = G @ qd
         mujoco.mj_comVel(m, d)
@@ -519,7 +545,7 @@ def _verify_fixed(
         full = full_inertia(mujoco, m, d)
         mujoco.mj_rne(m, d, 0, bias)  # qfrc_bias at this velocity
         M_ref = G.T @ full @ G + armature
-        _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref)
+        _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref, names)
         _compare_derivatives(spec, module, q, qd, qdd)
     return samples
 

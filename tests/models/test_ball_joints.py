@@ -16,29 +16,10 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
+from tests.helpers.ball_joints import ball_arm_mjcf as mjcf
 from tests.helpers.robots import import_source
 
 TOL = 1e-9
-BODY = """<body name="a" pos="0 0 1" quat="0.9 0.1 0.2 0.3">
-  <joint name="shoulder" type="ball" pos="0 0 0.1" armature="0.01"/>
-  <inertial pos="0.1 0.2 0.3" mass="2" diaginertia="0.1 0.2 0.3"/>
-  <body name="c" pos="0.3 0 0"><joint name="elbow" type="hinge" axis="0 1 0"/>
-    <inertial pos="0.1 0 0" mass="1" diaginertia="0.01 0.02 0.03"/>
-    <body name="e" pos="0.2 0.1 0"><joint name="wrist" type="ball" pos="0.05 0 0"/>
-      <inertial pos="0.1 0 0.05" mass="0.7" diaginertia="0.01 0.02 0.03"/>
-      <body name="hand" pos="0.2 0 0"/></body>
-    <body name="f" pos="0.1 0 0.1"><joint name="slider" type="slide" axis="0 0 1"/>
-      <inertial pos="0 0 0.05" mass="0.3" diaginertia="0.001 0.002 0.003"/></body>
-  </body></body>"""
-
-
-TRUNK = """<body name="trunk" pos="0.2 0.1 0.5"><freejoint name="root"/>
-  <inertial pos="0 0 0.05" mass="4" diaginertia="0.05 0.06 0.07"/>{}</body>"""
-
-
-def mjcf(floating: bool) -> str:
-    body = TRUNK.format(BODY) if floating else BODY
-    return f"<mujoco><worldbody>{body}</worldbody></mujoco>"
 
 
 @pytest.fixture(scope="module", params=[False, True], ids=["fixed", "floating"])

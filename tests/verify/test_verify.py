@@ -216,3 +216,34 @@ def test_a_wrong_world_pose_is_caught_by_the_free_joint(quadruped_spec):
     )
     with pytest.raises(DescriptionError, match=r"robot 'quadruped': pose in the world"):
         verify_all(spec, bad)
+
+
+# -- ball joints ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("floating", [False, True], ids=["fixed", "floating"])
+def test_ball_joints_verify_and_a_wrong_column_is_named(tmp_path, floating):
+    """An arm with two ball joints (MJCF): verify passes it, fixed or floating, and names
+    the ball joint's axis of a wrong Jacobian column."""
+    from tests.helpers.ball_joints import ball_arm_mjcf
+
+    (tmp_path / "arm.xml").write_text(ball_arm_mjcf(floating), encoding="utf-8")
+    extra = {"floating": True} if floating else {}
+    spec = robot_spec(
+        tmp_path, "mjcf", "arm.xml", "trunk" if floating else "world", "hand",
+        frames=["f"], models=["kinematics", "dynamics"], **extra,
+    )  # fmt: skip
+    good = generate_one(spec).text
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert shown[-1].startswith("kinmodels: verified r against MuJoCo at 5")
+    column = 6 + 1 if floating else 1  # the shoulder's wy
+    bad = good + (
+        "\n_jacobian_good = jacobian\n"
+        "def jacobian(q):\n"
+        "    J = _jacobian_good(q)\n"
+        f"    J[2, {column}] += 1e-8\n"
+        "    return J\n"
+    )
+    with pytest.raises(DescriptionError, match=r"robot 'r': Jacobian column, joint 'shoulder wy'"):
+        verify_all(spec, bad)

@@ -1,0 +1,25 @@
+"""An arm with two ball joints, a hinge and a slide in MJCF (on a floating trunk or not)."""
+
+from __future__ import annotations
+
+BODY = """<body name="a" pos="0 0 1" quat="0.9 0.1 0.2 0.3">
+  <joint name="shoulder" type="ball" pos="0 0 0.1" armature="0.01"/>
+  <inertial pos="0.1 0.2 0.3" mass="2" diaginertia="0.1 0.2 0.3"/>
+  <body name="c" pos="0.3 0 0"><joint name="elbow" type="hinge" axis="0 1 0"/>
+    <inertial pos="0.1 0 0" mass="1" diaginertia="0.01 0.02 0.03"/>
+    <body name="e" pos="0.2 0.1 0"><joint name="wrist" type="ball" pos="0.05 0 0"/>
+      <inertial pos="0.1 0 0.05" mass="0.7" diaginertia="0.01 0.02 0.03"/>
+      <body name="hand" pos="0.2 0 0"/></body>
+    <body name="f" pos="0.1 0 0.1"><joint name="slider" type="slide" axis="0 0 1"/>
+      <inertial pos="0 0 0.05" mass="0.3" diaginertia="0.001 0.002 0.003"/></body>
+  </body></body>"""
+
+
+TRUNK = """<body name="trunk" pos="0.2 0.1 0.5"><freejoint name="root"/>
+  <inertial pos="0 0 0.05" mass="4" diaginertia="0.05 0.06 0.07"/>{}</body>"""
+
+
+def ball_arm_mjcf(floating: bool) -> str:
+    """The MJCF text: the arm on the world, or on a trunk with a free joint."""
+    body = TRUNK.format(BODY) if floating else BODY
+    return f"<mujoco><worldbody>{body}</worldbody></mujoco>"
