@@ -99,14 +99,18 @@ def selection_marks(
     takes q0-q6 (its pose: the joint that carries it, when the description has one), the
     joints q7 on."""
     selection = model.select(base, tip, frames)
-    first = 7 if floating else 0
-    index = {name: first + i for i, name in enumerate(selection.variables)}
+    index, at = {}, 7 if floating else 0  # where each variable starts in q
+    for name in selection.variables:
+        index[name] = at
+        at += model.joint(name).nq
     roles: dict[str, str] = {}
     above = model.parent_joint(base) if floating else None
     if above is not None and above.held in ("free", "floating"):
         roles[above.name] = "q0-q6 (floating base)"
     for joint in selection.moving:
-        if joint.name in index:
+        if joint.name in index and joint.ball:
+            roles[joint.name] = f"q{index[joint.name]}-q{index[joint.name] + 3}"
+        elif joint.name in index:
             roles[joint.name] = f"q{index[joint.name]}"
         else:
             leader = model.mimic_root(joint)[0]

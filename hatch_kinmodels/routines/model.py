@@ -183,6 +183,10 @@ _DOC_BULLETS: tuple[tuple[int, str], ...] = (
   ``integrate``, ``difference``, ``neutral``, ``from_mujoco`` and ``to_mujoco``
   convert. A shape written with NJ below is then NQ for a configuration and NV
   for the rest (a fixed base has ``NQ = NV = NJ``).
+- A ball joint's variable (Pinocchio's spherical joint) takes 4 entries of ``q``
+  (a quaternion x, y, z, w, normalised here) and 3 of a velocity (the child's
+  angular velocity in the child frame); ``NQ`` and ``NV`` count them, and the
+  configuration helpers are there too.
 """,
     ),
     (20, "- Lengths in metres, masses in kilograms, torques in N m (forces in N).\n"),
