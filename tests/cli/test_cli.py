@@ -518,7 +518,7 @@ def test_generate_mjcf_mujoco_refuses(project: Path, tmp_path: Path, run_cli: Ru
     assert not out.exists()
 
 
-@pytest.mark.parametrize("joint", ["ball", "free"])
+@pytest.mark.parametrize("joint", ["free"])
 def test_generate_mjcf_joint_type_on_chain(
     joint: str, project: Path, tmp_path: Path, run_cli: RunCli
 ) -> None:

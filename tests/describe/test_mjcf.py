@@ -115,11 +115,11 @@ def test_hand_written_arm(write):
     assert model.joint("tip/weld").type == "fixed"
     chain = model.chain("world", "tip")
     assert chain.variables == ("shoulder", "twist", "lift")
-    # the unnamed ball body: deterministic names, held at qpos0
+    # the unnamed ball body: deterministic names, a ball joint (its range is not read)
     ball = model.joint("joint3")
-    assert ball.held == "ball" and ball.type == "fixed" and ball.child == "body4"
-    with pytest.raises(DescriptionError, match=r"joint 'joint3' is a ball joint on the chain"):
-        model.chain("world", "body4")
+    assert ball.type == "ball" and ball.held is None and ball.child == "body4"
+    assert (ball.nq, ball.nv) == (4, 3) and ball.lower == -math.inf
+    assert model.chain("world", "body4").variables[-1] == "joint3"
 
 
 def test_generated_names_do_not_collide(write):
@@ -200,4 +200,4 @@ def test_spec_arm6_matches_mujoco():
     chain = model.chain("base", "flange")
     assert chain.variables == tuple(f"joint{i}" for i in range(1, 7))
     assert model.joint("joint3").reference == pytest.approx(math.pi / 2, abs=1e-15)
-    assert model.joint("camera_ball").held == "ball"
+    assert model.joint("camera_ball").type == "ball"
