@@ -221,9 +221,15 @@ def dof_names(model: Any, variables: tuple[str, ...], floating: bool) -> tuple[s
 
 
 def _refuse_balls(c: Context, kind: str) -> None:
-    """A DescriptionError naming the first ball joint: ``kind`` is not built with one."""
+    """A DescriptionError for a floating base or naming the first ball joint: ``kind`` is
+    not built with them (the spec refuses it first for a floating base)."""
     from ..errors import DescriptionError
 
+    if c.base is not None:
+        raise DescriptionError(
+            f'{c.request.model.source}: a floating base has no "{kind}" yet: remove it from '
+            "`models`"
+        )
     for step in c.plan.steps:
         if step.joint.ball:
             raise DescriptionError(

@@ -417,3 +417,12 @@ def test_a_urdf_floating_joint_is_the_base(tmp_path):
     }
     for name, (got, want) in checks.items():
         np.testing.assert_allclose(got, want, rtol=0, atol=TOL * 10, err_msg=name)
+
+
+def test_a_floating_request_with_derivatives_is_refused():
+    """The spec refuses it first; a request made in code gets the same one line."""
+    from hatch_kinmodels.routines import model_module
+
+    req = dataclasses.replace(REQUESTS["plain"](), kinds=frozenset({"derivatives"}))
+    with pytest.raises(KinModelsError, match=r'^rand.urdf: a floating base has no "derivatives"'):
+        model_module(req)
