@@ -77,13 +77,21 @@ class PinocchioFloating:
 
     def aba(self, q, v, tau) -> np.ndarray:
         """``aba`` on the model reduced to the free-flyer and the variables' joints (the
-        others locked at their reference; models without mimic joints, whose variables
-        are in Pinocchio's order)."""
+        others locked at their reference; models without mimic joints), the variables
+        mapped to the reduced model's order."""
         pin, m = self.pin, self.m
         keep = set(self.variables)
         locked = [i for i in range(2, m.njoints) if m.names[i] not in keep]
         reduced = pin.buildReducedModel(m, locked, self.q(q))
         assert reduced.nv == len(self.variables) + 6, "aba sees mimic joints as free"
-        assert list(reduced.names[2:]) == list(self.variables)
-        qq = np.concatenate([unit_q(q)[:7], np.asarray(q)[7:]])
-        return pin.aba(reduced, reduced.createData(), qq, np.asarray(v), np.asarray(tau))
+        P = np.zeros((reduced.nv, reduced.nv))
+        P[:6, :6] = np.eye(6)
+        qq = pin.neutral(reduced)
+        qq[:7] = unit_q(q)[:7]
+        for i, name in enumerate(self.variables):
+            joint = reduced.joints[reduced.getJointId(name)]
+            assert joint.nq == 1, "one q entry per variable"
+            P[joint.idx_v, 6 + i] = 1.0
+            qq[joint.idx_q] = q[7 + i]
+        data = reduced.createData()
+        return P.T @ pin.aba(reduced, data, qq, P @ np.asarray(v), P @ np.asarray(tau))
