@@ -52,16 +52,6 @@ class ModelRequest:
         object.__setattr__(self, "kinds", closure(self.kinds))  # also refuses unknown kinds
 
     @property
-    def nq(self) -> int:
-        """Entries of ``q``: the joint variables, and the base's 7 when floating."""
-        return len(self.variables) + (7 if self.floating else 0)
-
-    @property
-    def nv(self) -> int:
-        """Entries of a velocity: the joint variables, and the base's 6 when floating."""
-        return len(self.variables) + (6 if self.floating else 0)
-
-    @property
     def variables(self) -> tuple[str, ...]:
         """The module's joint variables (``JOINT_NAMES``), in the derivation's order."""
         return tuple(self.model.select(self.base, self.tip, self.frames).variables)
