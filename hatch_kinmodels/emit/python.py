@@ -36,6 +36,7 @@ from ..routines.model import (
 )
 from ..routines.routine import Argument, ArgumentKind, Doc, Output, Routine
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
+from .ik import python_solver
 from .runtime import Helper, helper
 
 __all__ = ["PythonModulePrinter", "literal"]
@@ -262,8 +263,10 @@ class PythonModulePrinter(Printer):
         """The chain's constants (axes, offsets, tip rotation, references, limits, folded in
         as numbers) and ``ik``, which hands them to the pasted solver of its class."""
         free = ", free=None" if function.geometry.free else ""
+        solver = self._ik_solver(function)
         lines = [
             *self._ik_constants(function),
+            *(["", "", solver] if solver else []),
             "",
             "",
             f"def ik(T, q_near=None, limits=True{free}):",
@@ -273,8 +276,12 @@ class PythonModulePrinter(Printer):
             body = ["T, q_near, values = _ik_prepare(T, q_near, free)"]
             body += [f"return _ik_place({self._ik_solve(function)}, values)"]
         else:
-            body = [f"return {self._ik_solve(function)}"]
+            body = self._ik_direct(function)
         return "\n".join(lines + indent(body))
+
+    def _ik_direct(self, function: IkFunction) -> list[str]:
+        """The body of ``ik`` of a chain solved as it is (no free joints, not reversed)."""
+        return [f"return {self._ik_solve(function)}"]
 
     def _ik_constants(self, function: IkFunction) -> list[str]:
         """``IK_CLASS``, ``IK_MAX_SOLUTIONS`` and the chain's numbers (``_IK_H`` ...)."""
@@ -285,6 +292,7 @@ class PythonModulePrinter(Printer):
             Constant("_IK_H", g.H),
             Constant("_IK_P", g.P),
             Constant("_IK_R", g.R),
+            Constant("_IK_N", len(g.H)),
             Constant("_IK_REF", g.reference),
             Constant("_IK_LO", g.lower),
             Constant("_IK_HI", g.upper),
@@ -299,9 +307,13 @@ class PythonModulePrinter(Printer):
             constants.append(Constant("_IK_SLIDE", g.slide))
         return [self._print(c) for c in constants]
 
+    def _ik_solver(self, function: IkFunction) -> str:
+        """``_ik_solve``: the class's solver with the chain's constants folded in."""
+        return python_solver(function.program, function.geometry)
+
     def _ik_solve(self, function: IkFunction) -> str:
         """The call that solves the (prepared) pose."""
-        return f"_ik(T, q_near, limits, {function.solver}, IK_MAX_SOLUTIONS)"
+        return "_ik(T, q_near, limits, _ik_solve, IK_MAX_SOLUTIONS)"
 
     def _shared_conversions(self, routine: Routine) -> list[str]:
         """``com0, com1, com2 = _com3(com)`` then ``load = float(load)``: vector arguments
@@ -419,7 +431,7 @@ class PythonModulePrinter(Printer):
 def _ik_general(function: IkFunction) -> bool:
     """Whether ``ik`` prepares T first: free joints held, or the chain solved reversed."""
     g = function.geometry
-    return bool(g.free) or g.reversed or g.order != tuple(range(6))
+    return bool(g.free) or g.reversed or g.order != tuple(range(len(g.order)))
 
 
 def _shared_value(argument: Argument) -> str:

@@ -301,7 +301,7 @@ def _read_ik_free(
     return _ik_free(table, where, values["models"])
 
 
-FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives")
+FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives", "centroidal")
 """Model kinds not built for a floating base yet."""
 
 
@@ -561,7 +561,8 @@ class RobotSpec:
                     "kinematics, and gravity when any link has mass",
                     'not empty, no duplicates; `"dynamics"` brings gravity with it, '
                     '`"derivatives"` dynamics, `"ik"` kinematics (see [Inverse '
-                    "kinematics](#inverse-kinematics))",
+                    'kinematics](#inverse-kinematics)); `"centroidal"` (centre of mass, '
+                    "centroidal momentum) needs links with mass",
                 ),
             ),
         ),
@@ -649,7 +650,7 @@ class RobotSpec:
                     "the base moves freely in the world (Pinocchio's free-flyer; [Floating "
                     "bases](#floating-bases)): `q` starts with its position and quaternion, "
                     "velocities with its twist; URDF or MJCF only; not with "
-                    '`"ik"` or `"derivatives"`',
+                    '`"ik"`, `"derivatives"` or `"centroidal"`',
                 ),
             ),
         ),
