@@ -294,6 +294,11 @@ def _spec(tmp_path: Path, text: str):
             r"asks for 'ik', which floating-base modules do not have yet; remove it$",
         ),
         (
+            'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\nfloating = true\n'
+            'models = ["kinematics", "centroidal"]\n',
+            r"asks for 'centroidal', which floating-base modules do not have yet; remove it$",
+        ),
+        (
             'mjcf = "descriptions/quadruped.xml"\ntip = "trunk"\nbase = "fl_shank"\n'
             "floating = true\n",
             r"^robot.toml: option `tip` of robot 'robot': .*'trunk'",
