@@ -50,6 +50,14 @@ class Context:
     tau: tuple[Any, ...]
     out: dict[str, Any]
     rates: bool = True
+    base: Any = None
+    """The floating base's pose (``floating.FloatingBase``), None for a fixed base: then
+    ``q`` starts with the base's 7 entries, ``qd``, ``qdd`` and ``tau`` with its 6."""
+
+    @property
+    def joint_q(self) -> tuple[Any, ...]:
+        """The joints' configuration symbols (after the base's entries of ``q``)."""
+        return self.q if self.base is None else self.q[7:]
 
 
 @dataclass(frozen=True)
@@ -90,7 +98,7 @@ class ModelKind:
 def _pose(c: Context) -> None:
     from .kinematics import kinematics
 
-    (T, J), frames = kinematics(c.plan, c.request.model, c.bindings, c.trig)
+    (T, J), frames = kinematics(c.plan, c.request.model, c.bindings, c.trig, c.base)
     c.out["pose"], c.out["jacobian"], c.out["frames"] = T, J, tuple(frames)
 
 
@@ -104,14 +112,35 @@ def _jacobian_dot(c: Context) -> None:
 
     entries = list(c.out["jacobian"])
     ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), bound_trig(c.bindings))
-    seeds = dict(zip(c.q, c.qd, strict=True))
-    c.out["jacobian_dot"] = sp.Matrix(6, len(c.q), ad.along(seeds, entries))
+    seeds = _motion_seeds(c)
+    c.out["jacobian_dot"] = sp.Matrix(6, len(c.qd), ad.along(seeds, entries))
+
+
+def _motion_seeds(c: Context) -> dict[Any, Any]:
+    """The time derivatives of the configuration's symbols along the velocity ``qd``: each
+    joint variable's rate; a floating base's rotation and position, and a ball joint's
+    rotation, by their angular (and linear) velocity (``floating.rotation_rates``)."""
+    from .floating import rotation_rates
+
+    plan, o = c.plan, 0 if c.base is None else 6
+    if c.base is None and plan.nq == plan.nv:  # one rate per variable
+        return dict(zip(c.q, c.qd, strict=True))
+    seeds = {} if c.base is None else c.base.rates(c.bindings, c.qd)
+    balls = {s.variable: s for s in plan.steps if s.joint.ball}
+    for i, start in enumerate(plan.q_index):
+        v = o + plan.v_index[i]
+        if i in balls:
+            R = c.trig.rotation(balls[i])
+            seeds.update(rotation_rates(c.bindings, R, c.qd[v : v + 3]))
+        else:
+            seeds[c.joint_q[start]] = c.qd[v]
+    return seeds
 
 
 def _gravity(c: Context) -> None:
     from .gravity import gravity
 
-    c.out["gravity"] = gravity(c.request, c.plan, c.bindings, c.trig, c.load, c.com)
+    c.out["gravity"] = gravity(c.request, c.plan, c.bindings, c.trig, c.load, c.com, c.base)
 
 
 def _dynamics(c: Context) -> None:
@@ -120,8 +149,8 @@ def _dynamics(c: Context) -> None:
 
     from .dynamics import ChainDynamics
 
-    n, load, com = len(c.q), c.load, c.com
-    dyn = ChainDynamics(c.request, c.plan, c.bindings, c.trig)
+    n, load, com = len(c.qd), c.load, c.com
+    dyn = ChainDynamics(c.request, c.plan, c.bindings, c.trig, c.base)
     armature = c.request.armature
     c.out["mass_matrix"] = dyn.mass_matrix(load, com, armature)
     c.out["bias"] = dyn.rnea(c.qd, [sp.Integer(0)] * n, load, com)
@@ -135,10 +164,16 @@ def _coriolis(c: Context) -> None:
     from .autodiff import Differentiator, bound_trig
     from .passes import prune
 
-    n, b, qd = len(c.q), c.bindings, c.qd
+    n, b, qd, M = len(c.qd), c.bindings, c.qd, c.out["mass_matrix"]
     entries = list(c.out["bias"])
     ad = Differentiator(b, prune(b.assignments, entries), bound_trig(c.bindings))
     columns = [ad.along({qd[k]: sp.Float(0.5)}, entries) for k in range(n)]
+    if c.base is not None:  # Pinocchio's C of a free-flyer: + (1/2) M[:, :6] crm(v_base)
+        columns = _lie_columns(b, M, qd, columns)
+    o = 0 if c.base is None else 6
+    for step in c.plan.steps:  # and of a spherical joint: + (1/2) M[:, ball] [w]x
+        if step.joint.ball:
+            columns = _ball_columns(b, M, qd, columns, o + c.plan.v_index[step.variable])
     c.out["coriolis"] = sp.Matrix(n, n, lambda i, k: columns[k][i])
 
 
@@ -149,27 +184,103 @@ def _forward_dynamics(c: Context) -> None:
 
     from .dynamics import solve_ldlt
 
-    n, M, bias = len(c.q), c.out["mass_matrix"], c.out["bias"]
+    n, M, bias = len(c.qd), c.out["mass_matrix"], c.out["bias"]
     rhs = [c.tau[i] - bias[i] for i in range(n)]
-    solution = solve_ldlt(c.bindings, M, rhs, c.plan.variables, c.request.model.source)
+    names = dof_names(c.request.model, c.plan.variables, c.base is not None)
+    solution = solve_ldlt(c.bindings, M, rhs, names, c.request.model.source)
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
+
+
+def _lie_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list[list[Any]]) -> list:
+    """The Coriolis columns of a floating base as Pinocchio's ``computeCoriolisMatrix``
+    gives them: the base's velocity is not the derivative of coordinates, so half the
+    derivative of the bias along it misses ``(1/2) M[:, :6] crm(v_b)`` (``crm`` the
+    motion cross product of the base twist, linear first), which keeps ``dM/dt - 2C``
+    skew."""
+    v, w = qd[0:3], qd[3:6]
+
+    def skew(x):
+        return ((0, -x[2], x[1]), (x[2], 0, -x[0]), (-x[1], x[0], 0))
+
+    crm = [[0] * 6 for _ in range(6)]
+    for i in range(3):
+        for j in range(3):
+            crm[i][j] = crm[3 + i][3 + j] = skew(w)[i][j]
+            crm[i][3 + j] = skew(v)[i][j]
+    out = [list(col) for col in columns]
+    for col in range(6):
+        for row in range(M.rows):
+            extra = sum(M[row, k] * crm[k][col] for k in range(6) if crm[k][col] != 0)
+            out[col][row] = b.let(out[col][row] + extra / 2)
+    return out
+
+
+def _ball_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list, at: int) -> list:
+    """The Coriolis columns ``at .. at + 2`` of a ball joint as Pinocchio's spherical joint
+    has them: its angular velocity is not the derivative of coordinates either, so they
+    gain ``(1/2) M[:, at:at+3] [w]x`` (``w`` the joint's angular velocity)."""
+    w = qd[at : at + 3]
+    skew = ((0, -w[2], w[1]), (w[2], 0, -w[0]), (-w[1], w[0], 0))
+    out = [list(col) for col in columns]
+    for col in range(3):
+        for row in range(M.rows):
+            extra = sum(M[row, at + k] * skew[k][col] for k in range(3) if skew[k][col] != 0)
+            out[at + col][row] = b.let(out[at + col][row] + extra / 2)
+    return out
+
+
+_BASE_NAMES = tuple(f"base {x}" for x in ("vx", "vy", "vz", "wx", "wy", "wz"))
+"""The floating base's velocity entries, as messages name them."""
+
+
+def dof_names(model: Any, variables: tuple[str, ...], floating: bool) -> tuple[str, ...]:
+    """The name of each velocity entry, as messages give them: the floating base's six,
+    then each variable (a ball joint's three as ``<name> wx``, ``wy``, ``wz``)."""
+    out = list(_BASE_NAMES) if floating else []
+    for name in variables:
+        if model.joint(name).ball:
+            out += [f"{name} {a}" for a in ("wx", "wy", "wz")]
+        else:
+            out.append(name)
+    return tuple(out)
+
+
+def _refuse_balls(c: Context, kind: str) -> None:
+    """A DescriptionError for a floating base or naming the first ball joint: ``kind`` is
+    not built with them (the spec refuses it first for a floating base)."""
+    from ..errors import DescriptionError
+
+    if c.base is not None:
+        raise DescriptionError(
+            f'{c.request.model.source}: a floating base has no "{kind}" yet: remove it from '
+            "`models`"
+        )
+    for step in c.plan.steps:
+        if step.joint.ball:
+            raise DescriptionError(
+                f"{c.request.model.source}: joint {step.joint.name!r} is a ball joint; "
+                f'models with ball joints do not have "{kind}" yet: remove it from `models`'
+            )
 
 
 def _centroidal(c: Context) -> None:
     from .centroidal import centroidal
 
+    _refuse_balls(c, "centroidal")
     c.out.update(centroidal(c))
 
 
 def _ik(c: Context) -> None:
     from .ik import ik_geometry
 
+    _refuse_balls(c, "ik")
     c.out["ik"] = ik_geometry(c.request, c.plan)
 
 
 def _derivatives(c: Context) -> None:
     from .derivatives import derivatives
 
+    _refuse_balls(c, "derivatives")
     c.out.update(derivatives(c))
 
 

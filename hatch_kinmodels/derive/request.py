@@ -43,6 +43,10 @@ class ModelRequest:
     frames: tuple[str, ...] = ()
     ik_free: tuple[str, ...] = ()
     """Joint variables ``ik`` holds as parameters (``[ik] free``)."""
+    floating: bool = False
+    """The base moves freely in the world (``derive.floating``): ``q`` starts with its
+    position and quaternion, the velocities with its twist in the base frame, and
+    ``gravity_vector`` is in the world frame."""
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "kinds", closure(self.kinds))  # also refuses unknown kinds

@@ -107,6 +107,20 @@ class ModelModule:
     absent: tuple[tuple[str, str], ...] = ()
     """(function, message) of the functions a kind it holds used to give and no longer
     does (``ModelKind.split_from``): asking for one raises AttributeError with the message."""
+    nq: int = 0
+    """Entries of a configuration ``q`` (``NQ``: ``nj``, or ``nj + 7`` when floating)."""
+    nv: int = 0
+    """Entries of a velocity (``NV``: ``nj``, or ``nj + 6`` when floating)."""
+    floating: bool = False
+    """The base floats (its configuration helpers, ``emit/runtime/floating.py``, are pasted)."""
+    balls: tuple[tuple[int, int], ...] = ()
+    """Where each ball joint's quaternion starts in ``q`` and its angular velocity in a
+    velocity (the configuration helpers are pasted for these too)."""
+
+    @property
+    def helpers(self) -> bool:
+        """Whether the configuration helpers are pasted: a floating base or ball joints."""
+        return self.floating or bool(self.balls)
 
 
 # -- names and inputs ------------------------------------------------------------------
@@ -157,6 +171,25 @@ _DOC_BULLETS: tuple[tuple[int, str], ...] = (
   variables are the movable joints on the paths from ``BASE`` to ``TIP`` and to
   every frame of ``FRAMES``, depth first in the description's order; a variable
   moves every joint it drives (its mimic followers, on a path or not).
+""",
+    ),
+    (
+        15,
+        """\
+- With ``FLOATING`` the base moves freely in the world (Pinocchio's free-flyer):
+  ``q`` = (base position in the world (3), base quaternion x, y, z, w (4,
+  normalised here), joint variables), ``NQ = NJ + 7``; velocities = (linear
+  velocity of the base origin in the base frame (3), angular velocity in the base
+  frame (3), joint rates), ``NV = NJ + 6``; accelerations and torques likewise,
+  the first six torques the wrench on the base in the base frame. Poses and
+  Jacobians are then in the world frame (6 x NV), gravity ``GRAVITY`` too;
+  ``integrate``, ``difference``, ``neutral``, ``from_mujoco`` and ``to_mujoco``
+  convert. A shape written with NJ below is then NQ for a configuration and NV
+  for the rest (a fixed base has ``NQ = NV = NJ``).
+- A ball joint's variable (Pinocchio's spherical joint) takes 4 entries of ``q``
+  (a quaternion x, y, z, w, normalised here) and 3 of a velocity (the child's
+  angular velocity in the child frame); ``NQ`` and ``NV`` count them, and the
+  configuration helpers are there too.
 """,
     ),
     (20, "- Lengths in metres, masses in kilograms, torques in N m (forces in N).\n"),
@@ -681,28 +714,71 @@ same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, funct
 ``Constant`` among the functions becomes a module constant (``TOTAL_MASS``)."""
 
 
+_FLOATING_Q = (
+    "Configuration: base position (3), base quaternion x, y, z, w (4, normalised",
+    "here), then the joint variables; shape ({nq},), or (N, {nq}) for a batch.",
+)
+_BALL_Q = (
+    "Joint variables (a ball joint's quaternion x, y, z, w: 4 entries, normalised",
+    "here); shape ({nq},), or (N, {nq}) for a batch.",
+)
+_FLOATING_EXPORTS = ("difference", "from_mujoco", "integrate", "neutral", "to_mujoco")
+"""The configuration helpers of a floating module (``emit/runtime/floating.py``)."""
+
+
+def _floating_docs(function: Any, nq: int, floating: bool = True) -> Any:
+    """``function`` with its ``q`` entry saying what a floating configuration (or one with
+    ball joints) holds."""
+    from dataclasses import replace
+
+    def doc(d: Doc | None) -> Doc | None:
+        if d is None:
+            return None
+        text = tuple(line.format(nq=nq) for line in (_FLOATING_Q if floating else _BALL_Q))
+        params = tuple(replace(e, text=text) if e.name == "q" else e for e in d.parameters)
+        return replace(d, parameters=params)
+
+    def routine(r: Routine) -> Routine:
+        return replace(r, doc=doc(r.doc))
+
+    if isinstance(function, ModelFunction):
+        return ModelFunction(routine(function.single), routine(function.batch))
+    if isinstance(function, (SeedPose, SeedGravity)):
+        return type(function)(routine(function.routine))
+    return function
+
+
 def model_module(request: ModelRequest, derivation: Derivation | None = None) -> ModelModule:
     """The module of ``request`` (derived here unless ``derivation`` is given): the
-    functions of each of its kinds, in registry order."""
+    functions of each of its kinds, in registry order. Shapes are the velocity's (``NV``:
+    the joints', after the base's six when floating), the configuration's ``NQ``."""
     names = function_names(request)  # fail early on a bad name
     d = derive(request) if derivation is None else derivation
     model = request.model
     nj = len(d.variables)
-    exports = ["BASE", "DESCRIPTION", "FRAMES", "GENERATOR_VERSION", "GRAVITY", "JOINT_NAMES"]
-    exports += ["NAME", "NJ"]
+    nq, nv = len(d.q), len(d.qd)
+    exports = ["BASE", "DESCRIPTION", "FLOATING", "FRAMES", "GENERATOR_VERSION", "GRAVITY"]
+    exports += ["JOINT_NAMES", "NAME", "NJ", "NQ", "NV"]
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
     functions: list[ModelFunction | SeedPose | SeedGravity | IkFunction] = []
     kind_constants: list[Constant] = []
     for kind in ordered(request.kinds):
-        more, made = KIND_FUNCTIONS[kind.name](d, nj, names)
+        more, made = KIND_FUNCTIONS[kind.name](d, nv, names)
         exports += more
         functions += [f for f in made if not isinstance(f, Constant)]
         kind_constants += [f for f in made if isinstance(f, Constant)]
+    balls = _balls(request, d)
+    if request.floating or balls:
+        functions = [_floating_docs(f, nq, request.floating) for f in functions]
+        exports += _FLOATING_EXPORTS
     constants = (
         Constant("NAME", request.name),
         Constant("DESCRIPTION", request.description),
         Constant("JOINT_NAMES", tuple(d.variables)),
         Constant("NJ", nj),
+        Constant("FLOATING", bool(request.floating)),
+        Constant("NQ", nq),
+        Constant("NV", nv),
         Constant("BASE", request.base),
         Constant("TIP", request.tip),
         Constant("FRAMES", tuple(request.frames)),
@@ -714,6 +790,8 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         Constant("GENERATOR_VERSION", __version__),
         *kind_constants,
     )
+    if request.floating or balls:  # what the configuration helpers read
+        constants += _helper_constants(request, d, balls)
     return ModelModule(
         name=request.name,
         nj=nj,
@@ -724,6 +802,10 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         functions=tuple(functions),
         kinds=request.kinds,
         absent=absent_functions(request.kinds),
+        nq=nq,
+        nv=nv,
+        floating=request.floating,
+        balls=balls,
     )
 
 
@@ -739,4 +821,37 @@ def absent_functions(kinds: frozenset[str]) -> tuple[tuple[str, str], ...]:
                     f"longer brings: build with {kind.name!r} among the robot's models"
                 )
                 out.append((name, message))
+    return tuple(out)
+
+
+def _helper_constants(
+    request: ModelRequest, d: Derivation, balls: tuple[tuple[int, int], ...]
+) -> tuple[Constant, ...]:
+    """``_BALLS`` (each ball joint's start in q and in a velocity) and ``_LINEAR_Q``,
+    ``_LINEAR_V`` (the other joints' entries): what ``integrate`` and the others read."""
+    at_q, at_v = (7, 6) if request.floating else (0, 0)
+    linear_q, linear_v = [], []
+    for name in d.variables:
+        joint = request.model.joint(name)
+        if not joint.ball:
+            linear_q.append(at_q)
+            linear_v.append(at_v)
+        at_q, at_v = at_q + joint.nq, at_v + joint.nv
+    return (
+        Constant("_BALLS", balls),
+        Constant("_LINEAR_Q", tuple(linear_q)),
+        Constant("_LINEAR_V", tuple(linear_v)),
+    )
+
+
+def _balls(request: ModelRequest, d: Derivation) -> tuple[tuple[int, int], ...]:
+    """(start in q, start in a velocity) of each ball joint variable."""
+    model = request.model
+    q_at, v_at = (7, 6) if request.floating else (0, 0)
+    out = []
+    for name in d.variables:
+        joint = model.joint(name)
+        if joint.ball:
+            out.append((q_at, v_at))
+        q_at, v_at = q_at + joint.nq, v_at + joint.nv
     return tuple(out)

@@ -36,7 +36,7 @@ from typing import Any
 import numpy as np
 
 from ..derive import ModelRequest
-from ..derive.kinds import ordered
+from ..derive.kinds import dof_names, ordered
 from ..describe import Reference
 from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
@@ -96,7 +96,8 @@ def _fail(
     where = f", {label} {joint!r}" if joint else ""
     raise DescriptionError(
         f"{spec.origin}: verify: robot {spec.name!r}: {what}{where} differs from the reference "
-        f"by {error:.3g} (> {TOLERANCE:g}) at q = {np.array2string(q, precision=6)}"
+        f"by {error:.3g} (> {TOLERANCE:g}) at q = "
+        f"{np.array2string(q, precision=6, max_line_width=1 << 20)}"
     )
 
 
@@ -131,8 +132,11 @@ def _compare(
     T_ref: np.ndarray,
     J_ref: np.ndarray | None,
     g_ref: np.ndarray | None,
+    names: list[str] | None = None,
 ) -> None:
-    names = list(module.JOINT_NAMES)
+    """Pose, Jacobian and gravity; ``names`` of the velocity's entries (default: the
+    joint variables)."""
+    names = list(module.JOINT_NAMES) if names is None else names
     if hasattr(module, "fk"):
         _check(spec, names, "pose", module.fk(q), T_ref, q)
     if J_ref is not None and hasattr(module, "jacobian"):
@@ -150,9 +154,10 @@ def _compare_dynamics(
     M_ref: np.ndarray | None,
     bias_ref: np.ndarray | None,
     Jdot_ref: np.ndarray | None,
+    names: list[str] | None = None,
 ) -> None:
     """The dynamics functions against the reference, and against each other."""
-    names = list(module.JOINT_NAMES)
+    names = list(module.JOINT_NAMES) if names is None else names
     at = np.concatenate([q, qd])
     if Jdot_ref is not None and hasattr(module, "jacobian_dot"):
         ours = module.jacobian_dot(q, qd)
@@ -323,7 +328,156 @@ def verify_mujoco(
     samples: int = SAMPLES,
 ) -> int:
     """Compare ``module`` (made from ``request``: its model and chain) with MuJoCo's model
-    of the description (``reference.model``) at ``samples`` configurations."""
+    of the description (``reference.model``) at ``samples`` configurations; a floating
+    module through :func:`verify_floating`."""
+    if request.floating:
+        return verify_floating(spec, module, reference, request, samples)
+    return _verify_fixed(spec, module, reference, request, samples)
+
+
+def _joint_view(module: types.ModuleType) -> types.SimpleNamespace:
+    """A floating module seen as a fixed-base one: the base at the world origin, at rest,
+    each function's joint rows and columns (what MuJoCo's model with the base held shows,
+    whether it has a free joint or not); only the functions the module has."""
+    base_q = np.array([0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0])
+
+    def q_(q):
+        return np.concatenate([base_q, q])
+
+    def v_(v):
+        return np.concatenate([np.zeros(6), v])
+
+    m = module
+    view = {name: getattr(m, name) for name in ("JOINT_NAMES", "NJ", "Q_MIN", "Q_MAX", "FRAMES")}
+    functions: dict[str, Callable[..., Any]] = {
+        "fk": lambda q: m.fk(q_(q)),
+        "jacobian": lambda q: m.jacobian(q_(q))[:, 6:],
+        "gravity": lambda q: m.gravity(q_(q))[6:],
+        "jacobian_dot": lambda q, qd: m.jacobian_dot(q_(q), v_(qd))[:, 6:],
+        "mass_matrix": lambda q: m.mass_matrix(q_(q))[6:, 6:],
+        "bias": lambda q, qd: m.bias(q_(q), v_(qd))[6:],
+        "coriolis_matrix": lambda q, qd: m.coriolis_matrix(q_(q), v_(qd))[6:, 6:],
+        "inverse_dynamics": lambda q, qd, qdd: m.inverse_dynamics(q_(q), v_(qd), v_(qdd))[6:],
+        # the joints' accelerations with the base held (the module's own forward dynamics
+        # lets the base move; it is checked over the whole state in verify_floating)
+        "forward_dynamics": lambda q, qd, tau: np.linalg.solve(
+            m.mass_matrix(q_(q))[6:, 6:], tau - m.bias(q_(q), v_(qd))[6:]
+        ),
+    }
+    if hasattr(m, "fk_jacobian_frames"):
+        functions["fk_jacobian_frames"] = lambda q: (
+            m.fk_jacobian_frames(q_(q))[0],
+            m.fk_jacobian_frames(q_(q))[1][:, :, 6:],
+        )
+    view.update({k: f for k, f in functions.items() if hasattr(m, k)})
+    return types.SimpleNamespace(**view)
+
+
+def verify_floating(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    reference: Reference,
+    request: ModelRequest,
+    samples: int = SAMPLES,
+) -> int:
+    """A floating module against MuJoCo: its joint rows and columns with the base held at
+    the world origin (``_JointView``, against the model as a fixed base), its own functions
+    against each other over the whole state, and, when MuJoCo's model has a free joint on
+    the base, every function over the whole state (MuJoCo's quaternion w first, its linear
+    velocity in the world frame: ``qvel = T v``, ``T = blockdiag(R, 1, G)``)."""
+    import mujoco
+
+    _verify_fixed(spec, _joint_view(module), reference, request, samples)  # type: ignore[arg-type]
+    m = reference.model
+    from ..describe.mjcf import mujoco_names
+
+    bodies, _ = mujoco_names(m)
+    base = bodies.index(request.base) if request.base in bodies else -1
+    free = base >= 0 and m.body_jntnum[base] >= 1
+    free = free and m.jnt_type[m.body_jntadr[base]] == mujoco.mjtJoint.mjJNT_FREE
+    names = list(dof_names(request.model, tuple(module.JOINT_NAMES), True))
+    rng = np.random.default_rng(zlib.crc32(f"{spec.name}/floating".encode()))
+    d = mujoco.MjData(m)
+    nv = int(module.NV)
+    lines = [i for i, v in enumerate(module.JOINT_NAMES) if not request.model.joint(v).ball]
+    for sample in sample_configurations(module, spec.name, samples):
+        q = np.asarray(module.neutral(), dtype=float)  # (unnormalised quaternions: normalised)
+        q[:3], q[3:7] = rng.uniform(-1.0, 1.0, 3), rng.normal(size=4)
+        q[list(module._LINEAR_Q)] = sample[lines]
+        for qi, _ in module._BALLS:
+            q[qi : qi + 4] = rng.normal(size=4)
+        v, a = rng.uniform(-1.0, 1.0, nv), rng.uniform(-1.0, 1.0, nv)
+        at = np.concatenate([q, v])
+        if hasattr(module, "mass_matrix"):
+            M, bias = np.asarray(module.mass_matrix(q)), np.asarray(module.bias(q, v))
+            C, g = np.asarray(module.coriolis_matrix(q, v)), np.asarray(module.gravity(q))
+            _check(spec, names, "Coriolis matrix times v, row", C @ v + g, bias, at, "entry")
+            tau = np.asarray(module.inverse_dynamics(q, v, a))
+            _check(spec, names, "inverse dynamics torque", tau, M @ a + bias, at, "entry")
+            fd = module.forward_dynamics(q, v, tau)
+            _check(spec, names, "forward dynamics", fd, a, at, "entry")
+        if free:
+            _compare_free(spec, module, m, d, base, names, q, v)
+    return samples
+
+
+def _compare_free(spec, module, m, d, base: int, names, q, v) -> None:
+    """Every function of a floating module over the whole state against MuJoCo's model with
+    a free joint on the base (the description's own joint order after it)."""
+    import mujoco
+
+    if m.nv != module.NV or m.nq != module.NQ:
+        raise DescriptionError(
+            f"{spec.origin}: verify: robot {spec.name!r}: MuJoCo's model has {m.nq} qpos and "
+            f"{m.nv} qvel, the module NQ = {module.NQ} and NV = {module.NV}; a floating module "
+            "is compared with a model of exactly its joints"
+        )
+    qpos, qvel = module.to_mujoco(q, v)
+    d.qpos[:], d.qvel[:] = qpos, 0.0
+    m.opt.gravity[:] = np.asarray(module.GRAVITY, dtype=float)
+    bias = np.zeros(m.nv)
+    mujoco.mj_kinematics(m, d)  # not mj_forward: see _verify_fixed
+    mujoco.mj_comPos(m, d)
+    mujoco.mj_comVel(m, d)
+    mujoco.mj_rne(m, d, 0, bias)  # at rest: gravity
+    R = d.xmat[base].reshape(3, 3).copy()
+    T = np.eye(module.NV)
+    T[:3, :3] = R
+    if hasattr(module, "fk_jacobian_frames") and module.FRAMES:
+        jacp, jacr = np.zeros((3, m.nv)), np.zeros((3, m.nv))
+        Ts, Js = module.fk_jacobian_frames(q)
+        for k, name in enumerate(module.FRAMES):
+            b = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, name)
+            mujoco.mj_jac(m, d, jacp, jacr, d.xpos[b], b)
+            ref = np.eye(4)
+            ref[:3, :3], ref[:3, 3] = d.xmat[b].reshape(3, 3), d.xpos[b]
+            _check(spec, list(module.FRAMES), "pose in the world", Ts[k], ref, q)
+            _check(spec, names, f"Jacobian of frame {name!r}", Js[k], np.vstack([jacp, jacr]) @ T,
+                   q, "column")  # fmt: skip
+    if hasattr(module, "gravity"):
+        _check(spec, names, "gravity", module.gravity(q), T.T @ bias, q, "entry")
+    if hasattr(module, "mass_matrix"):
+        d.qvel[:] = qvel
+        mujoco.mj_comVel(m, d)
+        mujoco.mj_crb(m, d)
+        M_mj = full_inertia(mujoco, m, d)
+        mujoco.mj_rne(m, d, 0, bias)
+        turn = np.zeros(module.NV)  # d(T v)/dt - T dv/dt: the world velocity turns
+        turn[:3] = R @ np.cross(v[3:6], v[:3])
+        at = np.concatenate([q, v])
+        _check(spec, names, "mass matrix row", module.mass_matrix(q), T.T @ M_mj @ T, q, "entry")
+        ref = T.T @ (M_mj @ turn + bias)
+        _check(spec, names, "bias", module.bias(q, v), ref, at, "entry")
+
+
+def _verify_fixed(
+    spec: RobotSpec,
+    module: types.ModuleType,
+    reference: Reference,
+    request: ModelRequest,
+    samples: int = SAMPLES,
+) -> int:
+    """``verify_mujoco`` of a fixed-base module."""
     m = reference.model
     import mujoco
 
@@ -375,11 +529,21 @@ def verify_mujoco(
     jacp = np.zeros((3, m.nv))
     jacr = np.zeros((3, m.nv))
     bias = np.zeros(m.nv)
-    n = len(variables)
+    # where each variable is in q and in a velocity (a ball joint: 4 and 3 entries)
+    q_at, v_at, balls, nq, n = {}, {}, set(), 0, 0
+    for name in variables:
+        q_at[name], v_at[name] = nq, n
+        nq, n = nq + robot.joint(name).nq, n + robot.joint(name).nv
+        if robot.joint(name).ball:
+            balls.add(name)
     G = np.zeros((m.nv, n))  # dof rates from the variables' rates (mimic multipliers)
     for _, dof, leader, mult, _ in coupled:
-        G[dof, variables.index(leader)] += mult
-    armature = np.diag(np.asarray(spec.armature or [0.0] * n, dtype=float))
+        for k in range(3 if leader in balls else 1):
+            G[dof + k, v_at[leader] + k] += mult
+    armature = np.zeros((n, n))
+    for name, value in zip(variables, spec.armature or (), strict=False):
+        armature[v_at[name], v_at[name]] = value
+    names = list(dof_names(robot, tuple(variables), False))
 
     def under_moved(b: int) -> bool:
         b = int(m.body_parentid[b])
@@ -389,12 +553,26 @@ def verify_mujoco(
 
     roots = sorted(b for b in moved if not under_moved(b))  # the moving bodies nearest the base
     rng = np.random.default_rng(zlib.crc32(f"{spec.name}/rates".encode()))
-    for q in sample_configurations(module, spec.name, samples):
-        values = dict(zip(variables, q, strict=True))
+    for sample in sample_configurations(module, spec.name, samples):
+        values: dict[str, Any] = dict(zip(variables, sample, strict=True))
+        q = sample
+        if balls:  # a random unit quaternion (x, y, z, w) for each ball joint
+            q = np.zeros(nq)
+            for name in variables:
+                if name in balls:
+                    quat = rng.normal(size=4)
+                    values[name] = quat / math.sqrt(float(quat @ quat))
+                    q[q_at[name] : q_at[name] + 4] = values[name]
+                else:
+                    q[q_at[name]] = values[name]
         d.qpos[:] = m.qpos0
         d.qvel[:] = 0.0
         for qadr, _, leader, mult, off in coupled:
-            d.qpos[qadr] = mult * values[leader] + off
+            if leader in balls:  # MuJoCo's w first
+                x, y, z, w = values[leader]
+                d.qpos[qadr : qadr + 4] = (w, x, y, z)
+            else:
+                d.qpos[qadr] = mult * values[leader] + off
         mujoco.mj_kinematics(m, d)
         R_wb = d.xmat[base_id].reshape(3, 3).copy()
         T_wb = np.eye(4)
@@ -411,14 +589,9 @@ def verify_mujoco(
         mujoco.mj_comVel(m, d)  # zero velocity: no velocity left over from the last sample
         mujoco.mj_rne(m, d, 0, bias)
         mujoco.mj_jac(m, d, jacp, jacr, T_w_tool[:3, 3], tip_id)
-        J_ref = np.zeros((6, len(variables)))
-        g_ref = np.zeros(len(variables))
-        for _, dof, leader, mult, _ in coupled:
-            col = variables.index(leader)
-            J_ref[:3, col] += mult * (R_wb.T @ jacp[:, dof])
-            J_ref[3:, col] += mult * (R_wb.T @ jacr[:, dof])
-            g_ref[col] += mult * bias[dof]
-        _compare(spec, module, q, T_ref, J_ref, g_ref)
+        J_ref = np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G
+        g_ref = G.T @ bias
+        _compare(spec, module, q, T_ref, J_ref, g_ref, names)
         if frame_ids and hasattr(module, "fk_jacobian_frames"):
             Ts, Js = [], []
             for fid in frame_ids:
@@ -428,9 +601,9 @@ def verify_mujoco(
                 mujoco.mj_jac(m, d, jacp, jacr, d.xpos[fid], fid)
                 Js.append(np.vstack([R_wb.T @ jacp, R_wb.T @ jacr]) @ G)
             T_frames, J_frames = module.fk_jacobian_frames(q)
-            names = list(module.FRAMES)
-            _check(spec, names, "pose", T_frames, np.array(Ts), q, "entry", "frame")
-            _check(spec, names, "Jacobian", J_frames, np.array(Js), q, "entry", "frame")
+            frames = list(module.FRAMES)
+            _check(spec, frames, "pose", T_frames, np.array(Ts), q, "entry", "frame")
+            _check(spec, frames, "Jacobian", J_frames, np.array(Js), q, "entry", "frame")
         qd, qdd = rng.uniform(-1.0, 1.0, n), rng.uniform(-1.0, 1.0, n)
         d.qvel[:] = G @ qd
         mujoco.mj_comVel(m, d)
@@ -442,7 +615,7 @@ def verify_mujoco(
         full = full_inertia(mujoco, m, d)
         mujoco.mj_rne(m, d, 0, bias)  # qfrc_bias at this velocity
         M_ref = G.T @ full @ G + armature
-        _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref)
+        _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref, names)
         _compare_derivatives(spec, module, q, qd, qdd)
         if hasattr(module, "com"):
             com_ref, h_ref = _subtree_momentum(mujoco, m, d, roots, T_wb)

@@ -161,6 +161,94 @@ def test_derivatives_are_checked_against_central_differences(tmp_path):
         verify_all(spec, bad)
 
 
+# -- floating bases ------------------------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def quadruped_spec():
+    """The example project's quadruped: MJCF, a free joint on the trunk, floating = true."""
+    from hatch_kinmodels.spec import load_spec_file
+
+    root = Path(__file__).resolve().parents[2] / "example_project"
+    spec = load_spec_file(root / "robot_specs" / "quadruped.toml", root=root)
+    return spec, generate_one(spec).text
+
+
+def test_a_floating_module_verifies_against_the_free_joint(quadruped_spec):
+    spec, good = quadruped_spec
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert shown[-1].startswith("kinmodels: verified quadruped against MuJoCo at 5")
+
+
+@pytest.mark.parametrize(
+    ("patch", "message"),
+    [
+        # a base column only: the joint view cannot see it, the free joint can
+        ("M[0, 3] += 1e-7; M[3, 0] += 1e-7", r"(mass matrix|inverse dynamics) \w+, joint 'base"),
+        ("M[7, 7] += 1e-7", r"mass matrix row, joint 'fl_hip_pitch'"),
+    ],
+)
+def test_a_wrong_floating_mass_matrix_is_named(quadruped_spec, patch, message):
+    spec, good = quadruped_spec
+    bad = good + (
+        "\n_good = mass_matrix\n"
+        "def mass_matrix(q, load=0.0, com=(0.0, 0.0, 0.0)):\n"
+        "    M = _good(q, load, com)\n"
+        f"    {patch}\n"
+        "    return M\n"
+    )
+    with pytest.raises(DescriptionError, match=rf"robot 'quadruped': {message}") as info:
+        verify_all(spec, bad)
+    assert "\n" not in str(info.value)
+
+
+def test_a_wrong_world_pose_is_caught_by_the_free_joint(quadruped_spec):
+    """Off only away from the world origin: the joint view (base at the origin) cannot see
+    it; the comparison over the whole state with MuJoCo's free joint does."""
+    spec, good = quadruped_spec
+    bad = good + (
+        "\n_good = fk_jacobian_frames\n"
+        "def fk_jacobian_frames(q):\n"
+        "    T, J = _good(q)\n"
+        "    T[:, 0, 3] += 1e-7 * q[0]\n"
+        "    return T, J\n"
+    )
+    with pytest.raises(DescriptionError, match=r"robot 'quadruped': pose in the world"):
+        verify_all(spec, bad)
+
+
+# -- ball joints ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("floating", [False, True], ids=["fixed", "floating"])
+def test_ball_joints_verify_and_a_wrong_column_is_named(tmp_path, floating):
+    """An arm with two ball joints (MJCF): verify passes it, fixed or floating, and names
+    the ball joint's axis of a wrong Jacobian column."""
+    from tests.helpers.ball_joints import ball_arm_mjcf
+
+    (tmp_path / "arm.xml").write_text(ball_arm_mjcf(floating), encoding="utf-8")
+    extra = {"floating": True} if floating else {}
+    spec = robot_spec(
+        tmp_path, "mjcf", "arm.xml", "trunk" if floating else "world", "hand",
+        frames=["f"], models=["kinematics", "dynamics"], **extra,
+    )  # fmt: skip
+    good = generate_one(spec).text
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert shown[-1].startswith("kinmodels: verified r against MuJoCo at 5")
+    column = 6 + 1 if floating else 1  # the shoulder's wy
+    bad = good + (
+        "\n_jacobian_good = jacobian\n"
+        "def jacobian(q):\n"
+        "    J = _jacobian_good(q)\n"
+        f"    J[2, {column}] += 1e-8\n"
+        "    return J\n"
+    )
+    with pytest.raises(DescriptionError, match=r"robot 'r': Jacobian column, joint 'shoulder wy'"):
+        verify_all(spec, bad)
+
+
 @pytest.mark.parametrize("kind", ["urdf", "mjcf"])
 def test_centroidal_quantities_are_checked_against_mujocos_subtrees(kind, tmp_path):
     """``models`` with centroidal: verify compares the centre of mass and the momentum with
