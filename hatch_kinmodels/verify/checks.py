@@ -173,7 +173,7 @@ def _compare_dynamics(
     _check(spec, names, "bias at zero velocity", module.bias(q, 0.0 * qd), g, q, "entry")
     if bias_ref is not None:
         _check(spec, names, "bias torque", bias, bias_ref, at, "entry")
-    if "coriolis_matrix" in module.__all__:
+    if hasattr(module, "coriolis_matrix"):  # absent without the "coriolis" kind
         C = np.asarray(module.coriolis_matrix(q, qd))
         _check(spec, names, "Coriolis matrix times qd, row", C @ qd + g, bias, at, "entry")
     tau = np.asarray(module.inverse_dynamics(q, qd, qdd))
@@ -410,8 +410,9 @@ def verify_floating(
         at = np.concatenate([q, v])
         if hasattr(module, "mass_matrix"):
             M, bias = np.asarray(module.mass_matrix(q)), np.asarray(module.bias(q, v))
-            C, g = np.asarray(module.coriolis_matrix(q, v)), np.asarray(module.gravity(q))
-            _check(spec, names, "Coriolis matrix times v, row", C @ v + g, bias, at, "entry")
+            if hasattr(module, "coriolis_matrix"):  # absent without the "coriolis" kind
+                C, g = np.asarray(module.coriolis_matrix(q, v)), np.asarray(module.gravity(q))
+                _check(spec, names, "Coriolis matrix times v, row", C @ v + g, bias, at, "entry")
             tau = np.asarray(module.inverse_dynamics(q, v, a))
             _check(spec, names, "inverse dynamics torque", tau, M @ a + bias, at, "entry")
             fd = module.forward_dynamics(q, v, tau)

@@ -38,7 +38,7 @@ def arm(request, tmp_path_factory):
         base="trunk" if floating else "world",
         tip="hand",
         frames=("f",),
-        kinds=frozenset({"kinematics", "dynamics"}),
+        kinds=frozenset({"kinematics", "dynamics", "coriolis"}),
         floating=floating,
     )
     folder = tmp_path_factory.mktemp(name)
@@ -137,7 +137,7 @@ def test_coriolis_like_pinocchios_spherical_joint(tmp_path):
         <body name="tip" pos="0.3 0 0"/></body></body></worldbody></mujoco>"""
     model = model_from_mujoco(mujoco.MjModel.from_xml_string(xml), name="s", source="s.xml")
     req = ModelRequest(
-        name="sph", model=model, base="world", tip="tip", kinds=frozenset({"dynamics"})
+        name="sph", model=model, base="world", tip="tip", kinds=frozenset({"dynamics", "coriolis"})
     )
     mod = import_source(emit_module(req), tmp_path / "sph.py", "sph")
     pm, here = pin.Model(), pin.SE3.Identity()
@@ -210,7 +210,7 @@ def test_c_backend_equals_python(tmp_path):
     model = model_from_mujoco(m, name="ball", source="ball.xml")
     req = ModelRequest(
         name="ballc", model=model, base="trunk", tip="hand", frames=("f",),
-        kinds=frozenset({"kinematics", "dynamics"}), floating=True,
+        kinds=frozenset({"kinematics", "dynamics", "coriolis"}), floating=True,
     )  # fmt: skip
     py, c = both(req, tmp_path)
     rng = np.random.default_rng(6)

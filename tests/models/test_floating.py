@@ -27,7 +27,7 @@ from tests.helpers.robots import import_source, random_model
 TOL = 1e-9
 REPO = Path(__file__).resolve().parents[2]
 EXAMPLE = REPO / "example_project"
-DYNAMICS = frozenset({"kinematics", "dynamics"})
+DYNAMICS = frozenset({"kinematics", "dynamics", "coriolis"})
 
 
 def floating_request(seed: int, n: int, branches: int, **kw) -> ModelRequest:
@@ -395,7 +395,7 @@ def test_a_urdf_floating_joint_is_the_base(tmp_path):
     (tmp_path / "hopper.urdf").write_text(URDF, encoding="utf-8")
     (tmp_path / "hopper.toml").write_text(
         'urdf = "hopper.urdf"\ntip = "foot"\nfloating = true\n'
-        'models = ["kinematics", "dynamics"]\n',
+        'models = ["kinematics", "dynamics", "coriolis"]\n',
         encoding="utf-8",
     )
     spec = load_spec_file(tmp_path / "hopper.toml", root=tmp_path)

@@ -49,7 +49,7 @@ def test_legged_robot_like_pinocchio(name, tmp_path):
         model = load_urdf(path, source=path.name)
     req = ModelRequest(
         name=name, model=model, base=model.root, tip=feet[0], frames=feet[1:],
-        kinds=frozenset({"kinematics", "dynamics"}), floating=True,
+        kinds=frozenset({"kinematics", "dynamics", "coriolis"}), floating=True,
     )  # fmt: skip
     mod = import_source(emit_module(req), tmp_path / f"{name}.py", name)
     assert (mod.NQ, mod.NV) == (19, 18)

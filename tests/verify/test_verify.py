@@ -231,7 +231,7 @@ def test_ball_joints_verify_and_a_wrong_column_is_named(tmp_path, floating):
     extra = {"floating": True} if floating else {}
     spec = robot_spec(
         tmp_path, "mjcf", "arm.xml", "trunk" if floating else "world", "hand",
-        frames=["f"], models=["kinematics", "dynamics"], **extra,
+        frames=["f"], models=["kinematics", "dynamics", "coriolis"], **extra,
     )  # fmt: skip
     good = generate_one(spec).text
     shown: list[str] = []
