@@ -24,22 +24,31 @@ class Differentiator:
     """Derivatives through ``bindings`` (bound into ``b``).
 
     ``rewrite`` maps expressions to the symbols that already hold them (``sin(q0)`` to
-    ``s0``), so the derivative of a bound cosine reuses the bound sine.
+    ``s0``), so the derivative of a bound cosine reuses the bound sine. With
+    ``share``, every partial derivative that is not a number or a symbol (``0.5*s2``,
+    ``c1*x3``) is bound once, so the directions that need it share it instead of each
+    multiplying it out again (many directions through one recursion: the derivatives).
     """
 
     def __init__(
-        self, b: Bindings, bindings: Sequence[tuple[Any, Any]], rewrite: Mapping[Any, Any]
+        self,
+        b: Bindings,
+        bindings: Sequence[tuple[Any, Any]],
+        rewrite: Mapping[Any, Any],
+        share: bool = False,
     ) -> None:
         self.b = b
         self.bindings = tuple(bindings)
         self.rewrite = dict(rewrite)
+        self.share = share
         self._partials: dict[tuple[Any, Any], Any] = {}
 
     def _partial(self, expr: Any, y: Any) -> Any:
         key = (expr, y)
         if key not in self._partials:
             d = _diff(expr, y)
-            self._partials[key] = d.xreplace(self.rewrite) if self.rewrite else d
+            d = d.xreplace(self.rewrite) if self.rewrite else d
+            self._partials[key] = self.b.let(d) if self.share else d
         return self._partials[key]
 
     def _combine(self, expr: Any, dot: Mapping[Any, Any]) -> Any:

@@ -16,7 +16,7 @@ Outputs (n joint variables), by name:
   its tangents taken with those accelerations held (their bindings are left out of the
   walk), so ``dqdd/dx = -M^-1 dtau/dx`` at ``qdd = FD(q, qd, tau)``, solved with the
   unrolled ``M = L D L^T`` forward dynamics already holds (the same bound factors);
-  ``minv`` is ``M^-1`` by the same solves of the unit vectors.
+  ``minv`` is ``M^-1 = L^-T D^-1 L^-1`` from the same factors (``inverse_ldlt``).
 - ``kinematic_hessian`` (6 x n x n, kinematics only): entry (r, j, k) =
   d J_rj / d q_k of the tip's geometric Jacobian (base frame, Pinocchio's
   LOCAL_WORLD_ALIGNED), element (r, j, k) of the Eigen tensor Pinocchio's
@@ -40,7 +40,7 @@ def _tangents(c: Any, entries: list[Any], seeds: tuple[Any, ...], held=frozenset
 
     b = c.bindings
     walk = prune([a for a in b.assignments if a[0] not in held], entries)
-    ad = Differentiator(b, walk, bound_trig(b))
+    ad = Differentiator(b, walk, bound_trig(b), share=True)
     return [ad.along({s: sp.Integer(1)}, entries) for s in seeds]
 
 
@@ -55,9 +55,8 @@ def _matrix(columns: list[list[Any]]):
 def derivatives(c: Any) -> dict[str, Any]:
     """The derivative outputs (module docstring) of a ``kinds.Context`` whose dynamics
     (and, for the kinematic Hessian, kinematics) parts have run."""
-    import sympy as sp
 
-    from .dynamics import ChainDynamics, solve_ldlt
+    from .dynamics import ChainDynamics, inverse_ldlt, solve_ldlt
 
     n, b, q, qd = len(c.q), c.bindings, c.q, c.qd
     out: dict[str, Any] = {}
@@ -81,8 +80,7 @@ def derivatives(c: Any) -> dict[str, Any]:
     for name, seeds in (("dqdd_dq", q), ("dqdd_dqd", qd)):
         columns = _tangents(c, at_fd, seeds, held)
         out[name] = _matrix([solve([-e for e in col]) for col in columns])
-    unit = [[sp.Integer(int(i == k)) for i in range(n)] for k in range(n)]
-    out["minv"] = _matrix([solve(e) for e in unit])
+    out["minv"] = inverse_ldlt(b, M, variables, source)
 
     if "jacobian" in c.out:
         J = c.out["jacobian"]

@@ -37,7 +37,7 @@ from .inertia import rigid_groups
 from .request import ModelRequest
 from .symbols import Bindings, mmul, nmul, num, smat
 
-__all__ = ["ChainDynamics", "solve_ldlt"]
+__all__ = ["ChainDynamics", "inverse_ldlt", "solve_ldlt"]
 
 
 @dataclass(frozen=True)
@@ -320,9 +320,10 @@ class ChainDynamics:
         return f, n
 
 
-def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> list[Any]:
-    """``x`` with ``M x = rhs`` for a symmetric positive definite M, by an unrolled
-    ``M = L D L^T`` (unit lower L, no square roots) and two triangular solves.
+def _ldlt(b: Bindings, M, variables: Sequence[str], source: str):
+    """``(L, inv)`` of ``M = L D L^T`` unrolled (unit lower ``L`` by (row, column) below
+    the diagonal, ``inv[j] = 1 / D_j``, no square roots), every entry bound (value
+    numbering: the same M gives the same bindings, so each solve shares them).
 
     A pivot that is exactly zero (a joint variable that moves no mass and no inertia:
     M is singular whatever q) is a DescriptionError naming the joint (``variables``) and
@@ -344,6 +345,14 @@ def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> li
         for i in range(j + 1, n):
             rest = sum((L[(i, k)] * e[k] for k in range(j)), start=0)
             L[(i, j)] = b.let((M[i, j] - rest) * inv[j])
+    return L, inv
+
+
+def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> list[Any]:
+    """``x`` with ``M x = rhs`` for a symmetric positive definite M, by an unrolled
+    ``M = L D L^T`` (:func:`_ldlt`, its errors) and two triangular solves."""
+    n = M.rows
+    L, inv = _ldlt(b, M, variables, source)
     y: list[Any] = []
     for i in range(n):
         y.append(b.let(rhs[i] - sum((L[(i, k)] * y[k] for k in range(i)), start=0)))
@@ -351,3 +360,24 @@ def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> li
     for i in range(n - 1, -1, -1):
         x[i] = b.let(y[i] * inv[i] - sum((L[(k, i)] * x[k] for k in range(i + 1, n)), start=0))
     return x
+
+
+def inverse_ldlt(b: Bindings, M, variables: Sequence[str], source: str) -> Any:
+    """``M^-1 = W^T D^-1 W`` with ``W = L^-1`` (unit lower) from the same factors as
+    :func:`solve_ldlt` (its errors): about n^3 / 3 multiplications where n solves of the
+    unit vectors take n^3; symmetric, the lower triangle computed and mirrored."""
+    import sympy as sp
+
+    n = M.rows
+    L, inv = _ldlt(b, M, variables, source)
+    W: dict[tuple[int, int], Any] = {(j, j): sp.Integer(1) for j in range(n)}
+    for j in range(n):  # L W = 1, column by column
+        for i in range(j + 1, n):
+            W[(i, j)] = b.let(-sp.Add(*(L[(i, k)] * W[(k, j)] for k in range(j, i))))
+    E = {(k, j): b.let(inv[k] * W[(k, j)]) for j in range(n) for k in range(j, n)}  # D^-1 W
+    lower = {
+        (i, j): b.let(sp.Add(*(W[(k, i)] * E[(k, j)] for k in range(i, n))))
+        for i in range(n)
+        for j in range(i + 1)
+    }
+    return sp.Matrix(n, n, lambda i, j: lower[(max(i, j), min(i, j))])

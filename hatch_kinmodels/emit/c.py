@@ -91,6 +91,20 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
         return expr.name
 
 
+class CWideExpressionPrinter(CExpressionPrinter):
+    """The same C text over ``km_v``, a vector of doubles, one configuration in each lane:
+    the functions through the runtime's lane-by-lane ``kmv_<name>`` (each lane calls the
+    same libm function as the kernel), numbers as scalars (C widens them to every lane)."""
+
+    def function(self, name: str) -> str:
+        return f"kmv_{name}"
+
+    def power(self, base, exp) -> str:
+        if not exp.is_Number:
+            raise ValueError(f"a power of a symbolic exponent in a wide kernel: {exp}")
+        return f"kmv_pow({self._print(base)}, {self._print(exp)})"
+
+
 # C99CodePrinter has its own printers for many functions (exp, log, ...); only the listed
 # functions print, every other one is refused by name
 for _name in dir(C99CodePrinter):
@@ -127,6 +141,7 @@ class CExtensionPrinter(Printer):
     def __init__(self, settings: dict | None = None) -> None:
         super().__init__(settings)
         self.expr = CExpressionPrinter()
+        self.wide = CWideExpressionPrinter()
         self.entries: list[str] = []
         """``{"name", (PyCFunction)..., METH_FASTCALL, NULL}`` lines of the method table."""
 
@@ -200,6 +215,37 @@ class CExtensionPrinter(Printer):
         lines.append("}")
         return "\n".join(lines)
 
+    def wide_kernel(self, cname: str, routine: Routine) -> str:
+        """``static void w_<cname>(a, s, o)``: the kernel's statements over ``km_v`` for
+        ``KM_LANES`` configurations (``a[l]``, ``o[l]`` lane l's arrays and outputs), the
+        same operations in each lane; a batch runs it (the runtime's ``km_run``)."""
+        used = routine.used_symbols()
+        lines = [
+            f"KM_WIDE static void w_{cname}(const double *(*a)[KM_MAX_ARRAYS], const double *s, "
+            "double *(*o)[KM_MAX_OUTPUTS]) {",
+            "    (void)a;",
+            "    (void)s;",
+        ]
+        arrays = [arg for arg in routine.arguments if arg.per_configuration]
+        shared = [s for arg in routine.arguments if not arg.per_configuration for s in arg.symbols]
+        for k, argument in enumerate(arrays):
+            for i, symbol in enumerate(argument.symbols):
+                if symbol in used:
+                    lines.append(f"    const km_v {symbol} = KM_LOAD(a, {k}, {i});")
+        for i, symbol in enumerate(shared):
+            if symbol in used:
+                lines.append(f"    const km_v {symbol} = KM_SPLAT(s[{i}]);")
+        for symbol, expr in routine.bindings:
+            lines.append(f"    const km_v {symbol} = {self.wide.doprint(expr)};")
+        for k, output in enumerate(routine.outputs):
+            for i, entry in enumerate(output.entries):
+                text = self.wide.doprint(entry)
+                if not getattr(entry, "free_symbols", None):
+                    text = f"KM_SPLAT({text})"
+                lines.append(f"    {{ const km_v e = {text}; KM_STORE(o, {k}, {i}, e); }}")
+        lines.append("}")
+        return "\n".join(lines)
+
     def descriptor(
         self,
         cname: str,
@@ -207,10 +253,12 @@ class CExtensionPrinter(Printer):
         outputs: Sequence[Output],
         zero: str | None = None,
         none_is_zero: bool = False,
+        wide: bool = False,
     ) -> str:
         """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
-        None runs it too, as the seed's gravity function has it)."""
+        None runs it too, as the seed's gravity function has it; ``wide``: a batch runs
+        ``w_<cname>``, ``KM_LANES`` configurations at a time)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         kinds = [a.kind for a in routine.arguments if not a.per_configuration]
         if kinds not in ([], [ArgumentKind.MASS, ArgumentKind.POINT]):  # what the runtime reads
@@ -230,7 +278,7 @@ class CExtensionPrinter(Printer):
                 f"static const npy_intp d_{cname}[] = {{{dims}}};",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
                 f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
-                f"{int(none_is_zero)}}};",
+                f"{int(none_is_zero)}, {f'w_{cname}' if wide else 'NULL'}}};",
             ]
         )
 
@@ -250,21 +298,34 @@ class CExtensionPrinter(Printer):
         )
 
     def _function(
-        self, routine: Routine, batch: bool, runner: str = "km_call", none_is_zero: bool = False
+        self,
+        routine: Routine,
+        batch: bool,
+        runner: str = "km_call",
+        none_is_zero: bool = False,
+        wide: bool = False,
     ) -> str:
         """Kernel, descriptor and entry points of one routine (and the kernel of its
         payload-free variant, run when the mass is 0); ``<name>`` runs it with
-        ``runner``, ``<name>_batch`` loops the kernel over N."""
+        ``runner``, ``<name>_batch`` loops the kernel over N (with ``wide``, its wide
+        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest)."""
         name = routine.name
         parts = []
         zero = routine.zero_load
         if zero is not None:
             cname = f"{name}_zero"
-            parts += [self.kernel(cname, zero), self.descriptor(cname, zero, zero.outputs)]
+            if wide:
+                parts.append(self.wide_kernel(cname, zero))
+            parts += [
+                self.kernel(cname, zero),
+                self.descriptor(cname, zero, zero.outputs, wide=wide),
+            ]
         variant = f"{name}_zero" if zero is not None else None
+        if wide:
+            parts.append(self.wide_kernel(name, routine))
         parts += [
             self.kernel(name, routine),
-            self.descriptor(name, routine, routine.outputs, variant, none_is_zero),
+            self.descriptor(name, routine, routine.outputs, variant, none_is_zero, wide),
         ]
         parts.append(self.entry_point(name, name, runner))
         if batch:
@@ -272,8 +333,9 @@ class CExtensionPrinter(Printer):
         return "\n\n".join(parts)
 
     def _print_ModelFunction(self, function: ModelFunction) -> str:
-        # the batch runs the one-configuration kernel for each row: batch equals scalar
-        return self._function(function.single, batch=True)
+        # the batch runs the one-configuration kernel for each row (or its wide kernel,
+        # the same operations lane by lane): batch equals scalar
+        return self._function(function.single, batch=True, wide=function.wide)
 
     def _print_SeedPose(self, function: SeedPose) -> str:
         # km_pose(q, tcp, out): the whole result when there is no tool

@@ -54,11 +54,15 @@ class ModelFunction:
     """A public function for one configuration or a batch (leading axis N).
 
     ``single`` computes one configuration (single-use values inlined), ``batch`` the
-    same outputs for every row of a batch.
+    same outputs for every row of a batch. ``wide``: compiled backends may run the
+    batch several configurations at a time, one in each lane of a vector (for the
+    largest routines, where arithmetic is all the cost; the same operations in each
+    lane, so the same numbers).
     """
 
     single: Routine
     batch: Routine
+    wide: bool = False
 
 
 @dataclass(frozen=True)
@@ -391,6 +395,7 @@ def model_function(
     doc: Doc,
     zero_load: bool = False,
     inline: bool = True,
+    wide: bool = False,
 ) -> ModelFunction:
     """A public function of ``arguments`` (per configuration ones first) to ``output``
     (or to several outputs, returned as a tuple).
@@ -398,7 +403,8 @@ def model_function(
     With ``zero_load``, the routine carries its payload-free variant, specialised to
     ``load = 0`` (worth it where the payload is a large share of the work: gravity).
     Without ``inline`` one configuration runs the batch's bindings as they are (for
-    very large routines, where inlining costs more generation time than it saves).
+    very large routines, where inlining costs more generation time than it saves);
+    ``wide`` as ``ModelFunction``'s.
     """
     outputs = output if isinstance(output, tuple) else (output,)
     entries = [e for o in outputs for e in o.entries]
@@ -410,7 +416,7 @@ def model_function(
         per_config = tuple(a for a in arguments if a.per_configuration)
         zero = Routine(name, per_config, outputs, ()).with_outputs(entries0, bindings0)
     batch = Routine(name, arguments, outputs, bindings, doc, zero_load=zero)
-    return ModelFunction(single=_single(batch) if inline else batch, batch=batch)
+    return ModelFunction(single=_single(batch) if inline else batch, batch=batch, wide=wide)
 
 
 def gravity_routines(d: Derivation, nj: int, seed_name: str) -> tuple[ModelFunction, SeedGravity]:
@@ -629,7 +635,7 @@ def derivatives_functions(d: Derivation, nj: int, names: tuple[str, str]) -> Kin
     from .derivatives import derivative_specs
 
     functions = [
-        model_function(d, name, args, outputs, doc, inline=False)
+        model_function(d, name, args, outputs, doc, inline=False, wide=True)
         for name, args, outputs, doc in derivative_specs(d, nj, _payload(d), _PAYLOAD_DOCS)
     ]
     return [f.single.name for f in functions], [*functions]

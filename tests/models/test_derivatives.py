@@ -7,10 +7,13 @@ finite differences of the module's own functions.
 joints, armature included), ``kinematic_hessian`` against ``getFrameKinematicHessian``
 (LOCAL_WORLD_ALIGNED), all mapped through the mimic multipliers ``G``; every one against
 fourth-order central differences of the module's values; batches equal single calls; the
-C backend equals the Python one.
+C backend equals the Python one, and its batches (wide kernels, several configurations
+per vector) equal its single calls bit for bit.
 """
 
 from __future__ import annotations
+
+import re
 
 import numpy as np
 import pytest
@@ -218,6 +221,48 @@ def test_c_backend_equals_python(tmp_path):
             assert len(ours) == len(theirs)
             for a, b in zip(ours, theirs, strict=True):
                 np.testing.assert_allclose(b, a, rtol=1e-12, atol=1e-12, err_msg=f)
+
+
+WIDE = ("inverse_dynamics_derivatives", "forward_dynamics_derivatives", "gravity_derivative")
+
+
+def test_c_batches_of_derivatives_run_wide_kernels():
+    """The C source of a module with derivatives gives each derivative function a wide
+    kernel (KM_LANES configurations at a time, one per vector lane) that its descriptor
+    names, and no other function one (their batches stay one configuration at a time)."""
+    from hatch_kinmodels.emit import emit_sources
+
+    model, base, tip = random_model(0, n=2)
+    _, source = emit_sources(ModelRequest("wide", model, base, tip, kinds=frozenset(KINDS)), "c")
+    assert source is not None
+    named = dict(re.findall(r'static const km_function f_(\w+) = \{"\w+", .*, (\w+)\};', source))
+    for name in (*WIDE, "kinematic_hessian"):
+        assert named.pop(name) == f"w_{name}"
+        assert f"KM_WIDE static void w_{name}(" in source
+    assert named and set(named.values()) == {"NULL"}, named
+
+
+@pytest.mark.compiler
+def test_c_wide_batches_equal_one_configuration_at_a_time(tmp_path):
+    """Every row of a C batch (the wide kernel over KM_LANES rows, the kernel for the rest)
+    is the C one-configuration call bit for bit, for every batch length up to 9."""
+    from tests.helpers.compiled import both
+
+    model, base, tip = random_model(5, n=3)
+    _, c = both(ModelRequest("cwide", model, base, tip, kinds=frozenset(KINDS)), tmp_path)
+    for count in range(1, 10):
+        q, qd, qdd = states(c.NJ, 20 + count, count=count)
+        for name in WIDE:
+            args = (q,) if name == "gravity_derivative" else (q, qd, qdd)
+            for payload in ((), (0.4, (0.02, -0.01, 0.03))):
+                batch = parts(getattr(c, name)(*args, *payload))
+                for i in range(count):
+                    single = parts(getattr(c, name)(*(a[i] for a in args), *payload))
+                    for b, one in zip(batch, single, strict=True):
+                        np.testing.assert_array_equal(b[i], one, err_msg=f"{name} {count} {i}")
+        H = c.kinematic_hessian(q)
+        for i in range(count):
+            np.testing.assert_array_equal(H[i], c.kinematic_hessian(q[i]))
 
 
 def test_without_kinematics_there_is_no_kinematic_hessian():

@@ -69,6 +69,52 @@
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
 
 typedef void (*km_kernel)(const double *const *a, const double *s, double *const *o);
+/* A wide kernel: KM_LANES configurations at once, one in each lane of a vector of doubles
+   (GCC's and clang's vector extension): a[l][k] / o[l][k] are the arrays and outputs of
+   lane l. Each lane runs the same operations as the kernel (no fused multiply-add, libm
+   for cos, sin, ... lane by lane), so the same numbers as KM_LANES kernel calls. On x86
+   four lanes in AVX, compiled for it alone (target attribute, no -march) and run only
+   where the CPU has it (KM_HAVE_WIDE, at run time); elsewhere two lanes (NEON on arm64). */
+#if defined(__x86_64__) || defined(__i386__)
+#define KM_LANES 4
+#define KM_WIDE __attribute__((target("avx")))
+#define KM_HAVE_WIDE() __builtin_cpu_supports("avx")
+#define KM_SPLAT(x) {x, x, x, x}
+#define KM_LOAD(a, k, i) {a[0][k][i], a[1][k][i], a[2][k][i], a[3][k][i]}
+#define KM_STORE(o, k, i, e) \
+    (o[0][k][i] = (e)[0], o[1][k][i] = (e)[1], o[2][k][i] = (e)[2], o[3][k][i] = (e)[3])
+#else
+#define KM_LANES 2
+#define KM_WIDE
+#define KM_HAVE_WIDE() 1
+#define KM_SPLAT(x) {x, x}
+#define KM_LOAD(a, k, i) {a[0][k][i], a[1][k][i]}
+#define KM_STORE(o, k, i, e) (o[0][k][i] = (e)[0], o[1][k][i] = (e)[1])
+#endif
+
+typedef double km_v __attribute__((vector_size(8 * KM_LANES)));
+typedef void (*km_wide)(const double *(*a)[KM_MAX_ARRAYS], const double *s,
+                        double *(*o)[KM_MAX_OUTPUTS]);
+
+#define KM_LANEWISE(name, call)                       \
+    KM_WIDE static inline km_v kmv_##name(km_v x) {   \
+        km_v r = x;                                   \
+        for (int l = 0; l < KM_LANES; l++) r[l] = call; \
+        return r;                                     \
+    }
+KM_LANEWISE(cos, cos(x[l]))
+KM_LANEWISE(sin, sin(x[l]))
+KM_LANEWISE(sqrt, sqrt(x[l]))
+KM_WIDE static inline km_v kmv_atan2(km_v y, km_v x) {
+    km_v r = x;
+    for (int l = 0; l < KM_LANES; l++) r[l] = atan2(y[l], x[l]);
+    return r;
+}
+KM_WIDE static inline km_v kmv_pow(km_v x, double e) {
+    km_v r = x;
+    for (int l = 0; l < KM_LANES; l++) r[l] = pow(x[l], e);
+    return r;
+}
 
 typedef struct km_function {
     const char *name;
@@ -80,6 +126,7 @@ typedef struct km_function {
     const struct km_function *zero; /* the payload-free variant, run when the mass is 0 */
     const npy_intp *dims;   /* per output: its number of dimensions, then its shape */
     int none_is_zero;       /* a mass of None is no payload (the seed's gravity function) */
+    km_wide wide;           /* NULL, or the wide kernel a batch runs, KM_LANES at a time */
 } km_function;
 
 /* The memory of the arrays one call returns, their base: ob_size doubles after a header
@@ -386,12 +433,22 @@ typedef struct {
 
 static void km_run(const km_range *r) {
     const km_function *f = r->f;
-    const double *a[KM_MAX_ARRAYS];
-    double *o[KM_MAX_OUTPUTS];
-    for (Py_ssize_t i = r->start; i < r->stop; i++) {
-        for (int k = 0; k < f->arrays; k++) a[k] = r->a[k] + i * KM_NJ;
-        for (int k = 0; k < f->outputs; k++) o[k] = r->o[k] + i * f->sizes[k];
-        f->kernel(a, r->s, o);
+    const double *a[KM_LANES][KM_MAX_ARRAYS];
+    double *o[KM_LANES][KM_MAX_OUTPUTS];
+    Py_ssize_t i = r->start;
+    if (f->wide != NULL && KM_HAVE_WIDE()) {
+        for (; i + KM_LANES <= r->stop; i += KM_LANES) {
+            for (int l = 0; l < KM_LANES; l++) {
+                for (int k = 0; k < f->arrays; k++) a[l][k] = r->a[k] + (i + l) * KM_NJ;
+                for (int k = 0; k < f->outputs; k++) o[l][k] = r->o[k] + (i + l) * f->sizes[k];
+            }
+            f->wide(a, r->s, o);
+        }
+    }
+    for (; i < r->stop; i++) { /* the rest (all without a wide kernel): one at a time */
+        for (int k = 0; k < f->arrays; k++) a[0][k] = r->a[k] + i * KM_NJ;
+        for (int k = 0; k < f->outputs; k++) o[0][k] = r->o[k] + i * f->sizes[k];
+        f->kernel(a[0], r->s, o[0]);
     }
 }
 
