@@ -5,7 +5,9 @@ compiles it (``pipeline/toolchain.py``). It prints the same routines as the Pyth
 (no second derivation): each public function's one-configuration routine (and its
 payload-free variant) becomes a kernel, straight-line C over doubles, and the pasted
 runtime (``emit/runtime/extension.c``, over NumPy's C API) runs it for one configuration
-or loops it over a batch with the GIL released; the seed's pose function also applies
+or loops it over a batch with the GIL released (a ``wide`` function's batch runs its wide
+kernel, the same statements over ``km_v`` vectors, one configuration per lane, printed by
+:class:`CWideExpressionPrinter`); the seed's pose function also applies
 its ``out`` there when it has no tool. The Python wrapper module that keeps the public API,
 docstrings and argument checks is printed by ``emit/wrapper.py``.
 
@@ -190,11 +192,13 @@ class CExtensionPrinter(Printer):
         return "\n\n".join(["\n".join(header), *functions, "\n".join(table)]) + "\n"
 
     # -- kernels ------------------------------------------------------------------------
-    def kernel(self, cname: str, routine: Routine) -> str:
-        """``static void k_<cname>(a, s, o)``: the routine's outputs for one configuration."""
+    def kernel(self, cname: str, routine: Routine, fast: bool = False) -> str:
+        """``static void k_<cname>(a, s, o)``: the routine's outputs for one configuration
+        (``fast``: ``x_<cname>``, the same statements compiled for AVX, x86 only)."""
         used = routine.used_symbols()
+        head = "KM_WIDE static void x_" if fast else "static void k_"
         lines = [
-            f"static void k_{cname}(const double *const *a, const double *s, double *const *o) {{",
+            f"{head}{cname}(const double *const *a, const double *s, double *const *o) {{",
             "    (void)a;",
             "    (void)s;",
         ]
@@ -213,6 +217,8 @@ class CExtensionPrinter(Printer):
             for i, entry in enumerate(output.entries):
                 lines.append(f"    o[{k}][{i}] = {self.expr.doprint(entry)};")
         lines.append("}")
+        if fast:
+            return "\n".join(["#ifdef KM_X86", *lines, "#endif"])
         return "\n".join(lines)
 
     def wide_kernel(self, cname: str, routine: Routine) -> str:
@@ -258,7 +264,8 @@ class CExtensionPrinter(Printer):
         """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
         None runs it too, as the seed's gravity function has it; ``wide``: a batch runs
-        ``w_<cname>``, ``KM_LANES`` configurations at a time)."""
+        ``w_<cname>``, ``KM_LANES`` configurations at a time, and on x86 one
+        configuration runs ``x_<cname>``, the kernel compiled for AVX, where it can)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         kinds = [a.kind for a in routine.arguments if not a.per_configuration]
         if kinds not in ([], [ArgumentKind.MASS, ArgumentKind.POINT]):  # what the runtime reads
@@ -278,7 +285,8 @@ class CExtensionPrinter(Printer):
                 f"static const npy_intp d_{cname}[] = {{{dims}}};",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
                 f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
-                f"{int(none_is_zero)}, {f'w_{cname}' if wide else 'NULL'}}};",
+                f"{int(none_is_zero)}, {f'w_{cname}' if wide else 'NULL'}, "
+                f"{f'KM_X86_ONLY(x_{cname})' if wide else 'NULL'}}};",
             ]
         )
 
@@ -308,21 +316,22 @@ class CExtensionPrinter(Printer):
         """Kernel, descriptor and entry points of one routine (and the kernel of its
         payload-free variant, run when the mass is 0); ``<name>`` runs it with
         ``runner``, ``<name>_batch`` loops the kernel over N (with ``wide``, its wide
-        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest)."""
+        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest, and
+        its fast kernel, compiled for AVX on x86)."""
         name = routine.name
         parts = []
         zero = routine.zero_load
         if zero is not None:
             cname = f"{name}_zero"
             if wide:
-                parts.append(self.wide_kernel(cname, zero))
+                parts += [self.wide_kernel(cname, zero), self.kernel(cname, zero, fast=True)]
             parts += [
                 self.kernel(cname, zero),
                 self.descriptor(cname, zero, zero.outputs, wide=wide),
             ]
         variant = f"{name}_zero" if zero is not None else None
         if wide:
-            parts.append(self.wide_kernel(name, routine))
+            parts += [self.wide_kernel(name, routine), self.kernel(name, routine, fast=True)]
         parts += [
             self.kernel(name, routine),
             self.descriptor(name, routine, routine.outputs, variant, none_is_zero, wide),

@@ -228,18 +228,21 @@ WIDE = ("inverse_dynamics_derivatives", "forward_dynamics_derivatives", "gravity
 
 def test_c_batches_of_derivatives_run_wide_kernels():
     """The C source of a module with derivatives gives each derivative function a wide
-    kernel (KM_LANES configurations at a time, one per vector lane) that its descriptor
-    names, and no other function one (their batches stay one configuration at a time)."""
+    kernel (KM_LANES configurations at a time, one per vector lane) and, on x86, a fast
+    kernel (its statements compiled for AVX) that its descriptor names, and no other
+    function either (they run their one kernel)."""
     from hatch_kinmodels.emit import emit_sources
 
     model, base, tip = random_model(0, n=2)
     _, source = emit_sources(ModelRequest("wide", model, base, tip, kinds=frozenset(KINDS)), "c")
     assert source is not None
-    named = dict(re.findall(r'static const km_function f_(\w+) = \{"\w+", .*, (\w+)\};', source))
+    descriptor = r'static const km_function f_(\w+) = \{"\w+", .*, (\w+), ([\w()]+)\};'
+    named = {name: rest for name, *rest in re.findall(descriptor, source)}
     for name in (*WIDE, "kinematic_hessian"):
-        assert named.pop(name) == f"w_{name}"
+        assert named.pop(name) == [f"w_{name}", f"KM_X86_ONLY(x_{name})"]
         assert f"KM_WIDE static void w_{name}(" in source
-    assert named and set(named.values()) == {"NULL"}, named
+        assert f"#ifdef KM_X86\nKM_WIDE static void x_{name}(" in source
+    assert named and all(rest == ["NULL", "NULL"] for rest in named.values()), named
 
 
 @pytest.mark.compiler

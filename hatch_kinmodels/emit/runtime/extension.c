@@ -34,7 +34,9 @@
      HATCH_KINMODELS_THREADS threads (unset or 1: the calling thread only; an integer
      k: at most k threads; "auto": one per online CPU; a thread gets at least
      KM_MIN_CHUNK configurations). Every configuration is computed alone, so results
-     do not depend on the number of threads.
+     do not depend on the number of threads. A function with a wide kernel (km_wide)
+     runs KM_LANES configurations per call of it, the rest one at a time: each lane the
+     same operations as the kernel, so a batch still equals its rows bit for bit.
 
    Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
    import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
@@ -74,8 +76,14 @@ typedef void (*km_kernel)(const double *const *a, const double *s, double *const
    lane l. Each lane runs the same operations as the kernel (no fused multiply-add, libm
    for cos, sin, ... lane by lane), so the same numbers as KM_LANES kernel calls. On x86
    four lanes in AVX, compiled for it alone (target attribute, no -march) and run only
-   where the CPU has it (KM_HAVE_WIDE, at run time); elsewhere two lanes (NEON on arm64). */
+   where the CPU has it (KM_HAVE_WIDE, at run time); elsewhere two lanes (NEON on arm64).
+   On x86 such a function also has a fast kernel: the kernel's own statements compiled for
+   AVX (VEX encoding: three operands, so about half the register copies of SSE2's, and no
+   merging scalar moves), which one configuration and a batch's rest run where the CPU
+   has AVX; KM_X86_ONLY(x) is x on x86, NULL elsewhere. */
 #if defined(__x86_64__) || defined(__i386__)
+#define KM_X86 1
+#define KM_X86_ONLY(x) x
 #define KM_LANES 4
 #define KM_WIDE __attribute__((target("avx")))
 #define KM_HAVE_WIDE() __builtin_cpu_supports("avx")
@@ -84,6 +92,7 @@ typedef void (*km_kernel)(const double *const *a, const double *s, double *const
 #define KM_STORE(o, k, i, e) \
     (o[0][k][i] = (e)[0], o[1][k][i] = (e)[1], o[2][k][i] = (e)[2], o[3][k][i] = (e)[3])
 #else
+#define KM_X86_ONLY(x) NULL
 #define KM_LANES 2
 #define KM_WIDE
 #define KM_HAVE_WIDE() 1
@@ -127,7 +136,13 @@ typedef struct km_function {
     const npy_intp *dims;   /* per output: its number of dimensions, then its shape */
     int none_is_zero;       /* a mass of None is no payload (the seed's gravity function) */
     km_wide wide;           /* NULL, or the wide kernel a batch runs, KM_LANES at a time */
+    km_kernel fast;         /* NULL, or the kernel compiled for AVX (x86), run where it can */
 } km_function;
+
+/* The kernel that computes one configuration of `f` here: its fast one where it can run. */
+static km_kernel km_one(const km_function *f) {
+    return f->fast != NULL && KM_HAVE_WIDE() ? f->fast : f->kernel;
+}
 
 /* The memory of the arrays one call returns, their base: ob_size doubles after a header
    of KM_BLOCK_HEAD bytes (a multiple of 16, as PyObject_Malloc's alignment is), never
@@ -333,7 +348,7 @@ static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t
     }
     PyObject *out = km_outputs(f, -1, o);
     if (out == NULL) return NULL;
-    f->kernel(a, s, o);
+    km_one(f)(a, s, o);
     return out;
 }
 
@@ -445,10 +460,11 @@ static void km_run(const km_range *r) {
             f->wide(a, r->s, o);
         }
     }
+    km_kernel one = km_one(f);
     for (; i < r->stop; i++) { /* the rest (all without a wide kernel): one at a time */
         for (int k = 0; k < f->arrays; k++) a[0][k] = r->a[k] + i * KM_NJ;
         for (int k = 0; k < f->outputs; k++) o[0][k] = r->o[k] + i * f->sizes[k];
-        f->kernel(a[0], r->s, o[0]);
+        one(a[0], r->s, o[0]);
     }
 }
 
