@@ -45,7 +45,7 @@ from .inertia import base_group, rigid_groups
 from .request import ModelRequest
 from .symbols import Bindings, mmul, nmul, num, smat
 
-__all__ = ["ChainDynamics", "solve_ldlt"]
+__all__ = ["ChainDynamics", "inverse_ldlt", "solve_ldlt"]
 
 
 @dataclass(frozen=True)
@@ -445,9 +445,11 @@ class ChainDynamics:
         return f, n
 
 
-def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> list[Any]:
-    """``x`` with ``M x = rhs`` for a symmetric positive definite M, by an unrolled
-    ``M = L D L^T`` (unit lower L, no square roots) and two triangular solves.
+def _ldlt(b: Bindings, M, variables: Sequence[str], source: str):
+    """``(L, inv, order)`` of ``P M P^T = L D L^T`` unrolled (unit lower ``L`` by (row,
+    column) below the diagonal, ``inv[j] = 1 / D_j``, no square roots; ``order[i]`` the
+    variable at position ``i``), every entry bound (value numbering: the same M gives the
+    same bindings, so each solve shares them).
 
     The variables are eliminated last first (children before their parents, the variables
     being parents first): Featherstone's ``L^T D L`` ("Efficient factorization of the
@@ -465,13 +467,8 @@ def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> li
     L: dict[tuple[int, int], Any] = {}
     D: list[Any] = []
     inv: list[Any] = []
-
-    def row(i: int, j: int) -> list[int]:
-        """The columns k < j where row i of L is not zero."""
-        return [k for k in range(j) if L[(i, k)] != 0]
-
     for j in range(n):
-        known = row(j, j)
+        known = _nonzero(L, j, j)
         e = {k: b.let(L[(j, k)] * D[k]) for k in known}  # L_jk D_k
         D.append(b.let(A[j][j] - sum((L[(j, k)] * e[k] for k in known), start=0)))
         if D[j] == 0:
@@ -484,11 +481,46 @@ def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> li
         for i in range(j + 1, n):
             rest = sum((L[(i, k)] * e[k] for k in known if L[(i, k)] != 0), start=0)
             L[(i, j)] = b.let((A[i][j] - rest) * inv[j])
+    return L, inv, order
+
+
+def _nonzero(L: dict[tuple[int, int], Any], i: int, j: int) -> list[int]:
+    """The columns k < j where row i of L is not zero."""
+    return [k for k in range(j) if L[(i, k)] != 0]
+
+
+def solve_ldlt(b: Bindings, M, rhs, variables: Sequence[str], source: str) -> list[Any]:
+    """``x`` with ``M x = rhs`` for a symmetric positive definite M, by an unrolled
+    ``M = L D L^T`` (:func:`_ldlt`, its order and errors) and two triangular solves."""
+    n = M.rows
+    L, inv, order = _ldlt(b, M, variables, source)
     y: list[Any] = []
     for i in range(n):
-        y.append(b.let(rhs[order[i]] - sum((L[(i, k)] * y[k] for k in row(i, i)), start=0)))
+        y.append(b.let(rhs[order[i]] - sum((L[(i, k)] * y[k] for k in _nonzero(L, i, i)), start=0)))
     x: list[Any] = [0] * n
     for i in range(n - 1, -1, -1):
         below = [k for k in range(i + 1, n) if L[(k, i)] != 0]
         x[i] = b.let(y[i] * inv[i] - sum((L[(k, i)] * x[k] for k in below), start=0))
     return [x[order.index(v)] for v in range(n)]
+
+
+def inverse_ldlt(b: Bindings, M, variables: Sequence[str], source: str) -> Any:
+    """``M^-1 = P^T W^T D^-1 W P`` with ``W = L^-1`` (unit lower) from the same factors as
+    :func:`solve_ldlt` (its order and errors): about n^3 / 3 multiplications where n solves
+    of the unit vectors take n^3; symmetric, the lower triangle computed and mirrored."""
+    import sympy as sp
+
+    n = M.rows
+    L, inv, order = _ldlt(b, M, variables, source)
+    W: dict[tuple[int, int], Any] = {(j, j): sp.Integer(1) for j in range(n)}
+    for j in range(n):  # L W = 1, column by column
+        for i in range(j + 1, n):
+            W[(i, j)] = b.let(-sp.Add(*(L[(i, k)] * W[(k, j)] for k in range(j, i))))
+    E = {(k, j): b.let(inv[k] * W[(k, j)]) for j in range(n) for k in range(j, n)}  # D^-1 W
+    lower = {
+        (i, j): b.let(sp.Add(*(W[(k, i)] * E[(k, j)] for k in range(i, n))))
+        for i in range(n)
+        for j in range(i + 1)
+    }
+    at = {v: i for i, v in enumerate(order)}  # variable -> position
+    return sp.Matrix(n, n, lambda v, w: lower[(max(at[v], at[w]), min(at[v], at[w]))])
