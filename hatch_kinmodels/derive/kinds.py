@@ -153,7 +153,7 @@ _POSE_DOC = """\
 _FRAMES_DOC = """\
 - ``fk_frames``/``jacobian_frames`` (when ``FRAMES`` is not empty) give the pose
   and Jacobian of every frame at once, in ``FRAMES`` order (a column is zero for a
-  joint that does not move the frame).
+  joint that does not move the frame); ``frame_positions`` only their origins.
 """
 _GRAVITY_DOC = """\
 - ``gravity`` returns the joint torques that hold the robot still against

@@ -31,8 +31,14 @@ from sympy.printing.printer import Printer
 from .. import __version__
 from ..errors import KinModelsError
 from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
-from ..routines.routine import ArgumentKind, Output, Routine
-from .python import HEADER
+from ..routines.routine import ArgumentKind, Doc, Output, Routine
+from .python import (
+    HEADER,
+    SEED_GRAVITY_PARAMETERS,
+    SEED_POSE_PARAMETERS,
+    PythonModulePrinter,
+    doc_lines,
+)
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
 
@@ -128,7 +134,7 @@ class CExtensionPrinter(Printer):
         super().__init__(settings)
         self.expr = CExpressionPrinter()
         self.entries: list[str] = []
-        """``{"name", (PyCFunction)..., METH_FASTCALL, NULL}`` lines of the method table."""
+        """``{"name", (PyCFunction)..., METH_FASTCALL, doc}`` lines of the method table."""
 
     def doprint(self, node: Any) -> str:  # type: ignore[override]
         return self._print(node)
@@ -157,6 +163,7 @@ class CExtensionPrinter(Printer):
         table = [
             "static PyMethodDef km_methods[] = {",
             *(f"    {entry}" for entry in self.entries),
+            '    {"_bind", (PyCFunction)(void (*)(void))km_bind, METH_FASTCALL, NULL},'
             "    {NULL, NULL, 0, NULL},",
             "};",
             "",
@@ -166,8 +173,8 @@ class CExtensionPrinter(Printer):
             "};",
             "",
             "static struct PyModuleDef km_module = {",
-            f'    PyModuleDef_HEAD_INIT, "{name}", NULL, 0, km_methods, km_slots,',
-            "    NULL, NULL, NULL,",
+            f'    PyModuleDef_HEAD_INIT, "{name}", NULL, sizeof(km_state), km_methods, km_slots,',
+            "    km_traverse, km_clear, km_free,",
             "};",
             "",
             f"PyMODINIT_FUNC PyInit_{name}(void) {{ return PyModuleDef_Init(&km_module); }}",
@@ -207,10 +214,12 @@ class CExtensionPrinter(Printer):
         outputs: Sequence[Output],
         zero: str | None = None,
         none_is_zero: bool = False,
+        out: bool = False,
     ) -> str:
         """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
-        None runs it too, as the seed's gravity function has it)."""
+        None runs it too, as the seed's gravity function has it; ``out``: a model
+        function, which takes ``out=`` and batches)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         kinds = [a.kind for a in routine.arguments if not a.per_configuration]
         if kinds not in ([], [ArgumentKind.MASS, ArgumentKind.POINT]):  # what the runtime reads
@@ -230,56 +239,88 @@ class CExtensionPrinter(Printer):
                 f"static const npy_intp d_{cname}[] = {{{dims}}};",
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
                 f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
-                f"{int(none_is_zero)}}};",
+                f"{int(none_is_zero)}, {int(out)}}};",
             ]
         )
 
-    def entry_point(self, cname: str, method: str, runner: str) -> str:
-        """A METH_FASTCALL function ``py_<method>`` running ``f_<cname>`` with ``runner``."""
-        self.entries.append(
-            f'{{"{method}", (PyCFunction)(void (*)(void))py_{method}, METH_FASTCALL, NULL}},'
-        )
-        return "\n".join(
-            [
-                f"static PyObject *py_{method}(PyObject *self, PyObject *const *args, "
-                "Py_ssize_t nargs) {",
-                "    (void)self;",
-                f"    return {runner}(&f_{cname}, args, nargs);",
+    def entry_point(
+        self, name: str, runner: str, names: Sequence[str], parameters: str, doc: Doc
+    ) -> str:
+        """The public C function ``<name>`` (its text signature ``parameters`` and docstring
+        ``doc``, the Python module's) and the strict ``_<name>``: ``runner`` over the
+        parameters ``names`` of ``f_<name>`` (``km_dispatch``)."""
+        if len(names) > c_helper("extension").limit("PARAMS"):
+            raise ValueError(f"{name}: {len(names)} parameters")
+        text = "\n".join([f"{name}($module, {parameters})", "--", "", *doc_lines(doc)])
+        flags = "METH_FASTCALL | METH_KEYWORDS"
+        self.entries += [
+            f'{{"{name}", (PyCFunction)(void (*)(void))py_{name}, {flags}, doc_{name}}},',
+            f'{{"_{name}", (PyCFunction)(void (*)(void))ps_{name}, {flags}, NULL}},',
+        ]
+        quoted = ", ".join(f'"{n}"' for n in names)
+        lines = [
+            f"static const char *const n_{name}[] = {{{quoted}}};",
+            f"static const km_entry e_{name} = {{&f_{name}, {runner}, {len(names)}, n_{name}}};",
+            f"static const char doc_{name}[] =",
+            *(f"    {line}" for line in c_string(text)),
+            "    ;",
+        ]
+        for prefix, strict in (("py", 0), ("ps", 1)):
+            lines += [
+                f"static PyObject *{prefix}_{name}(PyObject *self, PyObject *const *args, "
+                "Py_ssize_t nargs,",
+                "                         PyObject *kwnames) {",
+                f"    return km_dispatch(self, &e_{name}, {strict}, args, nargs, kwnames);",
                 "}",
             ]
-        )
+        return "\n".join(lines)
 
     def _function(
-        self, routine: Routine, batch: bool, runner: str = "km_call", none_is_zero: bool = False
+        self,
+        routine: Routine,
+        parameters: str,
+        doc: Doc,
+        runner: str = "km_call",
+        none_is_zero: bool = False,
+        out: bool = False,
+        names: Sequence[str] | None = None,
     ) -> str:
         """Kernel, descriptor and entry points of one routine (and the kernel of its
-        payload-free variant, run when the mass is 0); ``<name>`` runs it with
-        ``runner``, ``<name>_batch`` loops the kernel over N."""
+        payload-free variant, run when the mass is 0), run by ``runner``; with ``out``,
+        it takes ``out=`` and batches (the kernel for each row). ``names``: its
+        parameters when they are not the routine's arguments (and ``out``)."""
         name = routine.name
         parts = []
         zero = routine.zero_load
         if zero is not None:
             cname = f"{name}_zero"
-            parts += [self.kernel(cname, zero), self.descriptor(cname, zero, zero.outputs)]
+            parts += [
+                self.kernel(cname, zero),
+                self.descriptor(cname, zero, zero.outputs, out=out),
+            ]
         variant = f"{name}_zero" if zero is not None else None
         parts += [
             self.kernel(name, routine),
-            self.descriptor(name, routine, routine.outputs, variant, none_is_zero),
+            self.descriptor(name, routine, routine.outputs, variant, none_is_zero, out),
         ]
-        parts.append(self.entry_point(name, name, runner))
-        if batch:
-            parts.append(self.entry_point(name, f"{name}_batch", "km_batch"))
+        if names is None:
+            names = [a.name for a in routine.arguments] + (["out"] if out else [])
+        parts.append(self.entry_point(name, runner, names, parameters, doc))
         return "\n\n".join(parts)
 
     def _print_ModelFunction(self, function: ModelFunction) -> str:
         # the batch runs the one-configuration kernel for each row: batch equals scalar
-        return self._function(function.single, batch=True)
+        single = function.single
+        parameters = PythonModulePrinter.parameters(single)
+        return self._function(single, parameters, function.doc, out=True)
 
     def _print_SeedPose(self, function: SeedPose) -> str:
         # km_pose(q, tcp, out): the whole result when there is no tool
-        if [o.shape for o in function.routine.outputs][:2] != [(3,), (3, 3)]:
-            raise ValueError(f"{function.routine.name}: the outputs are not p, R, J")
-        return self._function(function.routine, batch=False, runner="km_pose")
+        routine = function.routine
+        if [o.shape for o in routine.outputs][:2] != [(3,), (3, 3)]:
+            raise ValueError(f"{routine.name}: the outputs are not p, R, J")
+        names = ("q", "tcp", "out")  # the seed's parameters, not the routine's
+        return self._function(routine, SEED_POSE_PARAMETERS, routine.doc, "km_pose", names=names)
 
     def _print_IkFunction(self, function: IkFunction) -> str:
         """The chain's constants, the class's solver and the runtime's subproblems
@@ -311,4 +352,24 @@ class CExtensionPrinter(Printer):
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         # the seed's load=None is no payload, as 0 is
-        return self._function(function.routine, batch=False, none_is_zero=True)
+        routine = function.routine
+        return self._function(routine, SEED_GRAVITY_PARAMETERS, routine.doc, none_is_zero=True)
+
+
+def c_string(text: str) -> list[str]:
+    """``text`` as the lines of a C string literal: ASCII, one ``"...\\n"`` a line, with
+    quotes, backslashes, ``?`` (no trigraphs) and every other byte escaped."""
+    lines = []
+    for line in text.split("\n"):
+        out = []
+        for byte in line.encode("utf-8"):
+            char = chr(byte)
+            if char in '"\\?':
+                out.append("\\" + char)
+            elif 32 <= byte < 127:
+                out.append(char)
+            else:
+                out.append(f"\\{byte:03o}")
+        lines.append(f'"{"".join(out)}\\n"')
+    lines[-1] = lines[-1][:-3] + '"'  # no newline after the last line
+    return lines

@@ -3,29 +3,32 @@
 ``CWrapperPrinter().doprint(module)`` prints ``<name>.py`` for ``backend = "c"``: the
 same public API, docstrings, constants, argument checks and error messages as the
 Python printer's module (it is a subclass that only replaces the lines that compute),
-with ``BACKEND = 'c'``. Where the Python module computes, it calls the extension
+with ``BACKEND = 'c'``. Its public functions are the C functions of the extension
 ``_kinmodels_<name>`` (``emit/c.py``), loaded from the file beside it
-(``emit/runtime/extension.py``), which returns new numpy arrays. One configuration is
-one C call: the extension returns None unless every argument is already in its fast
-form (a C-contiguous float64 ndarray of one configuration, a float mass, a tuple of 3
-floats), and only then does the wrapper run the Python module's checks, in its order
-and with its errors, and call again; no arithmetic runs in Python. The seed's pose
-function hands ``tcp`` and ``out`` to C too: without a tool, the whole result comes
-from that one call. A batch is one C call (the extension makes its arrays C-contiguous
-float64 itself).
+(``emit/runtime/extension.py``), with the Python module's names, signatures and
+docstrings: a call with every argument in the fast form (C-contiguous float64 ndarrays
+of one configuration or a batch, a float mass, a tuple of 3 floats, a valid ``out``)
+runs no Python code at all. For anything else the C function calls the function this
+module binds to its name (``_c._bind``), a Python function of that name: the Python module's
+checks and conversions, in its order and with its errors, then the strict C function
+``_c._<name>``; no arithmetic runs in Python. The seed's pose function computes its
+tool and output form here when it has a tool.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 
-from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity
+from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import ArgumentKind, Routine
 from .c import extension_name
-from .python import PythonModulePrinter, indent
+from .python import SEED_GRAVITY_PARAMETERS, SEED_POSE_PARAMETERS, PythonModulePrinter, indent
 from .runtime import Helper, helper
 
 __all__ = ["CWrapperPrinter"]
+
+PR = '"pR"'
+"""The seed's output form (p, R, J), as a literal."""
 
 
 class CWrapperPrinter(PythonModulePrinter):
@@ -46,19 +49,17 @@ class CWrapperPrinter(PythonModulePrinter):
         return "_ik_c(T, q_near, limits)"
 
     @staticmethod
-    def _call(routine: Routine, arrays: Sequence[str] | None = None) -> str:
-        """``_c.<name>(q, ..., load, com)``: the arrays (or ``arrays``), then the payload."""
-        names = [a.name for a in routine.arguments if a.per_configuration]
-        shared = [a.name for a in routine.arguments if not a.per_configuration]
-        return f"_c.{routine.name}({', '.join([*(arrays or names), *shared])})"
-
-    @staticmethod
-    def _contiguous(routine: Routine) -> list[str]:
-        return [
-            f"_np.ascontiguousarray({a.name}, dtype=_F8)"
+    def _call(routine: Routine, shared: Sequence[str] | None = None, out: bool = False) -> str:
+        """``_c._<name>(q, ..., load, com)``, the strict C function: the arrays made
+        C-contiguous, aligned float64, then the payload (or ``shared``), then ``out``."""
+        names = [a.name for a in routine.arguments if not a.per_configuration]
+        arrays = [
+            f"_np.require({a.name}, _F8, 'CA')"
             for a in routine.arguments
             if a.per_configuration
         ]
+        passed = [*arrays, *(names if shared is None else shared), *(["out"] if out else [])]
+        return f"_c._{routine.name}({', '.join(passed)})"
 
     def _payload_conversion(self, routine: Routine) -> list[str]:
         """The Python module's payload conversions for the extension: none without a
@@ -87,70 +88,80 @@ class CWrapperPrinter(PythonModulePrinter):
             *indent(convert),
         ]
 
-    def _slow_path(self, routine: Routine, checks: list[str]) -> list[str]:
-        """``if res is None:`` the Python module's checks and conversions, then the call
-        again with arguments the extension takes."""
-        return [
-            "if res is None:  # not one float64 configuration: checked as in the Python module",
-            *indent(checks),
-            *indent(self._payload_conversion(routine)),
-            f"    res = {self._call(routine, self._contiguous(routine))}",
-        ]
+    @staticmethod
+    def _bind(name: str) -> str:
+        """The public function: the extension's C function ``name``, which calls the Python
+        function defined just above under the same name ( so that Python's own errors,
+        a wrong keyword, name it as the Python module's do) for arguments it does not
+        take as they are."""
+        return f'{name} = _c._bind("{name}", {name})'
 
     # -- one configuration ------------------------------------------------------------
     def _print_ModelFunction(self, function: ModelFunction) -> str:
+        """``<name>``: the Python module's checks and conversions, then the strict
+        C call (``_c._<name>``); ``_<name>_batch`` the same for a batch; then the public
+        C function bound to them."""
         single = function.single
         body = [
-            f"res = {self._call(single)}",
-            *self._slow_path(single, self._checks(single)),
-            "return res",
+            *self._checks(single),
+            *self._payload_conversion(single),
+            f"return {self._call(single, out=True)}",
         ]
-        lines = [
-            self._signature(single),
-            *indent(self._print(single.doc).split("\n")),
-            *indent(body),
-        ]
-        return "\n".join(lines) + "\n\n\n" + self._batch_function(function.batch)
+        lines = [f"def {single.name}({self.parameters(single)}):", *indent(body)]
+        return "\n\n\n".join(
+            [
+                "\n".join(lines),
+                self._batch_function(function.batch),
+                self._bind(single.name),
+            ]
+        )
 
     def _batch_function(self, routine: Routine) -> str:
+        """``_<name>_batch(q, ..., load, com0, com1, com2, out)`` (as the Python module's):
+        the check of ``out``, then the strict C call (a point passed as a tuple)."""
         arrays = [a.name for a in routine.arguments if a.per_configuration]
-        shared = [str(s) for a in routine.arguments if not a.per_configuration for s in a.symbols]
-        params = ", ".join(arrays + shared)
-        call = f"_c.{routine.name}_batch({params})"
-        return f"def _{routine.name}_batch({params}):\n    return {call}"
+        shared = [a for a in routine.arguments if not a.per_configuration]
+        params = ", ".join([*arrays, *(str(s) for a in shared for s in a.symbols), "out=None"])
+        passed = [
+            str(a.symbols[0]) if a.size == 1 else f"({', '.join(map(str, a.symbols))})"
+            for a in shared
+        ]
+        return "\n".join(
+            [
+                f"def _{routine.name}_batch({params}):",
+                "    n = q.shape[0]",
+                *indent(self.out_check(routine, batch=True)),
+                f"    return {self._call(routine, passed, out=True)}",
+            ]
+        )
 
     # -- the seed's functions ---------------------------------------------------------
     def _seed_checks(self, routine: Routine) -> list[str]:
         nj = routine.configuration.size
         return [self._fast_path(routine), f"    q = {self._vector_call(nj)}"]
 
-    def _seed_pose_body(self, routine: Routine, extra: Sequence[str] = ()) -> list[str]:
-        """One C call does it all without a tool (C returns None otherwise); else the
-        Python module's check of q, the pose from C, then its tool and ``out``."""
-        (q,) = self._contiguous(routine)
-        return [
-            f"res = _c.{routine.name}(q, tcp, out)",
-            "if res is not None:  # one float64 configuration, no tool, a valid out",
-            "    return res",
+    def _print_SeedPose(self, function: SeedPose) -> str:
+        """The Python module's check of q, the pose from C, then its tool and ``out``."""
+        routine = function.routine
+        body = [
             *self._seed_checks(routine),
-            f'p, R, J = _c.{routine.name}({q}, None, "pR")',
+            f"p, R, J = {self._call(routine, ('None', PR))}",  # no tool: (p, R, J)
             "if tcp is not None:",
             "    p, R, J = _with_tool(p, R, J, tcp)",
             "return _select(p, R, J, out)",
         ]
+        lines = [f"def {routine.name}({SEED_POSE_PARAMETERS}):", *indent(body)]
+        return "\n".join(lines) + "\n\n\n" + self._bind(routine.name)
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         routine = function.routine
         body = [
-            f"res = {self._call(routine)}",
-            *self._slow_path(routine, self._seed_checks(routine)),
-            "return res",
+            *self._seed_checks(routine),
+            *self._payload_conversion(routine),
+            f"return {self._call(routine)}",
         ]
-        lines = [
-            f"def {routine.name}(q, load=None, COM=None):",
-            *indent(self._print(routine.doc).split("\n")),
-        ]
-        return "\n".join(lines + indent(body))
+        lines = [f"def {routine.name}({SEED_GRAVITY_PARAMETERS}):", *indent(body)]
+        return "\n".join(lines) + "\n\n\n" + self._bind(routine.name)
 
     def _prelude(self) -> list[str]:
         return ["_F8 = _np.dtype(_np.float64)"]

@@ -13,7 +13,7 @@ from __future__ import annotations
 import keyword
 import re
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 from .. import __version__
@@ -59,6 +59,26 @@ class ModelFunction:
 
     single: Routine
     batch: Routine
+
+    @property
+    def doc(self) -> Doc:
+        """The routine's docstring with the ``out`` parameter every model function takes."""
+        doc = self.single.doc or Doc((self.single.name,))
+        return replace(doc, parameters=(*doc.parameters, out_entry(self.single.outputs)))
+
+
+def out_entry(outputs: tuple[Output, ...]) -> DocEntry:
+    """The docstring entry of ``out=``: one array, or a tuple of them, to write into."""
+    names = ", ".join(o.name for o in outputs)
+    kind = "ndarray" if len(outputs) == 1 else f"tuple of {len(outputs)} ndarray ({names})"
+    return DocEntry(
+        "out",
+        f"{kind}, optional",
+        (
+            "Arrays of the result's exact shapes (float64, C-contiguous, writeable, sharing",
+            "no memory) that the result is written into and returned as; default new ones.",
+        ),
+    )
 
 
 @dataclass(frozen=True)
@@ -154,6 +174,14 @@ _DOC_BULLETS: tuple[tuple[int, str], ...] = (
   variables are the movable joints on the paths from ``BASE`` to ``TIP`` and to
   every frame of ``FRAMES``, depth first in the description's order; a variable
   moves every joint it drives (its mimic followers, on a path or not).
+""",
+    ),
+    (
+        15,
+        """\
+- Every function of ``q`` takes ``out=``: the array (a tuple of arrays for several
+  outputs) to write its result into, of the result's exact shape, float64,
+  C-contiguous, aligned and writeable, sharing no memory; it returns ``out``.
 """,
     ),
     (20, "- Lengths in metres, masses in kilograms, torques in N m (forces in N).\n"),
@@ -292,8 +320,6 @@ def _single(routine: Routine) -> Routine:
     bindings = prune(bindings, entries)
     single = routine.with_outputs(entries, bindings)
     if routine.zero_load is not None:
-        from dataclasses import replace
-
         single = replace(single, zero_load=_single(routine.zero_load))
     return single
 
@@ -323,7 +349,9 @@ def frame_routines(d: Derivation, nj: int) -> list[ModelFunction]:
     J = Output(
         "J", (F, 6, nj), tuple(e for _, J_f in d.frames for e in _entries(J_f, range(6), range(nj)))
     )
+    P = Output("p", (F, 3), tuple(T_f[i, 3] for T_f, _ in d.frames for i in range(3)))
     t_doc = DocEntry("T", "ndarray", (f"Shape ({F}, 4, 4), or (N, {F}, 4, 4) for a batch.",))
+    p_doc = DocEntry("p", "ndarray", (f"Shape ({F}, 3), or (N, {F}, 3) for a batch.",))
     j_doc = DocEntry("J", "ndarray", (f"Shape ({F}, 6, {nj}), or (N, {F}, 6, {nj}) for a batch.",))
     specs = (
         (
@@ -331,6 +359,15 @@ def frame_routines(d: Derivation, nj: int) -> list[ModelFunction]:
             (T,),
             ("Poses ``T_base_frame`` of the frames ``FRAMES``, in that order.",),
             (t_doc,),
+        ),
+        (
+            "frame_positions",
+            (P,),
+            (
+                "Origins ``p_base_frame`` of the frames ``FRAMES`` (the translations of",
+                "``fk_frames``, computed alone: what collision checkers need).",
+            ),
+            (p_doc,),
         ),
         (
             "jacobian_frames",

@@ -163,13 +163,16 @@ def test_seed_functions_agree_with_python(modules):
 
 def test_seed_pose_without_a_tool_is_one_c_call_equal_to_the_wrappers_python(modules):
     """kinmodel_<name>(q, None, out) in C gives what the wrapper's _select gives for the same
-    p, R, J, to the bit (the quaternion's four branches, NaN too); anything else is None."""
+    p, R, J, to the bit (the quaternion's four branches, NaN too); the strict function
+    (the wrapper's, after its conversions) refuses anything else, which the public one
+    hands to the wrapper."""
     py, c = modules
     kin = [n for n in py.__all__ if n.startswith("kinmodel_")]
     rng = np.random.default_rng(21)
     qs = [*rng.uniform(-np.pi, np.pi, (300, py.NJ)), np.full(py.NJ, np.nan)]
     for name in kin:
-        fc, ext = getattr(c, name), getattr(c._c, name)
+        fc, ext = getattr(c, name), getattr(c._c, f"_{name}")
+        assert fc is getattr(c._c, name)  # the public function is the C function
         branches = set()
         for q in qs:
             p, R, J = ext(q, None, "pR")
@@ -185,22 +188,29 @@ def test_seed_pose_without_a_tool_is_one_c_call_equal_to_the_wrappers_python(mod
                     assert np.array_equal(x, y, equal_nan=True), (name, out, q)
         assert branches == {0, 1, 2, 3} or py.NAME != "panda"  # (others may turn less)
         q = qs[0]
-        assert ext(q, (0.0, 0.0, 0.1), "pR") is None  # a tool: the wrapper applies it
-        assert ext(q, None, "bad") is None and ext(q, None, np.str_("pR")) is None
-        assert ext(q, None, 3) is None and ext(q.tolist(), None, "pR") is None
-        with pytest.raises(TypeError, match="takes 3 arguments"):
-            ext(q)
+        assert np.array_equal(ext(q)[0], ext(q, None, "x")[0])  # the defaults
+        assert np.array_equal(ext(q, out="T", tcp=None)[0], ext(q, None, "T")[0])
+        for args in ((q, (0.0, 0.0, 0.1), "pR"), (q, None, "bad"), (q, None, np.str_("pR")),
+                     (q, None, 3), (q.tolist(), None, "pR"), (q, None, "x", 1)):  # fmt: skip
+            with pytest.raises(TypeError, match="not in the compiled function's form"):
+                ext(*args)
+        with pytest.raises(TypeError, match="not in the compiled function's form"):
+            ext(q, tcp=None, nothing=1)
+        tool = (0.0, 0.0, 0.1)
+        for x, y in zip(fc(q, tool, "pR"), py.__dict__[name](q, tool, "pR"), strict=True):
+            close(x, y)
 
 
 def test_seed_gravity_without_a_payload_is_one_c_call(modules):
     py, c = modules
     for name in (n for n in py.__all__ if n.startswith("gravmodel_")):
-        ext = getattr(c._c, name)
+        ext = getattr(c._c, f"_{name}")
         q = random_inputs(py, None, 2)["q"]
-        for load, com in ((None, None), (0.0, None), (0, "not read")):
+        for load, com in ((None, None), (0.0, None), (0, "not read"), (2.0, None)):
             assert np.array_equal(ext(q, load, com), getattr(c, name)(q, load, com))
-        assert ext(q, 2.0, None) is None  # the wrapper converts COM=None to the origin
-        assert ext(q, "x", None) is None
+        assert np.array_equal(ext(q), ext(q, None, None))
+        with pytest.raises(TypeError, match="not in the compiled function's form"):
+            ext(q, "x", None)
 
 
 def test_outputs_of_one_call_are_views_into_one_block(modules):
@@ -325,7 +335,10 @@ def test_same_public_api(modules):
     for name in py.__all__:
         a, b = getattr(py, name), getattr(c, name)
         if callable(a):
-            assert a.__doc__ == b.__doc__ and inspect.signature(a) == inspect.signature(b)
+            assert inspect.getdoc(a) == inspect.getdoc(b), name
+            assert inspect.signature(a) == inspect.signature(b), name
+            if name != "ik":  # (a Python function over the compiled solver)
+                assert type(b).__name__ == "builtin_function_or_method", name
         elif name != "BACKEND":
             assert a == b
 

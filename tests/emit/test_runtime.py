@@ -363,7 +363,7 @@ def test_the_c_runtime_is_read_by_its_named_sections(tmp_path, monkeypatch):
     assert "#define KM_NJ 1\n" in sections["stand-ins"]
     extension = c_helper("extension")
     assert extension.head.startswith("#define PY_SSIZE_T_CLEAN\n") and "KM_NJ" not in extension.head
-    assert "#define KM_NJ" not in extension.text and "km_batch" in extension.text
+    assert "#define KM_NJ" not in extension.text and "km_dispatch" in extension.text
     package = tmp_path / "rt_c_pkg"
     write(package / "__init__.py", "")
     write(package / "plain.c", "#define PY_SSIZE_T_CLEAN\n#define KM_NJ 1\nint x;\n")

@@ -1,40 +1,45 @@
 /* Runtime of every compiled model extension, in named sections (emit/runtime: c_helper).
 
    A generated extension defines, for each public function, a kernel (straight-line C
-   over one configuration) and a km_function describing it, then calls km_call (one
-   configuration), km_pose (the seed's pose function) or km_batch (N configurations)
-   from METH_FASTCALL entry points. The Python wrapper module has already checked the
-   arguments (and raised the Python module's errors) or is about to; these functions
-   only read memory and write results, through NumPy's C API:
+   over one configuration), a km_function describing it and a km_entry naming its
+   parameters, and two METH_FASTCALL | METH_KEYWORDS functions: the public one, with
+   the Python module's name, text signature and docstring (so inspect.signature and
+   help() show the Python module's), and `_<name>`, the strict one. km_dispatch takes
+   the parameters by position or keyword and runs km_call (a model function, the seed's
+   gravity function) or km_pose (the seed's pose function). When an argument is not in
+   the fast form below, the public function calls the wrapper module's Python function
+   bound to its name (`_bind`), which checks and converts the arguments as the Python
+   module does (its errors, its order) and calls the strict function, which never falls
+   back. The common call runs no Python code and, with out=, allocates nothing:
 
    - one configuration: each per-configuration argument must be an ndarray (exactly,
      no subclass) of float64 in native byte order, of shape (KM_NJ,), C-contiguous (its
      KM_NJ numbers are copied out, so it need not be aligned), the payload mass a float
      or int (None too for the seed's gravity function, the Python module's "no
      payload") and the centre of mass a tuple or list of 3 floats or ints; a payload
-     mass of 0 runs the payload-free kernel (the centre of mass is not read). Then each
-     output is a new C-contiguous, writable float64 array, returned alone or as a
-     tuple: the outputs of one call are views, one after the other, into one new block
-     (a small object of this runtime, never resized), as the Python module's are into
-     one bytearray (an array that owns its data costs more to make and free), written
-     through PyArray_DATA. Anything else returns None, and the wrapper checks and
-     converts the arguments as the Python module does (its errors, its order) and
-     calls again: the common call costs no Python-level check.
-   - the seed's pose function, km_pose(q, tcp, out): with q in the form above, no tool
-     (tcp None) and out one of "pR", "T", "x", "p", "R" (an exact str), the whole
-     result: (p, R, J), (T, J), (x, J) with x the position and the unit quaternion
-     (w, x, y, z), w >= 0, computed as the wrapper's _quaternion does (the same
-     operations in the same order, so the same numbers), (p, J) or (R, J). Anything
-     else returns None (the wrapper applies the tool and `out` itself, and raises).
-   - a batch: arrays of shape (N, KM_NJ), used as they are when C-contiguous, aligned,
-     native float64 ndarrays, else converted (PyArray_FROMANY); each output is a new
-     C-contiguous (N, ...) array that owns its data (PyArray_SimpleNew); a payload mass
-     of 0 runs the payload-free kernel, as one configuration does, so a batch equals
-     its rows. The loop runs with the GIL released, split into contiguous ranges over
-     HATCH_KINMODELS_THREADS threads (unset or 1: the calling thread only; an integer
-     k: at most k threads; "auto": one per online CPU; a thread gets at least
-     KM_MIN_CHUNK configurations). Every configuration is computed alone, so results
-     do not depend on the number of threads.
+     mass of 0 runs the payload-free kernel (the centre of mass is not read). Without
+     out, each output is a new C-contiguous, writable float64 array, returned alone or
+     as a tuple: the outputs of one call are views, one after the other, into one new
+     block (a small object of this runtime, never resized), as the Python module's are
+     into one bytearray (an array that owns its data costs more to make and free).
+   - out= (km_out, the rules of emit/runtime/outputs.py): one ndarray for one output,
+     an exact tuple of them for several, each of the output's exact shape (a batch's
+     with N first), native float64, C-contiguous, aligned and writeable, none sharing
+     memory with another or with an input; the kernel writes into them and `out` itself
+     is returned.
+   - the seed's pose function, with q in the form above, no tool (tcp None) and out one
+     of "pR", "T", "x", "p", "R" (an exact str), the whole result: (p, R, J), (T, J),
+     (x, J) with x the position and the unit quaternion (w, x, y, z), w >= 0, computed
+     as the wrapper's _quaternion does (the same operations in the same order, so the
+     same numbers), (p, J) or (R, J). Anything else goes to the wrapper (the tool).
+   - a batch: C-contiguous, aligned, native float64 ndarrays of shape (N, KM_NJ); each
+     output, unless out= is given, a new C-contiguous (N, ...) array that owns its data
+     (PyArray_SimpleNew); a payload mass of 0 runs the payload-free kernel, as one
+     configuration does, so a batch equals its rows. The loop runs with the GIL
+     released, split into contiguous ranges over the threads HATCH_KINMODELS_THREADS
+     asks for (unset or "auto": one per online CPU; an integer k: at most k threads, 1:
+     the calling thread only), each thread at least KM_MIN_CHUNK configurations. Every
+     configuration is computed alone, so results do not depend on the number of threads.
 
    Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
    import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
@@ -79,7 +84,8 @@ typedef struct km_function {
     const npy_intp *sizes;
     const struct km_function *zero; /* the payload-free variant, run when the mass is 0 */
     const npy_intp *dims;   /* per output: its number of dimensions, then its shape */
-    int none_is_zero;       /* a mass of None is no payload (the seed's gravity function) */
+    int none_is_zero;       /* a mass or point of None is no payload (the seed's gravity) */
+    int out;                /* a model function: takes out= and batches */
 } km_function;
 
 /* The memory of the arrays one call returns, their base: ob_size doubles after a header
@@ -203,14 +209,6 @@ static PyObject *km_outputs(const km_function *f, npy_intp n, double **o) {
     return f->outputs == 1 ? arrays[0] : km_tuple(arrays, f->outputs);
 }
 
-static int km_arity(const km_function *f, const char *suffix, Py_ssize_t nargs,
-                    Py_ssize_t want) {
-    if (nargs == want) return 0;
-    PyErr_Format(PyExc_TypeError, "%s%s() takes %zd arguments (%zd given)", f->name, suffix,
-                 want, nargs);
-    return -1;
-}
-
 /* An ndarray (exactly) of native float64 with `nd` dimensions, the last KM_NJ (and the
    first n when nd is 2 and n >= 0), C-contiguous, and aligned when `aligned`. */
 static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned) {
@@ -252,129 +250,64 @@ static int km_point(PyObject *obj, double *dst) {
     return 1;
 }
 
-static int km_shared(const km_function *f, PyObject *const *args, double *s) {
-    for (int k = 0; k < f->shared; k++) {
-        s[k] = PyFloat_AsDouble(args[f->arrays + k]);
-        if (s[k] == -1.0 && PyErr_Occurred()) return -1;
-    }
-    return 0;
+/* The bytes [start, stop) of an ndarray (C-contiguous: all of its memory). */
+typedef struct {
+    const char *start, *stop;
+} km_span;
+
+static km_span km_span_of(PyObject *array) {
+    km_span span;
+    span.start = (const char *)PyArray_DATA((PyArrayObject *)array);
+    span.stop = span.start + PyArray_NBYTES((PyArrayObject *)array);
+    return span;
 }
 
-/* One configuration: the outputs, or None when an argument is not in the form above (the
-   wrapper then checks and converts it). Arguments: the arrays, then (payload functions)
-   the mass and the centre of mass. */
-static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    double in[KM_MAX_ARRAYS][KM_NJ];
-    const double *a[KM_MAX_ARRAYS];
-    double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
-    double *o[KM_MAX_OUTPUTS];
-    if (km_arity(f, "", nargs, f->arrays + (f->shared ? 2 : 0)) < 0) return NULL;
-    for (int k = 0; k < f->arrays; k++) {
-        if (!km_vector(args[k], in[k])) Py_RETURN_NONE;
-        a[k] = in[k];
-    }
-    if (f->shared) {
-        PyObject *mass = args[f->arrays];
-        if (f->none_is_zero && mass == Py_None)
-            s[0] = 0.0;
-        else if (!km_number(mass, &s[0]))
-            Py_RETURN_NONE;
-        if (f->zero != NULL && s[0] == 0.0)
-            f = f->zero; /* no payload: the centre of mass is not read */
-        else if (!km_point(args[f->arrays + 1], &s[1]))
-            Py_RETURN_NONE;
-    }
-    PyObject *out = km_outputs(f, -1, o);
-    if (out == NULL) return NULL;
-    f->kernel(a, s, o);
-    return out;
+static int km_overlap(km_span a, km_span b) {
+    return a.start < a.stop && b.start < b.stop && a.start < b.stop && b.start < a.stop;
 }
 
-#ifdef KM_POSE /* defined by an extension with the seed's pose function */
-
-/* The wrapper's _quaternion(R) (R row-major) into wxyz: the same operations in the same
-   order. 0 when Python's math.sqrt would raise (a negative argument): the wrapper
-   computes it then. */
-static int km_quaternion(const double *R, double *wxyz) {
-    const double r00 = R[0], r01 = R[1], r02 = R[2];
-    const double r10 = R[3], r11 = R[4], r12 = R[5];
-    const double r20 = R[6], r21 = R[7], r22 = R[8];
-    const double tr = r00 + r11 + r22;
-    double t, s, w, x, y, z;
-    if (tr > 0.0) {
-        t = tr + 1.0;
-    } else if (r00 > r11 && r00 > r22) {
-        t = 1.0 + r00 - r11 - r22;
-    } else if (r11 > r22) {
-        t = 1.0 + r11 - r00 - r22;
-    } else {
-        t = 1.0 + r22 - r00 - r11;
-    }
-    if (t < 0.0) return 0;
-    s = 2.0 * sqrt(t);
-    if (tr > 0.0) {
-        w = 0.25 * s, x = (r21 - r12) / s, y = (r02 - r20) / s, z = (r10 - r01) / s;
-    } else if (r00 > r11 && r00 > r22) {
-        w = (r21 - r12) / s, x = 0.25 * s, y = (r01 + r10) / s, z = (r02 + r20) / s;
-    } else if (r11 > r22) {
-        w = (r02 - r20) / s, x = (r01 + r10) / s, y = 0.25 * s, z = (r12 + r21) / s;
-    } else {
-        w = (r10 - r01) / s, x = (r02 + r20) / s, y = (r12 + r21) / s, z = 0.25 * s;
-    }
-    if (w < 0.0) w = -w, x = -x, y = -y, z = -z;
-    wxyz[0] = w, wxyz[1] = x, wxyz[2] = y, wxyz[3] = z;
+/* `obj` as output `d` (its number of dimensions, then its shape; n >= 0: a batch's (n,
+   ...)): an ndarray of native float64 of exactly that shape, C-contiguous, aligned and
+   writeable. Its data into `data`: 1, else 0. */
+static int km_out_array(PyObject *obj, const npy_intp *d, npy_intp n, double **data) {
+    if (!PyArray_Check(obj)) return 0;
+    PyArrayObject *a = (PyArrayObject *)obj;
+    int j = 0;
+    if (PyArray_NDIM(a) != (int)d[0] + (n >= 0)) return 0;
+    if (n >= 0 && PyArray_DIM(a, j++) != n) return 0;
+    for (npy_intp i = 0; i < d[0]; i++)
+        if (PyArray_DIM(a, j++) != d[1 + i]) return 0;
+    int flags = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED | NPY_ARRAY_WRITEABLE;
+    if (PyArray_TYPE(a) != NPY_DOUBLE || !PyArray_ISNOTSWAPPED(a) || !PyArray_CHKFLAGS(a, flags))
+        return 0;
+    *data = (double *)PyArray_DATA(a);
     return 1;
 }
 
-/* The seed's pose function (outputs p (3,), R (3, 3), J) with its `tcp` and `out`: the
-   result when tcp is None and out is one of "pR", "T", "x", "p", "R", else None. */
-static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    double q[KM_NJ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
-    const double *a[1] = {q};
-    double *o[3] = {p, R, NULL}, *data[3];
-    PyObject *items[3];
-    Py_ssize_t len = 0;
-    if (km_arity(f, "", nargs, 3) < 0) return NULL;
-    if (!km_vector(args[0], q) || args[1] != Py_None || !PyUnicode_CheckExact(args[2]))
-        Py_RETURN_NONE;
-    const char *out = PyUnicode_AsUTF8AndSize(args[2], &len);
-    if (out == NULL) {
-        PyErr_Clear();
-        Py_RETURN_NONE;
+/* The `out=` of f as the wrapper's _outs accepts it (emit/runtime/outputs.py): one array
+   for one output, else an exact tuple of one per output, none sharing memory with another
+   or with the `arrays` inputs; their data into o. 1, else 0 (the wrapper then raises). */
+static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *const *inputs,
+                  double **o) {
+    PyObject *items[KM_MAX_OUTPUTS];
+    km_span spans[KM_MAX_OUTPUTS + KM_MAX_ARRAYS];
+    const npy_intp *d = f->dims;
+    if (f->outputs == 1) {
+        items[0] = out;
+    } else {
+        if (!PyTuple_CheckExact(out) || PyTuple_Size(out) != f->outputs) return 0;
+        for (int k = 0; k < f->outputs; k++) items[k] = PyTuple_GetItem(out, k);
     }
-    char kind = len == 2 && memcmp(out, "pR", 2) == 0 ? 'B' : len == 1 ? out[0] : '\0';
-    if (kind != 'B' && kind != 'T' && kind != 'x' && kind != 'p' && kind != 'R')
-        Py_RETURN_NONE; /* the wrapper raises the Python module's error */
-    const npy_intp *dp = f->dims, *dR = dp + 1 + dp[0], *dJ = dR + 1 + dR[0];
-    static const npy_intp four[3] = {2, 4, 4}, seven[2] = {1, 7};
-    const npy_intp *dims[3] = {kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp,
-                               kind == 'B' ? dR : dJ, dJ};
-    int n = kind == 'B' ? 3 : 2;
-    if (km_views(dims, n, items, data) < 0) return NULL;
-    if (kind == 'B' || kind == 'p') o[0] = data[0];
-    if (kind == 'B') o[1] = data[1];
-    if (kind == 'R') o[1] = data[0];
-    o[2] = data[n - 1];
-    f->kernel(a, s, o);
-    double *d = data[0];
-    if (kind == 'x') {
-        memcpy(d, p, sizeof p);
-        if (!km_quaternion(R, d + 3)) {
-            for (int k = 0; k < n; k++) Py_DECREF(items[k]);
-            Py_RETURN_NONE;
-        }
-    } else if (kind == 'T') { /* [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
-        for (int i = 0; i < 3; i++) {
-            memcpy(d + 4 * i, R + 3 * i, 3 * sizeof(double));
-            d[4 * i + 3] = p[i];
-        }
-        d[12] = d[13] = d[14] = 0.0;
-        d[15] = 1.0;
+    for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) {
+        if (!km_out_array(items[k], d, n, &o[k])) return 0;
+        spans[k] = km_span_of(items[k]);
+        for (int j = 0; j < k; j++)
+            if (km_overlap(spans[j], spans[k])) return 0;
+        for (int j = 0; j < f->arrays; j++)
+            if (km_overlap(km_span_of(inputs[j]), spans[k])) return 0;
     }
-    return km_tuple(items, n);
+    return 1;
 }
-
-#endif /* KM_POSE */
 
 typedef struct {
     const km_function *f;
@@ -395,11 +328,11 @@ static void km_run(const km_range *r) {
     }
 }
 
-/* The number of threads HATCH_KINMODELS_THREADS asks for (1 when unset); -1: invalid. */
+/* The number of threads HATCH_KINMODELS_THREADS asks for (one per online CPU when unset
+   or "auto"); -1: invalid. */
 static long km_threads_wanted(void) {
     const char *env = getenv(KM_THREADS_ENV);
-    if (env == NULL || env[0] == '\0') return 1;
-    if (strcmp(env, "auto") == 0) {
+    if (env == NULL || env[0] == '\0' || strcmp(env, "auto") == 0) {
 #ifdef _WIN32
         return 1;
 #else
@@ -446,55 +379,24 @@ static void km_split(const km_range *all, Py_ssize_t n, long threads) {
 #endif
 }
 
-/* `obj` as a C-contiguous, aligned float64 array of shape (N, KM_NJ) (a new reference: `obj`
-   itself when it is one, else a converted copy), N the first array's; NULL on error. */
-static PyObject *km_batch_array(PyObject *obj, npy_intp *n) {
-    PyObject *array;
-    if (km_fits(obj, 2, *n, 1)) {
-        Py_INCREF(obj);
-        array = obj;
-    } else {
-        array = PyArray_FROMANY(obj, NPY_DOUBLE, 2, 2, NPY_ARRAY_IN_ARRAY | NPY_ARRAY_ENSUREARRAY);
-        if (array == NULL) return NULL;
-        if (!km_fits(array, 2, *n, 1)) {
-            Py_DECREF(array);
-            PyErr_Format(PyExc_ValueError, "expected float64 arrays of one shape (N, %d)",
-                         KM_NJ);
-            return NULL;
-        }
-    }
-    *n = PyArray_DIM((PyArrayObject *)array, 0);
-    return array;
-}
-
-/* N configurations: each output for all N, a C-contiguous (N, ...) array. */
-static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    PyObject *inputs[KM_MAX_ARRAYS];
-    double s[KM_MAX_SHARED];
-    km_range all;
-    npy_intp n = -1;
-    int held = 0;
-    PyObject *out = NULL;
-    if (km_arity(f, "_batch", nargs, f->arrays + f->shared) < 0) return NULL;
+/* f over n configurations (a[k], o[k] the first's), with the GIL released, split over the
+   threads HATCH_KINMODELS_THREADS asks for (KM_MIN_CHUNK configurations at least each);
+   -1 (ValueError) on a bad setting, before anything is computed. */
+static int km_loop(const km_function *f, npy_intp n, const double *const *a, const double *s,
+                   double *const *o) {
     long threads = km_threads_wanted();
     if (threads < 0) {
         PyErr_Format(PyExc_ValueError, "%s must be a positive integer or 'auto', got '%s'",
                      KM_THREADS_ENV, getenv(KM_THREADS_ENV));
-        return NULL;
+        return -1;
     }
-    for (; held < f->arrays; held++) {
-        inputs[held] = km_batch_array(args[held], &n);
-        if (inputs[held] == NULL) goto done;
-        all.a[held] = km_data(inputs[held]);
-    }
-    if (km_shared(f, args, s) < 0) goto done;
-    if (f->zero != NULL && s[0] == 0.0) f = f->zero; /* as one configuration does */
-    out = km_outputs(f, n, all.o);
-    if (out == NULL) goto done;
+    km_range all;
     all.f = f;
     all.s = s;
     all.start = 0;
     all.stop = n;
+    for (int k = 0; k < f->arrays; k++) all.a[k] = a[k];
+    for (int k = 0; k < f->outputs; k++) all.o[k] = o[k];
     if (threads > n / KM_MIN_CHUNK) threads = n / KM_MIN_CHUNK;
     if (threads > KM_MAX_THREADS) threads = KM_MAX_THREADS;
     if (threads < 1) threads = 1;
@@ -504,7 +406,261 @@ static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_
     else
         km_split(&all, n, threads);
     Py_END_ALLOW_THREADS
-done:
-    while (held > 0) Py_DECREF(inputs[--held]);
+    return 0;
+}
+
+/* A model function (or the seed's gravity function) over its parameters `args` (NULL: not
+   given): the arrays, then (payload functions) the mass and the centre of mass, then (a
+   model function) out. One configuration or (a model function) a batch of N in the fast
+   form: the outputs, written into `out` when it is given (and `out` returned), else new
+   arrays. None when an argument is not in that form (the wrapper then checks and converts
+   it, with the Python module's errors). */
+static PyObject *km_call(const km_function *f, PyObject *const *args) {
+    double in[KM_MAX_ARRAYS][KM_NJ];
+    const double *a[KM_MAX_ARRAYS];
+    double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
+    double *o[KM_MAX_OUTPUTS];
+    PyObject *q = args[0];
+    if (q == NULL || !PyArray_CheckExact(q)) Py_RETURN_NONE;
+    const int nd = PyArray_NDIM((PyArrayObject *)q);
+    if (nd != 1 && !(nd == 2 && f->out)) Py_RETURN_NONE;
+    const npy_intp n = nd == 2 ? PyArray_DIM((PyArrayObject *)q, 0) : -1;
+    for (int k = 0; k < f->arrays; k++) {
+        if (args[k] == NULL || !km_fits(args[k], nd, n, nd == 2)) Py_RETURN_NONE;
+        if (nd == 1) {
+            memcpy(in[k], PyArray_DATA((PyArrayObject *)args[k]), KM_NJ * sizeof(double));
+            a[k] = in[k];
+        } else {
+            a[k] = (const double *)PyArray_DATA((PyArrayObject *)args[k]);
+        }
+    }
+    const km_function *run = f;
+    if (f->shared) {
+        PyObject *mass = args[f->arrays], *point = args[f->arrays + 1];
+        if (mass == NULL || (f->none_is_zero && mass == Py_None))
+            s[0] = 0.0;
+        else if (!km_number(mass, &s[0]))
+            Py_RETURN_NONE;
+        /* no payload: one configuration does not read the centre of mass (the Python
+           module's `if not load`), a batch does (its check of every argument) */
+        const int read = n >= 0 || f->zero == NULL || s[0] != 0.0;
+        if (read && point != NULL && !(f->none_is_zero && point == Py_None) &&
+            !km_point(point, &s[1]))
+            Py_RETURN_NONE;
+        if (f->zero != NULL && s[0] == 0.0) run = f->zero;
+    }
+    PyObject *out = f->out ? args[f->arrays + (f->shared ? 2 : 0)] : NULL;
+    if (out == NULL || out == Py_None) {
+        out = km_outputs(run, n, o);
+        if (out == NULL) return NULL;
+    } else {
+        if (!km_out(run, out, n, args, o)) Py_RETURN_NONE;
+        Py_INCREF(out);
+    }
+    if (n < 0) {
+        run->kernel(a, s, o);
+    } else if (km_loop(run, n, a, s, o) < 0) {
+        Py_DECREF(out);
+        return NULL;
+    }
     return out;
+}
+
+#ifdef KM_POSE /* defined by an extension with the seed's pose function */
+
+/* The wrapper's _quaternion(R) (R row-major) into wxyz: the same operations in the same
+   order. 0 when Python's math.sqrt would raise (a negative argument): the wrapper
+   computes it then. */
+static int km_quaternion(const double *R, double *wxyz) {
+    const double r00 = R[0], r01 = R[1], r02 = R[2];
+    const double r10 = R[3], r11 = R[4], r12 = R[5];
+    const double r20 = R[6], r21 = R[7], r22 = R[8];
+    const double tr = r00 + r11 + r22;
+    double t, s, w, x, y, z;
+    if (tr > 0.0) {
+        t = tr + 1.0;
+    } else if (r00 > r11 && r00 > r22) {
+        t = 1.0 + r00 - r11 - r22;
+    } else if (r11 > r22) {
+        t = 1.0 + r11 - r00 - r22;
+    } else {
+        t = 1.0 + r22 - r00 - r11;
+    }
+    if (t < 0.0) return 0;
+    s = 2.0 * sqrt(t);
+    if (tr > 0.0) {
+        w = 0.25 * s, x = (r21 - r12) / s, y = (r02 - r20) / s, z = (r10 - r01) / s;
+    } else if (r00 > r11 && r00 > r22) {
+        w = (r21 - r12) / s, x = 0.25 * s, y = (r01 + r10) / s, z = (r02 + r20) / s;
+    } else if (r11 > r22) {
+        w = (r02 - r20) / s, x = (r01 + r10) / s, y = 0.25 * s, z = (r12 + r21) / s;
+    } else {
+        w = (r10 - r01) / s, x = (r02 + r20) / s, y = (r12 + r21) / s, z = 0.25 * s;
+    }
+    if (w < 0.0) w = -w, x = -x, y = -y, z = -z;
+    wxyz[0] = w, wxyz[1] = x, wxyz[2] = y, wxyz[3] = z;
+    return 1;
+}
+
+/* The seed's pose function (outputs p (3,), R (3, 3), J) with its parameters q, tcp and
+   out (NULL: not given): the result when tcp is None and out one of "pR", "T", "x" (its
+   default), "p", "R", else None. */
+static PyObject *km_pose(const km_function *f, PyObject *const *args) {
+    double q[KM_NJ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
+    const double *a[1] = {q};
+    double *o[3] = {p, R, NULL}, *data[3];
+    PyObject *items[3];
+    Py_ssize_t len = 1;
+    if (args[0] == NULL || !km_vector(args[0], q) || (args[1] != NULL && args[1] != Py_None))
+        Py_RETURN_NONE;
+    if (args[2] != NULL && !PyUnicode_CheckExact(args[2])) Py_RETURN_NONE;
+    const char *out = args[2] == NULL ? "x" : PyUnicode_AsUTF8AndSize(args[2], &len);
+    if (out == NULL) {
+        PyErr_Clear();
+        Py_RETURN_NONE;
+    }
+    char kind = len == 2 && memcmp(out, "pR", 2) == 0 ? 'B' : len == 1 ? out[0] : '\0';
+    if (kind != 'B' && kind != 'T' && kind != 'x' && kind != 'p' && kind != 'R')
+        Py_RETURN_NONE; /* the wrapper raises the Python module's error */
+    const npy_intp *dp = f->dims, *dR = dp + 1 + dp[0], *dJ = dR + 1 + dR[0];
+    static const npy_intp four[3] = {2, 4, 4}, seven[2] = {1, 7};
+    const npy_intp *dims[3] = {kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp,
+                               kind == 'B' ? dR : dJ, dJ};
+    int n = kind == 'B' ? 3 : 2;
+    if (km_views(dims, n, items, data) < 0) return NULL;
+    if (kind == 'B' || kind == 'p') o[0] = data[0];
+    if (kind == 'B') o[1] = data[1];
+    if (kind == 'R') o[1] = data[0];
+    o[2] = data[n - 1];
+    f->kernel(a, s, o);
+    double *d = data[0];
+    if (kind == 'x') {
+        memcpy(d, p, sizeof p);
+        if (!km_quaternion(R, d + 3)) {
+            for (int k = 0; k < n; k++) Py_DECREF(items[k]);
+            Py_RETURN_NONE;
+        }
+    } else if (kind == 'T') { /* [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
+        for (int i = 0; i < 3; i++) {
+            memcpy(d + 4 * i, R + 3 * i, 3 * sizeof(double));
+            d[4 * i + 3] = p[i];
+        }
+        d[12] = d[13] = d[14] = 0.0;
+        d[15] = 1.0;
+    }
+    return km_tuple(items, n);
+}
+
+#endif /* KM_POSE */
+
+/* == the public functions: C functions with the Python module's signature == */
+
+typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args);
+
+#define KM_MAX_PARAMS 8
+
+/* A public function: what it computes, how, and its parameters' names in order. */
+typedef struct {
+    const km_function *f;
+    km_runner run;
+    int params;
+    const char *const *names;
+} km_entry;
+
+/* The module's state: the wrapper's Python function of each public name (`_bind`), called
+   for arguments not in the fast form (they check and convert them, with the Python
+   module's errors, then call the strict entry `_<name>`). */
+typedef struct {
+    PyObject *fallbacks; /* dict: name -> function */
+} km_state;
+
+static int km_traverse(PyObject *module, visitproc visit, void *arg) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    if (state != NULL) Py_VISIT(state->fallbacks);
+    return 0;
+}
+
+static int km_clear(PyObject *module) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    if (state != NULL) Py_CLEAR(state->fallbacks);
+    return 0;
+}
+
+static void km_free(void *module) { km_clear((PyObject *)module); }
+
+/* `_bind(name, fallback)`: keep the wrapper's function of `name`; return the public one. */
+static PyObject *km_bind(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    if (nargs != 2 || !PyUnicode_Check(args[0]) || state == NULL) {
+        PyErr_SetString(PyExc_TypeError, "_bind(name, function)");
+        return NULL;
+    }
+    if (state->fallbacks == NULL && (state->fallbacks = PyDict_New()) == NULL) return NULL;
+    if (PyDict_SetItem(state->fallbacks, args[0], args[1]) < 0) return NULL;
+    return PyObject_GetAttr(module, args[0]);
+}
+
+/* The wrapper's function of `e` called with the same arguments. */
+static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *const *args,
+                             Py_ssize_t nargs, PyObject *kwnames) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    PyObject *function = state == NULL || state->fallbacks == NULL
+                             ? NULL
+                             : PyDict_GetItemString(state->fallbacks, e->f->name);
+    if (function == NULL) {
+        PyErr_Format(PyExc_RuntimeError, "%s: load this extension through its module",
+                     e->f->name);
+        return NULL;
+    }
+    PyObject *tuple = PyTuple_New(nargs), *keywords = NULL, *result = NULL;
+    if (tuple == NULL) return NULL;
+    for (Py_ssize_t i = 0; i < nargs; i++) {
+        Py_INCREF(args[i]);
+        PyTuple_SetItem(tuple, i, args[i]);
+    }
+    Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
+    if (nkw > 0) {
+        keywords = PyDict_New();
+        for (Py_ssize_t k = 0; keywords != NULL && k < nkw; k++)
+            if (PyDict_SetItem(keywords, PyTuple_GetItem(kwnames, k), args[nargs + k]) < 0)
+                Py_CLEAR(keywords);
+        if (keywords == NULL) goto done;
+    }
+    result = PyObject_Call(function, tuple, keywords);
+done:
+    Py_DECREF(tuple);
+    Py_XDECREF(keywords);
+    return result;
+}
+
+/* A call of `e` (METH_FASTCALL | METH_KEYWORDS): its parameters by position or name, then
+   its runner; arguments it does not take in the fast form go to the wrapper's function
+   (`strict`: a TypeError instead, for the wrapper's own call after its conversions). */
+static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
+                             PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {
+    PyObject *params[KM_MAX_PARAMS] = {NULL};
+    int fast = nargs <= e->params;
+    for (Py_ssize_t i = 0; fast && i < nargs; i++) params[i] = args[i];
+    Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
+    for (Py_ssize_t k = 0; fast && k < nkw; k++) {
+        PyObject *key = PyTuple_GetItem(kwnames, k);
+        int j = 0;
+        while (j < e->params && PyUnicode_CompareWithASCIIString(key, e->names[j]) != 0) j++;
+        if (j == e->params || params[j] != NULL)
+            fast = 0;
+        else
+            params[j] = args[nargs + k];
+    }
+    PyObject *result = NULL;
+    if (fast) {
+        result = e->run(e->f, params);
+        if (result != Py_None) return result; /* the outputs, or NULL on an error */
+        Py_DECREF(result);
+    }
+    if (strict) {
+        PyErr_Format(PyExc_TypeError, "_%s: arguments not in the compiled function's form",
+                     e->f->name);
+        return NULL;
+    }
+    return km_fallback(module, e, args, nargs, kwnames);
 }
