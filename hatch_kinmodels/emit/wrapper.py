@@ -54,9 +54,7 @@ class CWrapperPrinter(PythonModulePrinter):
         C-contiguous, aligned float64, then the payload (or ``shared``), then ``out``."""
         names = [a.name for a in routine.arguments if not a.per_configuration]
         arrays = [
-            f"_np.require({a.name}, _F8, 'CA')"
-            for a in routine.arguments
-            if a.per_configuration
+            f"_np.require({a.name}, _F8, 'CA')" for a in routine.arguments if a.per_configuration
         ]
         passed = [*arrays, *(names if shared is None else shared), *(["out"] if out else [])]
         return f"_c._{routine.name}({', '.join(passed)})"

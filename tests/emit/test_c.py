@@ -12,9 +12,12 @@ this suite).
 
 from __future__ import annotations
 
+import gc
 import inspect
+import itertools
 import re
 import sys
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -30,7 +33,7 @@ from tests.helpers.robots import GRAVITY, KINEMATICS, dh_robot, panda_model, ran
 TOL = 1e-12
 DYNAMICS = ("mass_matrix", "coriolis_matrix", "bias", "inverse_dynamics", "forward_dynamics")
 POSE = ("fk", "jacobian", "fk_jacobian", "jacobian_dot")
-FRAMES = ("fk_frames", "jacobian_frames", "fk_jacobian_frames")
+FRAMES = ("fk_frames", "frame_positions", "jacobian_frames", "fk_jacobian_frames")
 
 DH_TABLE = {
     "joints": "RRP",
@@ -302,17 +305,24 @@ def test_empty_batch(modules):
             assert x.shape == y.shape
 
 
-@pytest.mark.parametrize("threads", ["2", "3", "auto", "64"])
+@pytest.mark.parametrize("threads", [None, "2", "3", "auto", "64"])
 def test_threads_do_not_change_results(modules, threads, monkeypatch):
+    """Unset (the default: every CPU), 2, 3, auto or 64 threads give the bytes one thread
+    gives (the batch above the size from which helper threads start), out= too."""
     py, c = modules
     name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
     fn = getattr(c, name)
     q = random_inputs(py, 5000, 12)["q"]
-    monkeypatch.delenv("HATCH_KINMODELS_THREADS", raising=False)
+    monkeypatch.setenv("HATCH_KINMODELS_THREADS", "1")
     one = tuples(fn(q))
-    monkeypatch.setenv("HATCH_KINMODELS_THREADS", threads)
-    for x, y in zip(tuples(fn(q)), one, strict=True):
-        assert np.array_equal(x, y)
+    if threads is None:
+        monkeypatch.delenv("HATCH_KINMODELS_THREADS")
+    else:
+        monkeypatch.setenv("HATCH_KINMODELS_THREADS", threads)
+    out = tuple(np.full_like(x, np.nan) for x in one)
+    given = tuples(fn(q, out=out if len(out) > 1 else out[0]))
+    for x, y, z in zip(tuples(fn(q)), one, given, strict=True):
+        assert np.array_equal(x, y) and np.array_equal(z, y)
 
 
 def test_bad_thread_setting_is_one_clear_error(modules, monkeypatch):
@@ -322,6 +332,162 @@ def test_bad_thread_setting_is_one_clear_error(modules, monkeypatch):
     args = [np.zeros((3, py.NJ)) for _ in arrays_of(getattr(py, name))]
     with pytest.raises(ValueError, match="HATCH_KINMODELS_THREADS must be a positive integer"):
         getattr(c, name)(*args)
+
+
+# -- out= ----------------------------------------------------------------------------------------
+
+
+def as_out(arrays):
+    """``out=`` for these arrays: the array alone for one output, else the tuple."""
+    arrays = tuple(arrays)
+    return arrays if len(arrays) > 1 else arrays[0]
+
+
+def test_out_is_written_and_returned_bit_for_bit(modules):
+    """Both backends, every function, one configuration and a batch, with and without a
+    payload: ``out`` is returned itself and holds exactly what the call without it returns;
+    the C functions take their parameters by keyword too."""
+    for mod in modules:
+        for name in model_functions(mod):
+            fn = getattr(mod, name)
+            payloads = PAYLOADS if "load" in inspect.signature(fn).parameters else ({},)
+            for n in (None, 6):
+                inputs = random_inputs(mod, n, 7)
+                names = arrays_of(fn)
+                args = [inputs[a] for a in names]
+                for payload in payloads:
+                    want = tuples(fn(*args, **payload))
+                    arrays = [np.full_like(x, np.nan) for x in want]
+                    given = as_out(arrays)
+                    assert fn(*args, **payload, out=given) is given
+                    for x, y in zip(arrays, want, strict=True):
+                        assert np.array_equal(x, y), (mod.BACKEND, name, n)
+                    keywords = dict(zip(names, args, strict=True))
+                    again = tuples(fn(**keywords, **payload, out=None))
+                    for x, y in zip(again, want, strict=True):
+                        assert np.array_equal(x, y)
+
+
+def _bad_outs(shapes, nj):
+    """(out, words of the error) for outputs of ``shapes``: each wrong in one way."""
+    good = [np.empty(shape) for shape in shapes]
+    readonly = [np.empty(shape) for shape in shapes]
+    for a in readonly:
+        a.flags.writeable = False
+    cases = []
+    for i, shape in enumerate(shapes):
+        wide = np.empty((*shape[:-1], 2 * shape[-1]))
+        for bad, words in (
+            (np.empty((*shape, 1)), "must have shape"),
+            (np.empty(shape[1:] or (shape[0] + 1,)), "must have shape"),
+            (np.empty(shape, np.float32), "must have dtype float64"),
+            (np.empty(shape, ">f8"), "must have dtype float64"),
+            (wide[..., ::2], "must be C-contiguous"),
+            (readonly[i], "must be writeable"),
+            (np.empty(shape).tolist(), "must be a numpy array"),
+        ):
+            arrays = list(good)
+            arrays[i] = bad
+            cases.append((as_out(arrays), words))
+    if len(shapes) > 1:
+        cases += [(tuple(good[:-1]), "must be a tuple of"), (list(good), "must be a tuple of")]
+        cases.append((good[0], "must be a tuple of"))
+        memory = np.empty(max(int(np.prod(shape)) for shape in shapes))
+        views = [memory[: int(np.prod(shape))].reshape(shape) for shape in shapes]
+        cases.append((tuple(views), "must not share memory"))
+    return cases
+
+
+def test_out_refuses_what_it_cannot_write_into(modules):
+    """A wrong shape, dtype, byte order, layout, a read-only array, a list, a tuple of the
+    wrong length, two outputs in one memory, an output over an input: one ValueError naming
+    out and what was expected, the same from both backends (one configuration and batch)."""
+    py, c = modules
+    nj = py.NJ
+    for name in model_functions(py):
+        fp, fc = getattr(py, name), getattr(c, name)
+        for n in (None, 3):
+            inputs = random_inputs(py, n, 2)
+            args = [inputs[a] for a in arrays_of(fp)]
+            shapes = [x.shape for x in tuples(fp(*args))]
+            for out, words in _bad_outs(shapes, nj):
+                kind, message = _error(fp, *args, out=out)
+                assert kind is ValueError and message.startswith("out") and words in message
+                assert _error(fc, *args, out=out) == (kind, message), (name, n, message)
+            # an output in the memory of an input
+            size = int(np.prod(shapes[0]))
+            memory = np.empty(size + args[0].size)
+            q = memory[: args[0].size].reshape(args[0].shape)
+            q[...] = args[0]
+            out = as_out([memory[:size].reshape(shapes[0]), *map(np.empty, shapes[1:])])
+            kind, message = _error(fp, q, *args[1:], out=out)
+            assert kind is ValueError and "must not share memory with an input" in message
+            assert _error(fc, q, *args[1:], out=out) == (kind, message)
+
+
+def _allocations(call, calls: int = 10_000) -> tuple[int, int]:
+    """(bytes still held once garbage is collected, peak bytes above the start) that
+    tracemalloc (which sees NumPy's allocations) traces over ``calls`` calls, after warm-up,
+    the cyclic collector held off inside the window."""
+    for _ in itertools.repeat(None, 1000):
+        call()
+    gc.collect()
+    gc.disable()  # no collection of earlier garbage inside the window
+    tracemalloc.start()
+    try:
+        for _ in itertools.repeat(None, min(calls, 300)):
+            call()
+        before, _ = tracemalloc.get_traced_memory()
+        tracemalloc.reset_peak()
+        for _ in itertools.repeat(None, calls):
+            call()
+        _, peak = tracemalloc.get_traced_memory()
+        gc.collect()  # what is left is what the calls keep
+        after, _ = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+        gc.enable()
+    return after - before, peak - before
+
+
+def test_out_allocates_nothing(modules):
+    """With out=, 10,000 calls of the C backend allocate nothing at all (the same traces as
+    calling nothing: no new array, no Python object), one configuration and a batch, with
+    a payload too; the Python backend's one-configuration calls keep nothing (its floats
+    come and go: under 1000 bytes held after 200 calls, where one object a call would hold
+    3200; 200 because tracing makes its calls ~100x slower)."""
+    py, c = modules
+    nothing = _allocations(lambda: None)
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    com = (0.01, 0.02, 0.03)
+    for mod, sizes in ((c, (None, 50)), (py, (None,))):
+        fn = getattr(mod, name)
+        calls = []
+        for n in sizes:
+            q = random_inputs(mod, n, 3)["q"]
+            out = as_out(np.empty_like(x) for x in tuples(fn(q)))
+            calls.append(lambda fn=fn, q=q, out=out: fn(q, out=out))
+        if hasattr(mod, "gravity"):
+            g, q, out = mod.gravity, random_inputs(mod, None, 4)["q"], np.empty(mod.NJ)
+            calls.append(lambda g=g, q=q, out=out: g(q, 1.5, com, out=out))
+        for call in calls:
+            held, peak = _allocations(call, 10_000 if mod is c else 200)
+            if mod is c:
+                assert (held, peak) == nothing, (held, peak)
+            else:
+                assert held < 1000, held
+
+
+def test_frame_positions_are_the_origins_of_fk_frames(modules):
+    py, c = modules
+    if not hasattr(py, "frame_positions"):
+        return
+    for mod in (py, c):
+        for n in (None, 9):
+            q = random_inputs(mod, n, 5)["q"]
+            p = mod.frame_positions(q)
+            assert p.shape == (*q.shape[:-1], len(mod.FRAMES), 3)
+            assert np.array_equal(p, mod.fk_frames(q)[..., :3, 3])
 
 
 # -- the same API and errors --------------------------------------------------------------------

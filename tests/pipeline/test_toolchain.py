@@ -451,8 +451,8 @@ def test_an_edit_of_the_c_runtime_recompiles_cached_extensions(tmp_path):
     assert second["extension"] == first["extension"]
     runtime = copy / "hatch_kinmodels" / "emit" / "runtime" / "extension.c"
     text = runtime.read_text(encoding="utf-8")
-    assert "#define KM_MIN_CHUNK 1024\n" in text
-    runtime.write_text(text.replace("#define KM_MIN_CHUNK 1024\n", "#define KM_MIN_CHUNK 512\n"))
+    assert "#define KM_CHUNK 128 " in text
+    runtime.write_text(text.replace("#define KM_CHUNK 128 ", "#define KM_CHUNK 64 "))
     third = run()
     assert not third["cached"] and third["compiled"]
     assert third["extension"] != first["extension"]  # compiled from the edited runtime

@@ -38,8 +38,9 @@
      configuration does, so a batch equals its rows. The loop runs with the GIL
      released, split into contiguous ranges over the threads HATCH_KINMODELS_THREADS
      asks for (unset or "auto": one per online CPU; an integer k: at most k threads, 1:
-     the calling thread only), each thread at least KM_MIN_CHUNK configurations. Every
-     configuration is computed alone, so results do not depend on the number of threads.
+     the calling thread only) when N is at least KM_MIN_BATCH, each claiming KM_CHUNK
+     configurations at a time. Every configuration is computed alone, so results do not
+     depend on the number of threads.
 
    Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
    import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
@@ -56,6 +57,7 @@
 #include <string.h>
 #ifndef _WIN32
 #include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 #endif
 
@@ -69,7 +71,8 @@
 #define KM_MAX_SHARED 4
 #define KM_MAX_OUTPUTS 4
 #define KM_MAX_DIMS 8 /* of an output, the batch axis included */
-#define KM_MIN_CHUNK 1024
+#define KM_MIN_BATCH 2048 /* configurations at least for helper threads (README: measured) */
+#define KM_CHUNK 128     /* configurations a thread claims at a time */
 #define KM_MAX_THREADS 256
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
 
@@ -347,40 +350,81 @@ static long km_threads_wanted(void) {
 }
 
 #ifndef _WIN32
+/* A batch shared by the calling thread and its helpers: each claims the next KM_CHUNK
+   configurations until none is left, so a helper the system starts late (a busy machine)
+   costs nothing but its start: the calling thread does the work meanwhile and then waits
+   only for the chunks in progress. On the heap, freed by the last of them to leave
+   (helpers are detached; one that starts after the end claims nothing). */
+typedef struct {
+    km_range all;
+    double shared[KM_MAX_SHARED];
+    npy_intp n;
+    npy_intp next; /* atomic: the first configuration not claimed */
+    npy_intp done; /* atomic: configurations computed */
+    int refs;      /* atomic: threads holding the job */
+} km_job;
+
+static void km_work(km_job *job) {
+    for (;;) {
+        npy_intp i = __atomic_fetch_add(&job->next, (npy_intp)KM_CHUNK, __ATOMIC_RELAXED);
+        if (i >= job->n) return;
+        km_range r = job->all;
+        r.start = i;
+        r.stop = i + KM_CHUNK < job->n ? i + KM_CHUNK : job->n;
+        km_run(&r);
+        __atomic_fetch_add(&job->done, r.stop - r.start, __ATOMIC_RELEASE);
+    }
+}
+
+static void km_leave(km_job *job) {
+    if (__atomic_sub_fetch(&job->refs, 1, __ATOMIC_ACQ_REL) == 0) free(job);
+}
+
 static void *km_thread(void *arg) {
-    km_run((const km_range *)arg);
+    km_work((km_job *)arg);
+    km_leave((km_job *)arg);
     return NULL;
 }
 #endif
 
-/* Configurations [0, n) in `threads` contiguous ranges (the caller runs the first). */
+/* Configurations [0, n) over the calling thread and up to `threads` - 1 helpers. */
 static void km_split(const km_range *all, Py_ssize_t n, long threads) {
 #ifdef _WIN32
     (void)n;
     (void)threads;
     km_run(all);
 #else
-    km_range ranges[KM_MAX_THREADS];
-    pthread_t ids[KM_MAX_THREADS];
-    int started[KM_MAX_THREADS];
-    for (long t = 0; t < threads; t++) {
-        ranges[t] = *all;
-        ranges[t].start = n * t / threads;
-        ranges[t].stop = n * (t + 1) / threads;
-        started[t] = t > 0 && pthread_create(&ids[t], NULL, km_thread, &ranges[t]) == 0;
+    km_job *job = (km_job *)malloc(sizeof(km_job));
+    pthread_attr_t attr;
+    if (job == NULL || pthread_attr_init(&attr) != 0) {
+        free(job);
+        km_run(all);
+        return;
     }
-    km_run(&ranges[0]);
+    job->all = *all;
+    for (int k = 0; k < all->f->shared; k++) job->shared[k] = all->s[k];
+    job->all.s = job->shared;
+    job->n = n;
+    job->next = job->done = 0;
+    job->refs = 1;
+    pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
     for (long t = 1; t < threads; t++) {
-        if (started[t])
-            pthread_join(ids[t], NULL);
-        else
-            km_run(&ranges[t]); /* no thread could be started: run it here */
+        pthread_t id;
+        __atomic_add_fetch(&job->refs, 1, __ATOMIC_RELAXED);
+        if (pthread_create(&id, &attr, km_thread, job) != 0) {
+            __atomic_sub_fetch(&job->refs, 1, __ATOMIC_RELAXED);
+            break; /* the threads started (or this one) do it all */
+        }
     }
+    pthread_attr_destroy(&attr);
+    km_work(job);
+    while (__atomic_load_n(&job->done, __ATOMIC_ACQUIRE) < n) sched_yield();
+    km_leave(job);
 #endif
 }
 
 /* f over n configurations (a[k], o[k] the first's), with the GIL released, split over the
-   threads HATCH_KINMODELS_THREADS asks for (KM_MIN_CHUNK configurations at least each);
+   threads HATCH_KINMODELS_THREADS asks for (from KM_MIN_BATCH configurations on);
    -1 (ValueError) on a bad setting, before anything is computed. */
 static int km_loop(const km_function *f, npy_intp n, const double *const *a, const double *s,
                    double *const *o) {
@@ -397,7 +441,8 @@ static int km_loop(const km_function *f, npy_intp n, const double *const *a, con
     all.stop = n;
     for (int k = 0; k < f->arrays; k++) all.a[k] = a[k];
     for (int k = 0; k < f->outputs; k++) all.o[k] = o[k];
-    if (threads > n / KM_MIN_CHUNK) threads = n / KM_MIN_CHUNK;
+    if (n < KM_MIN_BATCH) threads = 1;
+    if (threads > n / KM_CHUNK) threads = n / KM_CHUNK;
     if (threads > KM_MAX_THREADS) threads = KM_MAX_THREADS;
     if (threads < 1) threads = 1;
     Py_BEGIN_ALLOW_THREADS
@@ -426,11 +471,12 @@ static PyObject *km_call(const km_function *f, PyObject *const *args) {
     if (nd != 1 && !(nd == 2 && f->out)) Py_RETURN_NONE;
     const npy_intp n = nd == 2 ? PyArray_DIM((PyArrayObject *)q, 0) : -1;
     for (int k = 0; k < f->arrays; k++) {
-        if (args[k] == NULL || !km_fits(args[k], nd, n, nd == 2)) Py_RETURN_NONE;
+        if (args[k] == NULL) Py_RETURN_NONE;
         if (nd == 1) {
-            memcpy(in[k], PyArray_DATA((PyArrayObject *)args[k]), KM_NJ * sizeof(double));
+            if (!km_vector(args[k], in[k])) Py_RETURN_NONE;
             a[k] = in[k];
         } else {
+            if (!km_fits(args[k], 2, n, 1)) Py_RETURN_NONE;
             a[k] = (const double *)PyArray_DATA((PyArrayObject *)args[k]);
         }
     }

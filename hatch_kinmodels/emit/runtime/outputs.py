@@ -46,10 +46,25 @@ def _outs(out, shapes, names, inputs, n=-1):
             raise ValueError(f"{label} must be C-contiguous and aligned")
         if not flags.writeable:
             raise ValueError(f"{label} must be writeable")
-    for i, a in enumerate(arrays):
-        for b, label in zip(arrays[i + 1 :], labels[i + 1 :], strict=True):
-            if _np.may_share_memory(a, b):
+    spans = [_span(a) for a in arrays]
+    for i, (low, high) in enumerate(spans):
+        for (b_low, b_high), label in zip(spans[i + 1 :], labels[i + 1 :], strict=True):
+            if low < b_high and b_low < high:
                 raise ValueError(f"{labels[i]} and {label} must not share memory")
         for x in inputs:
-            if _np.may_share_memory(a, x):
+            x_low, x_high = _span(x)
+            if low < x_high and x_low < high:
                 raise ValueError(f"{labels[i]} must not share memory with an input")
+
+
+def _span(a):
+    """The bytes [low, high) an array's elements lie in (none: an empty span)."""
+    low = high = a.__array_interface__["data"][0]
+    for n, stride in zip(a.shape, a.strides, strict=True):
+        if n == 0:
+            return low, low
+        if stride < 0:
+            low += (n - 1) * stride
+        else:
+            high += (n - 1) * stride
+    return low, high + a.itemsize
