@@ -1004,6 +1004,16 @@ def ratios(results: list[Result]) -> str:
     return "\n".join(lines)
 
 
+def _control_section(n_batch: int) -> str:
+    """The control-loop table (``benchmarks/control.py``): out=, threads, both backends."""
+    from control import control_report
+
+    with tempfile.TemporaryDirectory() as folder:
+        tmp = Path(folder)
+        urdf, _, _ = panda_inputs(tmp, n_batch)
+        return control_report(urdf, tmp, n_batch)
+
+
 def _ik_section(n_batch: int) -> str:
     """The inverse-kinematics table (``benchmarks/ik.py``): both backends next to EAIK."""
     from ik import ik_report
@@ -1039,6 +1049,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--quick", action="store_true", help="batch 1000, chains 2,7")
     parser.add_argument("--ik", action="store_true", help="only the inverse-kinematics table")
+    parser.add_argument(
+        "--control", action="store_true", help="only the control-loop table (out=, threads)"
+    )
     args = parser.parse_args(argv)
     if args.only_derivatives:
         return main_derivatives(args)
@@ -1046,6 +1059,10 @@ def main(argv: list[str] | None = None) -> int:
     if args.ik:
         print(f"Machine: {machine()}\n")
         print(_ik_section(n_batch))
+        return 0
+    if args.control:
+        print(f"Machine: {machine()}\n")
+        print(_control_section(n_batch))
         return 0
     sizes = [2, 7] if args.quick else [int(s) for s in args.joints.split(",")]
     dyn_sizes = [2, 7] if args.quick else [int(s) for s in args.dynamics_joints.split(",")]
@@ -1147,6 +1164,8 @@ def main(argv: list[str] | None = None) -> int:
     print_derivatives(derivatives, der_rows, n_batch)
     print()
     print(_ik_section(n_batch))
+    print()
+    print(_control_section(n_batch))
     return 0
 
 

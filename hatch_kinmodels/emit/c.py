@@ -260,7 +260,9 @@ class CExtensionPrinter(Printer):
         quoted = ", ".join(f'"{n}"' for n in names)
         lines = [
             f"static const char *const n_{name}[] = {{{quoted}}};",
-            f"static const km_entry e_{name} = {{&f_{name}, {runner}, {len(names)}, n_{name}}};",
+            f"static PyObject *i_{name}[{len(names)}];",
+            f"static const km_entry e_{name} = {{&f_{name}, {runner}, {len(names)}, n_{name}, "
+            f"i_{name}}};",
             f"static const char doc_{name}[] =",
             *(f"    {line}" for line in c_string(text)),
             "    ;",

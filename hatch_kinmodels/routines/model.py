@@ -76,7 +76,8 @@ def out_entry(outputs: tuple[Output, ...]) -> DocEntry:
         f"{kind}, optional",
         (
             "Arrays of the result's exact shapes (float64, C-contiguous, writeable, sharing",
-            "no memory) that the result is written into and returned as; default new ones.",
+            "no memory, a batch's not with an input either) that the result is written into",
+            "and returned as; default new ones.",
         ),
     )
 
@@ -181,7 +182,8 @@ _DOC_BULLETS: tuple[tuple[int, str], ...] = (
         """\
 - Every function of ``q`` takes ``out=``: the array (a tuple of arrays for several
   outputs) to write its result into, of the result's exact shape, float64,
-  C-contiguous, aligned and writeable, sharing no memory; it returns ``out``.
+  C-contiguous, aligned and writeable, sharing no memory (a batch's not with an
+  input either); it returns ``out``.
 """,
     ),
     (20, "- Lengths in metres, masses in kilograms, torques in N m (forces in N).\n"),

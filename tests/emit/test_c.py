@@ -400,8 +400,9 @@ def _bad_outs(shapes, nj):
 
 def test_out_refuses_what_it_cannot_write_into(modules):
     """A wrong shape, dtype, byte order, layout, a read-only array, a list, a tuple of the
-    wrong length, two outputs in one memory, an output over an input: one ValueError naming
-    out and what was expected, the same from both backends (one configuration and batch)."""
+    wrong length, two outputs in one memory, a batch's output over an input: one ValueError
+    naming out and what was expected, the same from both backends (one configuration and
+    batch)."""
     py, c = modules
     nj = py.NJ
     for name in model_functions(py):
@@ -414,7 +415,9 @@ def test_out_refuses_what_it_cannot_write_into(modules):
                 kind, message = _error(fp, *args, out=out)
                 assert kind is ValueError and message.startswith("out") and words in message
                 assert _error(fc, *args, out=out) == (kind, message), (name, n, message)
-            # an output in the memory of an input
+            if n is None:
+                continue  # one configuration reads its inputs before it writes
+            # a batch's output in the memory of an input
             size = int(np.prod(shapes[0]))
             memory = np.empty(size + args[0].size)
             q = memory[: args[0].size].reshape(args[0].shape)
@@ -476,6 +479,20 @@ def test_out_allocates_nothing(modules):
                 assert (held, peak) == nothing, (held, peak)
             else:
                 assert held < 1000, held
+
+
+def test_one_configuration_may_write_over_its_input(modules):
+    """gravity(q, out=q) and the like: the inputs are read before anything is written."""
+    for mod in modules:
+        for name in model_functions(mod):
+            fn = getattr(mod, name)
+            inputs = random_inputs(mod, None, 8)
+            args = [inputs[a] for a in arrays_of(fn)]
+            want = tuples(fn(*args))
+            if len(want) > 1 or want[0].shape != (mod.NJ,):
+                continue
+            q = args[0].copy()
+            assert fn(q, *args[1:], out=q) is q and np.array_equal(q, want[0]), name
 
 
 def test_frame_positions_are_the_origins_of_fk_frames(modules):

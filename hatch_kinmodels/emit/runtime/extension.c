@@ -25,8 +25,8 @@
    - out= (km_out, the rules of emit/runtime/outputs.py): one ndarray for one output,
      an exact tuple of them for several, each of the output's exact shape (a batch's
      with N first), native float64, C-contiguous, aligned and writeable, none sharing
-     memory with another or with an input; the kernel writes into them and `out` itself
-     is returned.
+     memory with another nor (a batch) with an input; the kernel writes into them and
+     `out` itself is returned.
    - the seed's pose function, with q in the form above, no tool (tcp None) and out one
      of "pR", "T", "x", "p", "R" (an exact str), the whole result: (p, R, J), (T, J),
      (x, J) with x the position and the unit quaternion (w, x, y, z), w >= 0, computed
@@ -289,7 +289,8 @@ static int km_out_array(PyObject *obj, const npy_intp *d, npy_intp n, double **d
 
 /* The `out=` of f as the wrapper's _outs accepts it (emit/runtime/outputs.py): one array
    for one output, else an exact tuple of one per output, none sharing memory with another
-   or with the `arrays` inputs; their data into o. 1, else 0 (the wrapper then raises). */
+   nor (a batch) with the `arrays` inputs; their data into o. 1, else 0 (the wrapper then
+   raises). */
 static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *const *inputs,
                   double **o) {
     PyObject *items[KM_MAX_OUTPUTS];
@@ -306,7 +307,7 @@ static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *con
         spans[k] = km_span_of(items[k]);
         for (int j = 0; j < k; j++)
             if (km_overlap(spans[j], spans[k])) return 0;
-        for (int j = 0; j < f->arrays; j++)
+        for (int j = 0; n >= 0 && j < f->arrays; j++) /* (one configuration: copied first) */
             if (km_overlap(km_span_of(inputs[j]), spans[k])) return 0;
     }
     return 1;
@@ -605,13 +606,32 @@ typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args);
 
 #define KM_MAX_PARAMS 8
 
-/* A public function: what it computes, how, and its parameters' names in order. */
+/* A public function: what it computes, how, and its parameters' names in order (and
+   `interned`, the same as interned str, made at its first call: a keyword of a call in
+   Python code is an interned str, so it is found by its address). */
 typedef struct {
     const km_function *f;
     km_runner run;
     int params;
     const char *const *names;
+    PyObject **interned;
 } km_entry;
+
+/* The index of parameter `key` of `e`, or -1. */
+static int km_param(const km_entry *e, PyObject *key) {
+    if (e->interned[0] == NULL)
+        for (int j = 0; j < e->params; j++)
+            if ((e->interned[j] = PyUnicode_InternFromString(e->names[j])) == NULL) {
+                PyErr_Clear();
+                while (j > 0) Py_CLEAR(e->interned[--j]);
+                break;
+            }
+    for (int j = 0; j < e->params; j++)
+        if (key == e->interned[j]) return j;
+    for (int j = 0; j < e->params; j++)
+        if (PyUnicode_CompareWithASCIIString(key, e->names[j]) == 0) return j;
+    return -1;
+}
 
 /* The module's state: the wrapper's Python function of each public name (`_bind`), called
    for arguments not in the fast form (they check and convert them, with the Python
@@ -689,10 +709,8 @@ static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
     for (Py_ssize_t i = 0; fast && i < nargs; i++) params[i] = args[i];
     Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
     for (Py_ssize_t k = 0; fast && k < nkw; k++) {
-        PyObject *key = PyTuple_GetItem(kwnames, k);
-        int j = 0;
-        while (j < e->params && PyUnicode_CompareWithASCIIString(key, e->names[j]) != 0) j++;
-        if (j == e->params || params[j] != NULL)
+        const int j = km_param(e, PyTuple_GetItem(kwnames, k));
+        if (j < 0 || params[j] != NULL)
             fast = 0;
         else
             params[j] = args[nargs + k];

@@ -3,12 +3,13 @@
 ``out`` is NumPy's convention: one array for a function of one output, a tuple of
 arrays (in the order of the returned tuple) for several; each of exactly the output's
 shape (with the batch axis N first for a batch), dtype float64 in native byte order,
-C-contiguous, aligned and writeable, sharing no memory with another output or with an
-input. The function writes the result into them and returns ``out`` itself. Anything
-else is one ``ValueError`` naming the argument and what was expected. The compiled
-backend accepts exactly these arrays without calling this function (the same rules in
-C, ``extension.c``'s ``km_out``) and calls it for everything else, so its errors are
-these.
+C-contiguous, aligned and writeable, sharing no memory with another output, nor (a
+batch, whose rows are read while others are written, maybe by other threads) with an
+input: one configuration reads its inputs before it writes. The function writes the
+result into them and returns ``out`` itself. Anything else is one ``ValueError`` naming
+the argument and what was expected. The compiled backend accepts exactly these arrays
+without calling this function (the same rules in C, ``extension.c``'s ``km_out``) and
+calls it for everything else, so its errors are these.
 """
 
 import numpy as _np
@@ -20,9 +21,10 @@ _F8 = _np.dtype(_np.float64)  # each generated module defines its own (not paste
 
 def _outs(out, shapes, names, inputs, n=-1):
     """Check ``out`` for outputs ``names`` of ``shapes`` (``(n, *shape)`` when ``n >= 0``,
-    a batch); ``inputs`` are the arrays it must not overlap. ValueError otherwise."""
-    if len(shapes) == 1:
-        arrays, labels = (out,), (f"out ({names[0]})",)
+    a batch, which must not overlap its ``inputs`` either). ValueError otherwise."""
+    several = len(shapes) > 1
+    if not several:
+        arrays = (out,)
     elif type(out) is not tuple or len(out) != len(shapes):
         got = f"a tuple of {len(out)}" if type(out) is tuple else type(out).__name__
         raise ValueError(
@@ -30,41 +32,35 @@ def _outs(out, shapes, names, inputs, n=-1):
         )
     else:
         arrays = out
-        labels = tuple(f"out[{i}] ({name})" for i, name in enumerate(names))
-    for a, label, shape in zip(arrays, labels, shapes, strict=True):
+    for i, (a, shape) in enumerate(zip(arrays, shapes, strict=True)):
         shape = shape if n < 0 else (n, *shape)
         if not isinstance(a, _np.ndarray):
+            got = type(a).__name__
             raise ValueError(
-                f"{label} must be a numpy array of shape {shape}, got {type(a).__name__}"
+                f"{_label(names, i, several)} must be a numpy array of shape {shape}, got {got}"
             )
         if a.shape != shape:
-            raise ValueError(f"{label} must have shape {shape}, got shape {a.shape}")
+            raise ValueError(
+                f"{_label(names, i, several)} must have shape {shape}, got shape {a.shape}"
+            )
         if a.dtype != _F8:
-            raise ValueError(f"{label} must have dtype float64 (native byte order), got {a.dtype}")
+            want = "dtype float64 (native byte order)"
+            raise ValueError(f"{_label(names, i, several)} must have {want}, got {a.dtype}")
         flags = a.flags
         if not (flags.c_contiguous and flags.aligned):
-            raise ValueError(f"{label} must be C-contiguous and aligned")
+            raise ValueError(f"{_label(names, i, several)} must be C-contiguous and aligned")
         if not flags.writeable:
-            raise ValueError(f"{label} must be writeable")
-    spans = [_span(a) for a in arrays]
-    for i, (low, high) in enumerate(spans):
-        for (b_low, b_high), label in zip(spans[i + 1 :], labels[i + 1 :], strict=True):
-            if low < b_high and b_low < high:
-                raise ValueError(f"{labels[i]} and {label} must not share memory")
-        for x in inputs:
-            x_low, x_high = _span(x)
-            if low < x_high and x_low < high:
-                raise ValueError(f"{labels[i]} must not share memory with an input")
+            raise ValueError(f"{_label(names, i, several)} must be writeable")
+    for i, a in enumerate(arrays):
+        for j in range(i + 1, len(arrays)):
+            if _np.may_share_memory(a, arrays[j]):
+                label = _label(names, j, several)
+                raise ValueError(f"{_label(names, i, several)} and {label} must not share memory")
+        for x in inputs if n >= 0 else ():
+            if _np.may_share_memory(a, x):
+                raise ValueError(f"{_label(names, i, several)} must not share memory with an input")
 
 
-def _span(a):
-    """The bytes [low, high) an array's elements lie in (none: an empty span)."""
-    low = high = a.__array_interface__["data"][0]
-    for n, stride in zip(a.shape, a.strides, strict=True):
-        if n == 0:
-            return low, low
-        if stride < 0:
-            low += (n - 1) * stride
-        else:
-            high += (n - 1) * stride
-    return low, high + a.itemsize
+def _label(names, i, several):
+    """How an error names output ``i``: ``out (M)`` alone, ``out[1] (J)`` in a tuple."""
+    return f"out[{i}] ({names[i]})" if several else f"out ({names[i]})"
