@@ -236,7 +236,7 @@ def _verdict(name: str, ratio: float) -> str:
     return f"{sense} {goal:g}x: {'met' if met else 'not met'}"
 
 
-def control_report(urdf: Path, tmp: Path, n_batch: int, rounds: int = 15) -> str:
+def control_report(urdf: Path, tmp: Path, n_batch: int, rounds: int = 31) -> str:
     """The Markdown table of ``measure`` and the list against the goals."""
     try:
         import pinocchio  # noqa: F401

@@ -332,15 +332,18 @@ static void km_run(const km_range *r) {
     }
 }
 
-/* The number of threads HATCH_KINMODELS_THREADS asks for (one per online CPU when unset
-   or "auto"); -1: invalid. */
-static long km_threads_wanted(void) {
+/* The number of threads HATCH_KINMODELS_THREADS asks for a batch of n (one per online
+   CPU when unset or "auto", asked of the system once; 1 below KM_MIN_BATCH); -1: invalid. */
+static long km_threads_wanted(npy_intp n) {
     const char *env = getenv(KM_THREADS_ENV);
     if (env == NULL || env[0] == '\0' || strcmp(env, "auto") == 0) {
 #ifdef _WIN32
+        (void)n;
         return 1;
 #else
-        long cpus = sysconf(_SC_NPROCESSORS_ONLN);
+        static long cpus = 0; /* (a race writes the same number) */
+        if (n < KM_MIN_BATCH) return 1;
+        if (cpus == 0) cpus = sysconf(_SC_NPROCESSORS_ONLN);
         return cpus > 0 ? cpus : 1;
 #endif
     }
@@ -429,7 +432,7 @@ static void km_split(const km_range *all, Py_ssize_t n, long threads) {
    -1 (ValueError) on a bad setting, before anything is computed. */
 static int km_loop(const km_function *f, npy_intp n, const double *const *a, const double *s,
                    double *const *o) {
-    long threads = km_threads_wanted();
+    long threads = km_threads_wanted(n);
     if (threads < 0) {
         PyErr_Format(PyExc_ValueError, "%s must be a positive integer or 'auto', got '%s'",
                      KM_THREADS_ENV, getenv(KM_THREADS_ENV));
