@@ -100,11 +100,11 @@ class SeedGravity:
 @dataclass(frozen=True)
 class IkFunction:
     """``ik(T, q_near=None, limits=True)``: every solution of a pose, from the chain's class
-    and constants (``derive.ik.IkGeometry``) and the runtime's subproblems
-    (``emit/runtime/ik.py``); ``solver`` names the runtime function of its class."""
+    and constants (``derive.ik.IkGeometry``): ``program`` is its class's solver with them
+    folded in (``routines.ik``), printed for each backend."""
 
     geometry: Any
-    solver: str
+    program: Any
     doc: Doc
 
 
@@ -573,7 +573,9 @@ def jacobian_dot_routine(d: Derivation, nj: int) -> ModelFunction:
 # -- the module --------------------------------------------------------------------------
 
 
-KindFunctions = tuple[list[str], list["ModelFunction | SeedPose | SeedGravity | IkFunction"]]
+KindFunctions = tuple[
+    list[str], list["ModelFunction | SeedPose | SeedGravity | IkFunction | Constant"]
+]
 """(exported names, functions) of one kind in a module."""
 
 
@@ -602,7 +604,7 @@ def dynamics_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return [f.single.name for f in dynamics], [*dynamics]
 
 
-def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
+def _ik_doc(nj: int, free: tuple[str, ...], position: bool = False) -> Doc:
     held = (
         (
             DocEntry(
@@ -620,6 +622,11 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
     return Doc(
         (
             "Every joint configuration whose ``fk`` is the pose T (closed form, ``IK_CLASS``).",
+            *(
+                ("The chain has three joints: they are solved for T's position alone.",)
+                if position
+                else ()
+            ),
             "",
             "Revolute angles are wrapped into (-pi, pi]; with ``limits`` each solution is",
             "shifted by multiples of 2 pi into [Q_MIN, Q_MAX] where it can be, dropped where",
@@ -654,11 +661,15 @@ def _ik_doc(nj: int, free: tuple[str, ...]) -> Doc:
 
 def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
     """``ik`` and its constants ``IK_CLASS``, ``IK_MAX_SOLUTIONS``."""
-    from ..derive.ik import CLASSES
+    from .ik import ik_program
 
     geometry = d.output("ik")
     free = tuple(d.variables[j[0]] for j in geometry.free)
-    function = IkFunction(geometry, CLASSES[geometry.ik_class], _ik_doc(nj, free))
+    function = IkFunction(
+        geometry,
+        ik_program(geometry),
+        _ik_doc(nj, free, geometry.ik_class.startswith("position")),
+    )
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 
 
@@ -674,15 +685,31 @@ def derivatives_functions(d: Derivation, nj: int, names: tuple[str, str]) -> Kin
     return [f.single.name for f in functions], [*functions]
 
 
+def centroidal_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunctions:
+    """``TOTAL_MASS`` and the centroidal functions (``routines.centroidal``)."""
+    from .centroidal import centroidal_specs
+
+    functions: list[Any] = [Constant("TOTAL_MASS", float(d.output("total_mass")))]
+    functions += [
+        model_function(d, name, args, output, doc, zero_load)
+        for name, args, output, doc, zero_load in centroidal_specs(
+            d, nj, _payload(d), _PAYLOAD_DOCS
+        )
+    ]
+    return ["TOTAL_MASS", *(f.single.name for f in functions[1:])], functions
+
+
 KIND_FUNCTIONS: dict[str, Callable[[Derivation, int, tuple[str, str]], KindFunctions]] = {
     "kinematics": kinematics_functions,
     "gravity": gravity_functions,
     "dynamics": dynamics_functions,
     "ik": ik_functions,
     "derivatives": derivatives_functions,
+    "centroidal": centroidal_functions,
 }
 """The routines of each model kind (``derive.kinds.KINDS``; a test checks both hold the
-same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions."""
+same kinds): (derivation, NJ, (kinmodel name, gravmodel name)) -> exports, functions; a
+``Constant`` among the functions becomes a module constant (``TOTAL_MASS``)."""
 
 
 def model_module(request: ModelRequest, derivation: Derivation | None = None) -> ModelModule:
@@ -696,10 +723,12 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
     exports += ["NAME", "NJ"]
     exports += ["Q_MAX", "Q_MIN", "SOURCES", "SOURCE_SHA256", "TIP"]
     functions: list[ModelFunction | SeedPose | SeedGravity | IkFunction] = []
+    kind_constants: list[Constant] = []
     for kind in ordered(request.kinds):
         more, made = KIND_FUNCTIONS[kind.name](d, nj, names)
         exports += more
-        functions += made
+        functions += [f for f in made if not isinstance(f, Constant)]
+        kind_constants += [f for f in made if isinstance(f, Constant)]
     constants = (
         Constant("NAME", request.name),
         Constant("DESCRIPTION", request.description),
@@ -714,6 +743,7 @@ def model_module(request: ModelRequest, derivation: Derivation | None = None) ->
         Constant("SOURCES", tuple((str(n), str(h)) for n, h in request.sources)),
         Constant("SOURCE_SHA256", request.sources[0][1] if request.sources else ""),
         Constant("GENERATOR_VERSION", __version__),
+        *kind_constants,
     )
     return ModelModule(
         name=request.name,
