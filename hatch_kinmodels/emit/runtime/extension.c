@@ -1,11 +1,16 @@
 /* Runtime of every compiled model extension, in named sections (emit/runtime: c_helper).
 
    A generated extension defines, for each public function, a kernel (straight-line C
-   over one configuration) and a km_function describing it, then calls km_call (one
-   configuration), km_pose (the seed's pose function) or km_batch (N configurations)
-   from METH_FASTCALL entry points. The Python wrapper module has already checked the
-   arguments (and raised the Python module's errors) or is about to; these functions
-   only read memory and write results, through NumPy's C API:
+   over one configuration), a km_function describing it and a km_entry naming its
+   parameters, and two METH_FASTCALL | METH_KEYWORDS functions: the public one, with
+   the Python module's name, text signature and docstring (so inspect.signature and
+   help() show the Python module's), and `_<name>`, the strict one. km_dispatch takes
+   the parameters by position or keyword and runs km_call (a model function, the seed's
+   gravity function) or km_pose (the seed's pose function). When an argument is not in
+   the fast form below, the public function calls the wrapper module's Python function
+   bound to its name (`_bind`), which checks and converts the arguments as the Python
+   module does (its errors, its order) and calls the strict function, which never falls
+   back. The common call runs no Python code and, with out=, allocates nothing:
 
    - one configuration: each per-configuration argument must be an ndarray (exactly,
      no subclass) of float64 in native byte order, of shape (KM_SIZE(k),): KM_NQ for the
@@ -14,31 +19,32 @@
      aligned), the payload mass a float
      or int (None too for the seed's gravity function, the Python module's "no
      payload") and the centre of mass a tuple or list of 3 floats or ints; a payload
-     mass of 0 runs the payload-free kernel (the centre of mass is not read). Then each
-     output is a new C-contiguous, writable float64 array, returned alone or as a
-     tuple: the outputs of one call are views, one after the other, into one new block
-     (a small object of this runtime, never resized), as the Python module's are into
-     one bytearray (an array that owns its data costs more to make and free), written
-     through PyArray_DATA. Anything else returns None, and the wrapper checks and
-     converts the arguments as the Python module does (its errors, its order) and
-     calls again: the common call costs no Python-level check.
-   - the seed's pose function, km_pose(q, tcp, out): with q in the form above, no tool
-     (tcp None) and out one of "pR", "T", "x", "p", "R" (an exact str), the whole
-     result: (p, R, J), (T, J), (x, J) with x the position and the unit quaternion
-     (w, x, y, z), w >= 0, computed as the wrapper's _quaternion does (the same
-     operations in the same order, so the same numbers), (p, J) or (R, J). Anything
-     else returns None (the wrapper applies the tool and `out` itself, and raises).
-   - a batch: arrays of shape (N, KM_SIZE(k)), used as they are when C-contiguous, aligned,
-     native float64 ndarrays, else converted (PyArray_FROMANY); each output is a new
-     C-contiguous (N, ...) array that owns its data (PyArray_SimpleNew); a payload mass
-     of 0 runs the payload-free kernel, as one configuration does, so a batch equals
-     its rows. The loop runs with the GIL released, split into contiguous ranges over
-     HATCH_KINMODELS_THREADS threads (unset or 1: the calling thread only; an integer
-     k: at most k threads; "auto": one per online CPU; a thread gets at least
-     KM_MIN_CHUNK configurations). Every configuration is computed alone, so results
-     do not depend on the number of threads. A function with a wide kernel (km_wide)
-     runs KM_LANES configurations per call of it, the rest one at a time: each lane the
-     same operations as the kernel, so a batch still equals its rows bit for bit.
+     mass of 0 runs the payload-free kernel (the centre of mass is not read). Without
+     out, each output is a new C-contiguous, writable float64 array, returned alone or
+     as a tuple: the outputs of one call are views, one after the other, into one new
+     block (a small object of this runtime, never resized), as the Python module's are
+     into one bytearray (an array that owns its data costs more to make and free).
+   - out= (km_out, the rules of emit/runtime/outputs.py): one ndarray for one output,
+     an exact tuple of them for several, each of the output's exact shape (a batch's
+     with N first), native float64, C-contiguous, aligned and writeable, none sharing
+     memory with another nor (a batch) with an input; the kernel writes into them and
+     `out` itself is returned.
+   - the seed's pose function, with q in the form above, no tool (tcp None) and out one
+     of "pR", "T", "x", "p", "R" (an exact str), the whole result: (p, R, J), (T, J),
+     (x, J) with x the position and the unit quaternion (w, x, y, z), w >= 0, computed
+     as the wrapper's _quaternion does (the same operations in the same order, so the
+     same numbers), (p, J) or (R, J). Anything else goes to the wrapper (the tool).
+   - a batch: C-contiguous, aligned, native float64 ndarrays of shape (N, KM_SIZE(k)); each
+     output, unless out= is given, a new C-contiguous (N, ...) array that owns its data
+     (PyArray_SimpleNew); a payload mass of 0 runs the payload-free kernel, as one
+     configuration does, so a batch equals its rows. The loop runs with the GIL
+     released, split into contiguous ranges over the threads HATCH_KINMODELS_THREADS
+     asks for (unset or "auto": one per online CPU; an integer k: at most k threads, 1:
+     the calling thread only) when N is at least KM_MIN_BATCH, each claiming KM_CHUNK
+     configurations at a time. Every configuration is computed alone, so results do not
+     depend on the number of threads. A function with a wide kernel (km_wide) runs
+     KM_LANES configurations per call of it, the rest one at a time: each lane the same
+     operations as the kernel, so a batch still equals its rows bit for bit.
 
    Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
    import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
@@ -55,6 +61,7 @@
 #include <string.h>
 #ifndef _WIN32
 #include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 #endif
 
@@ -73,7 +80,8 @@
 #define KM_MAX_SHARED 4
 #define KM_MAX_OUTPUTS 4
 #define KM_MAX_DIMS 8 /* of an output, the batch axis included */
-#define KM_MIN_CHUNK 1024
+#define KM_MIN_BATCH 2048 /* configurations at least for helper threads (README: measured) */
+#define KM_CHUNK 128     /* configurations a thread claims at a time */
 #define KM_MAX_THREADS 256
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
 
@@ -132,6 +140,7 @@ KM_WIDE static inline km_v kmv_pow(km_v x, double e) {
     return r;
 }
 
+
 typedef struct km_function {
     const char *name;
     km_kernel kernel;
@@ -141,7 +150,8 @@ typedef struct km_function {
     const npy_intp *sizes;
     const struct km_function *zero; /* the payload-free variant, run when the mass is 0 */
     const npy_intp *dims;   /* per output: its number of dimensions, then its shape */
-    int none_is_zero;       /* a mass of None is no payload (the seed's gravity function) */
+    int none_is_zero;       /* a mass or point of None is no payload (the seed's gravity) */
+    int out;                /* a model function: takes out= and batches */
     km_wide wide;           /* NULL, or the wide kernel a batch runs, KM_LANES at a time */
     km_kernel fast;         /* NULL, or the kernel compiled for AVX (x86), run where it can */
 } km_function;
@@ -272,14 +282,6 @@ static PyObject *km_outputs(const km_function *f, npy_intp n, double **o) {
     return f->outputs == 1 ? arrays[0] : km_tuple(arrays, f->outputs);
 }
 
-static int km_arity(const km_function *f, const char *suffix, Py_ssize_t nargs,
-                    Py_ssize_t want) {
-    if (nargs == want) return 0;
-    PyErr_Format(PyExc_TypeError, "%s%s() takes %zd arguments (%zd given)", f->name, suffix,
-                 want, nargs);
-    return -1;
-}
-
 /* An ndarray (exactly) of native float64 with `nd` dimensions, the last `size` (and the
    first n when nd is 2 and n >= 0), C-contiguous, and aligned when `aligned`. */
 static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned, npy_intp size) {
@@ -322,41 +324,277 @@ static int km_point(PyObject *obj, double *dst) {
     return 1;
 }
 
-static int km_shared(const km_function *f, PyObject *const *args, double *s) {
-    for (int k = 0; k < f->shared; k++) {
-        s[k] = PyFloat_AsDouble(args[f->arrays + k]);
-        if (s[k] == -1.0 && PyErr_Occurred()) return -1;
+/* The bytes [start, stop) of an ndarray (C-contiguous: all of its memory). */
+typedef struct {
+    const char *start, *stop;
+} km_span;
+
+static km_span km_span_of(PyObject *array) {
+    km_span span;
+    span.start = (const char *)PyArray_DATA((PyArrayObject *)array);
+    span.stop = span.start + PyArray_NBYTES((PyArrayObject *)array);
+    return span;
+}
+
+static int km_overlap(km_span a, km_span b) {
+    return a.start < a.stop && b.start < b.stop && a.start < b.stop && b.start < a.stop;
+}
+
+/* `obj` as output `d` (its number of dimensions, then its shape; n >= 0: a batch's (n,
+   ...)): an ndarray of native float64 of exactly that shape, C-contiguous, aligned and
+   writeable. Its data into `data`: 1, else 0. */
+static int km_out_array(PyObject *obj, const npy_intp *d, npy_intp n, double **data) {
+    if (!PyArray_Check(obj)) return 0;
+    PyArrayObject *a = (PyArrayObject *)obj;
+    int j = 0;
+    if (PyArray_NDIM(a) != (int)d[0] + (n >= 0)) return 0;
+    if (n >= 0 && PyArray_DIM(a, j++) != n) return 0;
+    for (npy_intp i = 0; i < d[0]; i++)
+        if (PyArray_DIM(a, j++) != d[1 + i]) return 0;
+    int flags = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED | NPY_ARRAY_WRITEABLE;
+    if (PyArray_TYPE(a) != NPY_DOUBLE || !PyArray_ISNOTSWAPPED(a) || !PyArray_CHKFLAGS(a, flags))
+        return 0;
+    *data = (double *)PyArray_DATA(a);
+    return 1;
+}
+
+/* The `out=` of f as the wrapper's _outs accepts it (emit/runtime/outputs.py): one array
+   for one output, else an exact tuple of one per output, none sharing memory with another
+   nor (a batch) with the `arrays` inputs; their data into o. 1, else 0 (the wrapper then
+   raises). */
+static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *const *inputs,
+                  double **o) {
+    PyObject *items[KM_MAX_OUTPUTS];
+    km_span spans[KM_MAX_OUTPUTS + KM_MAX_ARRAYS];
+    const npy_intp *d = f->dims;
+    if (f->outputs == 1) {
+        items[0] = out;
+    } else {
+        if (!PyTuple_CheckExact(out) || PyTuple_Size(out) != f->outputs) return 0;
+        for (int k = 0; k < f->outputs; k++) items[k] = PyTuple_GetItem(out, k);
     }
+    for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) {
+        if (!km_out_array(items[k], d, n, &o[k])) return 0;
+        spans[k] = km_span_of(items[k]);
+        for (int j = 0; j < k; j++)
+            if (km_overlap(spans[j], spans[k])) return 0;
+        for (int j = 0; n >= 0 && j < f->arrays; j++) /* (one configuration: copied first) */
+            if (km_overlap(km_span_of(inputs[j]), spans[k])) return 0;
+    }
+    return 1;
+}
+
+typedef struct {
+    const km_function *f;
+    Py_ssize_t start, stop;
+    const double *a[KM_MAX_ARRAYS];
+    const double *s;
+    double *o[KM_MAX_OUTPUTS];
+} km_range;
+
+static void km_run(const km_range *r) {
+    const km_function *f = r->f;
+    const double *a[KM_LANES][KM_MAX_ARRAYS];
+    double *o[KM_LANES][KM_MAX_OUTPUTS];
+    Py_ssize_t i = r->start;
+    if (f->wide != NULL && KM_HAVE_WIDE()) {
+        for (; i + KM_LANES <= r->stop; i += KM_LANES) {
+            for (int l = 0; l < KM_LANES; l++) {
+                for (int k = 0; k < f->arrays; k++) a[l][k] = r->a[k] + (i + l) * KM_SIZE(k);
+                for (int k = 0; k < f->outputs; k++) o[l][k] = r->o[k] + (i + l) * f->sizes[k];
+            }
+            f->wide(a, r->s, o);
+        }
+    }
+    km_kernel one = km_one(f);
+    for (; i < r->stop; i++) { /* the rest (all without a wide kernel): one at a time */
+        for (int k = 0; k < f->arrays; k++) a[0][k] = r->a[k] + i * KM_SIZE(k);
+        for (int k = 0; k < f->outputs; k++) o[0][k] = r->o[k] + i * f->sizes[k];
+        one(a[0], r->s, o[0]);
+    }
+}
+
+/* The number of threads HATCH_KINMODELS_THREADS asks for a batch of n (one per online
+   CPU when unset or "auto", asked of the system once; 1 below KM_MIN_BATCH); -1: invalid. */
+static long km_threads_wanted(npy_intp n) {
+    const char *env = getenv(KM_THREADS_ENV);
+    if (env == NULL || env[0] == '\0' || strcmp(env, "auto") == 0) {
+#ifdef _WIN32
+        (void)n;
+        return 1;
+#else
+        static long cpus = 0; /* (a race writes the same number) */
+        if (n < KM_MIN_BATCH) return 1;
+        if (cpus == 0) cpus = sysconf(_SC_NPROCESSORS_ONLN);
+        return cpus > 0 ? cpus : 1;
+#endif
+    }
+    char *end = NULL;
+    long k = strtol(env, &end, 10);
+    if (end == env || *end != '\0' || k < 1) return -1;
+    return k;
+}
+
+#ifndef _WIN32
+/* A batch shared by the calling thread and its helpers: each claims the next KM_CHUNK
+   configurations until none is left, so a helper the system starts late (a busy machine)
+   costs nothing but its start: the calling thread does the work meanwhile and then waits
+   only for the chunks in progress. On the heap, freed by the last of them to leave
+   (helpers are detached; one that starts after the end claims nothing). */
+typedef struct {
+    km_range all;
+    double shared[KM_MAX_SHARED];
+    npy_intp n;
+    npy_intp next; /* atomic: the first configuration not claimed */
+    npy_intp done; /* atomic: configurations computed */
+    int refs;      /* atomic: threads holding the job */
+} km_job;
+
+static void km_work(km_job *job) {
+    for (;;) {
+        npy_intp i = __atomic_fetch_add(&job->next, (npy_intp)KM_CHUNK, __ATOMIC_RELAXED);
+        if (i >= job->n) return;
+        km_range r = job->all;
+        r.start = i;
+        r.stop = i + KM_CHUNK < job->n ? i + KM_CHUNK : job->n;
+        km_run(&r);
+        __atomic_fetch_add(&job->done, r.stop - r.start, __ATOMIC_RELEASE);
+    }
+}
+
+static void km_leave(km_job *job) {
+    if (__atomic_sub_fetch(&job->refs, 1, __ATOMIC_ACQ_REL) == 0) free(job);
+}
+
+static void *km_thread(void *arg) {
+    km_work((km_job *)arg);
+    km_leave((km_job *)arg);
+    return NULL;
+}
+#endif
+
+/* Configurations [0, n) over the calling thread and up to `threads` - 1 helpers. */
+static void km_split(const km_range *all, Py_ssize_t n, long threads) {
+#ifdef _WIN32
+    (void)n;
+    (void)threads;
+    km_run(all);
+#else
+    km_job *job = (km_job *)malloc(sizeof(km_job));
+    pthread_attr_t attr;
+    if (job == NULL || pthread_attr_init(&attr) != 0) {
+        free(job);
+        km_run(all);
+        return;
+    }
+    job->all = *all;
+    for (int k = 0; k < all->f->shared; k++) job->shared[k] = all->s[k];
+    job->all.s = job->shared;
+    job->n = n;
+    job->next = job->done = 0;
+    job->refs = 1;
+    pthread_attr_setdetachstate(&attr, PTHREAD_CREATE_DETACHED);
+    for (long t = 1; t < threads; t++) {
+        pthread_t id;
+        __atomic_add_fetch(&job->refs, 1, __ATOMIC_RELAXED);
+        if (pthread_create(&id, &attr, km_thread, job) != 0) {
+            __atomic_sub_fetch(&job->refs, 1, __ATOMIC_RELAXED);
+            break; /* the threads started (or this one) do it all */
+        }
+    }
+    pthread_attr_destroy(&attr);
+    km_work(job);
+    while (__atomic_load_n(&job->done, __ATOMIC_ACQUIRE) < n) sched_yield();
+    km_leave(job);
+#endif
+}
+
+/* f over n configurations (a[k], o[k] the first's), with the GIL released, split over the
+   threads HATCH_KINMODELS_THREADS asks for (from KM_MIN_BATCH configurations on);
+   -1 (ValueError) on a bad setting, before anything is computed. */
+static int km_loop(const km_function *f, npy_intp n, const double *const *a, const double *s,
+                   double *const *o) {
+    long threads = km_threads_wanted(n);
+    if (threads < 0) {
+        PyErr_Format(PyExc_ValueError, "%s must be a positive integer or 'auto', got '%s'",
+                     KM_THREADS_ENV, getenv(KM_THREADS_ENV));
+        return -1;
+    }
+    km_range all;
+    all.f = f;
+    all.s = s;
+    all.start = 0;
+    all.stop = n;
+    for (int k = 0; k < f->arrays; k++) all.a[k] = a[k];
+    for (int k = 0; k < f->outputs; k++) all.o[k] = o[k];
+    if (n < KM_MIN_BATCH) threads = 1;
+    if (threads > n / KM_CHUNK) threads = n / KM_CHUNK;
+    if (threads > KM_MAX_THREADS) threads = KM_MAX_THREADS;
+    if (threads < 1) threads = 1;
+    Py_BEGIN_ALLOW_THREADS
+    if (threads == 1)
+        km_run(&all);
+    else
+        km_split(&all, n, threads);
+    Py_END_ALLOW_THREADS
     return 0;
 }
 
-/* One configuration: the outputs, or None when an argument is not in the form above (the
-   wrapper then checks and converts it). Arguments: the arrays, then (payload functions)
-   the mass and the centre of mass. */
-static PyObject *km_call(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
+/* A model function (or the seed's gravity function) over its parameters `args` (NULL: not
+   given): the arrays, then (payload functions) the mass and the centre of mass, then (a
+   model function) out. One configuration or (a model function) a batch of N in the fast
+   form: the outputs, written into `out` when it is given (and `out` returned), else new
+   arrays. None when an argument is not in that form (the wrapper then checks and converts
+   it, with the Python module's errors). */
+static PyObject *km_call(const km_function *f, PyObject *const *args) {
     double in[KM_MAX_ARRAYS][KM_NMAX];
     const double *a[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     double *o[KM_MAX_OUTPUTS];
-    if (km_arity(f, "", nargs, f->arrays + (f->shared ? 2 : 0)) < 0) return NULL;
+    PyObject *q = args[0];
+    if (q == NULL || !PyArray_CheckExact(q)) Py_RETURN_NONE;
+    const int nd = PyArray_NDIM((PyArrayObject *)q);
+    if (nd != 1 && !(nd == 2 && f->out)) Py_RETURN_NONE;
+    const npy_intp n = nd == 2 ? PyArray_DIM((PyArrayObject *)q, 0) : -1;
     for (int k = 0; k < f->arrays; k++) {
-        if (!km_vector(args[k], in[k], KM_SIZE(k))) Py_RETURN_NONE;
-        a[k] = in[k];
+        if (args[k] == NULL) Py_RETURN_NONE;
+        if (nd == 1) {
+            if (!km_vector(args[k], in[k], KM_SIZE(k))) Py_RETURN_NONE;
+            a[k] = in[k];
+        } else {
+            if (!km_fits(args[k], 2, n, 1, KM_SIZE(k))) Py_RETURN_NONE;
+            a[k] = (const double *)PyArray_DATA((PyArrayObject *)args[k]);
+        }
     }
+    const km_function *run = f;
     if (f->shared) {
-        PyObject *mass = args[f->arrays];
-        if (f->none_is_zero && mass == Py_None)
+        PyObject *mass = args[f->arrays], *point = args[f->arrays + 1];
+        if (mass == NULL || (f->none_is_zero && mass == Py_None))
             s[0] = 0.0;
         else if (!km_number(mass, &s[0]))
             Py_RETURN_NONE;
-        if (f->zero != NULL && s[0] == 0.0)
-            f = f->zero; /* no payload: the centre of mass is not read */
-        else if (!km_point(args[f->arrays + 1], &s[1]))
+        /* no payload: one configuration does not read the centre of mass (the Python
+           module's `if not load`), a batch does (its check of every argument) */
+        const int read = n >= 0 || f->zero == NULL || s[0] != 0.0;
+        if (read && point != NULL && !(f->none_is_zero && point == Py_None) &&
+            !km_point(point, &s[1]))
             Py_RETURN_NONE;
+        if (f->zero != NULL && s[0] == 0.0) run = f->zero;
     }
-    PyObject *out = km_outputs(f, -1, o);
-    if (out == NULL) return NULL;
-    km_one(f)(a, s, o);
+    PyObject *out = f->out ? args[f->arrays + (f->shared ? 2 : 0)] : NULL;
+    if (out == NULL || out == Py_None) {
+        out = km_outputs(run, n, o);
+        if (out == NULL) return NULL;
+    } else {
+        if (!km_out(run, out, n, args, o)) Py_RETURN_NONE;
+        Py_INCREF(out);
+    }
+    if (n < 0) {
+        km_one(run)(a, s, o);
+    } else if (km_loop(run, n, a, s, o) < 0) {
+        Py_DECREF(out);
+        return NULL;
+    }
     return out;
 }
 
@@ -396,18 +634,19 @@ static int km_quaternion(const double *R, double *wxyz) {
     return 1;
 }
 
-/* The seed's pose function (outputs p (3,), R (3, 3), J) with its `tcp` and `out`: the
-   result when tcp is None and out is one of "pR", "T", "x", "p", "R", else None. */
-static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
+/* The seed's pose function (outputs p (3,), R (3, 3), J) with its parameters q, tcp and
+   out (NULL: not given): the result when tcp is None and out one of "pR", "T", "x" (its
+   default), "p", "R", else None. */
+static PyObject *km_pose(const km_function *f, PyObject *const *args) {
     double q[KM_NQ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     const double *a[1] = {q};
     double *o[3] = {p, R, NULL}, *data[3];
     PyObject *items[3];
-    Py_ssize_t len = 0;
-    if (km_arity(f, "", nargs, 3) < 0) return NULL;
-    if (!km_vector(args[0], q, KM_NQ) || args[1] != Py_None || !PyUnicode_CheckExact(args[2]))
+    Py_ssize_t len = 1;
+    if (args[0] == NULL || !km_vector(args[0], q, KM_NQ) || (args[1] != NULL && args[1] != Py_None))
         Py_RETURN_NONE;
-    const char *out = PyUnicode_AsUTF8AndSize(args[2], &len);
+    if (args[2] != NULL && !PyUnicode_CheckExact(args[2])) Py_RETURN_NONE;
+    const char *out = args[2] == NULL ? "x" : PyUnicode_AsUTF8AndSize(args[2], &len);
     if (out == NULL) {
         PyErr_Clear();
         Py_RETURN_NONE;
@@ -446,146 +685,131 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args, Py_ssize_t
 
 #endif /* KM_POSE */
 
+/* == the public functions: C functions with the Python module's signature == */
+
+typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args);
+
+#define KM_MAX_PARAMS 8
+
+/* A public function: what it computes, how, and its parameters' names in order (and
+   `interned`, the same as interned str, made at its first call: a keyword of a call in
+   Python code is an interned str, so it is found by its address). */
 typedef struct {
     const km_function *f;
-    Py_ssize_t start, stop;
-    const double *a[KM_MAX_ARRAYS];
-    const double *s;
-    double *o[KM_MAX_OUTPUTS];
-} km_range;
+    km_runner run;
+    int params;
+    const char *const *names;
+    PyObject **interned;
+} km_entry;
 
-static void km_run(const km_range *r) {
-    const km_function *f = r->f;
-    const double *a[KM_LANES][KM_MAX_ARRAYS];
-    double *o[KM_LANES][KM_MAX_OUTPUTS];
-    Py_ssize_t i = r->start;
-    if (f->wide != NULL && KM_HAVE_WIDE()) {
-        for (; i + KM_LANES <= r->stop; i += KM_LANES) {
-            for (int l = 0; l < KM_LANES; l++) {
-                for (int k = 0; k < f->arrays; k++) a[l][k] = r->a[k] + (i + l) * KM_SIZE(k);
-                for (int k = 0; k < f->outputs; k++) o[l][k] = r->o[k] + (i + l) * f->sizes[k];
+/* The index of parameter `key` of `e`, or -1. */
+static int km_param(const km_entry *e, PyObject *key) {
+    if (e->interned[0] == NULL)
+        for (int j = 0; j < e->params; j++)
+            if ((e->interned[j] = PyUnicode_InternFromString(e->names[j])) == NULL) {
+                PyErr_Clear();
+                while (j > 0) Py_CLEAR(e->interned[--j]);
+                break;
             }
-            f->wide(a, r->s, o);
-        }
-    }
-    km_kernel one = km_one(f);
-    for (; i < r->stop; i++) { /* the rest (all without a wide kernel): one at a time */
-        for (int k = 0; k < f->arrays; k++) a[0][k] = r->a[k] + i * KM_SIZE(k);
-        for (int k = 0; k < f->outputs; k++) o[0][k] = r->o[k] + i * f->sizes[k];
-        one(a[0], r->s, o[0]);
-    }
+    for (int j = 0; j < e->params; j++)
+        if (key == e->interned[j]) return j;
+    for (int j = 0; j < e->params; j++)
+        if (PyUnicode_CompareWithASCIIString(key, e->names[j]) == 0) return j;
+    return -1;
 }
 
-/* The number of threads HATCH_KINMODELS_THREADS asks for (1 when unset); -1: invalid. */
-static long km_threads_wanted(void) {
-    const char *env = getenv(KM_THREADS_ENV);
-    if (env == NULL || env[0] == '\0') return 1;
-    if (strcmp(env, "auto") == 0) {
-#ifdef _WIN32
-        return 1;
-#else
-        long cpus = sysconf(_SC_NPROCESSORS_ONLN);
-        return cpus > 0 ? cpus : 1;
-#endif
-    }
-    char *end = NULL;
-    long k = strtol(env, &end, 10);
-    if (end == env || *end != '\0' || k < 1) return -1;
-    return k;
+/* The module's state: the wrapper's Python function of each public name (`_bind`), called
+   for arguments not in the fast form (they check and convert them, with the Python
+   module's errors, then call the strict entry `_<name>`). */
+typedef struct {
+    PyObject *fallbacks; /* dict: name -> function */
+} km_state;
+
+static int km_traverse(PyObject *module, visitproc visit, void *arg) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    if (state != NULL) Py_VISIT(state->fallbacks);
+    return 0;
 }
 
-#ifndef _WIN32
-static void *km_thread(void *arg) {
-    km_run((const km_range *)arg);
-    return NULL;
-}
-#endif
-
-/* Configurations [0, n) in `threads` contiguous ranges (the caller runs the first). */
-static void km_split(const km_range *all, Py_ssize_t n, long threads) {
-#ifdef _WIN32
-    (void)n;
-    (void)threads;
-    km_run(all);
-#else
-    km_range ranges[KM_MAX_THREADS];
-    pthread_t ids[KM_MAX_THREADS];
-    int started[KM_MAX_THREADS];
-    for (long t = 0; t < threads; t++) {
-        ranges[t] = *all;
-        ranges[t].start = n * t / threads;
-        ranges[t].stop = n * (t + 1) / threads;
-        started[t] = t > 0 && pthread_create(&ids[t], NULL, km_thread, &ranges[t]) == 0;
-    }
-    km_run(&ranges[0]);
-    for (long t = 1; t < threads; t++) {
-        if (started[t])
-            pthread_join(ids[t], NULL);
-        else
-            km_run(&ranges[t]); /* no thread could be started: run it here */
-    }
-#endif
+static int km_clear(PyObject *module) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    if (state != NULL) Py_CLEAR(state->fallbacks);
+    return 0;
 }
 
-/* `obj` as a C-contiguous, aligned float64 array of shape (N, size) (a new reference: `obj`
-   itself when it is one, else a converted copy), N the first array's; NULL on error. */
-static PyObject *km_batch_array(PyObject *obj, npy_intp *n, npy_intp size) {
-    PyObject *array;
-    if (km_fits(obj, 2, *n, 1, size)) {
-        Py_INCREF(obj);
-        array = obj;
-    } else {
-        array = PyArray_FROMANY(obj, NPY_DOUBLE, 2, 2, NPY_ARRAY_IN_ARRAY | NPY_ARRAY_ENSUREARRAY);
-        if (array == NULL) return NULL;
-        if (!km_fits(array, 2, *n, 1, size)) {
-            Py_DECREF(array);
-            PyErr_Format(PyExc_ValueError, "expected float64 arrays of shape (N, %d)",
-                         (int)size);
-            return NULL;
-        }
-    }
-    *n = PyArray_DIM((PyArrayObject *)array, 0);
-    return array;
-}
+static void km_free(void *module) { km_clear((PyObject *)module); }
 
-/* N configurations: each output for all N, a C-contiguous (N, ...) array. */
-static PyObject *km_batch(const km_function *f, PyObject *const *args, Py_ssize_t nargs) {
-    PyObject *inputs[KM_MAX_ARRAYS];
-    double s[KM_MAX_SHARED];
-    km_range all;
-    npy_intp n = -1;
-    int held = 0;
-    PyObject *out = NULL;
-    if (km_arity(f, "_batch", nargs, f->arrays + f->shared) < 0) return NULL;
-    long threads = km_threads_wanted();
-    if (threads < 0) {
-        PyErr_Format(PyExc_ValueError, "%s must be a positive integer or 'auto', got '%s'",
-                     KM_THREADS_ENV, getenv(KM_THREADS_ENV));
+/* `_bind(name, fallback)`: keep the wrapper's function of `name`; return the public one. */
+static PyObject *km_bind(PyObject *module, PyObject *const *args, Py_ssize_t nargs) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    if (nargs != 2 || !PyUnicode_Check(args[0]) || state == NULL) {
+        PyErr_SetString(PyExc_TypeError, "_bind(name, function)");
         return NULL;
     }
-    for (; held < f->arrays; held++) {
-        inputs[held] = km_batch_array(args[held], &n, KM_SIZE(held));
-        if (inputs[held] == NULL) goto done;
-        all.a[held] = km_data(inputs[held]);
+    if (state->fallbacks == NULL && (state->fallbacks = PyDict_New()) == NULL) return NULL;
+    if (PyDict_SetItem(state->fallbacks, args[0], args[1]) < 0) return NULL;
+    return PyObject_GetAttr(module, args[0]);
+}
+
+/* The wrapper's function of `e` called with the same arguments. */
+static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *const *args,
+                             Py_ssize_t nargs, PyObject *kwnames) {
+    km_state *state = (km_state *)PyModule_GetState(module);
+    PyObject *function = state == NULL || state->fallbacks == NULL
+                             ? NULL
+                             : PyDict_GetItemString(state->fallbacks, e->f->name);
+    if (function == NULL) {
+        PyErr_Format(PyExc_RuntimeError, "%s: load this extension through its module",
+                     e->f->name);
+        return NULL;
     }
-    if (km_shared(f, args, s) < 0) goto done;
-    if (f->zero != NULL && s[0] == 0.0) f = f->zero; /* as one configuration does */
-    out = km_outputs(f, n, all.o);
-    if (out == NULL) goto done;
-    all.f = f;
-    all.s = s;
-    all.start = 0;
-    all.stop = n;
-    if (threads > n / KM_MIN_CHUNK) threads = n / KM_MIN_CHUNK;
-    if (threads > KM_MAX_THREADS) threads = KM_MAX_THREADS;
-    if (threads < 1) threads = 1;
-    Py_BEGIN_ALLOW_THREADS
-    if (threads == 1)
-        km_run(&all);
-    else
-        km_split(&all, n, threads);
-    Py_END_ALLOW_THREADS
+    PyObject *tuple = PyTuple_New(nargs), *keywords = NULL, *result = NULL;
+    if (tuple == NULL) return NULL;
+    for (Py_ssize_t i = 0; i < nargs; i++) {
+        Py_INCREF(args[i]);
+        PyTuple_SetItem(tuple, i, args[i]);
+    }
+    Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
+    if (nkw > 0) {
+        keywords = PyDict_New();
+        for (Py_ssize_t k = 0; keywords != NULL && k < nkw; k++)
+            if (PyDict_SetItem(keywords, PyTuple_GetItem(kwnames, k), args[nargs + k]) < 0)
+                Py_CLEAR(keywords);
+        if (keywords == NULL) goto done;
+    }
+    result = PyObject_Call(function, tuple, keywords);
 done:
-    while (held > 0) Py_DECREF(inputs[--held]);
-    return out;
+    Py_DECREF(tuple);
+    Py_XDECREF(keywords);
+    return result;
+}
+
+/* A call of `e` (METH_FASTCALL | METH_KEYWORDS): its parameters by position or name, then
+   its runner; arguments it does not take in the fast form go to the wrapper's function
+   (`strict`: a TypeError instead, for the wrapper's own call after its conversions). */
+static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
+                             PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {
+    PyObject *params[KM_MAX_PARAMS] = {NULL};
+    int fast = nargs <= e->params;
+    for (Py_ssize_t i = 0; fast && i < nargs; i++) params[i] = args[i];
+    Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
+    for (Py_ssize_t k = 0; fast && k < nkw; k++) {
+        const int j = km_param(e, PyTuple_GetItem(kwnames, k));
+        if (j < 0 || params[j] != NULL)
+            fast = 0;
+        else
+            params[j] = args[nargs + k];
+    }
+    PyObject *result = NULL;
+    if (fast) {
+        result = e->run(e->f, params);
+        if (result != Py_None) return result; /* the outputs, or NULL on an error */
+        Py_DECREF(result);
+    }
+    if (strict) {
+        PyErr_Format(PyExc_TypeError, "_%s: arguments not in the compiled function's form",
+                     e->f->name);
+        return NULL;
+    }
+    return km_fallback(module, e, args, nargs, kwnames);
 }
