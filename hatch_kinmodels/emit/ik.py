@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 
 from ..derive.ik import IkGeometry
 from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, When
@@ -26,6 +27,20 @@ _FAMILY = EPS**4
 """An angle of (x, y) is a family's (the free joint's value) where x^2 + y^2 <= this."""
 
 _PY_CALLS = {"sqrt": "_sqrt", "atan2": "_atan2", "acos": "_acos"}
+_PY_LOCALS = (
+    "_atan2",
+    "_sqrt",
+    "_acos",
+    "_cos",
+    "_sin",
+    "_ik_arc",
+    "_ik_trig",
+    "_ik_halfarc",
+    "_ik_halftrig",
+    "_ik_cone",
+    "_ik_slide",
+)
+"""The runtime's functions a printed solver may call (``emit/runtime/ik.py``)."""
 _ROOT_SIZES = {
     "trig": 3,
     "arc": 3,
@@ -54,7 +69,7 @@ def _used(body, into: set[str]) -> set[str]:
             _used(s.body, into)
             atoms = (s.cond,)
         else:
-            atoms = s.values + s.residuals
+            atoms = s.reads()
         into.update(a.name for a in atoms if isinstance(a, Name))
     return into
 
@@ -115,7 +130,7 @@ def _single_uses(body) -> set[str]:
                 read((s.cond,), block)
                 walk(s.body, next(blocks))
             else:
-                read(s.residuals + s.values, block)
+                read(s.reads(), block)
 
     walk(body, next(blocks))
     return {n for n, b in home.items() if uses.get(n) == 1 and where[n] == b}
@@ -127,14 +142,18 @@ def python_solver(program: IkProgram, g: IkGeometry) -> str:
     inline: dict[str, str] = {}
     once = _single_uses(program.body)
     rows = ", ".join("(" + ", ".join(row) + ")" for row in program.rows)
+    body = _py_block(program.body, used, g, 1, once, inline)
+    text = "\n".join(body)
+    # the runtime's functions the body calls, bound as locals (a load cheaper than a global's)
+    local = [f"{f}={f}" for f in _PY_LOCALS if re.search(rf"\b{f}\(", text)]
     lines = [
-        "def _ik_solve(T, hint, limits):",
+        f"def _ik_solve({', '.join(['T', 'hint', 'limits', *local])}):",
         '    """Every solution of the checked pose T (rows) with hints q_near - reference."""',
         f"    {rows}, _ = T",
         f"    {', '.join(program.hints)} = hint",
         "    found = []",
     ]
-    lines += _py_block(program.body, used, g, 1, once, inline)
+    lines += body
     lines.append("    return found")
     return "\n".join(lines)
 
@@ -150,6 +169,9 @@ def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
                 inline[s.name] = f"({text})"
             else:
                 out.append(f"{pad}{s.name} = {text}")
+        elif isinstance(s, Roots) and s.helper == "halfcone":
+            out += _py_halfcone(s, used, pad, _atom)
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
         elif isinstance(s, Roots):
             names = ", ".join(n if n in used else "_" for n in s.names)
             args = ", ".join(_atom(a) for a in s.args)
@@ -166,6 +188,26 @@ def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
         else:
             out += _py_keep(s, g, pad, _atom)
     return out
+
+
+def _py_halfcone(s: Roots, used: set[str], pad: str, _atom) -> list[str]:
+    """``_ik_halfcone`` (``emit/runtime/ik.py``) written out, operation for operation:
+    its one root, the body under the ``if`` (a call and a loop fewer)."""
+    gap, size, nn = s.args
+    z, pair = (n if n in used else "_" for n in s.names)
+    g = f"{s.names[0]}g"
+    if isinstance(size, Num):
+        low, tangent = repr(-EPS * (1.0 + size.value)), repr(1e-14 * size.value)
+    else:
+        low, tangent = f"{-EPS!r} * (1.0 + {_atom(size)})", f"1e-14 * {_atom(size)}"
+    return [
+        f"{pad}{g} = {_atom(gap)}",
+        f"{pad}if not {g} < {low}:",
+        f"{pad}    if {g} <= {tangent}:",
+        f"{pad}        {z}, {pair} = 0.0, 0.0",
+        f"{pad}    else:",
+        f"{pad}        {z}, {pair} = _sqrt({g} / {_atom(nn)}), 1.0",
+    ]
 
 
 def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
@@ -191,19 +233,29 @@ def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
 
 
 def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
-    """The candidate's residual test, its joint values (one line) wrapped where one is
-    outside (-pi, pi] (one test for all) and placed in the limits (this chain's, folded
-    in), and its append unless it is a duplicate."""
-    n = len(s.values)
+    """The candidate's residual test and its acceptance (``_py_accept``), with its
+    flipped twin's when it has one (the same pose: not tested again)."""
+    inner = _py_accept(s.values, g, _atom, s.distinct)
+    if s.twin:
+        twin = _py_accept(s.twin, g, _atom, s.distinct)
+        inner += [f"if {_atom(s.pair)}:", *(f"    {a}" for a in twin)]
+    return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
+
+
+def _py_accept(values, g: IkGeometry, _atom, distinct: bool) -> list[str]:
+    """A checked candidate's joint values (one line) wrapped where one is outside
+    (-pi, pi] (one test for all) and placed in the limits (this chain's, folded in), and
+    its append unless it is a duplicate (not tested when it is ``distinct``)."""
+    n = len(values)
     names = [f"q{k}" for k in range(n)]
-    values = [
+    texts = [
         f"{_atom(v)} + {ref!r}" if ref else _atom(v)
-        for v, ref in zip(s.values, g.reference, strict=True)
+        for v, ref in zip(values, g.reference, strict=True)
     ]
-    inner = [f"{', '.join(names)}, = {', '.join(values)}"]
+    inner = [f"{', '.join(names)}, = {', '.join(texts)}"]
     turning = [k for k in range(n) if not g.slide[k]]
     if turning:
-        inside = " and ".join(f"-_PI < q{k} <= _PI" for k in turning)
+        inside = " and ".join(f"{-math.pi!r} < q{k} <= {math.pi!r}" for k in turning)
         inner.append(f"if not ({inside}):")
         for k in turning:
             inner += [f"    {line}" for line in py_wrap(f"q{k}")]
@@ -241,11 +293,13 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
         "else:",
         f"    found.append(({', '.join(names)},))",
     ]
+    if distinct:
+        append = [f"found.append(({', '.join(names)},))"]
     if bounds:
         inner += [f"if not limits or ({' and '.join(bounds)}):", *(f"    {a}" for a in append)]
     else:
         inner += append
-    return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
+    return inner
 
 
 def py_wrap(q: str) -> list[str]:
@@ -335,9 +389,17 @@ def _c_block(body, used: set[str], depth: int) -> list[str]:
             out += [
                 f"{pad}if ({_c_within(s.residuals)}) {{",
                 f"{pad}    const double kt[KM_IK_N] = {{{values}}};",
-                f"{pad}    count = km_ik_keep(kt, limits, out, count);",
-                f"{pad}}}",
+                f"{pad}    count = km_ik_keep(kt, limits, out, count, {int(s.distinct)});",
             ]
+            if s.twin:
+                twin = ", ".join(_atom(v) for v in s.twin)
+                out += [
+                    f"{pad}    if ({_atom(s.pair)} != 0.0) {{",
+                    f"{pad}        const double kw[KM_IK_N] = {{{twin}}};",
+                    f"{pad}        count = km_ik_keep(kw, limits, out, count, {int(s.distinct)});",
+                    f"{pad}    }}",
+                ]
+            out.append(f"{pad}}}")
     return out
 
 

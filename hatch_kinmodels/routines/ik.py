@@ -21,8 +21,8 @@ both compute the same operations in the same order. Its statements:
   not 0 (the flipped twin of a branch);
 - :class:`Keep`: a candidate's joint values and its pose residuals (the chain's
   forward kinematics from the candidate's cosines and sines, minus T), kept when every
-  residual is within the tolerance (a flipped twin reuses its twin's: the same pose by an
-  identity).
+  residual is within the tolerance, with its flipped twin where there is one (the same
+  pose by an identity: kept when the candidate is, not checked again).
 
 The subproblems are IK-Geo's (SP1-SP4), computed as cosine-sine pairs: no sine or
 cosine is taken at run time, and an angle's arc function only once, where it is found.
@@ -120,10 +120,25 @@ class When:
 
 @dataclass(frozen=True)
 class Keep:
-    """A candidate: its six joint values and its twelve pose residuals."""
+    """A candidate: its six joint values and its twelve pose residuals; ``twin``: the
+    values of its flipped twin (the same pose by an identity), kept with it when
+    ``pair`` is not 0, without a check of its own."""
 
     values: tuple[Atom, ...]
     residuals: tuple[Atom, ...]
+    twin: tuple[Atom, ...] = ()
+    pair: Atom | None = None
+    distinct: bool = False
+    """Whether it differs from every other candidate by construction (by more than the
+    duplicate test's 1e-9 in some joint: another root of an arc function, whose roots
+    are 2 acos(ratio) apart, at least 2.8e-7 from 0 and from 2 pi, or a twin, pi apart),
+    so that it is appended without the duplicate test."""
+
+    def reads(self) -> tuple[Atom, ...]:
+        """Every atom the statement reads."""
+        return (
+            self.values + self.residuals + self.twin + (() if self.pair is None else (self.pair,))
+        )
 
 
 Statement = Let | Roots | Angle | Guard | When | Keep
@@ -552,15 +567,31 @@ def _rotation_residuals(R: Mat, T) -> list:
     return [_sub(R[i][j], T[i][j]) for i in range(3) for j in range(3)]
 
 
-def _keep(r: _Recorder, joints: list[_Joint], A: Mat, pos: Vec, S: Mat | None, u: Vec, T):
+def _keep(
+    r: _Recorder,
+    joints: list[_Joint],
+    A: Mat,
+    pos: Vec,
+    S: Mat | None,
+    u: Vec,
+    T,
+    twin=None,
+    distinct: bool = False,
+):
     """The candidate ``joints`` with its pose (A S, pos + A u: the base side A, pos of
     the joints before the tip side S, u) against T's rows (``S`` None: the rotation was
-    checked by a guard around it); its residuals."""
+    checked by a guard around it); ``twin``: (its flipped twin's joints, the pair flag);
+    ``distinct``: see :class:`Keep`; its residuals."""
     res = [] if S is None else _rotation_residuals(mm(A, S), T)
     p = vadd(pos, mv(A, u))
     res += [_sub(p[i], T[i][3]) for i in range(3)]
     atoms = tuple(atom(v) for v in res)
-    r.emit(Keep(tuple(atom(j.t) for j in joints), atoms))
+    values = tuple(atom(j.t) for j in joints)
+    if twin is None:
+        r.emit(Keep(values, atoms))
+    else:
+        twins = tuple(atom(j.t) for j in twin[0])
+        r.emit(Keep(values, atoms, twins, atom(twin[1]), distinct))
     return atoms
 
 
@@ -577,18 +608,22 @@ def _twin(j4: _Joint, j5: _Joint, j6: _Joint) -> tuple[_Joint, _Joint, _Joint]:
 # -- the classes ------------------------------------------------------------------------------
 
 
-def _wrist(r, ch: _Chain, arm: list[_Joint], A3: Mat, pos3: Vec, R06: Mat, hint, T) -> None:
-    """Every (t4, t5, t6) of a spherical wrist after the arm: rot4 rot5 rot6 = R03^T R06."""
+def _wrist(
+    r, ch: _Chain, arm: list[_Joint], A3: Mat, pos3: Vec, R06: Mat, hint, T, roots=False
+) -> None:
+    """Every (t4, t5, t6) of a spherical wrist after the arm: rot4 rot5 rot6 = R03^T R06.
+    ``roots``: the arms differ by construction (each another root of an arc function):
+    with a flipped twin, so do the candidates (:class:`Keep`'s ``distinct``)."""
     H = ch.g.H
     M = mm(tr(A3), R06)
     target = mv(M, H[5])
     x = unit_normal(H[5])
 
-    def keep(J4, J5, J6):
+    def keep(J4, J5, J6, twin=None):
         S, u = ch.start()
         for k, j in ((5, J6), (4, J5), (3, J4)):
             S, u = ch.tail(k, j, S, u)
-        return _keep(r, [*arm, J4, J5, J6], A3, pos3, S, u, T)
+        return _keep(r, [*arm, J4, J5, J6], A3, pos3, S, u, T, twin, roots and twin is not None)
 
     if not _flips(H[3], H[4], H[5]):
         with _sp2(r, H[3], target, H[4], H[5], -hint[3]) as (j4, j5):
@@ -600,9 +635,8 @@ def _wrist(r, ch: _Chain, arm: list[_Joint], A3: Mat, pos3: Vec, R06: Mat, hint,
         J4, J5 = _neg(j4), _Joint(*j5)
         N = mm(tr(mm(ch.rot(3, J4), ch.rot(4, J5))), M)
         J6 = _Joint(*_sp1(r, H[5], x, mv(N, x), 0.0))
-        checked = keep(J4, J5, J6)
-        with r.when(pair):  # the other wrist, the same pose: checked with its twin
-            r.emit(Keep(tuple(atom(j.t) for j in (*arm, *_twin(J4, J5, J6))), checked))
+        # the other wrist, the same pose: kept with its twin
+        keep(J4, J5, J6, ((*arm, *_twin(J4, J5, J6)), pair))
 
 
 def _flips(h4: Vec, h5: Vec, h6: Vec) -> bool:
@@ -632,7 +666,8 @@ def _sw_parallel(r, ch, R06, w, hint, T) -> None:
             v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
             J2 = _Joint(*_sp1(r, H[1], v, g, 0.0))
             A3, pos3 = _arm_head(ch, [J1, J2, J3])
-            _wrist(r, ch, [J1, J2, J3], A3, pos3, R06, hint, T)
+            # t1 and t3 are roots of arc functions (SP4, SP3), t2 one angle of them
+            _wrist(r, ch, [J1, J2, J3], A3, pos3, R06, hint, T, roots=True)
 
 
 def _sw_intersecting(r, ch, R06, w, hint, T) -> None:
@@ -817,7 +852,49 @@ def ik_program(g: IkGeometry) -> IkProgram:
     else:
         R06 = mm(tuple(row[:3] for row in T), tr(g.R))
         _SOLVERS[g.ik_class](r, _Chain(g), R06, vsub(p, mv(R06, g.P[6])), hint, T)
-    return IkProgram(rows, hints, _live(tuple(r.blocks[0])))
+    inputs = {n for row in rows for n in row} | set(hints)
+    return IkProgram(rows, hints, _hoist(_live(tuple(r.blocks[0])), inputs))
+
+
+def _pure(s: Let) -> bool:
+    """Whether ``s`` may run where its loop did not (no exception, no NaN of its own)."""
+    if s.op in ("+", "-", "*", "neg"):
+        return True
+    return s.op == "/" and isinstance(s.args[1], Num) and s.args[1].value != 0.0
+
+
+def _hoist(body: tuple[Statement, ...], bound: set[str]) -> tuple[Statement, ...]:
+    """``body`` with each pure operation of a loop whose arguments are bound before the
+    loop (loop-invariant: a t1-only product inside the t3 loop) moved in front of it, in
+    order, so that it runs once per outer iteration (the same operation on the same
+    values: the same number). ``bound``: the names bound before ``body`` (updated)."""
+    out: list[Statement] = []
+    for s in body:
+        if isinstance(s, Roots):
+            inner = _hoist(s.body, bound | set(s.names))
+            kept: list[Statement] = []
+            for t in inner:
+                if (
+                    isinstance(t, Let)
+                    and _pure(t)
+                    and all(not isinstance(a, Name) or a.name in bound for a in t.args)
+                ):
+                    out.append(t)
+                    bound.add(t.name)
+                else:
+                    kept.append(t)
+            s = Roots(s.helper, s.args, s.names, tuple(kept))
+            bound.update(s.names)
+        elif isinstance(s, Guard):
+            s = Guard(s.residuals, _hoist(s.body, set(bound)))
+        elif isinstance(s, When):
+            s = When(s.cond, _hoist(s.body, set(bound)))
+        elif isinstance(s, Let):
+            bound.add(s.name)
+        elif isinstance(s, Angle):
+            bound.update(s.names)
+        out.append(s)
+    return tuple(out)
 
 
 def _live(body: tuple[Statement, ...]) -> tuple[Statement, ...]:
@@ -845,7 +922,7 @@ def _live(body: tuple[Statement, ...]) -> tuple[Statement, ...]:
                 mark(s.body)
                 reads((s.cond,))
             else:
-                reads(s.values + s.residuals)
+                reads(s.reads())
 
     def prune(block) -> tuple[Statement, ...]:
         out: list[Statement] = []

@@ -255,6 +255,18 @@ def _statements(body, kind) -> int:
     return sum(isinstance(s, kind) + _statements(getattr(s, "body", ()), kind) for s in body)
 
 
+def _flips(body) -> int:
+    """The flipped twins of a program: its When statements and its candidates with a twin."""
+    from hatch_kinmodels.routines.ik import Keep, When
+
+    return sum(
+        isinstance(s, When) + (bool(s.twin) if isinstance(s, Keep) else _flips(s.body))
+        if hasattr(s, "body") or isinstance(s, Keep)
+        else 0
+        for s in body
+    )
+
+
 @pytest.mark.parametrize("convention", ["standard", "modified"])
 @pytest.mark.parametrize(
     "kind", ["three_parallel", "spherical_wrist_parallel", "spherical_wrist_intersecting"]
@@ -263,13 +275,13 @@ def test_random_arms_of_each_class_equal_eaik_after_specialisation(kind, convent
     """The solver printed with a random arm's constants folded in finds EAIK's solutions:
     the three-parallel arms' rotation checked once per wrist (their axes 2-4 exactly
     parallel), the wrists solved both ways (none of these flips)."""
-    from hatch_kinmodels.routines.ik import Guard, When
+    from hatch_kinmodels.routines.ik import Guard
 
     rng = np.random.default_rng([21, len(kind), len(convention)])
     request = _random_arm(rng, kind, convention)
     program = _program(request)
     assert _statements(program.body, Guard) == (kind == "three_parallel")
-    assert _statements(program.body, When) == 0
+    assert _flips(program.body) == 0
     _eaik_agrees(module_of(request), rng, 20)
 
 
@@ -302,13 +314,12 @@ def test_a_flipped_branch_gives_the_solutions_of_the_branch_solved_both_ways(
     UR's second t5 its first's (-t5, t6 + pi, t2 + t3 + t4 + pi): the same solutions as
     the subproblem solved for both of its roots."""
     from hatch_kinmodels.routines import ik
-    from hatch_kinmodels.routines.ik import When
 
     request = spec_request(name)
-    assert _statements(_program(request).body, When) == 1
+    assert _flips(_program(request).body) == 1
     flipped = module_of(request)
     monkeypatch.setattr(ik, flip, lambda *axes: False)
-    assert _statements(_program(request).body, When) == 0
+    assert _flips(_program(request).body) == 0
     both = module_of(request)
     rng = np.random.default_rng(4)
     for q in samples(flipped, rng, 40, grid=True):
@@ -316,6 +327,27 @@ def test_a_flipped_branch_gives_the_solutions_of_the_branch_solved_both_ways(
         ours, theirs = flipped.ik(T, q_near=q), both.ik(T, q_near=q)
         assert ours.shape == theirs.shape
         assert wrapped_gap(ours, theirs).max(initial=0.0) <= 1e-12
+
+
+def test_candidates_distinct_by_construction_are_so_on_the_grid(monkeypatch):
+    """The Puma's candidates are appended without the duplicate test (each differs from
+    the others by an arc function's roots or a twin's pi): the same solutions as with
+    the test, on IKFast's grid (where roots come closest) and at random."""
+    from hatch_kinmodels.routines import ik
+
+    request = spec_request("puma560")
+    assert "distinct=True" in repr(_program(request).body)
+    unchecked = module_of(request)
+    keep = ik.Keep
+    monkeypatch.setattr(ik, "Keep", lambda *a: keep(*a[:4]))
+    checked = module_of(request)
+    assert "distinct=False" in repr(_program(request).body)
+    rng = np.random.default_rng(8)
+    for grid in (True, False):
+        for q in samples(unchecked, rng, 60, grid=grid):
+            T = unchecked.fk(q)
+            ours, theirs = unchecked.ik(T, limits=False), checked.ik(T, limits=False)
+            assert ours.shape == theirs.shape and np.array_equal(ours, theirs)
 
 
 # -- three joints: the position of the tip -------------------------------------------------

@@ -115,3 +115,75 @@ def test_the_printed_solver_runs_with_the_runtime_alone():
     assert len(found) == 8
     assert max(float(np.abs(module.fk(np.array(s)) - T).max()) for s in found) <= 1e-12
     assert min(float(np.abs(np.array(s) - q).max()) for s in found) <= 1e-12
+
+
+def test_a_loop_invariant_operation_runs_before_its_loop():
+    """An operation inside a loop that reads only names bound before it is moved in
+    front of the loop (once per outer iteration), the loop's own operations stay."""
+    r = _Recorder()
+    a, b = _names(r, "a", "b")
+    with r.roots("cone", (a, 1.0, 1.0), 1) as (z,):
+        outer = a * b
+        inner = z * a
+        both = outer + inner
+    keep = ik.Keep((ik.atom(both),), ())
+    r.emit(keep)
+    body = ik._hoist(_live(tuple(r.blocks[0])), {"a", "b"})
+    assert isinstance(body[0], Let) and body[0].op == "*" and body[0].args == (Name("a"), Name("b"))
+    loop = body[1]
+    assert isinstance(loop, Roots) and [s.op for s in loop.body if isinstance(s, Let)] == ["*", "+"]
+
+
+def _loop_invariants(body, bound: set[str]) -> list[str]:
+    """The names of pure operations inside loops that read only names bound before them."""
+    found: list[str] = []
+    bound = set(bound)
+    for s in body:
+        if isinstance(s, Roots):
+            outside = set(bound)
+            for t in s.body:
+                if (
+                    isinstance(t, Let)
+                    and t.op in "+-*neg"
+                    and all(not isinstance(x, Name) or x.name in outside for x in t.args)
+                ):
+                    found.append(t.name)
+            found += _loop_invariants(s.body, bound | set(s.names))
+            bound.update(s.names)
+        elif isinstance(s, Let):
+            bound.add(s.name)
+        elif isinstance(s, ik.Angle):
+            bound.update(s.names)
+        elif hasattr(s, "body"):
+            found += _loop_invariants(s.body, bound)
+    return found
+
+
+@pytest.mark.parametrize("name", ["puma560", "ur5"])
+def test_the_printed_programs_compute_nothing_loop_invariant_inside_a_loop(name):
+    request = dataclasses.replace(spec_request(name), kinds=closure({"kinematics", "ik"}))
+    program = ik.ik_program(derive(request).output("ik"))
+    inputs = {n for row in program.rows for n in row} | set(program.hints)
+    assert _loop_invariants(program.body, inputs) == []
+
+
+def test_a_pumas_flipped_wrist_is_kept_with_its_twin_without_a_second_check():
+    """The Puma's candidates differ by construction (arc roots, a twin pi apart): the
+    printed Python appends them without the duplicate loop, and the twin is kept under
+    its candidate's test, not tested again."""
+    request = dataclasses.replace(spec_request("puma560"), kinds=closure({"kinematics", "ik"}))
+    g = derive(request).output("ik")
+    program = ik.ik_program(g)
+    keeps: list = []
+
+    def walk(body):
+        for s in body:
+            if isinstance(s, ik.Keep):
+                keeps.append(s)
+            walk(getattr(s, "body", ()))
+
+    walk(program.body)
+    assert len(keeps) == 1 and keeps[0].twin and keeps[0].distinct
+    source = python_solver(program, g)
+    assert "for o in found" not in source
+    assert source.count("-1e-09 <= ") == 12  # one test of the 12 residuals

@@ -157,8 +157,10 @@ static int km_ik_check(const double *T) {
 }
 
 /* The checked candidate t (solver order, from the references) into out[count] when it
-   is new: wrapped, shifted into the limits or dropped; the new count. */
-static int km_ik_keep(const double *t, int limits, double (*out)[KM_IK_N], int count) {
+   is new (distinct: it differs from every other by construction, not tested): wrapped,
+   shifted into the limits or dropped; the new count. */
+static int km_ik_keep(const double *t, int limits, double (*out)[KM_IK_N], int count,
+                      int distinct) {
     double q[KM_IK_N];
     for (int k = 0; k < KM_IK_N; k++) {
         double v = t[k] + KM_IK_REF[k];
@@ -176,7 +178,7 @@ static int km_ik_keep(const double *t, int limits, double (*out)[KM_IK_N], int c
         }
         q[k] = v;
     }
-    for (int o = 0; o < count; o++) {
+    for (int o = distinct ? count : 0; o < count; o++) {
         int k = 0;
         while (k < KM_IK_N && fabs(q[k] - out[o][k]) <= 1e-9) k++;
         if (k == KM_IK_N) return count; /* a duplicate */
@@ -305,5 +307,5 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
 /* == section solver: not pasted, each extension prints its own after the runtime == */
 static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[KM_IK_N]) {
     const double t[KM_IK_N] = {hint[0]};
-    return T[0] > 0.0 ? km_ik_keep(t, limits, out, 0) : 0;
+    return T[0] > 0.0 ? km_ik_keep(t, limits, out, 0, 0) : 0;
 }
