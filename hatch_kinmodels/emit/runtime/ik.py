@@ -130,16 +130,18 @@ def _check_pose(T):
     total = a0 + a1 + a2 + x + b0 + b1 + b2 + y + c0 + c1 + c2 + z + sum(last)
     if total - total != 0.0 and not _np.isfinite(a).all():
         raise ValueError("T holds NaN or infinite values")
-    off = max(
-        abs(a0 * a0 + b0 * b0 + c0 * c0 - 1.0),
-        abs(a1 * a1 + b1 * b1 + c1 * c1 - 1.0),
-        abs(a2 * a2 + b2 * b2 + c2 * c2 - 1.0),
-        abs(a0 * a1 + b0 * b1 + c0 * c1),
-        abs(a0 * a2 + b0 * b2 + c0 * c2),
-        abs(a1 * a2 + b1 * b2 + c1 * c2),
-    )
+    # each entry of T^T T - I within 1e-6 (a test per entry: no abs() or max() calls)
     det = a0 * (b1 * c2 - b2 * c1) - a1 * (b0 * c2 - b2 * c0) + a2 * (b0 * c1 - b1 * c0)
-    if not off <= 1e-6 or not det > 0.0 or last != [0.0, 0.0, 0.0, 1.0]:
+    if not (
+        -1e-6 <= a0 * a0 + b0 * b0 + c0 * c0 - 1.0 <= 1e-6
+        and -1e-6 <= a1 * a1 + b1 * b1 + c1 * c1 - 1.0 <= 1e-6
+        and -1e-6 <= a2 * a2 + b2 * b2 + c2 * c2 - 1.0 <= 1e-6
+        and -1e-6 <= a0 * a1 + b0 * b1 + c0 * c1 <= 1e-6
+        and -1e-6 <= a0 * a2 + b0 * b2 + c0 * c2 <= 1e-6
+        and -1e-6 <= a1 * a2 + b1 * b2 + c1 * c2 <= 1e-6
+        and det > 0.0
+        and last == [0.0, 0.0, 0.0, 1.0]
+    ):
         raise ValueError(
             "T is not a pose: its upper-left 3x3 must be a rotation (orthonormal, det +1) and "
             "its last row 0 0 0 1"
