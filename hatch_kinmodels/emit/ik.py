@@ -16,7 +16,7 @@ import math
 import re
 
 from ..derive.ik import IkGeometry
-from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, When
+from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, Store, When
 
 __all__ = ["c_solver", "py_wrap", "python_solver"]
 
@@ -55,7 +55,7 @@ _ROOT_SIZES = {
 def _used(body, into: set[str]) -> set[str]:
     """Every name some statement of ``body`` reads."""
     for s in body:
-        if isinstance(s, Let):
+        if isinstance(s, (Let, Store)):
             atoms = s.args
         elif isinstance(s, Angle):
             atoms = (s.y, s.x, s.free)
@@ -118,6 +118,8 @@ def _single_uses(body) -> set[str]:
             if isinstance(s, Let):
                 home[s.name] = block
                 read(s.args, block)
+            elif isinstance(s, Store):
+                read(s.args, block)
             elif isinstance(s, Angle):
                 read((s.y, s.x, s.free), block, 2)
             elif isinstance(s, Roots):
@@ -169,6 +171,12 @@ def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
                 inline[s.name] = f"({text})"
             else:
                 out.append(f"{pad}{s.name} = {text}")
+        elif isinstance(s, Store):
+            out.append(f"{pad}{s.name} = _ik_{s.helper}({', '.join(_atom(a) for a in s.args)})")
+        elif isinstance(s, Roots) and s.helper == "stored":
+            names = ", ".join(n if n in used else "_" for n in s.names)
+            out.append(f"{pad}for {names} in {_atom(s.args[0])}:")
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
         elif isinstance(s, Roots) and s.helper == "halfcone":
             out += _py_halfcone(s, used, pad, _atom)
             out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
@@ -359,6 +367,20 @@ def _c_block(body, used: set[str], depth: int) -> list[str]:
     for s in body:
         if isinstance(s, Let):
             out.append(f"{pad}const double {s.name} = {_expr(s, {})};")
+        elif isinstance(s, Store):
+            args = ", ".join([*(_atom(a) for a in s.args), f"{s.name}r"])
+            out += [
+                f"{pad}double {s.name}r[2][{s.size}];",
+                f"{pad}const int {s.name}n = km_{s.helper}({args});",
+            ]
+        elif isinstance(s, Roots) and s.helper == "stored":
+            store, first = _atom(s.args[0]), s.names[0]
+            out.append(f"{pad}for (int {first}i = 0; {first}i < {store}n; {first}i++) {{")
+            take = [f"{n} = {store}r[{first}i][{j}]" for j, n in enumerate(s.names) if n in used]
+            if take:
+                out.append(f"{pad}    const double {', '.join(take)};")
+            out += _c_block(s.body, used, depth + 1)
+            out.append(f"{pad}}}")
         elif isinstance(s, Roots):
             size = _ROOT_SIZES[s.helper]
             first = s.names[0]

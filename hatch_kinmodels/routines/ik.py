@@ -14,6 +14,8 @@ both compute the same operations in the same order. Its statements:
   and b constants; ``cone``: the up to two heights z of SP2; ``slide``: the up to two
   slides of the Stanford arm's quadratic; ``half...``: the first root only, and whether
   there is a second, for a branch whose second root is its first flipped), with its body;
+- :class:`Store`: a helper's roots found once, for a loop further in that does not
+  depend on the loops around it (a Puma's elbow, the same for both shoulders);
 - :class:`Angle`: SP1's angle of a cross and a dot product (and its cosine and sine),
   ``free`` where both vanish (a family);
 - :class:`Guard`: the residuals of a part of the pose its body's candidates share
@@ -49,6 +51,7 @@ __all__ = [
     "Name",
     "Num",
     "Roots",
+    "Store",
     "When",
     "ik_program",
     "unit_normal",
@@ -88,6 +91,18 @@ class Roots:
     args: tuple[Atom, ...]
     names: tuple[str, ...]
     body: tuple[Statement, ...]
+
+
+@dataclass(frozen=True)
+class Store:
+    """``name = helper(args)``: the up to two roots of a helper (each ``size`` values),
+    found once and looped over by a later :class:`Roots` of helper ``stored`` (args:
+    the name), inside other loops (roots that do not depend on them)."""
+
+    name: str
+    helper: str
+    args: tuple[Atom, ...]
+    size: int
 
 
 @dataclass(frozen=True)
@@ -141,7 +156,7 @@ class Keep:
         )
 
 
-Statement = Let | Roots | Angle | Guard | When | Keep
+Statement = Let | Store | Roots | Angle | Guard | When | Keep
 
 
 @dataclass(frozen=True)
@@ -216,6 +231,18 @@ class _Recorder:
         yield tuple(X(self, Name(n)) for n in names)
         body = self.pop()
         self.emit(Roots(helper, atoms, names, tuple(body)))
+
+    def store(self, helper: str, args: tuple, count: int) -> tuple[str, int]:
+        """The roots of ``helper(args)`` found here, for :meth:`stored` further in."""
+        name = self.fresh()
+        self.emit(Store(name, helper, tuple(atom(a) for a in args), count))
+        return name, count
+
+    @contextmanager
+    def stored(self, store: tuple[str, int]):
+        """A loop over the roots :meth:`store` found."""
+        with self.roots("stored", (Name(store[0]),), store[1]) as names:
+            yield names
 
     @contextmanager
     def guard(self, residuals):
@@ -478,15 +505,19 @@ def _trig(r: _Recorder, a, b, c, free, half: bool = False):
     """Every (t, cos t, sin t) with a cos t + b sin t = c: ``arc`` when a and b are
     constants (their radius, angle, cosine and sine computed here), else ``trig``;
     ``half``: the first root only, with a fourth value not 0 when there is a second."""
+    return r.roots(*_trig_call(r, a, b, c, free, half))
+
+
+def _trig_call(r: _Recorder, a, b, c, free, half: bool = False) -> tuple[str, tuple, int]:
+    """(helper, args, size) of ``_trig``."""
     va, vb = _value(a), _value(b)
     prefix, size = ("half", 4) if half else ("", 3)
     if va is not None and vb is not None:
         rad = math.sqrt(va * va + vb * vb)
         if rad > EPS:
             ratio = _binary(r, "/", c, rad)
-            args = (ratio, math.atan2(vb, va), va / rad, vb / rad)
-            return r.roots(prefix + "arc", args, size)
-    return r.roots(prefix + "trig", (a, b, c, free), size)
+            return prefix + "arc", (ratio, math.atan2(vb, va), va / rad, vb / rad), size
+    return prefix + "trig", (a, b, c, free), size
 
 
 def _sp4(r, h, k, p, d, free, half: bool = False):
@@ -501,6 +532,17 @@ def _sp4(r, h, k, p, d, free, half: bool = False):
 def _sp3(r, k, p, q, dd):
     """Every t with |rot(k, t) p - q|^2 = dd (SP3), as SP4 over q."""
     return _sp4(r, q, k, p, _mul(0.5, _sub(_add(dot(p, p), dot(q, q)), dd)), 0.0)
+
+
+def _sp3_store(r, k, p, q, dd) -> tuple[str, int]:
+    """``_sp3``'s roots found here (:meth:`_Recorder.store`), for a loop further in."""
+    h, kp = q, dot(k, p)
+    hk = dot(h, k)
+    a = _sub(dot(h, p), _mul(hk, kp))
+    b = dot(cross(h, k), p)
+    d = _mul(0.5, _sub(_add(dot(p, p), dot(q, q)), dd))
+    helper, args, size = _trig_call(r, a, b, _sub(d, _mul(hk, kp)), 0.0)
+    return r.store(helper, args, size)
 
 
 def _sp1(r, k, p, q, free):
@@ -658,16 +700,28 @@ def _sw_parallel(r, ch, R06, w, hint, T) -> None:
     H, P = ch.g.H, ch.g.P
     w1 = vsub(w, P[0])
     d = dot(H[1], vadd(vadd(P[1], P[2]), P[3]))
+    shared = _shared_elbow(H[0], P[1])
+    if shared:
+        g0 = vsub(w1, P[1])
+        elbows = _sp3_store(r, H[2], P[3], scale(-1.0, P[2]), dot(g0, g0))
     with _sp4(r, H[1], H[0], w1, d, -hint[0]) as a:
         J1 = _neg(a)
         g = vsub(mtv(ch.rot(0, J1), w1), P[1])
-        with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(g, g)) as j3:
+        elbow = r.stored(elbows) if shared else _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(g, g))
+        with elbow as j3:
             J3 = _Joint(*j3)
             v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
             J2 = _Joint(*_sp1(r, H[1], v, g, 0.0))
             A3, pos3 = _arm_head(ch, [J1, J2, J3])
             # t1 and t3 are roots of arc functions (SP4, SP3), t2 one angle of them
             _wrist(r, ch, [J1, J2, J3], A3, pos3, R06, hint, T, roots=True)
+
+
+def _shared_elbow(h1: Vec, p2: Vec) -> bool:
+    """Whether an arm's elbow (SP3 of |rot1^T w1 - P2|) is the same for every shoulder:
+    P2 along axis 1 (or 0), exactly as numbers, so that rot1^T w1 - P2 = rot1^T (w1 - P2),
+    whose length is |w1 - P2| whatever t1 (a Puma's, a KUKA's with no shoulder offset)."""
+    return cross(h1, p2) == (0.0, 0.0, 0.0)
 
 
 def _sw_intersecting(r, ch, R06, w, hint, T) -> None:
@@ -893,6 +947,8 @@ def _hoist(body: tuple[Statement, ...], bound: set[str]) -> tuple[Statement, ...
             bound.add(s.name)
         elif isinstance(s, Angle):
             bound.update(s.names)
+        elif isinstance(s, Store):
+            bound.add(s.name)
         out.append(s)
     return tuple(out)
 
@@ -906,7 +962,7 @@ def _live(body: tuple[Statement, ...]) -> tuple[Statement, ...]:
 
     def mark(block) -> None:
         for s in reversed(block):
-            if isinstance(s, Let):
+            if isinstance(s, (Let, Store)):
                 if s.name in used:
                     reads(s.args)
             elif isinstance(s, Angle):
@@ -927,7 +983,7 @@ def _live(body: tuple[Statement, ...]) -> tuple[Statement, ...]:
     def prune(block) -> tuple[Statement, ...]:
         out: list[Statement] = []
         for s in block:
-            if isinstance(s, Let) and s.name not in used:
+            if isinstance(s, (Let, Store)) and s.name not in used:
                 continue
             if isinstance(s, Angle) and not used.intersection(s.names):
                 continue

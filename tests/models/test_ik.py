@@ -350,6 +350,25 @@ def test_candidates_distinct_by_construction_are_so_on_the_grid(monkeypatch):
             assert ours.shape == theirs.shape and np.array_equal(ours, theirs)
 
 
+def test_an_elbow_solved_once_for_both_shoulders_gives_the_elbows_of_each(monkeypatch):
+    """The Puma's elbow (SP3) found once before its shoulder (P2 along axis 1): the
+    solutions of the elbow solved per shoulder, on the grid and at random."""
+    from hatch_kinmodels.routines import ik
+
+    request = spec_request("puma560")
+    once = module_of(request)
+    monkeypatch.setattr(ik, "_shared_elbow", lambda *a: False)
+    assert "Store" not in repr(_program(request).body)
+    each = module_of(request)
+    rng = np.random.default_rng(9)
+    for grid in (True, False):
+        for q in samples(once, rng, 60, grid=grid):
+            T = once.fk(q)
+            ours, theirs = once.ik(T, limits=False), each.ik(T, limits=False)
+            assert ours.shape == theirs.shape
+            assert wrapped_gap(ours, theirs).max(initial=0.0) <= 1e-12
+
+
 # -- three joints: the position of the tip -------------------------------------------------
 
 

@@ -187,3 +187,23 @@ def test_a_pumas_flipped_wrist_is_kept_with_its_twin_without_a_second_check():
     source = python_solver(program, g)
     assert "for o in found" not in source
     assert source.count("-1e-09 <= ") == 12  # one test of the 12 residuals
+
+
+def test_a_pumas_elbow_is_solved_once_for_both_shoulders():
+    """The Puma's P2 is along axis 1: the elbow's SP3 does not depend on t1, its roots
+    are found once (a Store) and looped over inside the shoulder's loop."""
+    request = dataclasses.replace(spec_request("puma560"), kinds=closure({"kinematics", "ik"}))
+    g = derive(request).output("ik")
+    program = ik.ik_program(g)
+    stores = [s for s in program.body if isinstance(s, ik.Store)]  # before any loop
+    assert len(stores) == 1 and stores[0].helper == "arc"
+    loops: list[str] = []
+
+    def walk(body):
+        for s in body:
+            if isinstance(s, Roots):
+                loops.append(s.helper)
+            walk(getattr(s, "body", ()))
+
+    walk(program.body)
+    assert loops == ["trig", "stored", "halfcone"]
