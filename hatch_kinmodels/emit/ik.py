@@ -6,7 +6,7 @@ the hints, the flag; the list of solutions) and :func:`c_solver` its C twin
 the same operations in the same order (no fused multiply-add in C, the same libm
 functions, the same helpers: their numbers agree to the last bit). Python's keeps each
 candidate inline, with each joint's limits folded in (a joint whose limits hold all of
-(-pi, pi] is not tested); C's calls the runtime's ``km_ik_keep``.
+(-pi, pi] is not tested); C's the same steps in C and the runtime's ``km_ik_put``.
 """
 
 from __future__ import annotations
@@ -354,14 +354,16 @@ def c_solver(program: IkProgram) -> str:
         "double (*out)[KM_IK_N]) {",
         *(f"    const double {item};" for item in inputs),
         "    (void)hint;",
+        "    (void)limits;",
+        "    (void)KM_IK_LO, (void)KM_IK_HI, (void)KM_IK_SLIDE; /* folded into each candidate */",
         "    int count = 0;",
     ]
-    lines += _c_block(program.body, used, 1)
+    lines += _c_block(program.body, used, 1, program.geometry)
     lines += ["    return count;", "}"]
     return "\n".join(lines)
 
 
-def _c_block(body, used: set[str], depth: int) -> list[str]:
+def _c_block(body, used: set[str], depth: int, g: IkGeometry) -> list[str]:
     pad = "    " * depth
     out: list[str] = []
     for s in body:
@@ -379,7 +381,7 @@ def _c_block(body, used: set[str], depth: int) -> list[str]:
             take = [f"{n} = {store}r[{first}i][{j}]" for j, n in enumerate(s.names) if n in used]
             if take:
                 out.append(f"{pad}    const double {', '.join(take)};")
-            out += _c_block(s.body, used, depth + 1)
+            out += _c_block(s.body, used, depth + 1, g)
             out.append(f"{pad}}}")
         elif isinstance(s, Roots):
             size = _ROOT_SIZES[s.helper]
@@ -394,35 +396,68 @@ def _c_block(body, used: set[str], depth: int) -> list[str]:
             take = [f"{n} = {first}r[{first}i][{j}]" for j, n in enumerate(s.names) if n in used]
             if take:
                 out.append(f"{pad}        const double {', '.join(take)};")
-            out += _c_block(s.body, used, depth + 2)
+            out += _c_block(s.body, used, depth + 2, g)
             out += [f"{pad}    }}", f"{pad}}}"]
         elif isinstance(s, Angle):
             out += _c_angle(s, used, pad)
         elif isinstance(s, Guard):
             out.append(f"{pad}if ({_c_within(s.residuals)}) {{")
-            out += _c_block(s.body, used, depth + 1)
+            out += _c_block(s.body, used, depth + 1, g)
             out.append(f"{pad}}}")
         elif isinstance(s, When):
             out.append(f"{pad}if ({_atom(s.cond)} != 0.0) {{")
-            out += _c_block(s.body, used, depth + 1)
+            out += _c_block(s.body, used, depth + 1, g)
             out.append(f"{pad}}}")
         else:
-            values = ", ".join(_atom(v) for v in s.values)
-            out += [
-                f"{pad}if ({_c_within(s.residuals)}) {{",
-                f"{pad}    const double kt[KM_IK_N] = {{{values}}};",
-                f"{pad}    count = km_ik_keep(kt, limits, out, count, {int(s.distinct)});",
-            ]
+            out.append(f"{pad}if ({_c_within(s.residuals)}) {{")
+            out += [f"{pad}    {line}" for line in _c_accept(s.values, g, s.distinct)]
             if s.twin:
-                twin = ", ".join(_atom(v) for v in s.twin)
-                out += [
-                    f"{pad}    if ({_atom(s.pair)} != 0.0) {{",
-                    f"{pad}        const double kw[KM_IK_N] = {{{twin}}};",
-                    f"{pad}        count = km_ik_keep(kw, limits, out, count, {int(s.distinct)});",
-                    f"{pad}    }}",
-                ]
+                out.append(f"{pad}    if ({_atom(s.pair)} != 0.0) {{")
+                out += [f"{pad}        {line}" for line in _c_accept(s.twin, g, s.distinct)]
+                out.append(f"{pad}    }}")
             out.append(f"{pad}}}")
     return out
+
+
+def _c_accept(values, g: IkGeometry, distinct: bool) -> list[str]:
+    """``_py_accept`` in C, operation for operation (``km_wrap`` for the printed wrap, the
+    limits folded in), and ``km_ik_put`` (the duplicate test unless ``distinct``)."""
+    n = len(values)
+    q = [
+        f"{_atom(v)} + {ref!r}" if ref else _atom(v)
+        for v, ref in zip(values, g.reference, strict=True)
+    ]
+    q = [v if g.slide[k] else f"km_wrap({v})" for k, v in enumerate(q)]
+    lines = [f"double kq[KM_IK_N] = {{{', '.join(q)}}};"]
+    shifts, bounds = [], []
+    for k in range(n):
+        v, lo, hi = f"kq[{k}]", g.lower[k], g.upper[k]
+        if g.slide[k]:
+            if math.isfinite(lo):
+                bounds.append(f"{v} >= {lo - _SLACK!r}")
+            if math.isfinite(hi):
+                bounds.append(f"{v} <= {hi + _SLACK!r}")
+            continue
+        if lo - _SLACK <= -math.pi and hi + _SLACK >= math.pi:
+            continue  # every wrapped angle is inside
+        if math.isfinite(hi):
+            shifts.append(
+                f"if ({v} > {hi + _SLACK!r}) {v} -= KM_IK_TWO_PI * ceil(({v} - {hi!r} - "
+                f"{_SLACK!r}) / KM_IK_TWO_PI);"
+            )
+        if math.isfinite(lo):
+            shifts.append(
+                f"if ({v} < {lo - _SLACK!r}) {v} += KM_IK_TWO_PI * ceil(({lo!r} - {_SLACK!r} - "
+                f"{v}) / KM_IK_TWO_PI);"
+            )
+        if math.isfinite(hi):
+            bounds.append(f"{v} <= {hi + _SLACK!r}")
+    if shifts:
+        lines += ["if (limits) {", *(f"    {line}" for line in shifts), "}"]
+    put = f"count = km_ik_put(kq, out, count, {int(distinct)});"
+    if bounds:
+        return [*lines, f"if (!limits || ({' && '.join(bounds)})) {put}"]
+    return [*lines, put]
 
 
 def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:

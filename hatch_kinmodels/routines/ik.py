@@ -162,11 +162,13 @@ Statement = Let | Store | Roots | Angle | Guard | When | Keep
 @dataclass(frozen=True)
 class IkProgram:
     """The solver of one chain: the pose ``T`` as ``rows`` (3 rows of 4 names: R | p),
-    the hints (``q_near`` minus the references, solver order) and the statements."""
+    the hints (``q_near`` minus the references, solver order), the statements and the
+    chain (its references and limits, folded into each candidate's acceptance)."""
 
     rows: tuple[tuple[str, ...], ...]
     hints: tuple[str, ...]
     body: tuple[Statement, ...]
+    geometry: IkGeometry | None = None
 
     def lets(self) -> int:
         """The number of operations (for the benchmark's report)."""
@@ -907,7 +909,7 @@ def ik_program(g: IkGeometry) -> IkProgram:
         R06 = mm(tuple(row[:3] for row in T), tr(g.R))
         _SOLVERS[g.ik_class](r, _Chain(g), R06, vsub(p, mv(R06, g.P[6])), hint, T)
     inputs = {n for row in rows for n in row} | set(hints)
-    return IkProgram(rows, hints, _hoist(_live(tuple(r.blocks[0])), inputs))
+    return IkProgram(rows, hints, _hoist(_live(tuple(r.blocks[0])), inputs), g)
 
 
 def _pure(s: Let) -> bool:

@@ -156,34 +156,17 @@ static int km_ik_check(const double *T) {
     return 0;
 }
 
-/* The checked candidate t (solver order, from the references) into out[count] when it
-   is new (distinct: it differs from every other by construction, not tested): wrapped,
-   shifted into the limits or dropped; the new count. */
-static int km_ik_keep(const double *t, int limits, double (*out)[KM_IK_N], int count,
-                      int distinct) {
-    double q[KM_IK_N];
-    for (int k = 0; k < KM_IK_N; k++) {
-        double v = t[k] + KM_IK_REF[k];
-        if (KM_IK_SLIDE[k]) {
-            if (limits && !(v >= KM_IK_LO[k] - 1e-12 && v <= KM_IK_HI[k] + 1e-12)) return count;
-            q[k] = v;
-            continue;
-        }
-        v = km_wrap(v);
-        if (limits) {
-            const double lo = KM_IK_LO[k], hi = KM_IK_HI[k];
-            if (v > hi + 1e-12) v -= KM_IK_TWO_PI * ceil((v - hi - 1e-12) / KM_IK_TWO_PI);
-            if (v < lo - 1e-12) v += KM_IK_TWO_PI * ceil((lo - 1e-12 - v) / KM_IK_TWO_PI);
-            if (v > hi + 1e-12) return count;
-        }
-        q[k] = v;
-    }
+/* The checked candidate q (solver order, wrapped and placed in the limits by the
+   solver, which prints those steps with the chain's references and limits folded in:
+   emit/ik.py), into out[count] when it is new (distinct: it
+   differs from every other by construction, not tested); the new count. */
+static inline int km_ik_put(const double *q, double (*out)[KM_IK_N], int count, int distinct) {
     for (int o = distinct ? count : 0; o < count; o++) {
         int k = 0;
         while (k < KM_IK_N && fabs(q[k] - out[o][k]) <= 1e-9) k++;
         if (k == KM_IK_N) return count; /* a duplicate */
     }
-    if (count < KM_IK_MAX) memcpy(out[count++], q, sizeof q);
+    if (count < KM_IK_MAX) memcpy(out[count++], q, KM_IK_N * sizeof(double));
     return count;
 }
 
@@ -307,5 +290,6 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
 /* == section solver: not pasted, each extension prints its own after the runtime == */
 static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[KM_IK_N]) {
     const double t[KM_IK_N] = {hint[0]};
-    return T[0] > 0.0 ? km_ik_keep(t, limits, out, 0, 0) : 0;
+    (void)limits;
+    return T[0] > 0.0 ? km_ik_put(t, out, 0, 0) : 0;
 }
