@@ -224,8 +224,11 @@ def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
     found = [f"{t} = _atan2({y}, {x})"] if t in used else []
     family = [f"{t} = {free}"] if t in used else []
     if c in used or sn in used:
-        found.append(f"{t}n = _sqrt({t}q)")
-        found += [f"{n} = {v} / {t}n" for n, v in ((c, x), (sn, y)) if n in used]
+        if c in used and sn in used:  # one division for both (as in C)
+            found += [f"{t}n = 1.0 / _sqrt({t}q)", f"{c} = {x} * {t}n", f"{sn} = {y} * {t}n"]
+        else:
+            found.append(f"{t}n = _sqrt({t}q)")
+            found += [f"{n} = {v} / {t}n" for n, v in ((c, x), (sn, y)) if n in used]
         if isinstance(s.free, Num):
             cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
             family += [f"{n} = {v!r}" for n, v in cs if n in used]
@@ -467,8 +470,12 @@ def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:
     found = [f"{t} = atan2({y}, {x});"] if t in used else []
     family = [f"{t} = {free};"] if t in used else []
     if c in used or sn in used:
-        found.append(f"const double {t}n = sqrt({t}q);")
-        found += [f"{n} = {v} / {t}n;" for n, v in ((c, x), (sn, y)) if n in used]
+        if c in used and sn in used:  # one division for both (as in Python)
+            found.append(f"const double {t}n = 1.0 / sqrt({t}q);")
+            found += [f"{c} = {x} * {t}n;", f"{sn} = {y} * {t}n;"]
+        else:
+            found.append(f"const double {t}n = sqrt({t}q);")
+            found += [f"{n} = {v} / {t}n;" for n, v in ((c, x), (sn, y)) if n in used]
         if isinstance(s.free, Num):
             cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
             family += [f"{n} = {v!r};" for n, v in cs if n in used]

@@ -13,7 +13,7 @@ import pytest
 
 from hatch_kinmodels.derive import derive
 from hatch_kinmodels.derive.kinds import closure
-from hatch_kinmodels.emit.ik import py_wrap, python_solver
+from hatch_kinmodels.emit.ik import c_solver, py_wrap, python_solver
 from hatch_kinmodels.emit.runtime import helper
 from hatch_kinmodels.routines import ik
 from hatch_kinmodels.routines.ik import Let, Name, Num, Roots, X, _live, _Recorder
@@ -187,6 +187,8 @@ def test_a_pumas_flipped_wrist_is_kept_with_its_twin_without_a_second_check():
     source = python_solver(program, g)
     assert "for o in found" not in source
     assert source.count("-1e-09 <= ") == 12  # one test of the 12 residuals
+    # an angle's cosine and sine: one division for both (the C solver's too)
+    assert "n = 1.0 / _sqrt(" in source and "n = 1.0 / sqrt(" in c_solver(program)
 
 
 def test_a_pumas_elbow_is_solved_once_for_both_shoulders():
