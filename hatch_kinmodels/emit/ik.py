@@ -6,16 +6,17 @@ the hints, the flag; the list of solutions) and :func:`c_solver` its C twin
 the same operations in the same order (no fused multiply-add in C, the same libm
 functions, the same helpers: their numbers agree to the last bit). Python's keeps each
 candidate inline, with each joint's limits folded in (a joint whose limits hold all of
-(-pi, pi] is not tested); C's calls the runtime's ``km_ik_keep``.
+(-pi, pi] is not tested); C's the same steps in C and the runtime's ``km_ik_put``.
 """
 
 from __future__ import annotations
 
 import itertools
 import math
+import re
 
 from ..derive.ik import IkGeometry
-from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, When
+from ..routines.ik import EPS, Angle, Guard, IkProgram, Keep, Let, Name, Num, Roots, Store, When
 
 __all__ = ["c_solver", "py_wrap", "python_solver"]
 
@@ -26,6 +27,20 @@ _FAMILY = EPS**4
 """An angle of (x, y) is a family's (the free joint's value) where x^2 + y^2 <= this."""
 
 _PY_CALLS = {"sqrt": "_sqrt", "atan2": "_atan2", "acos": "_acos"}
+_PY_LOCALS = (
+    "_atan2",
+    "_sqrt",
+    "_acos",
+    "_cos",
+    "_sin",
+    "_ik_arc",
+    "_ik_trig",
+    "_ik_halfarc",
+    "_ik_halftrig",
+    "_ik_cone",
+    "_ik_slide",
+)
+"""The runtime's functions a printed solver may call (``emit/runtime/ik.py``)."""
 _ROOT_SIZES = {
     "trig": 3,
     "arc": 3,
@@ -40,7 +55,7 @@ _ROOT_SIZES = {
 def _used(body, into: set[str]) -> set[str]:
     """Every name some statement of ``body`` reads."""
     for s in body:
-        if isinstance(s, Let):
+        if isinstance(s, (Let, Store)):
             atoms = s.args
         elif isinstance(s, Angle):
             atoms = (s.y, s.x, s.free)
@@ -54,7 +69,7 @@ def _used(body, into: set[str]) -> set[str]:
             _used(s.body, into)
             atoms = (s.cond,)
         else:
-            atoms = s.values + s.residuals
+            atoms = s.reads()
         into.update(a.name for a in atoms if isinstance(a, Name))
     return into
 
@@ -103,6 +118,8 @@ def _single_uses(body) -> set[str]:
             if isinstance(s, Let):
                 home[s.name] = block
                 read(s.args, block)
+            elif isinstance(s, Store):
+                read(s.args, block)
             elif isinstance(s, Angle):
                 read((s.y, s.x, s.free), block, 2)
             elif isinstance(s, Roots):
@@ -115,7 +132,7 @@ def _single_uses(body) -> set[str]:
                 read((s.cond,), block)
                 walk(s.body, next(blocks))
             else:
-                read(s.residuals + s.values, block)
+                read(s.reads(), block)
 
     walk(body, next(blocks))
     return {n for n, b in home.items() if uses.get(n) == 1 and where[n] == b}
@@ -127,14 +144,18 @@ def python_solver(program: IkProgram, g: IkGeometry) -> str:
     inline: dict[str, str] = {}
     once = _single_uses(program.body)
     rows = ", ".join("(" + ", ".join(row) + ")" for row in program.rows)
+    body = _py_block(program.body, used, g, 1, once, inline)
+    text = "\n".join(body)
+    # the runtime's functions the body calls, bound as locals (a load cheaper than a global's)
+    local = [f"{f}={f}" for f in _PY_LOCALS if re.search(rf"\b{f}\(", text)]
     lines = [
-        "def _ik_solve(T, hint, limits):",
+        f"def _ik_solve({', '.join(['T', 'hint', 'limits', *local])}):",
         '    """Every solution of the checked pose T (rows) with hints q_near - reference."""',
         f"    {rows}, _ = T",
         f"    {', '.join(program.hints)} = hint",
         "    found = []",
     ]
-    lines += _py_block(program.body, used, g, 1, once, inline)
+    lines += body
     lines.append("    return found")
     return "\n".join(lines)
 
@@ -150,6 +171,15 @@ def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
                 inline[s.name] = f"({text})"
             else:
                 out.append(f"{pad}{s.name} = {text}")
+        elif isinstance(s, Store):
+            out.append(f"{pad}{s.name} = _ik_{s.helper}({', '.join(_atom(a) for a in s.args)})")
+        elif isinstance(s, Roots) and s.helper == "stored":
+            names = ", ".join(n if n in used else "_" for n in s.names)
+            out.append(f"{pad}for {names} in {_atom(s.args[0])}:")
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
+        elif isinstance(s, Roots) and s.helper == "halfcone":
+            out += _py_halfcone(s, used, pad, _atom)
+            out += _py_block(s.body, used, g, depth + 1, once, inline) or [f"{pad}    pass"]
         elif isinstance(s, Roots):
             names = ", ".join(n if n in used else "_" for n in s.names)
             args = ", ".join(_atom(a) for a in s.args)
@@ -168,14 +198,37 @@ def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
     return out
 
 
+def _py_halfcone(s: Roots, used: set[str], pad: str, _atom) -> list[str]:
+    """``_ik_halfcone`` (``emit/runtime/ik.py``) written out, operation for operation:
+    its one root, the body under the ``if`` (a call and a loop fewer)."""
+    gap, size, nn = s.args
+    z, pair = (n if n in used else "_" for n in s.names)
+    g = f"{s.names[0]}g"
+    if isinstance(size, Num):
+        low, tangent = repr(-EPS * (1.0 + size.value)), repr(1e-14 * size.value)
+    else:
+        low, tangent = f"{-EPS!r} * (1.0 + {_atom(size)})", f"1e-14 * {_atom(size)}"
+    return [
+        f"{pad}{g} = {_atom(gap)}",
+        f"{pad}if not {g} < {low}:",
+        f"{pad}    if {g} <= {tangent}:",
+        f"{pad}        {z}, {pair} = 0.0, 0.0",
+        f"{pad}    else:",
+        f"{pad}        {z}, {pair} = _sqrt({g} / {_atom(nn)}), 1.0",
+    ]
+
+
 def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
     t, c, sn = s.names
     y, x, free = _atom(s.y), _atom(s.x), _atom(s.free)
     found = [f"{t} = _atan2({y}, {x})"] if t in used else []
     family = [f"{t} = {free}"] if t in used else []
     if c in used or sn in used:
-        found.append(f"{t}n = _sqrt({t}q)")
-        found += [f"{n} = {v} / {t}n" for n, v in ((c, x), (sn, y)) if n in used]
+        if c in used and sn in used:  # one division for both (as in C)
+            found += [f"{t}n = 1.0 / _sqrt({t}q)", f"{c} = {x} * {t}n", f"{sn} = {y} * {t}n"]
+        else:
+            found.append(f"{t}n = _sqrt({t}q)")
+            found += [f"{n} = {v} / {t}n" for n, v in ((c, x), (sn, y)) if n in used]
         if isinstance(s.free, Num):
             cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
             family += [f"{n} = {v!r}" for n, v in cs if n in used]
@@ -191,19 +244,29 @@ def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
 
 
 def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
-    """The candidate's residual test, its joint values (one line) wrapped where one is
-    outside (-pi, pi] (one test for all) and placed in the limits (this chain's, folded
-    in), and its append unless it is a duplicate."""
-    n = len(s.values)
+    """The candidate's residual test and its acceptance (``_py_accept``), with its
+    flipped twin's when it has one (the same pose: not tested again)."""
+    inner = _py_accept(s.values, g, _atom, s.distinct)
+    if s.twin:
+        twin = _py_accept(s.twin, g, _atom, s.distinct)
+        inner += [f"if {_atom(s.pair)}:", *(f"    {a}" for a in twin)]
+    return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
+
+
+def _py_accept(values, g: IkGeometry, _atom, distinct: bool) -> list[str]:
+    """A checked candidate's joint values (one line) wrapped where one is outside
+    (-pi, pi] (one test for all) and placed in the limits (this chain's, folded in), and
+    its append unless it is a duplicate (not tested when it is ``distinct``)."""
+    n = len(values)
     names = [f"q{k}" for k in range(n)]
-    values = [
+    texts = [
         f"{_atom(v)} + {ref!r}" if ref else _atom(v)
-        for v, ref in zip(s.values, g.reference, strict=True)
+        for v, ref in zip(values, g.reference, strict=True)
     ]
-    inner = [f"{', '.join(names)}, = {', '.join(values)}"]
+    inner = [f"{', '.join(names)}, = {', '.join(texts)}"]
     turning = [k for k in range(n) if not g.slide[k]]
     if turning:
-        inside = " and ".join(f"-_PI < q{k} <= _PI" for k in turning)
+        inside = " and ".join(f"{-math.pi!r} < q{k} <= {math.pi!r}" for k in turning)
         inner.append(f"if not ({inside}):")
         for k in turning:
             inner += [f"    {line}" for line in py_wrap(f"q{k}")]
@@ -241,11 +304,13 @@ def _py_keep(s: Keep, g: IkGeometry, pad: str, _atom) -> list[str]:
         "else:",
         f"    found.append(({', '.join(names)},))",
     ]
+    if distinct:
+        append = [f"found.append(({', '.join(names)},))"]
     if bounds:
         inner += [f"if not limits or ({' and '.join(bounds)}):", *(f"    {a}" for a in append)]
     else:
         inner += append
-    return [f"{pad}if {_py_within(s.residuals, _atom)}:", *(f"{pad}    {line}" for line in inner)]
+    return inner
 
 
 def py_wrap(q: str) -> list[str]:
@@ -292,19 +357,35 @@ def c_solver(program: IkProgram) -> str:
         "double (*out)[KM_IK_N]) {",
         *(f"    const double {item};" for item in inputs),
         "    (void)hint;",
+        "    (void)limits;",
+        "    (void)KM_IK_LO, (void)KM_IK_HI, (void)KM_IK_SLIDE; /* folded into each candidate */",
         "    int count = 0;",
     ]
-    lines += _c_block(program.body, used, 1)
+    lines += _c_block(program.body, used, 1, program.geometry)
     lines += ["    return count;", "}"]
     return "\n".join(lines)
 
 
-def _c_block(body, used: set[str], depth: int) -> list[str]:
+def _c_block(body, used: set[str], depth: int, g: IkGeometry) -> list[str]:
     pad = "    " * depth
     out: list[str] = []
     for s in body:
         if isinstance(s, Let):
             out.append(f"{pad}const double {s.name} = {_expr(s, {})};")
+        elif isinstance(s, Store):
+            args = ", ".join([*(_atom(a) for a in s.args), f"{s.name}r"])
+            out += [
+                f"{pad}double {s.name}r[2][{s.size}];",
+                f"{pad}const int {s.name}n = km_{s.helper}({args});",
+            ]
+        elif isinstance(s, Roots) and s.helper == "stored":
+            store, first = _atom(s.args[0]), s.names[0]
+            out.append(f"{pad}for (int {first}i = 0; {first}i < {store}n; {first}i++) {{")
+            take = [f"{n} = {store}r[{first}i][{j}]" for j, n in enumerate(s.names) if n in used]
+            if take:
+                out.append(f"{pad}    const double {', '.join(take)};")
+            out += _c_block(s.body, used, depth + 1, g)
+            out.append(f"{pad}}}")
         elif isinstance(s, Roots):
             size = _ROOT_SIZES[s.helper]
             first = s.names[0]
@@ -318,27 +399,68 @@ def _c_block(body, used: set[str], depth: int) -> list[str]:
             take = [f"{n} = {first}r[{first}i][{j}]" for j, n in enumerate(s.names) if n in used]
             if take:
                 out.append(f"{pad}        const double {', '.join(take)};")
-            out += _c_block(s.body, used, depth + 2)
+            out += _c_block(s.body, used, depth + 2, g)
             out += [f"{pad}    }}", f"{pad}}}"]
         elif isinstance(s, Angle):
             out += _c_angle(s, used, pad)
         elif isinstance(s, Guard):
             out.append(f"{pad}if ({_c_within(s.residuals)}) {{")
-            out += _c_block(s.body, used, depth + 1)
+            out += _c_block(s.body, used, depth + 1, g)
             out.append(f"{pad}}}")
         elif isinstance(s, When):
             out.append(f"{pad}if ({_atom(s.cond)} != 0.0) {{")
-            out += _c_block(s.body, used, depth + 1)
+            out += _c_block(s.body, used, depth + 1, g)
             out.append(f"{pad}}}")
         else:
-            values = ", ".join(_atom(v) for v in s.values)
-            out += [
-                f"{pad}if ({_c_within(s.residuals)}) {{",
-                f"{pad}    const double kt[KM_IK_N] = {{{values}}};",
-                f"{pad}    count = km_ik_keep(kt, limits, out, count);",
-                f"{pad}}}",
-            ]
+            out.append(f"{pad}if ({_c_within(s.residuals)}) {{")
+            out += [f"{pad}    {line}" for line in _c_accept(s.values, g, s.distinct)]
+            if s.twin:
+                out.append(f"{pad}    if ({_atom(s.pair)} != 0.0) {{")
+                out += [f"{pad}        {line}" for line in _c_accept(s.twin, g, s.distinct)]
+                out.append(f"{pad}    }}")
+            out.append(f"{pad}}}")
     return out
+
+
+def _c_accept(values, g: IkGeometry, distinct: bool) -> list[str]:
+    """``_py_accept`` in C, operation for operation (``km_wrap`` for the printed wrap, the
+    limits folded in), and ``km_ik_put`` (the duplicate test unless ``distinct``)."""
+    n = len(values)
+    q = [
+        f"{_atom(v)} + {ref!r}" if ref else _atom(v)
+        for v, ref in zip(values, g.reference, strict=True)
+    ]
+    q = [v if g.slide[k] else f"km_wrap({v})" for k, v in enumerate(q)]
+    lines = [f"double kq[KM_IK_N] = {{{', '.join(q)}}};"]
+    shifts, bounds = [], []
+    for k in range(n):
+        v, lo, hi = f"kq[{k}]", g.lower[k], g.upper[k]
+        if g.slide[k]:
+            if math.isfinite(lo):
+                bounds.append(f"{v} >= {lo - _SLACK!r}")
+            if math.isfinite(hi):
+                bounds.append(f"{v} <= {hi + _SLACK!r}")
+            continue
+        if lo - _SLACK <= -math.pi and hi + _SLACK >= math.pi:
+            continue  # every wrapped angle is inside
+        if math.isfinite(hi):
+            shifts.append(
+                f"if ({v} > {hi + _SLACK!r}) {v} -= KM_IK_TWO_PI * ceil(({v} - {hi!r} - "
+                f"{_SLACK!r}) / KM_IK_TWO_PI);"
+            )
+        if math.isfinite(lo):
+            shifts.append(
+                f"if ({v} < {lo - _SLACK!r}) {v} += KM_IK_TWO_PI * ceil(({lo!r} - {_SLACK!r} - "
+                f"{v}) / KM_IK_TWO_PI);"
+            )
+        if math.isfinite(hi):
+            bounds.append(f"{v} <= {hi + _SLACK!r}")
+    if shifts:
+        lines += ["if (limits) {", *(f"    {line}" for line in shifts), "}"]
+    put = f"count = km_ik_put(kq, out, count, {int(distinct)});"
+    if bounds:
+        return [*lines, f"if (!limits || ({' && '.join(bounds)})) {put}"]
+    return [*lines, put]
 
 
 def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:
@@ -348,8 +470,12 @@ def _c_angle(s: Angle, used: set[str], pad: str) -> list[str]:
     found = [f"{t} = atan2({y}, {x});"] if t in used else []
     family = [f"{t} = {free};"] if t in used else []
     if c in used or sn in used:
-        found.append(f"const double {t}n = sqrt({t}q);")
-        found += [f"{n} = {v} / {t}n;" for n, v in ((c, x), (sn, y)) if n in used]
+        if c in used and sn in used:  # one division for both (as in Python)
+            found.append(f"const double {t}n = 1.0 / sqrt({t}q);")
+            found += [f"{c} = {x} * {t}n;", f"{sn} = {y} * {t}n;"]
+        else:
+            found.append(f"const double {t}n = sqrt({t}q);")
+            found += [f"{n} = {v} / {t}n;" for n, v in ((c, x), (sn, y)) if n in used]
         if isinstance(s.free, Num):
             cs = ((c, math.cos(s.free.value)), (sn, math.sin(s.free.value)))
             family += [f"{n} = {v!r};" for n, v in cs if n in used]
