@@ -13,7 +13,7 @@
 
 The suite runs on every core (pytest-xdist, ``-n auto --dist loadgroup`` in pyproject.toml):
 the workers share the module cache (its entries are written by atomic renames), and every
-real build (marker ``wheel``) runs in one group on one worker, so their session fixtures
+real build (marker ``wheel``) runs first, in one group on one worker, so their session fixtures
 (the wheelhouse, the numpy-only venv, the builds of the demo projects) are made once while
 the other worker runs the rest. Every test of the markers ``wheel``, ``compiler`` and
 ``seeds`` is also marked ``slow``: the inner loop is ``-m "not slow"``.
@@ -44,6 +44,9 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
             item.add_marker(pytest.mark.slow)
         if item.get_closest_marker("wheel"):
             item.add_marker(pytest.mark.xdist_group(BUILD_GROUP))
+    # the real builds first: xdist hands out groups in this order, so their worker starts
+    # at once and the other runs everything else meanwhile (last, they ran alone at the end)
+    items.sort(key=lambda item: item.get_closest_marker("wheel") is None)
 
 
 @pytest.fixture(scope="session")
