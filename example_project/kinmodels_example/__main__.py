@@ -90,7 +90,8 @@ def gauss_newton_control(model, q, qd, qd_goal, dt: float = 0.02, weight: float 
 def legged(model) -> None:
     """A robot on a floating base (``FLOATING``): q = (trunk position, quaternion x y z w,
     joints), velocities = (trunk twist in the trunk frame, joint rates). Prints where the
-    feet are in the world standing, after turning the trunk, and what holding it up takes."""
+    feet and the centre of mass are in the world standing, after turning the trunk, and what
+    holding it up takes."""
     q = model.neutral()
     q[2] = 0.32  # the trunk 32 cm up, level: the feet near the ground
     for k, name in enumerate(model.JOINT_NAMES):  # a crouched stance
@@ -102,6 +103,10 @@ def legged(model) -> None:
     turn[5] = 0.5  # yaw at 0.5 rad/s about the trunk's z axis
     turned = model.integrate(q, turn, 1.0)  # the SE(3) exponential, as pinocchio.integrate
     print("after yawing the trunk by 0.5 rad:", model.fk_frames(turned)[0][:3, 3], "(first foot)")
+    c = model.com(q)  # the "centroidal" kind: world frame, every body the trunk carries
+    print(f"centre of mass {c} m in the world, {model.TOTAL_MASS:.3f} kg in all")
+    h = model.centroidal_momentum_matrix(q) @ turn  # linear, then angular about the com
+    print("yawing: centroidal momentum", h, "(kg m/s, kg m^2/s)")
     g = model.gravity(q)
     print(f"holding it up: a base force of {g[:3]} N (its weight), joint torques", g[6:])
     a = model.forward_dynamics(q, np.zeros(model.NV), np.zeros(model.NV))

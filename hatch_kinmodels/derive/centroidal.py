@@ -52,10 +52,11 @@ import numpy as np
 from ..errors import DescriptionError
 from .chain import Step, let3
 from .dynamics import ChainDynamics, _Inertia, _matrix3
+from .inertia import base_group
 from .kinematics import step_poses
 from .symbols import Bindings, mmul, num, smat
 
-__all__ = ["SubspaceColumn", "centroidal", "motion_subspace"]
+__all__ = ["SubspaceColumn", "base_subspace", "centroidal", "motion_subspace"]
 
 
 @dataclass(frozen=True)
@@ -70,15 +71,34 @@ class SubspaceColumn:
     w: Any  # 3x1
 
 
-def motion_subspace(step: Step) -> tuple[SubspaceColumn, ...]:
-    """S of the step's joint: a revolute joint turns its frame about the axis through the
-    origin (``w = k``), a prismatic one slides it along the axis (``v = k``)."""
+def motion_subspace(step: Step, at: int | None = None) -> tuple[SubspaceColumn, ...]:
+    """S of the step's joint, its columns the velocity entries from ``at`` (default: the
+    step's variable): a revolute joint turns its frame about the axis through the origin
+    (``w = k``), a prismatic one slides it along the axis (``v = k``), a ball joint turns
+    it about each of its own axes (three columns ``w = e_k``)."""
     import sympy as sp
 
-    k = smat(np.asarray(step.axis, dtype=float).reshape(3, 1))
+    at = step.variable if at is None else at
     zero = sp.zeros(3, 1)
+    if step.joint.ball:
+        units = [sp.Matrix([1 if r == c else 0 for r in range(3)]) for c in range(3)]
+        return tuple(SubspaceColumn(at + c, step.multiplier, zero, units[c]) for c in range(3))
+    k = smat(np.asarray(step.axis, dtype=float).reshape(3, 1))
     v, w = (zero, k) if step.joint.revolute else (k, zero)
-    return (SubspaceColumn(step.variable, step.multiplier, v, w),)
+    return (SubspaceColumn(at, step.multiplier, v, w),)
+
+
+def base_subspace() -> tuple[SubspaceColumn, ...]:
+    """S of a floating base: six unit columns in the base frame, linear then angular, of
+    the velocity entries 0-5 (Pinocchio's free-flyer)."""
+    import sympy as sp
+
+    zero = sp.zeros(3, 1)
+    units = [sp.Matrix([1 if r == c else 0 for r in range(3)]) for c in range(3)]
+    return (
+        *(SubspaceColumn(c, 1.0, units[c], zero) for c in range(3)),
+        *(SubspaceColumn(3 + c, 1.0, zero, units[c]) for c in range(3)),
+    )
 
 
 def _momentum(b: Bindings, inertia: _Inertia, v, w):
@@ -88,14 +108,17 @@ def _momentum(b: Bindings, inertia: _Inertia, v, w):
 
 
 def _composites(dyn: ChainDynamics, load, com) -> list[_Inertia]:
-    """Each step's composite inertia (its group and every group below it), in its frame:
-    the composite-rigid-body algorithm's backward pass (children before their parent)."""
+    """Each step's composite inertia (its group and every group below it), in its frame,
+    then (floating base) the whole robot's in the base frame: the composite-rigid-body
+    algorithm's backward pass (children before their parent)."""
     b, steps = dyn.b, dyn.steps
     composite = dyn.bodies(load, com)
     for i in range(len(steps) - 1, -1, -1):
         j = steps[i].parent
         if j < 0:
-            continue
+            if dyn.base is None:
+                continue
+            j = len(steps)  # the base's body, the last
         moved = dyn.inertia_to_parent(steps[i], composite[i])
         parent = composite[j]
         composite[j] = _Inertia(
@@ -128,19 +151,26 @@ def _columns(
 
 def _bias(dyn: ChainDynamics, qd, load, com):
     """``(F, N_O)``: the rate of change of the momentum about the base origin at zero
-    acceleration, in the base frame (Newton-Euler without gravity or qdd)."""
+    acceleration, in the base frame (Newton-Euler without gravity or qdd; a floating
+    base moves at ``qd[0:6]`` with zero spatial acceleration, its body included)."""
     import sympy as sp
 
-    b, steps = dyn.b, dyn.steps
+    b, steps, o = dyn.b, dyn.steps, dyn.offset
     zero = sp.zeros(3, 1)
+    bodies = dyn.bodies(load, com)
+    root = (zero,) * 4
+    total = [zero, zero]
+    if dyn.base is not None:
+        root = (sp.Matrix(qd[0:3]), sp.Matrix(qd[3:6]), zero, zero)
+        total = list(dyn._body_force(bodies[-1], *root))
     motions: list[tuple[Any, Any, Any, Any]] = []  # (v, w, a, al) of every step frame
     forces = []
-    for step, body in zip(steps, dyn.bodies(load, com), strict=True):
-        v, w, a, al = (zero,) * 4 if step.parent < 0 else motions[step.parent]
+    for step, body in zip(steps, bodies, strict=False):
+        v, w, a, al = root if step.parent < 0 else motions[step.parent]
         v, w = dyn.to_child(step, v, w)
         a, al = dyn.to_child(step, a, al)
         vj, wj = zero, zero  # the joint's own motion S qd
-        for column in motion_subspace(step):
+        for column in motion_subspace(step, o + dyn.at[step.variable]):
             rate = num(column.multiplier) * qd[column.variable]
             vj, wj = vj + column.v * rate, wj + column.w * rate
         # a_child = a_parent + v_parent x (S qd) (spatial cross product of motions)
@@ -149,7 +179,6 @@ def _bias(dyn: ChainDynamics, qd, load, com):
         v, w = let3(b, v + vj), let3(b, w + wj)
         motions.append((v, w, a, al))
         forces.append(dyn._body_force(body, v, w, a, al))
-    total = [zero, zero]
     carried: list[list[tuple[Any, Any]]] = [[] for _ in steps]
     for i in range(len(steps) - 1, -1, -1):  # children before their parent
         f, n = forces[i]
@@ -164,14 +193,29 @@ def _bias(dyn: ChainDynamics, qd, load, com):
     return let3(b, total[0]), let3(b, total[1])
 
 
+def _rotated(b: Bindings, R, rows: list[list[Any]]) -> list[list[Any]]:
+    """``R`` applied to each three rows of ``rows`` (base-frame axes to the world's)."""
+    out = []
+    for first in (0, 3):
+        block = rows[first : first + 3]
+        for r in range(3):
+            out.append(
+                [b.let(sum(R[r, k] * block[k][c] for k in range(3))) for c in range(len(rows[0]))]
+            )
+    return out
+
+
 def centroidal(c: Any) -> dict[str, Any]:
     """The outputs of the module docstring for a ``kinds.Context``."""
     import sympy as sp
 
     request, plan, b = c.request, c.plan, c.bindings
-    n = len(c.q)
-    dyn = ChainDynamics(request, plan, b, c.trig)
-    total = math.fsum(g.mass for g in dyn.groups)  # exact sum, rounded once
+    dyn = ChainDynamics(request, plan, b, c.trig, c.base)
+    n = dyn.nv + dyn.offset
+    masses = [g.mass for g in dyn.groups]
+    if c.base is not None:
+        masses.append(base_group(request, plan).mass)
+    total = math.fsum(masses)  # exact sum, rounded once
     if total == 0.0:
         raise DescriptionError(
             f"{request.model.source}: the joint variables move no mass, so the centre of mass "
@@ -179,21 +223,34 @@ def centroidal(c: Any) -> dict[str, Any]:
             '"centroidal" out of `models`'
         )
     composite = _composites(dyn, c.load, c.com)
-    H = sp.zeros(3, 1)  # the first moment of everything, in the base frame
-    for i, step in enumerate(plan.steps):
-        if step.parent < 0:
-            H = H + dyn.inertia_to_parent(step, composite[i]).h
+    if c.base is not None:
+        H = composite[-1].h  # the first moment of everything, in the base frame
+    else:
+        H = sp.zeros(3, 1)
+        for i, step in enumerate(plan.steps):
+            if step.parent < 0:
+                H = H + dyn.inertia_to_parent(step, composite[i]).h
     inverse = b.let(1 / (num(total) + c.load))
     G = let3(b, H * inverse)
     poses = step_poses(plan, b, c.trig)
     A: list[list[Any]] = [[sp.Integer(0)] * n for _ in range(6)]
+    if c.base is not None:
+        _columns(b, A, sp.eye(4), G, composite[-1], base_subspace())
     for i, step in enumerate(plan.steps):
-        _columns(b, A, poses[i][0], G, composite[i], motion_subspace(step))
+        subspace = motion_subspace(step, dyn.offset + dyn.at[step.variable])
+        _columns(b, A, poses[i][0], G, composite[i], subspace)
     F, N = _bias(dyn, c.qd, c.load, c.com)
+    bias = [*F, *(N - G.cross(F))]
+    if c.base is not None:  # base-frame axes to the world's; G placed in the world
+        R, p = c.base.R, c.base.p
+        A = _rotated(b, R, A)
+        bias = [row[0] for row in _rotated(b, R, [[e] for e in bias])]
+        G = let3(b, p + mmul(R, G))
     return {
         "total_mass": total,
         "com": G,
         "com_jacobian": sp.Matrix(3, n, lambda r, k: A[r][k] * inverse),
         "centroidal_momentum_matrix": sp.Matrix(6, n, lambda r, k: A[r][k]),
-        "centroidal_bias": sp.Matrix([*F, *(N - G.cross(F))]),
+        "centroidal_bias": sp.Matrix(bias),
+        "centroidal_axes": "world" if c.base is not None else "base",
     }

@@ -266,7 +266,6 @@ def _refuse_balls(c: Context, kind: str) -> None:
 def _centroidal(c: Context) -> None:
     from .centroidal import centroidal
 
-    _refuse_balls(c, "centroidal")
     c.out.update(centroidal(c))
 
 

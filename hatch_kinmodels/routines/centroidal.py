@@ -16,9 +16,14 @@ __all__ = ["centroidal_specs"]
 Spec = tuple[str, tuple[Argument, ...], Output, Doc, bool]
 """(name, arguments, output, docstring, payload-free variant) of one function."""
 
-_FRAME = (
+_BASE_FRAME = (
     "Base-frame axes (the world for a fixed base); the bodies are those the joint",
     "variables move (``TOTAL_MASS``) and the payload (``load`` at ``com``, tip frame).",
+)
+_WORLD_FRAME = (
+    "World axes, the centre of mass in the world; the bodies are the floating base, what",
+    "it carries and what the joints move (``TOTAL_MASS``) and the payload (``load`` at",
+    "``com``, tip frame).",
 )
 
 
@@ -40,13 +45,16 @@ def centroidal_specs(
         "qd", "array_like", (f"Joint velocities, shape ({nj},), or (N, {nj}) for a batch.",)
     )
     A = d.output("centroidal_momentum_matrix")
+    world = d.output("centroidal_axes") == "world"
+    frame = _WORLD_FRAME if world else _BASE_FRAME
+    where = "the world" if world else "the base frame"
     return [
         (
             "com",
             (q, *payload),
             Output("c", (3,), tuple(d.output("com"))),
             Doc(
-                ("Centre of mass in the base frame (Pinocchio's centerOfMass).", "", *_FRAME),
+                (f"Centre of mass in {where} (Pinocchio's centerOfMass).", "", *frame),
                 (q_doc, *payload_docs),
                 (DocEntry("c", "ndarray", ("Shape (3,), or (N, 3) for a batch.",)),),
             ),
@@ -61,7 +69,7 @@ def centroidal_specs(
                     "Jacobian of the centre of mass: its velocity is ``com_jacobian(q) @ qd``",
                     "(Pinocchio's jacobianCenterOfMass).",
                     "",
-                    *_FRAME,
+                    *frame,
                 ),
                 (q_doc, *payload_docs),
                 (DocEntry("Jc", "ndarray", (f"Shape (3, {nj}), or (N, 3, {nj}) for a batch.",)),),
@@ -79,7 +87,7 @@ def centroidal_specs(
                     "(Orin, Goswami and Lee 2013; Pinocchio's ccrba). Rows 0-2 are",
                     "``(TOTAL_MASS + load) * com_jacobian(q)``.",
                     "",
-                    *_FRAME,
+                    *frame,
                 ),
                 (q_doc, *payload_docs),
                 (DocEntry("A", "ndarray", (f"Shape (6, {nj}), or (N, 6, {nj}) for a batch.",)),),
@@ -97,7 +105,7 @@ def centroidal_specs(
                     "(Pinocchio's computeCentroidalMomentumTimeVariation with a = 0: dhg);",
                     "linear part first, then the angular part about the centre of mass.",
                     "",
-                    *_FRAME,
+                    *frame,
                 ),
                 (q_doc, qd_doc, *payload_docs),
                 (DocEntry("dh", "ndarray", ("Shape (6,), or (N, 6) for a batch.",)),),

@@ -301,7 +301,7 @@ def _read_ik_free(
     return _ik_free(table, where, values["models"])
 
 
-FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives", "centroidal")
+FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives")
 """Model kinds not built for a floating base yet."""
 
 
@@ -652,7 +652,7 @@ class RobotSpec:
                     "the base moves freely in the world (Pinocchio's free-flyer; [Floating "
                     "bases](#floating-bases)): `q` starts with its position and quaternion, "
                     "velocities with its twist; URDF or MJCF only; not with "
-                    '`"ik"`, `"derivatives"` or `"centroidal"`',
+                    '`"ik"` or `"derivatives"`',
                 ),
             ),
         ),

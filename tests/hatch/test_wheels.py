@@ -262,6 +262,8 @@ def test_example_project_builds_and_runs(build_env, runtime_python, tmp_path):
     # the quadruped on its floating base: four feet in the world, its weight held
     feet = re.findall(r"^  (\w\w_foot) +\[", out, re.MULTILINE)
     assert feet == ["fl_foot", "fr_foot", "hl_foot", "hr_foot"], out
+    (com_z, mass) = re.findall(r"centre of mass \[.* (\S+)\] m in the world, (\S+) kg", out)[0]
+    assert 0.0 < float(com_z) < 0.32 and float(mass) > 1.0, out  # below the trunk's origin
     assert re.search(r"falling with no torque: trunk acceleration \[-?0\. +-?0\. +-9\.81\]", out)
     errors = [float(e) for e in re.findall(r"IK from a perturbed start: pose error (\S+) ", out)]
     assert len(errors) == 4 and max(errors) < 1e-9

@@ -95,3 +95,23 @@ class PinocchioFloating:
             qq[joint.idx_q] = q[7 + i]
         data = reduced.createData()
         return P.T @ pin.aba(reduced, data, qq, P @ np.asarray(v), P @ np.asarray(tau))
+
+
+def pinocchio_centroidal(ref: PinocchioFloating, q, v) -> dict[str, np.ndarray]:
+    """Pinocchio's centre of mass, its Jacobian, ``ccrba`` and ``dhg`` (a = 0) of the
+    free-flyer model, in the module's velocity columns (``G``)."""
+    pin, m, d, G = ref.pin, ref.m, ref.d, ref.G
+    qq, vv = ref.q(q), G @ np.asarray(v)
+    com = pin.centerOfMass(m, d, qq).copy()
+    Jc = pin.jacobianCenterOfMass(m, d, qq) @ G
+    A = pin.ccrba(m, d, qq, vv) @ G
+    h = np.array(d.hg.vector)
+    pin.computeCentroidalMomentumTimeVariation(m, d, qq, vv, np.zeros(m.nv))
+    return {
+        "total_mass": pin.computeTotalMass(m),
+        "com": com,
+        "com_jacobian": Jc,
+        "A": A,
+        "h": h,
+        "dh": np.array(d.dhg.vector),
+    }

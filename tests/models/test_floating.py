@@ -295,8 +295,8 @@ def _spec(tmp_path: Path, text: str):
         ),
         (
             'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\nfloating = true\n'
-            'models = ["kinematics", "centroidal"]\n',
-            r"asks for 'centroidal', which floating-base modules do not have yet; remove it$",
+            'models = ["kinematics", "derivatives"]\n',
+            r"asks for 'derivatives', which floating-base modules do not have yet; remove it$",
         ),
         (
             'mjcf = "descriptions/quadruped.xml"\ntip = "trunk"\nbase = "fl_shank"\n'
