@@ -838,14 +838,16 @@ class Family:
     urdf: Callable[[int, int], str]
     frames: bool = False
     compile: bool = False
+    floating: bool = False
 
 
 FAMILIES = (
     Family("chain", random_chain_urdf),
     Family("tree", random_tree_urdf, frames=True, compile=True),
+    Family("floating tree", random_tree_urdf, frames=True, compile=True, floating=True),
 )
-"""The columns of the growth table: serial chains (tip only) and fixed-base trees with
-every link a frame (``random_tree_urdf``)."""
+"""The columns of the growth table: serial chains (tip only), fixed-base trees with every
+link a frame (``random_tree_urdf``) and the same trees on a floating base (NV = n + 6)."""
 
 
 @dataclass
@@ -870,18 +872,20 @@ def growth_cell(tmp: Path, family: Family, n: int) -> GrowthCell:
     from hatch_kinmodels.describe import get_format
     from hatch_kinmodels.emit import emit_sources
 
-    path = tmp / f"{family.name}{n}.urdf"
+    label = family.name.replace(" ", "_")
+    path = tmp / f"{label}{n}.urdf"
     path.write_text(family.urdf(n, n), encoding="utf-8")
     _clear_sympy_cache()
     start = time.process_time()  # CPU: the machine is shared, the wall clock is not ours
     model = get_format("urdf").load_file(path, shown=path.name)
     request = ModelRequest(
-        name=f"{family.name}{n}",
+        name=f"{label}{n}",
         model=model,
         base="l0",
         tip=f"l{n}",
         kinds=frozenset({"kinematics", "gravity", "dynamics"}),
         frames=tuple(model.subtree("l0")[1:]) if family.frames else (),
+        floating=family.floating,
     )
     source, _ = emit_sources(request, "python")
     seconds = time.process_time() - start
@@ -945,6 +949,165 @@ def growth(tmp: Path, sizes: list[int], families: tuple[Family, ...] = FAMILIES)
         fitted = f" (fitted over {big[0]}-{big[-1]} joints)"
         notes.append(f"- {f.name}: " + ", ".join(parts) + fitted)
     return "\n".join(lines) + "\n\nHow each grows:\n\n" + "\n".join(notes)
+
+
+# -- a floating humanoid -----------------------------------------------------------------
+
+HUMANOID_LIMBS = (  # (name, parent link, joints): 30 joints in all
+    ("waist", "pelvis", 2),
+    ("neck", "waist2", 2),
+    ("left_arm", "waist2", 7),
+    ("right_arm", "waist2", 7),
+    ("left_leg", "pelvis", 6),
+    ("right_leg", "pelvis", 6),
+)
+
+
+def humanoid_urdf() -> str:
+    """A 30-joint humanoid (pelvis, a 2-joint waist, a 2-joint neck, 7-joint arms, 6-joint
+    legs; axes turning z, x, y; masses and offsets from one seeded generator)."""
+    rng = np.random.default_rng(30)
+    axes = ("0 0 1", "1 0 0", "0 1 0")
+
+    def link(name: str, mass: float) -> str:
+        com = " ".join(f"{v:.4f}" for v in rng.uniform(-0.05, 0.05, 3))
+        return (
+            f'<link name="{name}"><inertial><origin xyz="{com}"/><mass value="{mass:.3f}"/>'
+            '<inertia ixx="0.02" iyy="0.03" izz="0.01" ixy="0.001" ixz="0" iyz="0"/>'
+            "</inertial></link>"
+        )
+
+    lines = ['<?xml version="1.0"?>', '<robot name="humanoid">', link("pelvis", 8.0)]
+    for limb, parent, count in HUMANOID_LIMBS:
+        for k in range(1, count + 1):
+            child = f"{limb}{k}"
+            xyz = " ".join(f"{v:.4f}" for v in rng.uniform(-0.2, 0.2, 3))
+            lines += [
+                link(child, float(rng.uniform(0.5, 4.0))),
+                f'<joint name="{child}_joint" type="revolute"><parent link="{parent}"/>'
+                f'<child link="{child}"/><origin xyz="{xyz}"/><axis xyz="{axes[k % 3]}"/>'
+                '<limit lower="-3" upper="3" effort="1" velocity="1"/></joint>',
+            ]
+            parent = child
+    lines.append("</robot>")
+    return "\n".join(lines) + "\n"
+
+
+def bench_humanoid(tmp: Path, n_batch: int) -> str:
+    """The floating humanoid with "dynamics" and every link a frame: generation and
+    compilation (CPU seconds), then the C backend's mass_matrix, inverse_dynamics and
+    forward_dynamics against Pinocchio's crba, rnea and aba (free-flyer) per call, and a
+    batch per row against a Python loop over the C module's single calls."""
+    import pinocchio as pin
+
+    from hatch_kinmodels.derive import ModelRequest
+    from hatch_kinmodels.describe import get_format
+    from hatch_kinmodels.emit import emit_sources
+    from hatch_kinmodels.emit.backends import extension_name
+    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
+
+    generate_ours(warm_up_urdf(tmp), "warm", "l0", "l2", "c", out=tmp)  # imports not timed
+    path = tmp / "humanoid.urdf"
+    path.write_text(humanoid_urdf(), encoding="utf-8")
+    _clear_sympy_cache()
+    start = time.process_time()
+    model = get_format("urdf").load_file(path, shown=path.name)
+    request = ModelRequest(
+        name="humanoid",
+        model=model,
+        base="pelvis",
+        tip="left_leg6",
+        kinds=frozenset({"kinematics", "gravity", "dynamics"}),
+        frames=tuple(model.subtree("pelvis")[1:]),
+        floating=True,
+    )
+    from hatch_kinmodels.derive import derive
+
+    derivation = derive(request)
+    emit_sources(request, "python", derivation)
+    generation = time.process_time() - start
+    start = time.process_time()
+    text, c_source = emit_sources(request, "c", derivation)
+    emit_c = time.process_time() - start
+    before = _child_cpu()
+    binary = compile_extension(find_toolchain(), extension_name("humanoid"), c_source)
+    compiled = _child_cpu() - before
+    folder = tmp / "humanoid-c"
+    folder.mkdir(exist_ok=True)
+    (folder / f"{extension_name('humanoid')}{find_toolchain().suffix}").write_bytes(binary)
+    (folder / "humanoid.py").write_text(text, encoding="utf-8")
+    mod = import_file(folder / "humanoid.py", "kin_humanoid_c")
+
+    pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
+    pd = pm.createData()
+    order = [pm.joints[pm.getJointId(name)].idx_v for name in mod.JOINT_NAMES]
+    P = np.zeros((pm.nv, mod.NV))  # Pinocchio's v = P @ ours
+    P[:6, :6] = np.eye(6)
+    for k, at in enumerate(order):
+        P[at, 6 + k] = 1.0
+    rng = np.random.default_rng(5)
+    q = np.concatenate([rng.normal(size=3), rng.normal(size=4), rng.uniform(-1, 1, mod.NJ)])
+    q[3:7] /= np.linalg.norm(q[3:7])
+    v, a = rng.normal(size=mod.NV), rng.normal(size=mod.NV)
+    pq = np.concatenate([q[:7], np.zeros(pm.nq - 7)])
+    for k, name in enumerate(mod.JOINT_NAMES):
+        pq[pm.joints[pm.getJointId(name)].idx_q] = q[7 + k]
+    pv, pa = P @ v, P @ a
+    tau = mod.inverse_dynamics(q, v, a)
+    M = pin.crba(pm, pd, pq)
+    M = np.triu(M) + np.triu(M, 1).T
+    worst = max(
+        float(np.abs(mod.mass_matrix(q) - P.T @ M @ P).max()),
+        float(np.abs(tau - P.T @ pin.rnea(pm, pd, pq, pv, pa)).max()),
+        float(np.abs(mod.forward_dynamics(q, v, tau) - a).max()),
+    )
+    Q = np.tile(q, (n_batch, 1))
+    V, A = rng.normal(size=(n_batch, mod.NV)), rng.normal(size=(n_batch, mod.NV))
+    rows = []
+    for ours, theirs, single, batch, loop in (
+        (
+            "mass_matrix",
+            "crba",
+            lambda: mod.mass_matrix(q),
+            lambda: mod.mass_matrix(Q),
+            lambda: [mod.mass_matrix(x) for x in Q],
+        ),
+        (
+            "inverse_dynamics",
+            "rnea",
+            lambda: mod.inverse_dynamics(q, v, a),
+            lambda: mod.inverse_dynamics(Q, V, A),
+            lambda: [mod.inverse_dynamics(x, y, z) for x, y, z in zip(Q, V, A, strict=True)],
+        ),
+        (
+            "forward_dynamics",
+            "aba",
+            lambda: mod.forward_dynamics(q, v, tau),
+            lambda: mod.forward_dynamics(Q, V, A),
+            lambda: [mod.forward_dynamics(x, y, z) for x, y, z in zip(Q, V, A, strict=True)],
+        ),
+    ):
+        ref = {
+            "crba": lambda: pin.crba(pm, pd, pq),
+            "rnea": lambda: pin.rnea(pm, pd, pq, pv, pa),
+            "aba": lambda: pin.aba(pm, pd, pq, pv, P @ tau),
+        }[theirs]
+        t_ours, t_pin = per_call(single), per_call(ref)
+        t_batch, t_loop = once(batch) / n_batch, once(loop, repeat=3) / n_batch
+        rows.append(
+            f"| {ours} vs {theirs} | {us(t_ours)} | {us(t_pin)} | {t_ours / t_pin:.2f} | "
+            f"{us(t_batch)} | {us(t_loop)} | {t_loop / t_batch:.1f} |"
+        )
+    head = (
+        f"Floating humanoid, {mod.NJ} joints (NV = {mod.NV}), every link a frame, "
+        f'"dynamics": generation {generation:.1f} s of CPU (Python backend: load, derive, '
+        f"emit), C emission {emit_c:.1f} s and compilation {compiled:.1f} s of CPU more; "
+        f"largest difference from Pinocchio {worst:.1e}; best of repeated runs, us per call "
+        f"(batch of {n_batch}: per row):\n\n"
+        "| function | C, one call | Pinocchio, one call | C / Pinocchio | C batch, per row "
+        "| Python loop over C calls, per call | loop / batch |\n|---|---|---|---|---|---|---|\n"
+    )
+    return head + "\n".join(rows)
 
 
 # -- derivatives ----------------------------------------------------------------------
@@ -1318,6 +1481,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     parser.add_argument("--only-growth", action="store_true", help="only the growth table")
     parser.add_argument(
+        "--only-humanoid", action="store_true", help="only the floating humanoid's table"
+    )
+    parser.add_argument(
         "--derivatives-joints",
         default="2,4,7,10",
         help="chain sizes for the generation-with-derivatives table (default 2,4,7,10)",
@@ -1336,6 +1502,11 @@ def main(argv: list[str] | None = None) -> int:
         return main_derivatives(args)
     if args.only_centroidal:
         return main_centroidal(args)
+    if args.only_humanoid:
+        print(f"Machine: {machine()}\n")
+        with tempfile.TemporaryDirectory() as folder:
+            print(bench_humanoid(Path(folder), 1000 if args.quick else args.batch))
+        return 0
     growth_sizes = [2, 7] if args.quick else [int(s) for s in args.growth_joints.split(",")]
     if args.only_growth:
         print(f"Machine: {machine()}\n")
@@ -1465,10 +1636,11 @@ def growth_section(tmp: Path, sizes: list[int]) -> str:
     """The growth table with its heading."""
     return (
         'Generation with "dynamics" (M, bias, inverse and forward dynamics, J-dot; no '
-        "Coriolis matrix) by number of joints, random chains (tip only) and random fixed-base "
-        "trees (every link a frame); seconds of CPU (load + derive + emit, Python backend; "
-        "compilation: the C compiler's CPU), operations in M, bias, ID and FD (and "
-        "fk_jacobian_frames for the trees):\n\n" + growth(tmp, sizes)
+        "Coriolis matrix) by number of joints, random chains (tip only), random fixed-base "
+        "trees (every link a frame) and the same trees on a floating base; seconds of CPU "
+        "(load + derive + emit, Python backend; compilation: the C compiler's CPU), "
+        "operations in M, bias, ID and FD (and fk_jacobian_frames for the trees):\n\n"
+        + growth(tmp, sizes)
     )
 
 
