@@ -1,8 +1,9 @@
 """Centroidal quantities of the subtree (the ``centroidal`` kind), from the same per-body
 spatial quantities the dynamics recursions use (``dynamics.ChainDynamics``).
 
-Outputs, by name (n joint variables; every vector in the base frame, which is the world
-for a fixed base):
+Outputs, by name (n velocity entries; every vector in the base frame, which is the world
+for a fixed base; in the world with a floating base, see below; ``centroidal_axes`` says
+which, for the docstrings):
 
 - ``total_mass``: a float, the mass of every body the joint variables move (each step's
   rigid group, ``inertia.rigid_groups``; the links fixed to the base do not move and do
@@ -30,14 +31,16 @@ How (Featherstone's spatial algebra, in each step's own frame, everything bound)
   origin; about G it is ``N_O - G x F`` (the moving G adds ``G' x p = 0``, as p = m G').
 
 Joints enter only through their motion subspace (``motion_subspace``: one column for a
-revolute or prismatic joint, a mimic follower's column scaled into its leader's), so a
-joint of several degrees of freedom adds its columns without another rule: ``_columns``
-takes any frame pose, inertia and subspace, and the bias's forward pass adds ``S qd`` of
-any subspace. A floating base as the root step (its frame the base's, placed in the world
-by ``step_poses``, moved by ``ChainDynamics.to_child``/``to_parent``/``inertia_to_parent``
-like any step) needs here only its branch in ``motion_subspace``: six unit columns
-(linear, then angular, in the base frame) of the variables ``v[0:6]``; its composite
-inertia is then the whole robot's, and the world is the frame every output is in.
+revolute or prismatic joint, a mimic follower's column scaled into its leader's, three for a
+ball joint), so a joint of several degrees of freedom adds its columns without another rule:
+``_columns`` takes any frame pose, inertia and subspace, and the bias's forward pass adds
+``S qd`` of any subspace. A floating base (``floating.FloatingBase``) is one more such joint
+above the root steps: its body (what it carries, ``inertia.base_group``) counts in the mass,
+the root steps' composite inertias go into it, its six unit columns (``base_subspace``) take
+the whole robot's composite inertia in the base frame, and the bias's pass starts from its
+twist ``qd[0:6]`` at zero spatial acceleration with its body's force in the sum; the
+base-frame results are then turned into world axes by ``R_world_base`` (G also placed by the
+base position), as Pinocchio's free-flyer gives them.
 """
 
 from __future__ import annotations
