@@ -27,7 +27,7 @@ import sys
 import tempfile
 import time
 import timeit
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from types import ModuleType
@@ -1191,9 +1191,12 @@ def bench_derivatives(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) ->
     return out
 
 
-def derivatives_report(result: dict[str, Any], n_batch: int) -> str:
-    """The derivatives table and its ratios against the goals (C at most half Pinocchio's
-    time per call, a batch at least 10x a Python loop over Pinocchio)."""
+def kind_table(
+    result: dict[str, Any], rows: Sequence[str], n_batch: int, generation: str, goals: bool = False
+) -> str:
+    """A kind's table against Pinocchio, one call and a batch per row of ``rows`` (Python,
+    C, Pinocchio columns), its generation row (labelled ``generation``) and the ratios of C
+    to Pinocchio (with ``goals``, the derivatives issue's goals beside them)."""
     times = result["times"]
     columns = [
         ("python", BACKEND_NAMES["python"]),
@@ -1201,29 +1204,43 @@ def derivatives_report(result: dict[str, Any], n_batch: int) -> str:
         ("pinocchio", "Pinocchio"),
     ]
     lines = ["| | " + " | ".join(label for _, label in columns) + " |", "|---" * 4 + "|"]
-    for name in DERIVATIVE_ROWS:
+    for name in rows:
         for i, what in ((0, "one call"), (1, f"batch of {n_batch} (Pinocchio: Python loop)")):
             cells = [us(times[(k, name)][i]) if (k, name) in times else NA for k, _ in columns]
             lines.append(f"| {name}, {what} (us per config) | " + " | ".join(cells) + " |")
     gen = result["generation"]
     lines.append(
-        "| generation with derivatives (+ compilation) (s) | "
+        f"| {generation} (+ compilation) (s) | "
         + " | ".join(f"{gen[k]:.2f}" if k in gen else "-" for k, _ in columns)
         + " |"
     )
     text = "\n".join(lines) + "\n"
-    for name in DERIVATIVE_ROWS:
+    one, batch = (" (goal >= 2x)", " (goal >= 10x)") if goals else ("", "")
+    for name in rows:
         pin, c = times.get(("pinocchio", name)), times.get(("c", name))
         if pin and c:
             text += (
-                f"\n- {name}: Pinocchio / C {pin[0] / c[0]:.2f}x one call (goal >= 2x), "
-                f"Pinocchio loop / C batch {pin[1] / c[1]:.1f}x (goal >= 10x)"
+                f"\n- {name}: Pinocchio / C {pin[0] / c[0]:.2f}x one call{one}, "
+                f"Pinocchio loop / C batch {pin[1] / c[1]:.1f}x{batch}"
             )
+    return text
+
+
+def differences(result: dict[str, Any]) -> str:
+    """The largest differences from Pinocchio and of C from Python, when measured."""
+    text = ""
     if "diff" in result:
-        text += f"\n\nMax abs difference from Pinocchio (5 configurations): {_sci(result['diff'])}"
+        text += f"Max abs difference from Pinocchio (5 configurations): {_sci(result['diff'])}"
     if "c_diff" in result:
         text += f"; C from Python: {_sci(result['c_diff'])}"
-    return text + "\n"
+    return text
+
+
+def derivatives_report(result: dict[str, Any], n_batch: int) -> str:
+    """The derivatives table and its ratios against the goals (C at most half Pinocchio's
+    time per call, a batch at least 10x a Python loop over Pinocchio)."""
+    text = kind_table(result, DERIVATIVE_ROWS, n_batch, "generation with derivatives", goals=True)
+    return text + ("\n\n" + differences(result) if "diff" in result else "") + "\n"
 
 
 # -- centroidal ------------------------------------------------------------------------
@@ -1325,31 +1342,7 @@ def bench_centroidal(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) -> 
 
 def centroidal_report(result: dict[str, Any], n_batch: int) -> str:
     """The centroidal table: per call and per configuration of a batch, with the ratios."""
-    times = result["times"]
-    columns = [
-        ("python", BACKEND_NAMES["python"]),
-        ("c", BACKEND_NAMES["c"]),
-        ("pinocchio", "Pinocchio"),
-    ]
-    lines = ["| | " + " | ".join(label for _, label in columns) + " |", "|---" * 4 + "|"]
-    for name in CENTROIDAL_ROWS:
-        for i, what in ((0, "one call"), (1, f"batch of {n_batch} (Pinocchio: Python loop)")):
-            cells = [us(times[(k, name)][i]) if (k, name) in times else NA for k, _ in columns]
-            lines.append(f"| {name}, {what} (us per config) | " + " | ".join(cells) + " |")
-    gen = result["generation"]
-    lines.append(
-        "| generation, centroidal kind alone (+ compilation) (s) | "
-        + " | ".join(f"{gen[k]:.2f}" if k in gen else "-" for k, _ in columns)
-        + " |"
-    )
-    text = "\n".join(lines) + "\n"
-    for name in CENTROIDAL_ROWS:
-        pin, c = times.get(("pinocchio", name)), times.get(("c", name))
-        if pin and c:
-            text += (
-                f"\n- {name}: Pinocchio / C {pin[0] / c[0]:.2f}x one call, "
-                f"Pinocchio loop / C batch {pin[1] / c[1]:.1f}x"
-            )
+    text = kind_table(result, CENTROIDAL_ROWS, n_batch, "generation, centroidal kind alone")
     if "ops" in result:
         ops = ", ".join(f"{name} {n}" for name, n in result["ops"].items())
         text += (
@@ -1357,9 +1350,7 @@ def centroidal_report(result: dict[str, Any], n_batch: int) -> str:
             "``com_jacobian`` hold a payload-free variant too, counted with the other)."
         )
     if "diff" in result:
-        text += f"\nMax abs difference from Pinocchio (5 configurations): {_sci(result['diff'])}"
-    if "c_diff" in result:
-        text += f"; C from Python: {_sci(result['c_diff'])}"
+        text += "\n" + differences(result)
     return text + "\n"
 
 
