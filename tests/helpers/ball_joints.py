@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+from typing import Any
+
 BODY = """<body name="a" pos="0 0 1" quat="0.9 0.1 0.2 0.3">
   <joint name="shoulder" type="ball" pos="0 0 0.1" armature="0.01"/>
   <inertial pos="0.1 0.2 0.3" mass="2" diaginertia="0.1 0.2 0.3"/>
@@ -23,3 +26,26 @@ def ball_arm_mjcf(floating: bool) -> str:
     """The MJCF text: the arm on the world, or on a trunk with a free joint."""
     body = TRUNK.format(BODY) if floating else BODY
     return f"<mujoco><worldbody>{body}</worldbody></mujoco>"
+
+
+def ball_arm(folder: Path, floating: bool, name: str, kinds: frozenset[str]) -> tuple[Any, Any]:
+    """(MuJoCo model, generated module ``name`` of ``kinds``) of the arm, the trunk its base
+    when ``floating`` (else the world), its tip the hand and ``f`` a frame."""
+    from hatch_kinmodels.derive import ModelRequest
+    from hatch_kinmodels.describe.mjcf import model_from_mujoco
+    from hatch_kinmodels.emit import emit_module
+    from tests.helpers import require
+    from tests.helpers.robots import import_source
+
+    mujoco = require("mujoco")
+    m = mujoco.MjModel.from_xml_string(ball_arm_mjcf(floating))
+    request = ModelRequest(
+        name=name,
+        model=model_from_mujoco(m, name=name, source="ball.xml"),
+        base="trunk" if floating else "world",
+        tip="hand",
+        frames=("f",),
+        kinds=kinds,
+        floating=floating,
+    )
+    return m, import_source(emit_module(request), folder / f"{name}.py", name)

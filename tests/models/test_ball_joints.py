@@ -16,6 +16,7 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
+from tests.helpers.ball_joints import ball_arm
 from tests.helpers.ball_joints import ball_arm_mjcf as mjcf
 from tests.helpers.robots import import_source
 
@@ -25,24 +26,9 @@ TOL = 1e-9
 @pytest.fixture(scope="module", params=[False, True], ids=["fixed", "floating"])
 def arm(request, tmp_path_factory):
     """(MuJoCo model, module) of an arm with two ball joints, a hinge and a slide."""
-    mujoco = require("mujoco")
-    from hatch_kinmodels.describe.mjcf import model_from_mujoco
-
-    floating = request.param
-    m = mujoco.MjModel.from_xml_string(mjcf(floating))
-    model = model_from_mujoco(m, name="ball", source="ball.xml")
-    name = "ballf" if floating else "ball"
-    req = ModelRequest(
-        name=name,
-        model=model,
-        base="trunk" if floating else "world",
-        tip="hand",
-        frames=("f",),
-        kinds=frozenset({"kinematics", "dynamics", "coriolis"}),
-        floating=floating,
-    )
-    folder = tmp_path_factory.mktemp(name)
-    return m, import_source(emit_module(req), folder / f"{name}.py", name)
+    name = "ballf" if request.param else "ball"
+    kinds = frozenset({"kinematics", "dynamics", "coriolis"})
+    return ball_arm(tmp_path_factory.mktemp(name), request.param, name, kinds)
 
 
 def state(rng, mod):

@@ -22,7 +22,7 @@ import pytest
 from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.emit import emit_module
 from tests.helpers import require
-from tests.helpers.ball_joints import ball_arm_mjcf
+from tests.helpers.ball_joints import ball_arm as build_ball_arm
 from tests.helpers.dynamics import with_payload
 from tests.helpers.floating import PinocchioFloating, pinocchio_centroidal, random_state
 from tests.helpers.robots import import_source, random_model
@@ -145,24 +145,8 @@ def test_the_quadruped_like_mujoco_subtrees(quadruped):
 @pytest.fixture(scope="module", params=[False, True], ids=["fixed", "floating"])
 def ball_arm(request, tmp_path_factory):
     """(MuJoCo model, module) of the arm with two ball joints, a hinge and a slide."""
-    mujoco = require("mujoco")
-    from hatch_kinmodels.describe.mjcf import model_from_mujoco
-
-    floating = request.param
-    m = mujoco.MjModel.from_xml_string(ball_arm_mjcf(floating))
-    model = model_from_mujoco(m, name="ballc", source="ball.xml")
-    name = "ballcf" if floating else "ballc"
-    req = ModelRequest(
-        name=name,
-        model=model,
-        base="trunk" if floating else "world",
-        tip="hand",
-        frames=("f",),
-        kinds=KINDS,
-        floating=floating,
-    )
-    folder = tmp_path_factory.mktemp(name)
-    return m, import_source(emit_module(req), folder / f"{name}.py", name)
+    name = "ballcf" if request.param else "ballc"
+    return build_ball_arm(tmp_path_factory.mktemp(name), request.param, name, KINDS)
 
 
 def check_mujoco_subtree(mujoco, m, mod, rng):
