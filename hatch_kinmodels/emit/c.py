@@ -214,24 +214,9 @@ class CExtensionPrinter(Printer):
     def kernel(self, cname: str, routine: Routine, fast: bool = False) -> str:
         """``static void k_<cname>(a, s, o)``: the routine's outputs for one configuration
         (``fast``: ``x_<cname>``, the same statements compiled for AVX, x86 only)."""
-        used = routine.used_symbols()
         head = "KM_WIDE static void x_" if fast else "static void k_"
-        lines = [
-            f"{head}{cname}(const double *const *a, const double *s, double *const *o) {{",
-            "    (void)a;",
-            "    (void)s;",
-        ]
-        arrays = [arg for arg in routine.arguments if arg.per_configuration]
-        shared = [s for arg in routine.arguments if not arg.per_configuration for s in arg.symbols]
-        for k, argument in enumerate(arrays):
-            for i, symbol in enumerate(argument.symbols):
-                if symbol in used:
-                    lines.append(f"    const double {symbol} = a[{k}][{i}];")
-        for i, symbol in enumerate(shared):
-            if symbol in used:
-                lines.append(f"    const double {symbol} = s[{i}];")
-        for symbol, expr in routine.bindings:
-            lines.append(f"    const double {symbol} = {self.expr.doprint(expr)};")
+        signature = "(const double *const *a, const double *s, double *const *o) {"
+        lines = self._body(routine, f"{head}{cname}{signature}", "double", self.expr)
         for k, output in enumerate(routine.outputs):
             fill = sum(1 for e in output.entries if e == 0) >= ZERO_FILL
             if fill:
@@ -248,24 +233,11 @@ class CExtensionPrinter(Printer):
         """``static void w_<cname>(a, s, o)``: the kernel's statements over ``km_v`` for
         ``KM_LANES`` configurations (``a[l]``, ``o[l]`` lane l's arrays and outputs), the
         same operations in each lane; a batch runs it (the runtime's ``km_run``)."""
-        used = routine.used_symbols()
-        lines = [
+        head = (
             f"KM_WIDE static void w_{cname}(const double *(*a)[KM_MAX_ARRAYS], const double *s, "
-            "double *(*o)[KM_MAX_OUTPUTS]) {",
-            "    (void)a;",
-            "    (void)s;",
-        ]
-        arrays = [arg for arg in routine.arguments if arg.per_configuration]
-        shared = [s for arg in routine.arguments if not arg.per_configuration for s in arg.symbols]
-        for k, argument in enumerate(arrays):
-            for i, symbol in enumerate(argument.symbols):
-                if symbol in used:
-                    lines.append(f"    const km_v {symbol} = KM_LOAD(a, {k}, {i});")
-        for i, symbol in enumerate(shared):
-            if symbol in used:
-                lines.append(f"    const km_v {symbol} = KM_SPLAT(s[{i}]);")
-        for symbol, expr in routine.bindings:
-            lines.append(f"    const km_v {symbol} = {self.wide.doprint(expr)};")
+            "double *(*o)[KM_MAX_OUTPUTS]) {"
+        )
+        lines = self._body(routine, head, "km_v", self.wide)
         for k, output in enumerate(routine.outputs):
             for i, entry in enumerate(output.entries):
                 text = self.wide.doprint(entry)
@@ -274,6 +246,28 @@ class CExtensionPrinter(Printer):
                 lines.append(f"    {{ const km_v e = {text}; KM_STORE(o, {k}, {i}, e); }}")
         lines.append("}")
         return "\n".join(lines)
+
+    def _body(self, routine: Routine, head: str, kind: str, printer: Any) -> list[str]:
+        """A kernel's head, the arguments it uses and its bindings, in C type ``kind``
+        (``double``: one configuration; ``km_v``: one per lane, read by KM_LOAD and the
+        shared numbers by KM_SPLAT), each printed by ``printer``."""
+        used = routine.used_symbols()
+        lines = [head, "    (void)a;", "    (void)s;"]
+        lane = kind == "km_v"
+        arrays = [arg for arg in routine.arguments if arg.per_configuration]
+        shared = [s for arg in routine.arguments if not arg.per_configuration for s in arg.symbols]
+        for k, argument in enumerate(arrays):
+            for i, symbol in enumerate(argument.symbols):
+                if symbol in used:
+                    value = f"KM_LOAD(a, {k}, {i})" if lane else f"a[{k}][{i}]"
+                    lines.append(f"    const {kind} {symbol} = {value};")
+        for i, symbol in enumerate(shared):
+            if symbol in used:
+                value = f"KM_SPLAT(s[{i}])" if lane else f"s[{i}]"
+                lines.append(f"    const {kind} {symbol} = {value};")
+        for symbol, expr in routine.bindings:
+            lines.append(f"    const {kind} {symbol} = {printer.doprint(expr)};")
+        return lines
 
     def descriptor(
         self,
