@@ -49,7 +49,15 @@ def _requests() -> list[tuple[str, ModelRequest]]:
 REQUESTS = _requests()
 
 
-@pytest.mark.parametrize("request_", [r for _, r in REQUESTS], ids=[n for n, _ in REQUESTS])
+INNER = ("random3", "dh")
+"""The inner loop's robots; the Panda with derivatives and random8 (about 20 s each) are
+``seeds``."""
+
+
+@pytest.mark.parametrize(
+    "request_",
+    [pytest.param(r, id=n, marks=() if n in INNER else pytest.mark.seeds) for n, r in REQUESTS],
+)
 def test_fast_text_is_sympys_text_for_every_expression(request_):
     expressions = _expressions(request_)
     assert len(expressions) > 500
