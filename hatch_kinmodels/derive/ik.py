@@ -256,6 +256,16 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
             )
         reverse, H, tip = True, rH, rtip
         order, joints = order[::-1], joints[::-1]
+    return _geometry(
+        robot, name, H, points, tip, joints,
+        order=tuple(order), reversed=reverse, free=holds, slide=slide,
+    )  # fmt: skip
+
+
+def _geometry(robot, name, H, points, tip, joints, **rest) -> IkGeometry:
+    """The plan of class ``name``: the axes ``H``, the offsets between ``points`` and the
+    ``tip``, the tip's rotation, the solved ``joints``' references and limits, and ``rest``
+    (the order, the held joints, ...) as given."""
     return IkGeometry(
         robot=robot,
         ik_class=name,
@@ -265,10 +275,7 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
         reference=tuple(float(j.reference) for j in joints),
         lower=tuple(float(j.lower) for j in joints),
         upper=tuple(float(j.upper) for j in joints),
-        order=tuple(order),
-        reversed=reverse,
-        free=holds,
-        slide=slide,
+        **rest,
     )
 
 
@@ -311,19 +318,10 @@ def _position_geometry(robot: str, plan: Plan, H: list[Vec], pts: list[Vec], tip
             f"{par23:.3g} from parallel (sine), axes 1, 2 miss by {d12:.3g} m, axes 1, 2 "
             f"are {par12:.3g} from parallel",
         )
-    return IkGeometry(
-        robot=robot,
-        ik_class=name,
-        H=tuple(H),
-        P=_offsets(points, tip),
-        R=tuple(tuple(float(v) for v in row) for row in tip[:3, :3]),  # type: ignore[arg-type]
-        reference=tuple(float(j.reference) for j in joints),
-        lower=tuple(float(j.lower) for j in joints),
-        upper=tuple(float(j.upper) for j in joints),
-        max_solutions=4,
-        order=tuple(step.variable for step in path),
-        slide=(False,) * 3,
-    )
+    return _geometry(
+        robot, name, H, points, tip, joints,
+        max_solutions=4, order=tuple(step.variable for step in path), slide=(False,) * 3,
+    )  # fmt: skip
 
 
 def _free_motion(h: Vec, o: Vec, tip: np.ndarray, last: bool) -> tuple[Vec, Vec]:
