@@ -1061,51 +1061,78 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
         float(np.abs(tau - P.T @ pin.rnea(pm, pd, pq, pv, pa)).max()),
         float(np.abs(mod.forward_dynamics(q, v, tau) - a).max()),
     )
-    Q = np.tile(q, (n_batch, 1))
+    Q = np.concatenate(
+        [rng.normal(size=(n_batch, 7)), rng.uniform(-1, 1, (n_batch, mod.NJ))], axis=1
+    )
+    Q[:, 3:7] /= np.linalg.norm(Q[:, 3:7], axis=1, keepdims=True)
     V, A = rng.normal(size=(n_batch, mod.NV)), rng.normal(size=(n_batch, mod.NV))
-    rows = []
-    for ours, theirs, single, batch, loop in (
+    T = mod.inverse_dynamics(Q, V, A)
+    PQ = np.zeros((n_batch, pm.nq))  # the same configurations in Pinocchio's order
+    PQ[:, :7] = Q[:, :7]
+    for k, name in enumerate(mod.JOINT_NAMES):
+        PQ[:, pm.joints[pm.getJointId(name)].idx_q] = Q[:, 7 + k]
+    PV, PA, PT = V @ P.T, A @ P.T, T @ P.T
+    cases = (
         (
             "mass_matrix",
             "crba",
             lambda: mod.mass_matrix(q),
+            lambda: pin.crba(pm, pd, pq),
             lambda: mod.mass_matrix(Q),
             lambda: [mod.mass_matrix(x) for x in Q],
+            lambda: [pin.crba(pm, pd, x) for x in PQ],
         ),
         (
             "inverse_dynamics",
             "rnea",
             lambda: mod.inverse_dynamics(q, v, a),
+            lambda: pin.rnea(pm, pd, pq, pv, pa),
             lambda: mod.inverse_dynamics(Q, V, A),
             lambda: [mod.inverse_dynamics(x, y, z) for x, y, z in zip(Q, V, A, strict=True)],
+            lambda: [pin.rnea(pm, pd, x, y, z) for x, y, z in zip(PQ, PV, PA, strict=True)],
         ),
         (
             "forward_dynamics",
             "aba",
             lambda: mod.forward_dynamics(q, v, tau),
-            lambda: mod.forward_dynamics(Q, V, A),
-            lambda: [mod.forward_dynamics(x, y, z) for x, y, z in zip(Q, V, A, strict=True)],
+            lambda: pin.aba(pm, pd, pq, pv, P @ tau),
+            lambda: mod.forward_dynamics(Q, V, T),
+            lambda: [mod.forward_dynamics(x, y, z) for x, y, z in zip(Q, V, T, strict=True)],
+            lambda: [pin.aba(pm, pd, x, y, z) for x, y, z in zip(PQ, PV, PT, strict=True)],
         ),
-    ):
-        ref = {
-            "crba": lambda: pin.crba(pm, pd, pq),
-            "rnea": lambda: pin.rnea(pm, pd, pq, pv, pa),
-            "aba": lambda: pin.aba(pm, pd, pq, pv, P @ tau),
-        }[theirs]
-        t_ours, t_pin = per_call(single), per_call(ref)
-        t_batch, t_loop = once(batch) / n_batch, once(loop, repeat=3) / n_batch
+    )
+    # every candidate of a function timed in turn in each round, the best of the rounds
+    rows = []
+    for ours, theirs, single, ref, batch, loop, pin_loop in cases:
+        best = [math.inf] * 5
+        for _ in range(5):
+            times = (
+                per_call(single, repeat=1),
+                per_call(ref, repeat=1),
+                once(batch, repeat=1) / n_batch,
+                once(loop, repeat=1) / n_batch,
+                once(pin_loop, repeat=1) / n_batch,
+            )
+            best = [min(b, t) for b, t in zip(best, times, strict=True)]
+        t_ours, t_pin, t_batch, t_loop, t_pin_loop = best
         rows.append(
             f"| {ours} vs {theirs} | {us(t_ours)} | {us(t_pin)} | {t_ours / t_pin:.2f} | "
-            f"{us(t_batch)} | {us(t_loop)} | {t_loop / t_batch:.1f} |"
+            f"{us(t_batch)} | {us(t_loop)} | {t_loop / t_batch:.1f} | {us(t_pin_loop)} | "
+            f"{t_pin_loop / t_batch:.1f} |"
         )
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     head = (
         f"Floating humanoid, {mod.NJ} joints (NV = {mod.NV}), every link a frame, "
         f'"dynamics": generation {generation:.1f} s of CPU (Python backend: load, derive, '
         f"emit), C emission {emit_c:.1f} s and compilation {compiled:.1f} s of CPU more; "
-        f"largest difference from Pinocchio {worst:.1e}; best of repeated runs, us per call "
-        f"(batch of {n_batch}: per row):\n\n"
+        f"largest difference from Pinocchio {worst:.1e}; best of 5 interleaved rounds, us "
+        f"per call (batch of {n_batch} distinct configurations: per row; threads: "
+        f"{os.environ.get('HATCH_KINMODELS_THREADS', 'default')}; load average "
+        f"{load:.1f}):\n\n"
         "| function | C, one call | Pinocchio, one call | C / Pinocchio | C batch, per row "
-        "| Python loop over C calls, per call | loop / batch |\n|---|---|---|---|---|---|---|\n"
+        "| Python loop over C calls, per call | C loop / batch "
+        "| Python loop over Pinocchio, per call | Pinocchio loop / C batch |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
     )
     return head + "\n".join(rows)
 

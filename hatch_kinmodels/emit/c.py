@@ -70,6 +70,11 @@ def within_limits(routine: str, **sizes: int) -> None:
             )
 
 
+TRIG = {"sin": "km_sin", "cos": "km_cos"}
+"""The kernels' sin and cos are the runtime's (``km_sincos``: the same operations in a wide
+kernel's lanes, where libm's would be called lane by lane)."""
+
+
 class CExpressionPrinter(ExactRules, C99CodePrinter):
     """C99 over doubles for one configuration; refuses what it cannot print exactly."""
 
@@ -97,7 +102,7 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
         return f"{value}.0"
 
     def function(self, name: str) -> str:
-        return name
+        return TRIG.get(name, name)
 
     def power(self, base, exp) -> str:
         return f"pow({self._print(base)}, {self._print(exp)})"
@@ -232,18 +237,25 @@ class CExtensionPrinter(Printer):
     def wide_kernel(self, cname: str, routine: Routine) -> str:
         """``static void w_<cname>(a, s, o)``: the kernel's statements over ``km_v`` for
         ``KM_LANES`` configurations (``a[l]``, ``o[l]`` lane l's arrays and outputs), the
-        same operations in each lane; a batch runs it (the runtime's ``km_run``)."""
+        same operations in each lane; a batch runs it (the runtime's ``km_run``). Its
+        outputs are stored four entries at a time (``km_store4``: a transpose, then one
+        store of four numbers a lane), zeros too."""
         head = (
             f"KM_WIDE static void w_{cname}(const double *(*a)[KM_MAX_ARRAYS], const double *s, "
             "double *(*o)[KM_MAX_OUTPUTS]) {"
         )
         lines = self._body(routine, head, "km_v", self.wide)
         for k, output in enumerate(routine.outputs):
-            for i, entry in enumerate(output.entries):
+            values = []
+            for entry in output.entries:
                 text = self.wide.doprint(entry)
-                if not getattr(entry, "free_symbols", None):
-                    text = f"KM_SPLAT({text})"
-                lines.append(f"    {{ const km_v e = {text}; KM_STORE(o, {k}, {i}, e); }}")
+                symbolic = getattr(entry, "free_symbols", None)
+                values.append(text if symbolic else f"(km_v)KM_SPLAT({text})")
+            blocks = len(values) // 4 * 4
+            for i in range(0, blocks, 4):
+                lines.append(f"    km_store4(o, {k}, {i}, {', '.join(values[i : i + 4])});")
+            for i in range(blocks, len(values)):
+                lines.append(f"    {{ const km_v e = {values[i]}; KM_STORE(o, {k}, {i}, e); }}")
         lines.append("}")
         return "\n".join(lines)
 
@@ -265,8 +277,17 @@ class CExtensionPrinter(Printer):
             if symbol in used:
                 value = f"KM_SPLAT(s[{i}])" if lane else f"s[{i}]"
                 lines.append(f"    const {kind} {symbol} = {value};")
+        pairs = sincos_pairs(routine.bindings)
+        paired = {symbol for pair in pairs.values() for symbol in pair}
+        sincos = "kmv_sincos" if lane else "km_sincos"
         for symbol, expr in routine.bindings:
-            lines.append(f"    const {kind} {symbol} = {printer.doprint(expr)};")
+            if symbol in pairs:
+                sine, cosine = pairs[symbol]
+                argument = printer.doprint(expr.args[0])
+                lines.append(f"    {kind} {sine}, {cosine};")
+                lines.append(f"    {sincos}({argument}, &{sine}, &{cosine});")
+            elif symbol not in paired:
+                lines.append(f"    const {kind} {symbol} = {printer.doprint(expr)};")
         return lines
 
     def descriptor(
@@ -278,12 +299,13 @@ class CExtensionPrinter(Printer):
         none_is_zero: bool = False,
         out: bool = False,
         wide: bool = False,
+        fast: bool = False,
     ) -> str:
         """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
         None runs it too, as the seed's gravity function has it; ``out``: a model
         function, which takes ``out=`` and batches; ``wide``: a batch runs ``w_<cname>``,
-        ``KM_LANES`` configurations at a time, and on x86 one configuration runs
+        ``KM_LANES`` configurations at a time; ``fast``: on x86 one configuration runs
         ``x_<cname>``, the kernel compiled for AVX, where it can)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         kinds = [a.kind for a in routine.arguments if not a.per_configuration]
@@ -305,7 +327,7 @@ class CExtensionPrinter(Printer):
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
                 f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
                 f"{int(none_is_zero)}, {int(out)}, {f'w_{cname}' if wide else 'NULL'}, "
-                f"{f'KM_X86_ONLY(x_{cname})' if wide else 'NULL'}}};",
+                f"{f'KM_X86_ONLY(x_{cname})' if fast else 'NULL'}}};",
             ]
         )
 
@@ -353,12 +375,13 @@ class CExtensionPrinter(Printer):
         out: bool = False,
         names: Sequence[str] | None = None,
         wide: bool = False,
+        fast: bool = False,
     ) -> str:
         """Kernel, descriptor and entry points of one routine (and the kernel of its
         payload-free variant, run when the mass is 0), run by ``runner``; with ``out``,
         it takes ``out=`` and batches (the kernel for each row; with ``wide``, its wide
-        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest, and
-        its fast kernel, compiled for AVX on x86). ``names``: its parameters when they
+        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest; with
+        ``fast``, its fast kernel, compiled for AVX on x86). ``names``: its parameters when they
         are not the routine's arguments (and ``out``)."""
         name = routine.name
         parts = []
@@ -366,17 +389,21 @@ class CExtensionPrinter(Printer):
         if zero is not None:
             cname = f"{name}_zero"
             if wide:
-                parts += [self.wide_kernel(cname, zero), self.kernel(cname, zero, fast=True)]
+                parts.append(self.wide_kernel(cname, zero))
+            if fast:
+                parts.append(self.kernel(cname, zero, fast=True))
             parts += [
                 self.kernel(cname, zero),
-                self.descriptor(cname, zero, zero.outputs, out=out, wide=wide),
+                self.descriptor(cname, zero, zero.outputs, out=out, wide=wide, fast=fast),
             ]
         variant = f"{name}_zero" if zero is not None else None
         if wide:
-            parts += [self.wide_kernel(name, routine), self.kernel(name, routine, fast=True)]
+            parts.append(self.wide_kernel(name, routine))
+        if fast:
+            parts.append(self.kernel(name, routine, fast=True))
         parts += [
             self.kernel(name, routine),
-            self.descriptor(name, routine, routine.outputs, variant, none_is_zero, out, wide),
+            self.descriptor(name, routine, routine.outputs, variant, none_is_zero, out, wide, fast),
         ]
         if names is None:
             names = [a.name for a in routine.arguments] + (["out"] if out else [])
@@ -388,7 +415,8 @@ class CExtensionPrinter(Printer):
         # the same operations lane by lane): batch equals scalar
         single = function.single
         parameters = PythonModulePrinter.parameters(single)
-        return self._function(single, parameters, function.doc, out=True, wide=function.wide)
+        wide, fast = function.wide, function.wide and function.fast
+        return self._function(single, parameters, function.doc, out=True, wide=wide, fast=fast)
 
     def _print_SeedPose(self, function: SeedPose) -> str:
         # km_pose(q, tcp, out): the whole result when there is no tool
@@ -428,6 +456,23 @@ class CExtensionPrinter(Printer):
         # the seed's load=None is no payload, as 0 is
         routine = function.routine
         return self._function(routine, SEED_GRAVITY_PARAMETERS, routine.doc, none_is_zero=True)
+
+
+def sincos_pairs(bindings: Sequence[tuple[Any, Any]]) -> dict[Any, tuple[Any, Any]]:
+    """The bindings ``s = sin(x)`` and ``c = cos(x)`` of one argument, by the first of each
+    pair: a kernel computes both in one ``km_sincos`` (``kmv_sincos`` in a wide kernel),
+    one reduction of x for the two."""
+    found: dict[tuple[str, Any], tuple[int, Any]] = {}
+    for k, (symbol, expr) in enumerate(bindings):
+        name = type(expr).__name__ if getattr(expr, "is_Function", False) else ""
+        if name in ("sin", "cos") and len(expr.args) == 1:
+            found.setdefault((name, expr.args[0]), (k, symbol))
+    pairs = {}
+    for (name, argument), (k, sine) in found.items():
+        if name == "sin" and ("cos", argument) in found:
+            j, cosine = found[("cos", argument)]
+            pairs[bindings[min(k, j)][0]] = (sine, cosine)
+    return pairs
 
 
 def c_string(text: str) -> list[str]:

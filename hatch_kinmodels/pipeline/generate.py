@@ -202,7 +202,26 @@ def resolve_chain(spec: RobotSpec, model: RobotModel) -> tuple[str, str]:
         model.chain(base, tip)
     except DescriptionError as exc:
         raise _key_error(spec, "tip", exc) from None
+    if spec.floating:
+        _refuse_placed_floating_joint(spec, model, base)
     return base, tip
+
+
+def _refuse_placed_floating_joint(spec: RobotSpec, model: RobotModel, base: str) -> None:
+    """A URDF ``floating`` joint above a floating base must sit at the identity: ``q``
+    holds the base's pose in the world, so its ``<origin>`` would be dropped silently,
+    where Pinocchio composes the free-flyer with it (MJCF's free joint has no placement
+    of its own: MuJoCo's qpos is the body's pose in the world)."""
+    from ..model.transforms import IDENTITY4
+
+    above = model.parent_joint(base)
+    if above is None or above.held != "floating" or above.origin == IDENTITY4:
+        return
+    raise DescriptionError(
+        f"{spec.source.shown}: joint {above.name!r} carries the floating base {base!r} but "
+        "has an <origin> that is not the identity (q holds the base's pose in the world); "
+        "remove the origin"
+    )
 
 
 def floating_body(model: RobotModel) -> str:

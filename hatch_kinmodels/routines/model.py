@@ -57,12 +57,15 @@ class ModelFunction:
     same outputs for every row of a batch. ``wide``: compiled backends may run the
     batch several configurations at a time, one in each lane of a vector (for the
     largest routines, where arithmetic is all the cost; the same operations in each
-    lane, so the same numbers).
+    lane, so the same numbers); ``fast`` (a wide function's): on x86 one configuration
+    runs a copy of the kernel compiled for AVX (a third copy to compile: worth it where
+    one configuration's arithmetic dominates a control loop, the derivatives).
     """
 
     single: Routine
     batch: Routine
     wide: bool = False
+    fast: bool = True
 
     @property
     def doc(self) -> Doc:
@@ -466,6 +469,7 @@ def model_function(
     zero_load: bool = False,
     inline: bool = True,
     wide: bool = False,
+    fast: bool = True,
 ) -> ModelFunction:
     """A public function of ``arguments`` (per configuration ones first) to ``output``
     (or to several outputs, returned as a tuple).
@@ -474,7 +478,7 @@ def model_function(
     ``load = 0`` (worth it where the payload is a large share of the work: gravity).
     Without ``inline`` one configuration runs the batch's bindings as they are (for
     very large routines, where inlining costs more generation time than it saves);
-    ``wide`` as ``ModelFunction``'s.
+    ``wide`` and ``fast`` as ``ModelFunction``'s.
     """
     outputs = output if isinstance(output, tuple) else (output,)
     entries = [e for o in outputs for e in o.entries]
@@ -486,7 +490,15 @@ def model_function(
         per_config = tuple(a for a in arguments if a.per_configuration)
         zero = Routine(name, per_config, outputs, ()).with_outputs(entries0, bindings0)
     batch = Routine(name, arguments, outputs, bindings, doc, zero_load=zero)
-    return ModelFunction(single=_single(batch) if inline else batch, batch=batch, wide=wide)
+    single = _single(batch) if inline else batch
+    return ModelFunction(single=single, batch=batch, wide=wide, fast=fast)
+
+
+_WIDE = {"wide": True, "fast": False}
+"""How the dynamics functions run in C: their batches on wide kernels (a floating
+humanoid's batch was bound by its arithmetic, one configuration at a time), their one
+configuration on the SSE2 kernel alone (its AVX copy cost a third compilation of the
+largest kernels for about 1.2x on calls already well under Pinocchio's)."""
 
 
 def gravity_routines(d: Derivation, nj: int, seed_name: str) -> tuple[ModelFunction, SeedGravity]:
@@ -495,7 +507,7 @@ def gravity_routines(d: Derivation, nj: int, seed_name: str) -> tuple[ModelFunct
 
     q = Argument("q", tuple(d.q))
     g = Output("g", (nj,), tuple(d.gravity))
-    function = model_function(d, "gravity", (q, *_payload(d)), g, _gravity_doc(nj), True)
+    function = model_function(d, "gravity", (q, *_payload(d)), g, _gravity_doc(nj), True, **_WIDE)
     seed = replace(
         function.single,
         name=seed_name,
@@ -568,7 +580,7 @@ def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
         ),
     ]
     return [
-        model_function(d, name, args, output, Doc(summary, params, (returns,)))
+        model_function(d, name, args, output, Doc(summary, params, (returns,)), **_WIDE)
         for name, args, output, summary, params, returns in specs
     ]
 
@@ -782,7 +794,7 @@ def _floating_docs(function: Any, nq: int, floating: bool = True) -> Any:
         return replace(r, doc=doc(r.doc))
 
     if isinstance(function, ModelFunction):
-        return ModelFunction(routine(function.single), routine(function.batch))
+        return replace(function, single=routine(function.single), batch=routine(function.batch))
     if isinstance(function, (SeedPose, SeedGravity)):
         return type(function)(routine(function.routine))
     return function

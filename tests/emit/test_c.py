@@ -15,6 +15,7 @@ from __future__ import annotations
 import gc
 import inspect
 import itertools
+import math
 import re
 import sys
 import tracemalloc
@@ -646,3 +647,86 @@ def test_a_routine_beyond_the_runtimes_stack_arrays_is_refused_in_one_line():
     args = tuple(Argument(f"a{k}", (sp.Symbol(f"a{k}"),)) for k in range(arrays + 1))
     with pytest.raises(KinModelsError, match=rf"needs {arrays + 1} arrays.*KM_MAX_ARRAYS"):
         printer.descriptor("many", Routine("many", args, outputs[:1], ()), outputs[:1])
+
+
+# -- the kernels' sin and cos ----------------------------------------------------------------
+
+TRIG_TEST = r"""
+#include <math.h>
+#include <stdint.h>
+#include <string.h>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+#define KM_MAX_ARRAYS 4
+#define KM_MAX_OUTPUTS 4
+%s
+__attribute__((visibility("default"))) void t_one(const double *x, double *s, double *c,
+                                                  long n) {
+    for (long i = 0; i < n; i++) km_sincos(x[i], s + i, c + i);
+}
+KM_WIDE static void t_lanes(const double *x, double *s, double *c, long n) {
+    for (long i = 0; i + KM_LANES <= n; i += KM_LANES) {
+        km_v v, vs, vc;
+        for (int l = 0; l < KM_LANES; l++) v[l] = x[i + l];
+        kmv_sincos(v, &vs, &vc);
+        for (int l = 0; l < KM_LANES; l++) s[i + l] = vs[l], c[i + l] = vc[l];
+    }
+}
+__attribute__((visibility("default"))) int t_wide(const double *x, double *s, double *c,
+                                                  long n) {
+    if (!KM_HAVE_WIDE()) return 0;
+    t_lanes(x, s, c, n);
+    return KM_LANES;
+}
+"""
+
+
+@pytest.mark.compiler
+def test_kernels_sin_and_cos_are_libms_within_two_ulps_the_same_in_every_lane(tmp_path):
+    """The kernels' own sin and cos (``km_sincos``, and ``kmv_sincos`` for a wide kernel's
+    lanes): within 2 units in the last place of libm's on small angles, many turns, near
+    the multiples of pi/2 and up to the 1e5 beyond which libm's are called; the lanes give
+    the one-configuration bits; -0, infinities, NaN and huge angles as libm."""
+    import ctypes
+
+    from hatch_kinmodels.emit.runtime import c_helper
+    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
+
+    runtime = c_helper("extension").text
+    start = runtime.index("/* A wide kernel: KM_LANES configurations")
+    part = runtime[start : runtime.index("typedef struct km_function")]
+    library = tmp_path / "trig.so"
+    library.write_bytes(compile_extension(find_toolchain(), "trig", TRIG_TEST % part))
+    lib = ctypes.CDLL(str(library))
+    rng = np.random.default_rng(4)
+    x = np.concatenate(
+        [
+            rng.uniform(-4, 4, 40000),
+            rng.uniform(-300, 300, 40000),
+            rng.uniform(-1e5, 1e5, 40000),
+            np.arange(-2000, 2000) * (np.pi / 2) + rng.uniform(-1e-6, 1e-6, 4000),
+            [0.0, -0.0, 1e-300, -1e-300, 1e5, -1e5, 1.5e5, 1e300, np.inf, -np.inf, np.nan, 0.5],
+        ]
+    )
+    pointer = ctypes.POINTER(ctypes.c_double)
+
+    def run(fn):
+        s, c = np.empty_like(x), np.empty_like(x)
+        got = fn(*(a.ctypes.data_as(pointer) for a in (x, s, c)), ctypes.c_long(len(x)))
+        return got, s, c
+
+    _, s, c = run(lib.t_one)
+    lanes, ws, wc = run(lib.t_wide)
+    assert len(x) % 4 == 0  # every value in a lane of t_wide
+    want_s = np.array([math.sin(v) if math.isfinite(v) else np.nan for v in x])  # libm's
+    want_c = np.array([math.cos(v) if math.isfinite(v) else np.nan for v in x])
+    finite = np.isfinite(x)
+    for got, want in ((s, want_s), (c, want_c)):
+        ulps = np.abs(got - want)[finite] / np.spacing(np.abs(want[finite]))
+        assert ulps.max() <= 2.0, x[finite][ulps.argmax()]
+        assert np.isnan(got[~finite]).all()
+    minus_zero = (x == 0.0) & np.signbit(x)
+    assert np.signbit(s[minus_zero]).all() and (c[minus_zero] == 1.0).all()
+    if lanes:
+        assert np.array_equal(ws, s, equal_nan=True) and np.array_equal(wc, c, equal_nan=True)

@@ -11,6 +11,7 @@ module normalises them. Batches equal their rows; the C backend equals the Pytho
 from __future__ import annotations
 
 import dataclasses
+import re
 from pathlib import Path
 
 import numpy as np
@@ -326,6 +327,18 @@ def test_a_fixed_base_module_says_so(tmp_path):
 # -- the C backend -----------------------------------------------------------------------------
 
 
+def test_c_batches_of_a_floating_module_run_wide_kernels():
+    """A floating module's dynamics keep their wide kernels (the batches of a floating
+    humanoid are what they are for)."""
+    from hatch_kinmodels.emit import emit_sources
+
+    _, source = emit_sources(REQUESTS["plain"](), "c")
+    assert source is not None
+    for name in ("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics"):
+        assert f"KM_WIDE static void w_{name}(" in source
+        assert re.search(rf'f_{name} = {{"{name}", .*, w_{name}, NULL}};', source), name
+
+
 @pytest.mark.compiler
 def test_c_backend_equals_python(tmp_path):
     from tests.helpers.compiled import both
@@ -351,6 +364,22 @@ def test_c_backend_equals_python(tmp_path):
         one = getattr(c, name)(*(x[0] for x in args))
         np.testing.assert_allclose(one, want[0], rtol=0, atol=1e-12, err_msg=name)
     np.testing.assert_allclose(c.integrate(Q[0], V[0]), py.integrate(Q[0], V[0]))
+    # the dynamics' batches run wide kernels (KM_LANES rows at a time, the one-configuration
+    # kernel for the rest): every row is the one-configuration call, bit for bit
+    for count in range(1, 10):
+        rows = [random_state(rng, py.NJ, py.NV) for _ in range(count)]
+        Q, V, A = (np.array([r[k] for r in rows]) for k in range(3))
+        for name, args in (
+            ("gravity", (Q,)),
+            ("mass_matrix", (Q,)),
+            ("bias", (Q, V)),
+            ("inverse_dynamics", (Q, V, A)),
+            ("forward_dynamics", (Q, V, A)),
+        ):
+            batch = getattr(c, name)(*args)
+            for i in range(count):
+                one = getattr(c, name)(*(x[i] for x in args))
+                np.testing.assert_array_equal(batch[i], one, err_msg=f"{name} {count} {i}")
     p, R, J = c.kinmodel_floatc(Q[0], out="pR")
     T = py.fk(Q[0])
     np.testing.assert_allclose(J, py.jacobian(Q[0]), rtol=0, atol=1e-12)
@@ -422,6 +451,33 @@ def test_a_urdf_floating_joint_is_the_base(tmp_path):
     }
     for name, (got, want) in checks.items():
         np.testing.assert_allclose(got, want, rtol=0, atol=TOL * 10, err_msg=name)
+
+
+@pytest.mark.parametrize("origin", ['<origin xyz="0 0 1"/>', '<origin rpy="0 0 0.5"/>'])
+def test_a_urdf_floating_joint_with_an_origin_is_refused_in_one_line(tmp_path, origin):
+    """q holds the base's pose in the world: the joint's origin would be dropped (Pinocchio
+    composes its free-flyer with it), so it is refused, naming the file and the joint; an
+    identity origin written out is the joint without one."""
+    from hatch_kinmodels.pipeline.generate import build_request
+    from hatch_kinmodels.spec import load_spec_file
+
+    joint = '<joint name="root" type="floating"><parent link="world"/><child link="pelvis"/>'
+    (tmp_path / "hopper.toml").write_text(
+        'urdf = "hopper.urdf"\ntip = "foot"\nfloating = true\n', encoding="utf-8"
+    )
+    (tmp_path / "hopper.urdf").write_text(URDF.replace(joint, joint + origin), encoding="utf-8")
+    spec = load_spec_file(tmp_path / "hopper.toml", root=tmp_path)
+    with pytest.raises(KinModelsError) as info:
+        build_request(spec)
+    assert str(info.value) == (
+        "hopper.urdf: joint 'root' carries the floating base 'pelvis' but has an <origin> "
+        "that is not the identity (q holds the base's pose in the world); remove the origin"
+    )
+    (tmp_path / "hopper.urdf").write_text(
+        URDF.replace(joint, joint + '<origin xyz="0 0 0" rpy="0 0 0"/>'), encoding="utf-8"
+    )
+    spec = load_spec_file(tmp_path / "hopper.toml", root=tmp_path)
+    assert build_request(spec).base == "pelvis"
 
 
 def test_a_floating_request_with_derivatives_is_refused():

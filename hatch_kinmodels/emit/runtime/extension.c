@@ -57,8 +57,12 @@
 #include <Python.h>
 #include <numpy/arrayobject.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
 #ifndef _WIN32
 #include <pthread.h>
 #include <sched.h>
@@ -120,15 +124,137 @@ typedef double km_v __attribute__((vector_size(8 * KM_LANES)));
 typedef void (*km_wide)(const double *(*a)[KM_MAX_ARRAYS], const double *s,
                         double *(*o)[KM_MAX_OUTPUTS]);
 
+/* Entries i..i+3 of output k in every lane (e0..e3 each over the lanes): on x86 a 4 x 4
+   transpose (moves only) and one store of four doubles a lane, where one store a number
+   (KM_STORE) made the stores a mass matrix's largest cost. */
+#ifdef KM_X86
+KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
+                                     km_v e1, km_v e2, km_v e3) {
+    const __m256d t0 = _mm256_unpacklo_pd((__m256d)e0, (__m256d)e1);
+    const __m256d t1 = _mm256_unpackhi_pd((__m256d)e0, (__m256d)e1);
+    const __m256d t2 = _mm256_unpacklo_pd((__m256d)e2, (__m256d)e3);
+    const __m256d t3 = _mm256_unpackhi_pd((__m256d)e2, (__m256d)e3);
+    _mm256_storeu_pd(o[0][k] + i, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_storeu_pd(o[1][k] + i, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_storeu_pd(o[2][k] + i, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_storeu_pd(o[3][k] + i, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+#else
+KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
+                                     km_v e1, km_v e2, km_v e3) {
+    KM_STORE(o, k, i, e0);
+    KM_STORE(o, k, i + 1, e1);
+    KM_STORE(o, k, i + 2, e2);
+    KM_STORE(o, k, i + 3, e3);
+}
+#endif
+
 #define KM_LANEWISE(name, call)                       \
     KM_WIDE static inline km_v kmv_##name(km_v x) {   \
         km_v r = x;                                   \
         for (int l = 0; l < KM_LANES; l++) r[l] = call; \
         return r;                                     \
     }
-KM_LANEWISE(cos, cos(x[l]))
-KM_LANEWISE(sin, sin(x[l]))
 KM_LANEWISE(sqrt, sqrt(x[l]))
+
+/* sin and cos of the kernels: one configuration (km_sincos) and KM_LANES at once
+   (kmv_sincos) by the same operations, so a wide kernel's lanes are its rows bit for bit
+   while its trigonometry is vector arithmetic (libm's sin and cos, lane by lane, were about
+   half of a floating humanoid's batch). fdlibm's method (FreeBSD's k_sin.c and k_cos.c):
+   x less the multiple n of pi/2 nearest it (pi/2 in three 33-bit parts, so n times each is
+   exact: Cody and Waite), then fdlibm's polynomials of sin and cos on [-pi/4, pi/4]
+   (within one unit in the last place), exchanged and negated by n mod 4 (integer selects,
+   no arithmetic). Where |x| > KM_TRIG_MAX, an infinity or NaN (and at zero, for the sign
+   of sin(-0)), libm's sin and cos. */
+#define KM_TRIG_MAX 1.0e5
+#define KM_ROUND 6755399441055744.0 /* 1.5 * 2^52: (y + it) - it is y to the nearest integer */
+#define KM_INVPIO2 6.36619772367581382433e-01
+#define KM_PIO2_1 1.57079632673412561417e+00
+#define KM_PIO2_2 6.07710050630396597660e-11
+#define KM_PIO2_3 2.02226624871116645580e-21
+#define KM_S1 -1.66666666666666324348e-01
+#define KM_S2 8.33333333332248946124e-03
+#define KM_S3 -1.98412698298579493134e-04
+#define KM_S4 2.75573137070700676789e-06
+#define KM_S5 -2.50507602534068634195e-08
+#define KM_S6 1.58969099521155010221e-10
+#define KM_C1 4.16666666666666019037e-02
+#define KM_C2 -1.38888888888741095749e-03
+#define KM_C3 2.48015872894767294178e-05
+#define KM_C4 -2.75573143513906633035e-07
+#define KM_C5 2.08757232129817482790e-09
+#define KM_C6 -1.13596475577881948265e-11
+/* x (type T: double or km_v) reduced to y, t's low bits n; sin(y) and cos(y) */
+#define KM_SINCOS_BODY(T, x, t, sy, cy)                                                    \
+    const T t = (x) * KM_INVPIO2 + KM_ROUND;                                               \
+    const T n_ = t - KM_ROUND;                                                             \
+    const T y_ = (((x) - n_ * KM_PIO2_1) - n_ * KM_PIO2_2) - n_ * KM_PIO2_3;               \
+    const T z_ = y_ * y_;                                                                  \
+    const T w_ = z_ * z_;                                                                  \
+    const T rs_ = KM_S2 + z_ * (KM_S3 + z_ * (KM_S4 + z_ * (KM_S5 + z_ * KM_S6)));         \
+    const T sy = y_ + (z_ * y_) * (KM_S1 + z_ * rs_);                                      \
+    const T rc_ = z_ * (KM_C1 + z_ * (KM_C2 + z_ * KM_C3)) +                               \
+                  w_ * w_ * (KM_C4 + z_ * (KM_C5 + z_ * KM_C6));                           \
+    const T hz_ = 0.5 * z_;                                                                \
+    const T v_ = 1.0 - hz_;                                                                \
+    const T cy = v_ + (((1.0 - v_) - hz_) + z_ * rc_)
+/* the quadrant's exchange and signs, on the bits (U: uint64_t or km_u) */
+#define KM_QUADRANT(U, k, bs, bc, rs, rc)                    \
+    const U odd_ = -((k) & 1);                              \
+    const U rs = ((((bs) & ~odd_) | ((bc) & odd_)) ^ (((k) & 2) << 62)); \
+    const U rc = ((((bc) & ~odd_) | ((bs) & odd_)) ^ ((((k) + 1) & 2) << 62))
+
+__attribute__((noinline)) static void km_sincos(double x, double *s, double *c) {
+    if (!(fabs(x) <= KM_TRIG_MAX) || x == 0.0) { /* (and sin(-0) = -0) */
+        *s = sin(x);
+        *c = cos(x);
+        return;
+    }
+    KM_SINCOS_BODY(double, x, t, sy, cy);
+    uint64_t k, bs, bc;
+    memcpy(&k, &t, sizeof k);
+    memcpy(&bs, &sy, sizeof bs);
+    memcpy(&bc, &cy, sizeof bc);
+    KM_QUADRANT(uint64_t, k, bs, bc, rs, rc);
+    memcpy(s, &rs, sizeof rs);
+    memcpy(c, &rc, sizeof rc);
+}
+static inline double km_sin(double x) {
+    double s, c;
+    km_sincos(x, &s, &c);
+    return s;
+}
+static inline double km_cos(double x) {
+    double s, c;
+    km_sincos(x, &s, &c);
+    return c;
+}
+
+typedef uint64_t km_u __attribute__((vector_size(8 * KM_LANES)));
+KM_WIDE static inline void kmv_sincos(km_v x, km_v *s, km_v *c) {
+    KM_SINCOS_BODY(km_v, x, t, sy, cy);
+    const km_u k = (km_u)t;
+    KM_QUADRANT(km_u, k, (km_u)sy, (km_u)cy, rs, rc);
+    km_v vs = (km_v)rs, vc = (km_v)rc;
+    for (int l = 0; l < KM_LANES; l++) {
+        if (!(fabs(x[l]) <= KM_TRIG_MAX) || x[l] == 0.0) {
+            vs[l] = sin(x[l]);
+            vc[l] = cos(x[l]);
+        }
+    }
+    *s = vs;
+    *c = vc;
+}
+KM_WIDE static inline km_v kmv_sin(km_v x) {
+    km_v s, c;
+    kmv_sincos(x, &s, &c);
+    return s;
+}
+KM_WIDE static inline km_v kmv_cos(km_v x) {
+    km_v s, c;
+    kmv_sincos(x, &s, &c);
+    return c;
+}
 KM_WIDE static inline km_v kmv_atan2(km_v y, km_v x) {
     km_v r = x;
     for (int l = 0; l < KM_LANES; l++) r[l] = atan2(y[l], x[l]);
