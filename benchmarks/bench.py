@@ -1072,6 +1072,7 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
     for k, name in enumerate(mod.JOINT_NAMES):
         PQ[:, pm.joints[pm.getJointId(name)].idx_q] = Q[:, 7 + k]
     PV, PA, PT = V @ P.T, A @ P.T, T @ P.T
+    out_m, out_v = np.empty((n_batch, mod.NV, mod.NV)), np.empty((n_batch, mod.NV))
     cases = (
         (
             "mass_matrix",
@@ -1079,6 +1080,7 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
             lambda: mod.mass_matrix(q),
             lambda: pin.crba(pm, pd, pq),
             lambda: mod.mass_matrix(Q),
+            lambda: mod.mass_matrix(Q, out=out_m),
             lambda: [mod.mass_matrix(x) for x in Q],
             lambda: [pin.crba(pm, pd, x) for x in PQ],
         ),
@@ -1088,6 +1090,7 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
             lambda: mod.inverse_dynamics(q, v, a),
             lambda: pin.rnea(pm, pd, pq, pv, pa),
             lambda: mod.inverse_dynamics(Q, V, A),
+            lambda: mod.inverse_dynamics(Q, V, A, out=out_v),
             lambda: [mod.inverse_dynamics(x, y, z) for x, y, z in zip(Q, V, A, strict=True)],
             lambda: [pin.rnea(pm, pd, x, y, z) for x, y, z in zip(PQ, PV, PA, strict=True)],
         ),
@@ -1097,28 +1100,30 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
             lambda: mod.forward_dynamics(q, v, tau),
             lambda: pin.aba(pm, pd, pq, pv, P @ tau),
             lambda: mod.forward_dynamics(Q, V, T),
+            lambda: mod.forward_dynamics(Q, V, T, out=out_v),
             lambda: [mod.forward_dynamics(x, y, z) for x, y, z in zip(Q, V, T, strict=True)],
             lambda: [pin.aba(pm, pd, x, y, z) for x, y, z in zip(PQ, PV, PT, strict=True)],
         ),
     )
     # every candidate of a function timed in turn in each round, the best of the rounds
     rows = []
-    for ours, theirs, single, ref, batch, loop, pin_loop in cases:
-        best = [math.inf] * 5
+    for ours, theirs, single, ref, batch, batch_out, loop, pin_loop in cases:
+        best = [math.inf] * 6
         for _ in range(5):
             times = (
                 per_call(single, repeat=1),
                 per_call(ref, repeat=1),
                 once(batch, repeat=1) / n_batch,
+                once(batch_out, repeat=1) / n_batch,
                 once(loop, repeat=1) / n_batch,
                 once(pin_loop, repeat=1) / n_batch,
             )
             best = [min(b, t) for b, t in zip(best, times, strict=True)]
-        t_ours, t_pin, t_batch, t_loop, t_pin_loop = best
+        t_ours, t_pin, t_batch, t_out, t_loop, t_pin_loop = best
         rows.append(
             f"| {ours} vs {theirs} | {us(t_ours)} | {us(t_pin)} | {t_ours / t_pin:.2f} | "
-            f"{us(t_batch)} | {us(t_loop)} | {t_loop / t_batch:.1f} | {us(t_pin_loop)} | "
-            f"{t_pin_loop / t_batch:.1f} |"
+            f"{us(t_batch)} | {us(t_out)} | {us(t_loop)} | {t_loop / t_batch:.1f} | "
+            f"{us(t_pin_loop)} | {t_pin_loop / t_batch:.1f} | {t_pin_loop / t_out:.1f} |"
         )
     load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
     head = (
@@ -1130,9 +1135,10 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
         f"{os.environ.get('HATCH_KINMODELS_THREADS', 'default')}; load average "
         f"{load:.1f}):\n\n"
         "| function | C, one call | Pinocchio, one call | C / Pinocchio | C batch, per row "
-        "| Python loop over C calls, per call | C loop / batch "
-        "| Python loop over Pinocchio, per call | Pinocchio loop / C batch |\n"
-        "|---|---|---|---|---|---|---|---|---|\n"
+        "| C batch with out=, per row | Python loop over C calls, per call | C loop / batch "
+        "| Python loop over Pinocchio, per call | Pinocchio loop / C batch "
+        "| Pinocchio loop / C batch with out= |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|\n"
     )
     return head + "\n".join(rows)
 

@@ -320,6 +320,8 @@ class CExtensionPrinter(Printer):
         sizes = ", ".join(str(len(o.entries)) for o in outputs)
         dims = ", ".join(str(k) for o in outputs for k in (len(o.shape), *o.shape))
         variant = f"&f_{zero}" if zero else "NULL"
+        # the kernel's statements: helper threads start from the same work (km_min_batch)
+        cost = len(routine.bindings) + sum(1 for o in outputs for e in o.entries if e != 0)
         return "\n".join(
             [
                 f"static const npy_intp z_{cname}[] = {{{sizes}}};",
@@ -327,7 +329,7 @@ class CExtensionPrinter(Printer):
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
                 f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
                 f"{int(none_is_zero)}, {int(out)}, {f'w_{cname}' if wide else 'NULL'}, "
-                f"{f'KM_X86_ONLY(x_{cname})' if fast else 'NULL'}}};",
+                f"{f'KM_X86_ONLY(x_{cname})' if fast else 'NULL'}, {cost}}};",
             ]
         )
 

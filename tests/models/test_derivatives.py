@@ -236,7 +236,7 @@ def test_c_batches_of_derivatives_run_wide_kernels():
     model, base, tip = random_model(0, n=2)
     _, source = emit_sources(ModelRequest("wide", model, base, tip, kinds=frozenset(KINDS)), "c")
     assert source is not None
-    descriptor = r'static const km_function f_(\w+) = \{"\w+", .*, (\w+), ([\w()]+)\};'
+    descriptor = r'static const km_function f_(\w+) = \{"\w+", .*, (\w+), ([\w()]+), \d+\};'
     named = {name: rest for name, *rest in re.findall(descriptor, source)}
     for name in (*WIDE, "kinematic_hessian"):
         assert named.pop(name) == [f"w_{name}", f"KM_X86_ONLY(x_{name})"]

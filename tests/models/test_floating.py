@@ -336,7 +336,7 @@ def test_c_batches_of_a_floating_module_run_wide_kernels():
     assert source is not None
     for name in ("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics"):
         assert f"KM_WIDE static void w_{name}(" in source
-        assert re.search(rf'f_{name} = {{"{name}", .*, w_{name}, NULL}};', source), name
+        assert re.search(rf'f_{name} = {{"{name}", .*, w_{name}, NULL, \d+}};', source), name
 
 
 @pytest.mark.compiler

@@ -40,7 +40,8 @@
      configuration does, so a batch equals its rows. The loop runs with the GIL
      released, split into contiguous ranges over the threads HATCH_KINMODELS_THREADS
      asks for (unset or "auto": one per online CPU; an integer k: at most k threads, 1:
-     the calling thread only) when N is at least KM_MIN_BATCH, each claiming KM_CHUNK
+     the calling thread only) when N is at least km_min_batch (KM_MIN_BATCH configurations
+     of a Panda-sized kernel, fewer of a larger one: the same work), each claiming KM_CHUNK
      configurations at a time. Every configuration is computed alone, so results do not
      depend on the number of threads. A function with a wide kernel (km_wide) runs
      KM_LANES configurations per call of it, the rest one at a time: each lane the same
@@ -85,6 +86,10 @@
 #define KM_MAX_OUTPUTS 4
 #define KM_MAX_DIMS 8 /* of an output, the batch axis included */
 #define KM_MIN_BATCH 2048 /* configurations at least for helper threads (README: measured) */
+#define KM_BATCH_COST 127 /* statements of the kernel KM_MIN_BATCH was measured on (the Panda's
+                             fk_jacobian): a kernel of c statements starts helper threads from
+                             KM_MIN_BATCH * KM_BATCH_COST / c configurations on, the same work,
+                             and at least two chunks */
 #define KM_CHUNK 128     /* configurations a thread claims at a time */
 #define KM_MAX_THREADS 256
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
@@ -280,7 +285,14 @@ typedef struct km_function {
     int out;                /* a model function: takes out= and batches */
     km_wide wide;           /* NULL, or the wide kernel a batch runs, KM_LANES at a time */
     km_kernel fast;         /* NULL, or the kernel compiled for AVX (x86), run where it can */
+    long cost;              /* statements of the kernel (bindings and stored outputs) */
 } km_function;
+
+/* The configurations from which a batch of f starts helper threads (KM_BATCH_COST). */
+static npy_intp km_min_batch(const km_function *f) {
+    npy_intp n = f->cost > KM_BATCH_COST ? KM_MIN_BATCH * KM_BATCH_COST / f->cost : KM_MIN_BATCH;
+    return n < 2 * KM_CHUNK ? 2 * KM_CHUNK : n;
+}
 
 /* The kernel that computes one configuration of `f` here: its fast one where it can run. */
 static km_kernel km_one(const km_function *f) {
@@ -541,16 +553,17 @@ static void km_run(const km_range *r) {
 }
 
 /* The number of threads HATCH_KINMODELS_THREADS asks for a batch of n (one per online
-   CPU when unset or "auto", asked of the system once; 1 below KM_MIN_BATCH); -1: invalid. */
-static long km_threads_wanted(npy_intp n) {
+   CPU when unset or "auto", asked of the system once; 1 below `least`); -1: invalid. */
+static long km_threads_wanted(npy_intp n, npy_intp least) {
     const char *env = getenv(KM_THREADS_ENV);
     if (env == NULL || env[0] == '\0' || strcmp(env, "auto") == 0) {
 #ifdef _WIN32
         (void)n;
+        (void)least;
         return 1;
 #else
         static long cpus = 0; /* (a race writes the same number) */
-        if (n < KM_MIN_BATCH) return 1;
+        if (n < least) return 1;
         if (cpus == 0) cpus = sysconf(_SC_NPROCESSORS_ONLN);
         return cpus > 0 ? cpus : 1;
 #endif
@@ -636,11 +649,12 @@ static void km_split(const km_range *all, Py_ssize_t n, long threads) {
 }
 
 /* f over n configurations (a[k], o[k] the first's), with the GIL released, split over the
-   threads HATCH_KINMODELS_THREADS asks for (from KM_MIN_BATCH configurations on);
+   threads HATCH_KINMODELS_THREADS asks for (from km_min_batch(f) configurations on);
    -1 (ValueError) on a bad setting, before anything is computed. */
 static int km_loop(const km_function *f, npy_intp n, const double *const *a, const double *s,
                    double *const *o) {
-    long threads = km_threads_wanted(n);
+    const npy_intp least = km_min_batch(f);
+    long threads = km_threads_wanted(n, least);
     if (threads < 0) {
         PyErr_Format(PyExc_ValueError, "%s must be a positive integer or 'auto', got '%s'",
                      KM_THREADS_ENV, getenv(KM_THREADS_ENV));
@@ -653,7 +667,7 @@ static int km_loop(const km_function *f, npy_intp n, const double *const *a, con
     all.stop = n;
     for (int k = 0; k < f->arrays; k++) all.a[k] = a[k];
     for (int k = 0; k < f->outputs; k++) all.o[k] = o[k];
-    if (n < KM_MIN_BATCH) threads = 1;
+    if (n < least) threads = 1;
     if (threads > n / KM_CHUNK) threads = n / KM_CHUNK;
     if (threads > KM_MAX_THREADS) threads = KM_MAX_THREADS;
     if (threads < 1) threads = 1;
