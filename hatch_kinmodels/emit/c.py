@@ -116,8 +116,9 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
 
 class CWideExpressionPrinter(CExpressionPrinter):
     """The same C text over ``km_v``, a vector of doubles, one configuration in each lane:
-    the functions through the runtime's lane-by-lane ``kmv_<name>`` (each lane calls the
-    same libm function as the kernel), numbers as scalars (C widens them to every lane)."""
+    the functions through the runtime's ``kmv_<name>`` (each lane the kernel's operations:
+    sin and cos the runtime's vector ``kmv_sincos``, sqrt, atan2 and pow libm's lane by
+    lane), numbers as scalars (C widens them to every lane)."""
 
     def function(self, name: str) -> str:
         return f"kmv_{name}"

@@ -97,8 +97,9 @@
 typedef void (*km_kernel)(const double *const *a, const double *s, double *const *o);
 /* A wide kernel: KM_LANES configurations at once, one in each lane of a vector of doubles
    (GCC's and clang's vector extension): a[l][k] / o[l][k] are the arrays and outputs of
-   lane l. Each lane runs the same operations as the kernel (no fused multiply-add, libm
-   for cos, sin, ... lane by lane), so the same numbers as KM_LANES kernel calls. On x86
+   lane l. Each lane runs the same operations as the kernel (no fused multiply-add; sin and
+   cos the runtime's km_sincos, below, in vector arithmetic; libm for sqrt, atan2 and pow lane
+   by lane), so the same numbers as KM_LANES kernel calls. On x86
    four lanes in AVX, compiled for it alone (target attribute, no -march) and run only
    where the CPU has it (KM_HAVE_WIDE, at run time); elsewhere two lanes (NEON on arm64).
    On x86 such a function also has a fast kernel: the kernel's own statements compiled for
