@@ -332,7 +332,8 @@ def test_c_batches_of_a_floating_module_run_wide_kernels():
     humanoid are what they are for)."""
     from hatch_kinmodels.emit import emit_sources
 
-    _, source = emit_sources(REQUESTS["plain"](), "c")
+    req = dataclasses.replace(REQUESTS["plain"](), kinds=frozenset({"dynamics"}))
+    _, source = emit_sources(req, "c")
     assert source is not None
     for name in ("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics"):
         assert f"KM_WIDE static void w_{name}(" in source
