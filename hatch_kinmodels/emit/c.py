@@ -27,6 +27,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+import sympy as sp
 from sympy.printing.c import C99CodePrinter, known_functions_C99
 from sympy.printing.printer import Printer
 
@@ -53,6 +54,25 @@ ZERO_FILL = 16
 that do not move a frame, M between branches) is zero-filled by one ``memset`` and only
 its other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and
 one store each doubled the kernel the compiler has to optimise."""
+
+
+SINCOS_GROUP = 4
+"""A kernel's angles go to the runtime's ``km_sincos`` in groups of this many (the lanes
+of a vector on x86: four; two on arm64, which divides it), padded with zeros."""
+
+
+def sincos_angles(routine: Routine) -> tuple[Any, ...]:
+    """The angles of the routine's bindings ``cos(angle)`` and ``sin(angle)`` whose angle
+    reads only its arguments, in their order: a kernel computes their cosines and sines
+    together, up front, by the runtime's ``km_sincos`` (a wide kernel by ``kmv_sincos``,
+    the same operations in each lane), not one libm call each. Any other sine or cosine
+    is libm's, in a kernel and a wide kernel alike."""
+    inputs = {symbol for argument in routine.arguments for symbol in argument.symbols}
+    angles: dict[Any, None] = {}
+    for _, expr in routine.bindings:
+        if expr.func in (sp.cos, sp.sin) and expr.args[0].free_symbols <= inputs:
+            angles.setdefault(expr.args[0])
+    return tuple(angles)
 
 
 def within_limits(routine: str, **sizes: int) -> None:
@@ -162,6 +182,9 @@ class CExtensionPrinter(Printer):
         self.wide = CWideExpressionPrinter()
         self.entries: list[str] = []
         """``{"name", (PyCFunction)..., METH_FASTCALL, doc}`` lines of the method table."""
+        self.slots = 0
+        """The public functions printed so far (``km_entry``), each with its pool of
+        results (``KM_ENTRIES``)."""
 
     def doprint(self, node: Any) -> str:  # type: ignore[override]
         return self._print(node)
@@ -169,6 +192,7 @@ class CExtensionPrinter(Printer):
     # -- the module -------------------------------------------------------------------
     def _print_ModelModule(self, module: ModelModule) -> str:
         self.entries = []
+        self.slots = 0
         name = extension_name(module.name)
         runtime = c_helper("extension")
         pose = any(isinstance(f, SeedPose) for f in module.functions)  # km_pose is used
@@ -186,6 +210,7 @@ class CExtensionPrinter(Printer):
             f"#define KM_NQ {module.nq}",
             f"#define KM_NV {module.nv}",
             *(["#define KM_POSE"] if pose else []),
+            f"#define KM_ENTRIES {max(self.slots, 1)}",
             "",
             runtime.text.rstrip("\n"),
         ]
@@ -265,8 +290,26 @@ class CExtensionPrinter(Printer):
             if symbol in used:
                 value = f"KM_SPLAT(s[{i}])" if lane else f"s[{i}]"
                 lines.append(f"    const {kind} {symbol} = {value};")
+        angles = sincos_angles(routine)
+        if angles and lane:
+            for k, angle in enumerate(angles):
+                lines.append(f"    km_v km_c{k}, km_s{k};")
+                lines.append(f"    kmv_sincos({printer.doprint(angle)}, &km_c{k}, &km_s{k});")
+        elif angles:
+            size = -(-len(angles) // SINCOS_GROUP) * SINCOS_GROUP
+            values = [printer.doprint(a) for a in angles] + ["0.0"] * (size - len(angles))
+            lines.append(f"    double km_x[{size}] = {{{', '.join(values)}}};")
+            lines.append(f"    double km_c[{size}], km_s[{size}];")
+            lines.append(f"    km_sincos({size}, km_x, km_c, km_s);")
+        index = {angle: k for k, angle in enumerate(angles)}
         for symbol, expr in routine.bindings:
-            lines.append(f"    const {kind} {symbol} = {printer.doprint(expr)};")
+            k = index.get(expr.args[0]) if expr.func in (sp.cos, sp.sin) else None
+            if k is None:
+                text = printer.doprint(expr)
+            else:
+                part = "c" if expr.func is sp.cos else "s"
+                text = f"km_{part}{k}" if lane else f"km_{part}[{k}]"
+            lines.append(f"    const {kind} {symbol} = {text};")
         return lines
 
     def descriptor(
@@ -324,11 +367,12 @@ class CExtensionPrinter(Printer):
             f'{{"_{name}", (PyCFunction)(void (*)(void))ps_{name}, {flags}, NULL}},',
         ]
         quoted = ", ".join(f'"{n}"' for n in names)
+        slot, self.slots = self.slots, self.slots + 1
         lines = [
             f"static const char *const n_{name}[] = {{{quoted}}};",
             f"static PyObject *i_{name}[{len(names)}];",
             f"static const km_entry e_{name} = {{&f_{name}, {runner}, {len(names)}, n_{name}, "
-            f"i_{name}}};",
+            f"i_{name}, {slot}}};",
             f"static const char doc_{name}[] =",
             *(f"    {line}" for line in c_string(text)),
             "    ;",

@@ -16,8 +16,8 @@ import gc
 import inspect
 import itertools
 import re
-import sys
 import tracemalloc
+import weakref
 
 import numpy as np
 import pytest
@@ -232,11 +232,93 @@ def test_outputs_of_one_call_are_views_into_one_block(modules):
     with pytest.raises(TypeError):
         type(block)()
     del x
-    before = sys.getrefcount(block)
     first = outputs[0].copy()
     outputs = outputs[0]  # the other arrays go: the block stays with this one
-    assert sys.getrefcount(block) == before - (len(tuples(getattr(c, name)(q))) - 1)
-    assert np.array_equal(outputs, first)
+    for _ in range(2 * POOL):  # (and it is not written over while this one holds it)
+        getattr(c, name)(random_inputs(py, None, 7)["q"])
+    assert outputs.base is block and np.array_equal(outputs, first)
+
+
+POOL = 4
+"""Results of one function the C runtime keeps to write over (KM_POOL)."""
+
+
+def test_a_result_is_written_over_only_once_nothing_else_holds_it(modules):
+    """A dropped result (no reference, view, buffer or weak reference left, its arrays as
+    they were made) is reused by a later call of the same function; one still held in any
+    way, or changed in place, is never written over."""
+    py, c = modules
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    fn = getattr(c, name)
+    qs = random_inputs(py, 40, 9)["q"]
+    results = [tuples(fn(q)) for q in qs]  # all held: all new
+    assert len({id(x) for r in results for x in r}) == sum(len(r) for r in results)
+    for q, r in zip(qs, results, strict=True):
+        for x, y in zip(r, tuples(fn(q)), strict=True):
+            assert np.array_equal(x, y)
+    del results, r, x, y
+    seen = set()
+    for q in qs:  # each result dropped: written over by a later call
+        r = tuples(fn(q))
+        seen.add(tuple(id(x) for x in r))
+        for x, y in zip(r, tuples(fn(q).copy() if len(r) == 1 else fn(q)), strict=True):
+            assert np.array_equal(x, y)
+    assert len(seen) <= POOL
+    del r, x, y
+    holds = {  # how a caller keeps the last array of a result: what it must still read
+        "view": (lambda x: x[..., :1], lambda x: x[..., :1]),
+        "memoryview": (memoryview, np.asarray),
+        "weakref": (weakref.ref, lambda x: x),
+        "array": (lambda x: x, lambda x: x),
+        "reshaped": (lambda x: x.reshape(-1), lambda x: x.reshape(-1)),
+    }
+    for kind, (hold, read) in holds.items():
+        r = tuples(fn(qs[1]))
+        want = read(r[-1].copy())
+        kept = hold(r[-1])
+        del r
+        for q in qs[2:12]:
+            fn(q)
+        got = kept() if kind == "weakref" else kept
+        assert got is not None and np.array_equal(np.asarray(got), want), kind
+        del kept, got
+    r = tuples(fn(qs[1]))
+    r[0].shape = (r[0].size,)  # changed in place, then dropped: not reused as it is
+    flat = r[0]
+    del r
+    for q in qs[2:12]:
+        for x in tuples(fn(q)):
+            assert x.ndim > 1 or x.shape != flat.shape or x is not flat
+    del flat
+    for q in qs[:5]:
+        T = tuples(fn(q))
+        writeable = T[0]
+        writeable.flags.writeable = False
+        del T, writeable
+    for q in qs[5:20]:
+        assert all(x.flags.writeable for x in tuples(fn(q)))
+
+
+def test_calls_that_drop_their_results_allocate_nothing(modules):
+    """Without out=, a loop that keeps each result until the next call (or drops it) has the
+    C backend allocate nothing once warm: its results are written over (the seed's pose
+    function too)."""
+    py, c = modules
+    nothing = _allocations(lambda: None)
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    fn, q = getattr(c, name), random_inputs(py, None, 3)["q"]
+    state = {}
+
+    def keep() -> None:
+        state["r"] = fn(q)
+
+    calls = [lambda: fn(q), keep]
+    kin = [n for n in c.__all__ if n.startswith("kinmodel_")]
+    if kin:
+        pose = getattr(c, kin[0])
+        calls.append(lambda: pose(q, out="pR"))
+    for call in calls:
+        assert _allocates_nothing(call, nothing), _allocations(call)
 
 
 def test_any_array_like_is_accepted(modules):
@@ -428,6 +510,13 @@ def test_out_refuses_what_it_cannot_write_into(modules):
             assert _error(fc, q, *args[1:], out=out) == (kind, message)
 
 
+def _allocates_nothing(call, nothing: tuple[int, int]) -> bool:
+    """Whether 10,000 calls of ``call`` trace as calling nothing does, in one of three tries:
+    the xdist worker's own thread (execnet) allocates now and then while a test runs, and
+    tracemalloc sees every thread; an allocation of the calls shows in every try."""
+    return any(_allocations(call) == nothing for _ in range(3))
+
+
 def _allocations(call, calls: int = 10_000) -> tuple[int, int]:
     """(bytes still held once garbage is collected, peak bytes above the start) that
     tracemalloc (which sees NumPy's allocations) traces over ``calls`` calls, after warm-up,
@@ -474,10 +563,10 @@ def test_out_allocates_nothing(modules):
             g, q, out = mod.gravity, random_inputs(mod, None, 4)["q"], np.empty(mod.NJ)
             calls.append(lambda g=g, q=q, out=out: g(q, 1.5, com, out=out))
         for call in calls:
-            held, peak = _allocations(call, 10_000 if mod is c else 200)
             if mod is c:
-                assert (held, peak) == nothing, (held, peak)
+                assert _allocates_nothing(call, nothing), _allocations(call)
             else:
+                held, _ = _allocations(call, 200)
                 assert held < 1000, held
 
 

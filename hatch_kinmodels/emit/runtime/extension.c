@@ -70,6 +70,7 @@
 #define KM_NQ 1
 #define KM_NV 1
 #define KM_POSE /* as an extension with the seed's pose function does */
+#define KM_ENTRIES 1 /* its public functions (km_entry) */
 
 /* == section runtime: pasted after the extension's KM_NJ == */
 
@@ -117,8 +118,103 @@ typedef void (*km_kernel)(const double *const *a, const double *s, double *const
 #endif
 
 typedef double km_v __attribute__((vector_size(8 * KM_LANES)));
+typedef unsigned long long km_u __attribute__((vector_size(8 * KM_LANES))); /* its bits */
 typedef void (*km_wide)(const double *(*a)[KM_MAX_ARRAYS], const double *s,
                         double *(*o)[KM_MAX_OUTPUTS]);
+
+/* The cosine and sine of KM_LANES numbers at once, every kernel's for its joint angles
+   (km_sincos, printed by emit/c.py for each sin and cos of the kernel's arguments):
+   fdlibm's algorithm (FreeBSD's e_rem_pio2.c, medium case, two steps: pi/2 to 118 bits;
+   k_sin.c and k_cos.c with the reduction's tail), the same operations in each lane and in
+   a kernel as in a wide one, so a batch equals its rows and every x86 or arm64 machine
+   gives the same bits (no fused multiply-add: -ffp-contract=off). A lane whose reduction
+   would not be exact (|x| >= 2^19 pi/2, not finite, or more than 49 bits cancelled) takes
+   libm's cos and sin. Within 1 ulp of libm's correctly rounded results (tests/emit: about
+   2% of them differ by 1 ulp); about a third of libm's time for seven angles. */
+#define KM_SINCOS_BODY(x, c, s)                                                              \
+    do {                                                                                     \
+        const km_v km_magic_ = (km_v){0} + 0x1.8p52;                                         \
+        const km_v km_t_ = (x) * 6.36619772367581382433e-01 + km_magic_;                     \
+        const km_v km_n_ = km_t_ - km_magic_; /* the nearest integer to x 2/pi */            \
+        const km_v km_r0_ = (x) - km_n_ * 1.57079632673412561417e+00;                        \
+        const km_v km_w0_ = km_n_ * 6.07710050630396597660e-11;                              \
+        const km_v km_r_ = km_r0_ - km_w0_;                                                  \
+        const km_v km_w_ = km_n_ * 2.02226624879595063154e-21 - ((km_r0_ - km_r_) - km_w0_); \
+        const km_v km_y_ = km_r_ - km_w_;                                                    \
+        const km_v km_yt_ = (km_r_ - km_y_) - km_w_;                                         \
+        const km_v km_z_ = km_y_ * km_y_, km_zz_ = km_z_ * km_z_, km_v_ = km_z_ * km_y_;     \
+        const km_v km_rs_ = 8.33333333332248946124e-03 +                                     \
+                            km_z_ * (-1.98412698298579493134e-04 +                           \
+                                     km_z_ * 2.75573137070700676789e-06) +                   \
+                            km_z_ * km_zz_ *                                                 \
+                                (-2.50507602534068634195e-08 +                               \
+                                 km_z_ * 1.58969099521155010221e-10);                        \
+        const km_v km_sn_ =                                                                  \
+            km_y_ - ((km_z_ * (0.5 * km_yt_ - km_v_ * km_rs_) - km_yt_) -                    \
+                     km_v_ * -1.66666666666666324348e-01);                                   \
+        const km_v km_rc_ =                                                                  \
+            km_z_ * (4.16666666666666019037e-02 +                                            \
+                     km_z_ * (-1.38888888888741095749e-03 +                                  \
+                              km_z_ * 2.48015872894767294178e-05)) +                         \
+            km_zz_ * km_zz_ *                                                                \
+                (-2.75573143513906633035e-07 +                                               \
+                 km_z_ * (2.08757232129817482790e-09 + km_z_ * -1.13596475577881948265e-11)); \
+        const km_v km_hz_ = 0.5 * km_z_, km_wc_ = 1.0 - km_hz_;                              \
+        const km_v km_cs_ =                                                                  \
+            km_wc_ + (((1.0 - km_wc_) - km_hz_) + (km_z_ * km_rc_ - km_y_ * km_yt_));       \
+        /* the quadrant n mod 4: an odd n swaps them, sin's sign is n's bit 1, cos's   \
+           (n + 1)'s */                                                                    \
+        km_u km_q_, km_sb_, km_cb_, km_xb_, km_yb_;                                        \
+        memcpy(&km_q_, &km_t_, sizeof km_q_);                                              \
+        memcpy(&km_sb_, &km_sn_, sizeof km_sb_);                                           \
+        memcpy(&km_cb_, &km_cs_, sizeof km_cb_);                                           \
+        const km_u km_swap_ = -(km_q_ & 1u);                                               \
+        const km_u km_so_ = ((km_sb_ & ~km_swap_) | (km_cb_ & km_swap_)) ^ ((km_q_ & 2u) << 62); \
+        const km_u km_co_ =                                                                \
+            ((km_cb_ & ~km_swap_) | (km_sb_ & km_swap_)) ^ (((km_q_ + 1u) & 2u) << 62);    \
+        memcpy(&(s), &km_so_, sizeof km_so_);                                              \
+        memcpy(&(c), &km_co_, sizeof km_co_);                                              \
+        /* |x| and |y|, to find the lanes libm takes */                                    \
+        const km_u km_abs_ = (km_u){0} + 0x7fffffffffffffffu;                              \
+        km_v km_ax_, km_ay_;                                                               \
+        memcpy(&km_xb_, &(x), sizeof km_xb_);                                              \
+        memcpy(&km_yb_, &km_y_, sizeof km_yb_);                                            \
+        km_xb_ &= km_abs_;                                                                 \
+        km_yb_ &= km_abs_;                                                                 \
+        memcpy(&km_ax_, &km_xb_, sizeof km_ax_);                                           \
+        memcpy(&km_ay_, &km_yb_, sizeof km_ay_);                                           \
+        const km_u km_bad_ =                                                               \
+            (km_u) ~(km_ax_ < 823549.6653813595) | (km_u)(km_ay_ * 0x1p49 < km_ax_);       \
+        for (int km_l_ = 0; km_l_ < KM_LANES; km_l_++)                                     \
+            if (km_bad_[km_l_]) (c)[km_l_] = cos((x)[km_l_]), (s)[km_l_] = sin((x)[km_l_]); \
+    } while (0)
+
+/* km_sincos(n, x, c, s): the cosines and sines of x[0..n), n a multiple of KM_LANES; on
+   x86 compiled for AVX too, which runs where the processor has it (the same numbers). */
+#define KM_SINCOS_LOOP                                   \
+    for (int j = 0; j < n; j += KM_LANES) {              \
+        km_v xv, cv, sv;                                 \
+        memcpy(&xv, x + j, sizeof xv);                   \
+        KM_SINCOS_BODY(xv, cv, sv);                      \
+        memcpy(c + j, &cv, sizeof cv);                   \
+        memcpy(s + j, &sv, sizeof sv);                   \
+    }
+#ifdef KM_X86
+KM_WIDE static void km_sincos_avx(int n, const double *x, double *c, double *s) {
+    KM_SINCOS_LOOP
+}
+#endif
+static void km_sincos(int n, const double *x, double *c, double *s) {
+#ifdef KM_X86
+    if (KM_HAVE_WIDE()) {
+        km_sincos_avx(n, x, c, s);
+        return;
+    }
+#endif
+    KM_SINCOS_LOOP
+}
+
+KM_WIDE static inline void kmv_sincos(km_v x, km_v *c, km_v *s) { KM_SINCOS_BODY(x, *c, *s); }
 
 #define KM_LANEWISE(name, call)                       \
     KM_WIDE static inline km_v kmv_##name(km_v x) {   \
@@ -260,15 +356,93 @@ static int km_views(const npy_intp *const *dims, int count, PyObject **arrays, d
     return -1;
 }
 
+/* The results of one function's last calls (one configuration), kept to be written over
+   by a later call once nothing else holds them (km_result). */
+#define KM_POOL 4
+typedef struct {
+    PyObject *kept[KM_POOL];
+    int next; /* the slot a new result takes when none is free */
+} km_pool;
+
+/* `obj`, array k of a kept result, as km_views made it and as nothing but the result
+   holds it: an exact ndarray with no other reference and no weak reference, of shape `d`,
+   C-contiguous, aligned, writeable, native float64, its data at `data`. */
+static int km_untouched(PyObject *obj, const npy_intp *d, const double *data) {
+    if (!PyArray_CheckExact(obj) || Py_REFCNT(obj) != 1) return 0;
+    PyArrayObject *a = (PyArrayObject *)obj;
+    if (((PyArrayObject_fields *)obj)->weakreflist != NULL) return 0;
+    if (PyArray_NDIM(a) != (int)d[0] || PyArray_DATA(a) != (void *)data) return 0;
+    for (npy_intp j = 0; j < d[0]; j++)
+        if (PyArray_DIM(a, (int)j) != d[1 + j]) return 0;
+    int flags = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED | NPY_ARRAY_WRITEABLE;
+    return PyArray_TYPE(a) == NPY_DOUBLE && PyArray_ISNOTSWAPPED(a) && PyArray_CHKFLAGS(a, flags);
+}
+
+/* `kept` (a result: one array, or a tuple of `count`) written over as the result of this
+   call, o[k] its data: 1 when nothing but the pool holds it or its arrays or their block
+   (no view: a view's base is the block), and it is as it was made; else 0. */
+static int km_reusable(PyObject *kept, const npy_intp *const *dims, int count, double **o) {
+    if (Py_REFCNT(kept) != 1) return 0;
+    PyObject *arrays[KM_MAX_OUTPUTS] = {NULL};
+    if (count == 1) {
+        arrays[0] = kept;
+    } else {
+        if (!PyTuple_CheckExact(kept) || PyTuple_Size(kept) != count) return 0;
+        for (int k = 0; k < count; k++) arrays[k] = PyTuple_GetItem(kept, k);
+    }
+    if (arrays[0] == NULL || !PyArray_CheckExact(arrays[0])) return 0;
+    PyObject *block = PyArray_BASE((PyArrayObject *)arrays[0]);
+    if (block == NULL || Py_TYPE(block) != km_block || Py_REFCNT(block) != count) return 0;
+    double *data = (double *)((char *)block + KM_BLOCK_HEAD);
+    npy_intp total = 0;
+    for (int k = 0; k < count; k++) {
+        if (!km_untouched(arrays[k], dims[k], data + total)) return 0;
+        o[k] = data + total;
+        npy_intp size = 1;
+        for (npy_intp j = 0; j < dims[k][0]; j++) size *= dims[k][1 + j];
+        total += size;
+    }
+    return Py_SIZE(block) == total;
+}
+
+/* The result of one configuration: `count` arrays of the shapes dims[k] (alone, or a
+   tuple), o[k] their data. A result of this function's last KM_POOL calls that nothing
+   else holds any more is written over and returned again (a loop that keeps each result
+   until the next call, or drops it, allocates nothing); else new views into one new
+   block (km_views), kept in `pool`. A new reference, NULL on error. */
+static PyObject *km_result(km_pool *pool, const npy_intp *const *dims, int count, double **o) {
+    PyObject *arrays[KM_MAX_OUTPUTS], *result;
+    for (int j = 0; j < KM_POOL; j++)
+        if (pool->kept[j] != NULL && km_reusable(pool->kept[j], dims, count, o)) {
+            Py_INCREF(pool->kept[j]);
+            return pool->kept[j];
+        }
+    if (km_views(dims, count, arrays, o) < 0) return NULL;
+    result = count == 1 ? arrays[0] : km_tuple(arrays, count);
+    if (result == NULL) return NULL;
+    int slot = pool->next;
+    for (int j = 0; j < KM_POOL; j++)
+        if (pool->kept[j] == NULL || Py_REFCNT(pool->kept[j]) == 1) {
+            slot = j; /* an empty slot, or one holding a result that cannot be reused */
+            break;
+        }
+    pool->next = (slot + 1) % KM_POOL;
+    Py_INCREF(result);
+    PyObject *old = pool->kept[slot];
+    pool->kept[slot] = result;
+    Py_XDECREF(old);
+    return result;
+}
+
 /* The outputs of f (n < 0: one configuration, as views; else each a new (n, ...) array),
    o[k] their data; the result alone or as a tuple. NULL on error (nothing held). */
-static PyObject *km_outputs(const km_function *f, npy_intp n, double **o) {
+static PyObject *km_outputs(const km_function *f, npy_intp n, double **o, km_pool *pool) {
     PyObject *arrays[KM_MAX_OUTPUTS];
     const npy_intp *dims[KM_MAX_OUTPUTS];
     const npy_intp *d = f->dims;
     for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) dims[k] = d;
     if (n < 0) {
-        if (km_views(dims, f->outputs, arrays, o) < 0) return NULL;
+        return km_result(pool, dims, f->outputs, o);
     } else {
         for (int k = 0; k < f->outputs; k++) {
             arrays[k] = km_new(dims[k], n);
@@ -546,7 +720,7 @@ static int km_loop(const km_function *f, npy_intp n, const double *const *a, con
    form: the outputs, written into `out` when it is given (and `out` returned), else new
    arrays. None when an argument is not in that form (the wrapper then checks and converts
    it, with the Python module's errors). */
-static PyObject *km_call(const km_function *f, PyObject *const *args) {
+static PyObject *km_call(const km_function *f, PyObject *const *args, km_pool *pool) {
     double in[KM_MAX_ARRAYS][KM_NMAX];
     const double *a[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
@@ -583,7 +757,7 @@ static PyObject *km_call(const km_function *f, PyObject *const *args) {
     }
     PyObject *out = f->out ? args[f->arrays + (f->shared ? 2 : 0)] : NULL;
     if (out == NULL || out == Py_None) {
-        out = km_outputs(run, n, o);
+        out = km_outputs(run, n, o, pool);
         if (out == NULL) return NULL;
     } else {
         if (!km_out(run, out, n, args, o)) Py_RETURN_NONE;
@@ -637,11 +811,10 @@ static int km_quaternion(const double *R, double *wxyz) {
 /* The seed's pose function (outputs p (3,), R (3, 3), J) with its parameters q, tcp and
    out (NULL: not given): the result when tcp is None and out one of "pR", "T", "x" (its
    default), "p", "R", else None. */
-static PyObject *km_pose(const km_function *f, PyObject *const *args) {
+static PyObject *km_pose(const km_function *f, PyObject *const *args, km_pool *pool) {
     double q[KM_NQ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     const double *a[1] = {q};
     double *o[3] = {p, R, NULL}, *data[3];
-    PyObject *items[3];
     Py_ssize_t len = 1;
     if (args[0] == NULL || !km_vector(args[0], q, KM_NQ) || (args[1] != NULL && args[1] != Py_None))
         Py_RETURN_NONE;
@@ -659,7 +832,8 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args) {
     const npy_intp *dims[3] = {kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp,
                                kind == 'B' ? dR : dJ, dJ};
     int n = kind == 'B' ? 3 : 2;
-    if (km_views(dims, n, items, data) < 0) return NULL;
+    PyObject *result = km_result(pool, dims, n, data);
+    if (result == NULL) return NULL;
     if (kind == 'B' || kind == 'p') o[0] = data[0];
     if (kind == 'B') o[1] = data[1];
     if (kind == 'R') o[1] = data[0];
@@ -669,7 +843,7 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args) {
     if (kind == 'x') {
         memcpy(d, p, sizeof p);
         if (!km_quaternion(R, d + 3)) {
-            for (int k = 0; k < n; k++) Py_DECREF(items[k]);
+            Py_DECREF(result);
             Py_RETURN_NONE;
         }
     } else if (kind == 'T') { /* [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
@@ -680,26 +854,28 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args) {
         d[12] = d[13] = d[14] = 0.0;
         d[15] = 1.0;
     }
-    return km_tuple(items, n);
+    return result;
 }
 
 #endif /* KM_POSE */
 
 /* == the public functions: C functions with the Python module's signature == */
 
-typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args);
+typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args, km_pool *pool);
 
 #define KM_MAX_PARAMS 8
 
 /* A public function: what it computes, how, and its parameters' names in order (and
    `interned`, the same as interned str, made at its first call: a keyword of a call in
-   Python code is an interned str, so it is found by its address). */
+   Python code is an interned str, so it is found by its address); `slot`, its pool of
+   kept results in the module's state (0 .. KM_ENTRIES - 1). */
 typedef struct {
     const km_function *f;
     km_runner run;
     int params;
     const char *const *names;
     PyObject **interned;
+    int slot;
 } km_entry;
 
 /* The index of parameter `key` of `e`, or -1. */
@@ -723,17 +899,24 @@ static int km_param(const km_entry *e, PyObject *key) {
    module's errors, then call the strict entry `_<name>`). */
 typedef struct {
     PyObject *fallbacks; /* dict: name -> function */
+    km_pool pools[KM_ENTRIES]; /* each public function's kept results (km_entry.slot) */
 } km_state;
 
 static int km_traverse(PyObject *module, visitproc visit, void *arg) {
     km_state *state = (km_state *)PyModule_GetState(module);
-    if (state != NULL) Py_VISIT(state->fallbacks);
+    if (state == NULL) return 0;
+    Py_VISIT(state->fallbacks);
+    for (int e = 0; e < KM_ENTRIES; e++)
+        for (int j = 0; j < KM_POOL; j++) Py_VISIT(state->pools[e].kept[j]);
     return 0;
 }
 
 static int km_clear(PyObject *module) {
     km_state *state = (km_state *)PyModule_GetState(module);
-    if (state != NULL) Py_CLEAR(state->fallbacks);
+    if (state == NULL) return 0;
+    Py_CLEAR(state->fallbacks);
+    for (int e = 0; e < KM_ENTRIES; e++)
+        for (int j = 0; j < KM_POOL; j++) Py_CLEAR(state->pools[e].kept[j]);
     return 0;
 }
 
@@ -802,7 +985,8 @@ static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
     }
     PyObject *result = NULL;
     if (fast) {
-        result = e->run(e->f, params);
+        km_state *state = (km_state *)PyModule_GetState(module);
+        result = e->run(e->f, params, state->pools + e->slot);
         if (result != Py_None) return result; /* the outputs, or NULL on an error */
         Py_DECREF(result);
     }
