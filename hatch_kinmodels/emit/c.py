@@ -75,6 +75,20 @@ def sincos_angles(routine: Routine) -> tuple[Any, ...]:
     return tuple(angles)
 
 
+FAST_LINES = 1000
+"""A kernel of at most this many lines (bindings and outputs) also gets a fast copy,
+compiled for AVX on x86 (``x_<name>``), which one configuration runs where the processor
+has AVX: VEX's three-operand instructions need fewer register copies (about 8% off one call
+of the Panda's ``fk_jacobian``). Larger kernels do not: their compile time would double for
+a gain that their arithmetic, not the call, dwarfs (a wide function has one anyway)."""
+
+
+def fast_kernel(routine: Routine) -> bool:
+    """Whether ``routine``'s kernel gets a fast (AVX) copy: ``FAST_LINES``."""
+    lines = len(routine.bindings) + sum(len(o.entries) for o in routine.outputs)
+    return lines <= FAST_LINES
+
+
 def within_limits(routine: str, **sizes: int) -> None:
     """Refuse (one line) a routine that needs more than the C runtime's fixed stack arrays
     hold: ``arrays`` per-configuration arguments (``KM_MAX_ARRAYS``), ``shared`` numbers
@@ -321,13 +335,15 @@ class CExtensionPrinter(Printer):
         none_is_zero: bool = False,
         out: bool = False,
         wide: bool = False,
+        fast: bool = False,
     ) -> str:
         """The km_function of kernel ``k_<cname>`` and its output sizes and shapes
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
         None runs it too, as the seed's gravity function has it; ``out``: a model
         function, which takes ``out=`` and batches; ``wide``: a batch runs ``w_<cname>``,
-        ``KM_LANES`` configurations at a time, and on x86 one configuration runs
-        ``x_<cname>``, the kernel compiled for AVX, where it can)."""
+        ``KM_LANES`` configurations at a time; ``fast``: on x86 one configuration (and a
+        batch's rows without a wide kernel) runs ``x_<cname>``, the kernel compiled for
+        AVX, where it can)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         kinds = [a.kind for a in routine.arguments if not a.per_configuration]
         if kinds not in ([], [ArgumentKind.MASS, ArgumentKind.POINT]):  # what the runtime reads
@@ -348,7 +364,7 @@ class CExtensionPrinter(Printer):
                 f'static const km_function f_{cname} = {{"{routine.name}", k_{cname}, {arrays}, '
                 f"{shared}, {len(outputs)}, z_{cname}, {variant}, d_{cname}, "
                 f"{int(none_is_zero)}, {int(out)}, {f'w_{cname}' if wide else 'NULL'}, "
-                f"{f'KM_X86_ONLY(x_{cname})' if wide else 'NULL'}}};",
+                f"{f'KM_X86_ONLY(x_{cname})' if fast else 'NULL'}}};",
             ]
         )
 
@@ -407,20 +423,25 @@ class CExtensionPrinter(Printer):
         name = routine.name
         parts = []
         zero = routine.zero_load
+        fast = wide or fast_kernel(routine)
         if zero is not None:
             cname = f"{name}_zero"
             if wide:
-                parts += [self.wide_kernel(cname, zero), self.kernel(cname, zero, fast=True)]
+                parts.append(self.wide_kernel(cname, zero))
+            if fast:
+                parts.append(self.kernel(cname, zero, fast=True))
             parts += [
                 self.kernel(cname, zero),
-                self.descriptor(cname, zero, zero.outputs, out=out, wide=wide),
+                self.descriptor(cname, zero, zero.outputs, out=out, wide=wide, fast=fast),
             ]
         variant = f"{name}_zero" if zero is not None else None
         if wide:
-            parts += [self.wide_kernel(name, routine), self.kernel(name, routine, fast=True)]
+            parts.append(self.wide_kernel(name, routine))
+        if fast:
+            parts.append(self.kernel(name, routine, fast=True))
         parts += [
             self.kernel(name, routine),
-            self.descriptor(name, routine, routine.outputs, variant, none_is_zero, out, wide),
+            self.descriptor(name, routine, routine.outputs, variant, none_is_zero, out, wide, fast),
         ]
         if names is None:
             names = [a.name for a in routine.arguments] + (["out"] if out else [])

@@ -666,6 +666,33 @@ def test_c_source_is_deterministic_ascii_and_names_no_path():
     assert "/tmp" not in first and "/work" not in first
 
 
+def test_only_small_kernels_get_a_fast_avx_copy():
+    """A kernel of at most FAST_LINES lines (bindings and outputs) gets ``x_<name>``, compiled
+    for AVX, that its descriptor names; a larger one (compiling twice would cost more than
+    the copy saves) does not, unless it is wide."""
+    import sympy as sp
+
+    from hatch_kinmodels.emit.c import FAST_LINES, CExtensionPrinter, fast_kernel
+    from hatch_kinmodels.routines.routine import Argument, Doc, Output, Routine
+
+    q = sp.Symbol("q0")
+    xs = sp.symbols(f"x0:{FAST_LINES + 1}")
+
+    def routine(lines: int) -> Routine:
+        bindings = tuple((xs[k], (xs[k - 1] if k else q) * 2 + 1) for k in range(lines - 1))
+        output = Output("y", (1,), (xs[lines - 2],))
+        return Routine("f", (Argument("q", (q,)),), (output,), bindings)
+
+    small, large = routine(FAST_LINES), routine(FAST_LINES + 1)
+    assert fast_kernel(small) and not fast_kernel(large)
+    printer = CExtensionPrinter()
+    for r, fast in ((small, True), (large, False)):
+        text = printer._function(r, "q", Doc(("f",)), out=True)
+        assert ("KM_WIDE static void x_f(" in text) is fast
+        assert ("KM_X86_ONLY(x_f)" in text) is fast
+        printer.slots = 0
+
+
 def test_structural_zeros_are_one_memset_not_one_store_each():
     """The frames Jacobian of a tree is mostly the zero columns of joints off each frame's
     path: its kernel zero-fills the output and stores only the rest (the numbers are the

@@ -229,8 +229,9 @@ WIDE = ("inverse_dynamics_derivatives", "forward_dynamics_derivatives", "gravity
 def test_c_batches_of_derivatives_run_wide_kernels():
     """The C source of a module with derivatives gives each derivative function a wide
     kernel (KM_LANES configurations at a time, one per vector lane) and, on x86, a fast
-    kernel (its statements compiled for AVX) that its descriptor names, and no other
-    function either (they run their one kernel)."""
+    kernel (its statements compiled for AVX) that its descriptor names; no other function
+    has a wide kernel (their batches run the kernel row by row), and these small ones have
+    a fast kernel too (emit/c.py FAST_LINES)."""
     from hatch_kinmodels.emit import emit_sources
 
     model, base, tip = random_model(0, n=2)
@@ -242,7 +243,7 @@ def test_c_batches_of_derivatives_run_wide_kernels():
         assert named.pop(name) == [f"w_{name}", f"KM_X86_ONLY(x_{name})"]
         assert f"KM_WIDE static void w_{name}(" in source
         assert f"#ifdef KM_X86\nKM_WIDE static void x_{name}(" in source
-    assert named and all(rest == ["NULL", "NULL"] for rest in named.values()), named
+    assert named and all(rest == ["NULL", f"KM_X86_ONLY(x_{n})"] for n, rest in named.items())
 
 
 @pytest.mark.compiler

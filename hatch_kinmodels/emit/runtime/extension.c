@@ -503,10 +503,10 @@ typedef struct {
     const char *start, *stop;
 } km_span;
 
-static km_span km_span_of(PyObject *array) {
+static km_span km_span_of(PyObject *array, npy_intp count) { /* `count` doubles */
     km_span span;
     span.start = (const char *)PyArray_DATA((PyArrayObject *)array);
-    span.stop = span.start + PyArray_NBYTES((PyArrayObject *)array);
+    span.stop = span.start + count * (npy_intp)sizeof(double);
     return span;
 }
 
@@ -549,11 +549,11 @@ static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *con
     }
     for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) {
         if (!km_out_array(items[k], d, n, &o[k])) return 0;
-        spans[k] = km_span_of(items[k]);
+        spans[k] = km_span_of(items[k], f->sizes[k] * (n >= 0 ? n : 1)); /* (its shape) */
         for (int j = 0; j < k; j++)
             if (km_overlap(spans[j], spans[k])) return 0;
         for (int j = 0; n >= 0 && j < f->arrays; j++) /* (one configuration: copied first) */
-            if (km_overlap(km_span_of(inputs[j]), spans[k])) return 0;
+            if (km_overlap(km_span_of(inputs[j], KM_SIZE(j) * n), spans[k])) return 0;
     }
     return 1;
 }
@@ -838,7 +838,7 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args, km_pool *p
     if (kind == 'B') o[1] = data[1];
     if (kind == 'R') o[1] = data[0];
     o[2] = data[n - 1];
-    f->kernel(a, s, o);
+    km_one(f)(a, s, o);
     double *d = data[0];
     if (kind == 'x') {
         memcpy(d, p, sizeof p);
