@@ -47,13 +47,26 @@ from .python import (
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
 
-__all__ = ["ZERO_FILL", "CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+__all__ = [
+    "ZERO_FILL",
+    "ZERO_SHARE",
+    "ZERO_STORES",
+    "CExpressionPrinter",
+    "CExtensionPrinter",
+    "extension_name",
+]
 
 ZERO_FILL = 16
-"""An output with at least this many structural zeros (the Jacobian columns of joints
-that do not move a frame, M between branches) is zero-filled by one ``memset`` and only
-its other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and
-one store each doubled the kernel the compiler has to optimise."""
+ZERO_SHARE = 0.4
+ZERO_STORES = 256
+"""An output with at least ``ZERO_FILL`` structural zeros (the Jacobian columns of joints
+that do not move a frame, M between branches) is zero-filled by one ``memset`` and only its
+other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and one
+store each doubled the kernel the compiler has to optimise. Except a small output (at most
+``ZERO_STORES`` entries) with fewer than ``ZERO_SHARE`` zeros, such as the poses of a few
+frames (a quarter zeros: their last rows), whose zeros are stored one by one: the ``memset``
+of its whole block before its stores made the Panda's ``fk_frames`` batch 0.17 instead of
+0.13 us per configuration."""
 
 
 SINCOS_GROUP = 4
@@ -257,7 +270,9 @@ class CExtensionPrinter(Printer):
         signature = "(const double *const *a, const double *s, double *const *o) {"
         lines = self._body(routine, f"{head}{cname}{signature}", "double", self.expr)
         for k, output in enumerate(routine.outputs):
-            fill = sum(1 for e in output.entries if e == 0) >= ZERO_FILL
+            zeros = sum(1 for e in output.entries if e == 0)
+            size = len(output.entries)
+            fill = zeros >= ZERO_FILL and (zeros >= ZERO_SHARE * size or size > ZERO_STORES)
             if fill:
                 lines.append(f"    memset(o[{k}], 0, {len(output.entries)} * sizeof(double));")
             for i, entry in enumerate(output.entries):

@@ -697,7 +697,7 @@ def test_structural_zeros_are_one_memset_not_one_store_each():
     """The frames Jacobian of a tree is mostly the zero columns of joints off each frame's
     path: its kernel zero-fills the output and stores only the rest (the numbers are the
     Python module's: the tests above run the same robot)."""
-    from hatch_kinmodels.emit.c import ZERO_FILL
+    from hatch_kinmodels.emit.c import ZERO_FILL, ZERO_SHARE
 
     _, source = emit_sources(REQUESTS["frames"], "c")
     kernel = source.split("static void k_jacobian_frames(", 1)[1].split("\n}\n", 1)[0]
@@ -705,9 +705,11 @@ def test_structural_zeros_are_one_memset_not_one_store_each():
     assert "] = 0.0;" not in kernel
     stores = len(re.findall(r"o\[0\]\[\d+\] = ", kernel))
     size = int(re.search(r"memset\(o\[0\], 0, (\d+) \* sizeof", kernel).group(1))
-    assert size - stores >= ZERO_FILL
+    assert size - stores >= max(ZERO_FILL, ZERO_SHARE * size)
     small = source.split("static void k_gravity(", 1)[1].split("\n}\n", 1)[0]
     assert "memset" not in small  # a few zeros: stored one by one
+    poses = source.split("static void k_fk_frames(", 1)[1].split("\n}\n", 1)[0]
+    assert "memset" not in poses and "] = 0.0;" in poses  # a quarter zeros: stored too
 
 
 def test_wrapper_has_no_arithmetic_in_python():
