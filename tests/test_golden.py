@@ -43,6 +43,7 @@ def generated() -> dict[str, str]:
     return generate_golden(jobs=2)
 
 
+@pytest.mark.xdist_group("golden")  # one worker generates them all, once
 @pytest.mark.parametrize("robot", sorted(RECORDED["modules"]))
 def test_generated_module_bytes_are_the_recorded_ones(robot: str, generated: dict) -> None:
     assert generated.get(robot) == RECORDED["modules"][robot], (
