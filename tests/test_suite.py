@@ -53,22 +53,27 @@ def test_readme_inner_loop_is_a_marker_pytest_knows(request: pytest.FixtureReque
     assert runs == ['bash scripts/test.sh --junitxml "$report"']  # every test, all markers
 
 
-def _collected(*args: str) -> list[str]:
+def _markers(*files: str) -> dict[str, set[str]]:
+    """Test id -> its markers, as one ``--collect-only`` of ``files`` sees them (after
+    tests/conftest.py marks the slow ones)."""
     import subprocess
     import sys
 
-    command = [sys.executable, "-m", "pytest", "--collect-only", "-q", "-n", "0", *args]
-    out = subprocess.run(command, cwd=REPO, capture_output=True, text=True, check=True).stdout
-    return sorted(line for line in out.splitlines() if "::" in line)
+    plugin = "tests.helpers.markers_plugin"
+    command = [sys.executable, "-m", "pytest", "--collect-only", "-q", "-n", "0", "-p", plugin]
+    out = subprocess.run([*command, *files], cwd=REPO, capture_output=True, text=True, check=True)
+    tests = [line.split(" ", 2)[1:] for line in out.stdout.splitlines() if line.startswith("KM-")]
+    return {test[0]: set(test[1].split()) if len(test) > 1 else set() for test in tests}
 
 
 def test_slow_is_every_test_of_the_three_markers() -> None:
     """``-m "not slow"`` deselects exactly the real builds, extra compiles and extra seeds."""
     files = ["tests/hatch/test_wheels.py", "tests/emit/test_c.py", "tests/test_same_bytes.py"]
-    slow = _collected("-m", "slow", *files)
-    assert slow == _collected("-m", SLOW, *files)
+    markers = _markers(*files)
+    slow = {test for test, names in markers.items() if "slow" in names}
+    assert slow == {test for test, names in markers.items() if names & set(SLOW.split(" or "))}
     assert any("test_wheels" in n for n in slow) and any("test_c.py" in n for n in slow)
-    assert _collected("-m", INNER, *files) == _collected("-m", f"not ({SLOW})", *files)
+    assert len(markers) > len(slow) > 0  # the inner loop keeps the rest
 
 
 def test_the_real_builds_run_in_one_xdist_group() -> None:

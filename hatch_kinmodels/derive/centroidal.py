@@ -54,7 +54,7 @@ import numpy as np
 
 from ..errors import DescriptionError
 from .chain import Step, let3
-from .dynamics import ChainDynamics, _Inertia, _matrix3
+from .dynamics import ChainDynamics, _Inertia
 from .inertia import base_group
 from .kinematics import step_poses
 from .symbols import Bindings, mmul, num, smat
@@ -108,26 +108,6 @@ def _momentum(b: Bindings, inertia: _Inertia, v, w):
     """The spatial momentum ``I (v, w) = (m v + w x h, h x v + J w)`` at the origin."""
     m, h, J = inertia.m, inertia.h, inertia.J
     return let3(b, m * v + w.cross(h)), let3(b, h.cross(v) + mmul(J, w))
-
-
-def _composites(dyn: ChainDynamics, load, com) -> list[_Inertia]:
-    """Each step's composite inertia (its group and every group below it), in its frame,
-    then (floating base) the whole robot's in the base frame: the composite-rigid-body
-    algorithm's backward pass (children before their parent)."""
-    b, steps = dyn.b, dyn.steps
-    composite = dyn.bodies(load, com)
-    for i in range(len(steps) - 1, -1, -1):
-        j = steps[i].parent
-        if j < 0:
-            if dyn.base is None:
-                continue
-            j = len(steps)  # the base's body, the last
-        moved = dyn.inertia_to_parent(steps[i], composite[i])
-        parent = composite[j]
-        composite[j] = _Inertia(
-            parent.m + moved.m, let3(b, parent.h + moved.h), _matrix3(b, parent.J + moved.J)
-        )
-    return composite
 
 
 def _columns(
@@ -225,7 +205,7 @@ def centroidal(c: Any) -> dict[str, Any]:
             "and the centroidal momentum are undefined; give the links an <inertial> or leave "
             '"centroidal" out of `models`'
         )
-    composite = _composites(dyn, c.load, c.com)
+    composite = dyn.composites(c.load, c.com)
     if c.base is not None:
         H = composite[-1].h  # the first moment of everything, in the base frame
     else:

@@ -265,12 +265,15 @@ class ChainDynamics:
         return sp.Matrix(n, n, lambda a, c: M[a][c])
 
     # -- mass matrix --------------------------------------------------------------------------
-    def mass_matrix(self, load, com, armature=()):
-        """M(q) (n x n) by the composite-rigid-body algorithm."""
+    def composites(self, load, com) -> list[_Inertia]:
+        """Each step's composite inertia (its body and every body below it), in its frame,
+        then (floating base) the whole robot's in the base frame: the composite-rigid-body
+        algorithm's backward pass, children before their parent (the mass matrix's and the
+        centroidal quantities')."""
         b = self.b
         composite = self.bodies(load, com)
         root = len(self.steps)  # the floating base's body, when there is one
-        for i in range(len(self.steps) - 1, -1, -1):  # children before their parent
+        for i in range(len(self.steps) - 1, -1, -1):
             j = self.steps[i].parent
             if j < 0:
                 if self.base is None:
@@ -283,6 +286,13 @@ class ChainDynamics:
                 let3(b, parent.h + moved.h),
                 _matrix3(b, parent.J + moved.J),
             )
+        return composite
+
+    def mass_matrix(self, load, com, armature=()):
+        """M(q) (n x n) by the composite-rigid-body algorithm."""
+        b = self.b
+        composite = self.composites(load, com)
+        root = len(self.steps)  # the floating base's body, when there is one
         entries: dict[tuple[int, int, int], Any] = {}
         base_columns: dict[tuple[int, int], tuple[Any, ...]] = {}
         for i, step in enumerate(self.steps):
