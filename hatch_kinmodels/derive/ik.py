@@ -37,10 +37,22 @@ from ..errors import DescriptionError
 from ..model.floats import dot, matmul
 from .chain import Plan
 
-__all__ = ["ANGLE_TOL", "CLASSES", "DISTANCE_TOL", "IkGeometry", "ik_geometry"]
+__all__ = [
+    "ANGLE_TOL",
+    "CLASSES",
+    "DISTANCE_TOL",
+    "PIVOT_SAMPLES",
+    "IkGeometry",
+    "Pivot",
+    "ik_geometry",
+]
 
 ANGLE_TOL = 1e-9
 DISTANCE_TOL = 1e-9
+PIVOT_SAMPLES = (0.0, 1.0, 2.0, 3.0, -1.5, -2.5)
+"""The values (from its reference) at which a chain with a held joint in the middle is
+classified: the class must fit at each (its conditions are trigonometric in the held
+value: parallel axes across it are parallel at three values only if at every one)."""
 
 CLASSES = (
     "spherical_wrist_parallel",
@@ -76,10 +88,31 @@ class IkGeometry:
     """The index in ``q`` of each solved joint, in the solver's order."""
     reversed: bool = False
     """Solved from the tip: the constants are the reversed chain's, for T^-1."""
-    free: tuple[tuple[int, bool, Vec, Vec, float], ...] = ()
-    """Each held joint: (index in q, last of the chain, axis, point, reference)."""
+    free: tuple[tuple[int, bool | None, Vec, Vec, float], ...] = ()
+    """Each held joint: (index in q, last of the chain (None: in the middle, the
+    ``pivot``), axis, point, reference)."""
     slide: tuple[bool, ...] = (False,) * 6
     """Which solved joints are prismatic (their value slides along the axis)."""
+    pivot: Pivot | None = None
+    """A held joint in the middle of the chain (its motion moves the axes on one side)."""
+
+
+@dataclass(frozen=True)
+class Pivot:
+    """A held joint between solved joints ``split - 1`` and ``split`` (solver order), in
+    the solving frame at the reference: its unit ``axis`` and a ``point`` o on it, and
+    the vectors the offsets across it are made of: ``before`` = o - (the point of solved
+    joint split - 1), ``after`` = (the point of solved joint split) - o, ``first`` = (the
+    point of solved joint 0) - o. At a held value f the joints after it turn about its
+    line by f (``routines/ik.py`` rotates one side's axes and offsets by rot(axis, f) at
+    run time, from f's cosine and sine)."""
+
+    axis: Vec
+    point: Vec
+    split: int
+    before: Vec
+    after: Vec
+    first: Vec
 
 
 def _cross(a, b) -> Vec:
@@ -134,10 +167,11 @@ def _refuse(robot: str, text: str) -> DescriptionError:
 
 
 def _classify(
-    H: list[Vec], pts: list[Vec], slide: tuple[bool, ...] = (False,) * 6
+    H: list[Vec], pts: list[Vec], slide: tuple[bool, ...] = (False,) * 6, skip=frozenset()
 ) -> tuple[str | None, list[Vec], str]:
     """(class or None, the points the runtime reads, why none fits) of six axes (``slide``:
-    which are prismatic; only joint 3 of a Stanford-like arm may be)."""
+    which are prismatic; only joint 3 of a Stanford-like arm may be), the classes in
+    ``skip`` not tried."""
     d456, c45 = _meet(pts[3], H[3], pts[4], H[4])
     d56, c56 = _meet(pts[4], H[4], pts[5], H[5])
     gap = _sub(c45, c56)
@@ -149,7 +183,8 @@ def _classify(
     points = list(pts)
     if any(slide):
         meets = d12 <= DISTANCE_TOL and _sine(H[0], H[1]) > ANGLE_TOL
-        if slide == (False, False, True, False, False, False) and wrist <= DISTANCE_TOL and meets:
+        stanford = slide == (False, False, True, False, False, False)
+        if stanford and wrist <= DISTANCE_TOL and meets and "spherical_wrist_prismatic" not in skip:
             points[3:6] = [c56] * 3
             points[0:2] = [c12] * 2
             return "spherical_wrist_prismatic", points, ""
@@ -158,14 +193,16 @@ def _classify(
             f"meeting: {d12:.3g} m apart; axes 4, 5, 6 in one point: {wrist:.3g} m off)"
         )
         return None, points, why
-    if wrist <= DISTANCE_TOL and par23 <= ANGLE_TOL:
+    if wrist <= DISTANCE_TOL and par23 <= ANGLE_TOL and "spherical_wrist_parallel" not in skip:
         points[3:6] = [c56] * 3
         return "spherical_wrist_parallel", points, ""
-    if wrist <= DISTANCE_TOL and d12 <= DISTANCE_TOL and _sine(H[0], H[1]) > ANGLE_TOL:
+    intersecting = d12 <= DISTANCE_TOL and _sine(H[0], H[1]) > ANGLE_TOL
+    if wrist <= DISTANCE_TOL and intersecting and "spherical_wrist_intersecting" not in skip:
         points[3:6] = [c56] * 3
         points[0:2] = [c12] * 2
         return "spherical_wrist_intersecting", points, ""
-    if par23 <= ANGLE_TOL and par34 <= ANGLE_TOL and d56 <= DISTANCE_TOL:
+    parallel = par23 <= ANGLE_TOL and par34 <= ANGLE_TOL
+    if parallel and d56 <= DISTANCE_TOL and "three_parallel" not in skip:
         points[4:6] = [c56] * 2
         return "three_parallel", points, ""
     why = (
@@ -216,23 +253,24 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
         return _position_geometry(robot, plan, H_all, points_all, tip)
     names = [plan.variables[step.variable] for step in path]
     held = [k for k, name in enumerate(names) if name in free]
+    if any(not path[k].joint.revolute for k in held):
+        raise _refuse(robot, "a held ([ik] free) joint must be revolute")
     n_lead = next((k for k in range(len(path)) if k not in held), len(path))
     n_trail = next((k for k in range(len(path)) if len(path) - 1 - k not in held), len(path))
-    if n_lead + n_trail != len(held):
-        middle = next(names[k] for k in held if n_lead <= k < len(path) - n_trail)
+    middle = [k for k in held if n_lead <= k < len(path) - n_trail]
+    if len(middle) > 1:
         raise _refuse(
             robot,
-            f"[ik] free joint {middle!r} is in the middle of the chain (held joints must be "
-            "its first or its last)",
+            f"[ik] free joints {names[middle[0]]!r} and {names[middle[1]]!r} are both in the "
+            "middle of the chain (one held joint between solved ones at most)",
         )
-    lead = range(n_lead)
     solved = [k for k in range(len(path)) if k not in held]
     H, pts = [H_all[k] for k in solved], [points_all[k] for k in solved]
     holds = tuple(
         (
             path[k].variable,
-            k not in lead,
-            *_free_motion(H_all[k], points_all[k], tip, k not in lead),
+            None if k in middle else k >= n_lead,
+            *_free_motion(H_all[k], points_all[k], tip, k >= n_lead and k not in middle),
             float(path[k].joint.reference),
         )
         for k in held
@@ -240,26 +278,94 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
     order = [path[k].variable for k in solved]
     joints = [path[k].joint for k in solved]
     slide = tuple(not j.revolute for j in joints)
-    if any(not path[k].joint.revolute for k in held):
-        raise _refuse(robot, "a held ([ik] free) joint must be revolute")
-    name, points, why = _classify(H, pts, slide)
+    pivot = None
+    if middle:
+        m = middle[0]
+        split = sum(1 for k in solved if k < m)
+        pivot = (H_all[m], points_all[m], split)
+    name, points, why = _classify_held(H, pts, slide, pivot)
     reverse = False
     if name is None and any(slide):
         raise _refuse(robot, why)
     if name is None:
         rH, rO, rtip = _reverse(H, pts, tip)
-        name, points, _ = _classify(rH, rO)
+        rpivot = None if pivot is None else _reverse_pivot(pivot, tip)
+        name, points, _ = _classify_held(rH, rO, slide[::-1], rpivot)
         if name is None:
             solving = ", ".join(names[k] for k in solved)
             raise _refuse(
                 robot, f"of its joints {solving} (1-6), {why}; read from the tip, none fits either"
             )
-        reverse, H, tip = True, rH, rtip
+        reverse, H, tip, pivot = True, rH, rtip, rpivot
         order, joints = order[::-1], joints[::-1]
     return _geometry(
         robot, name, H, points, tip, joints,
         order=tuple(order), reversed=reverse, free=holds, slide=slide,
+        pivot=None if pivot is None else _pivot(pivot, points),
     )  # fmt: skip
+
+
+def _turned(H: list[Vec], pts: list[Vec], pivot, angle: float) -> tuple[list[Vec], list[Vec]]:
+    """The solved axes and points with those after the held joint ``pivot`` (axis, point,
+    split) turned about its line by ``angle`` (for classification only)."""
+    axis, o, split = pivot
+    R = _rotation(axis, angle)
+    turn = [tuple(float(v) for v in matmul(R, np.array(h))) for h in H[split:]]
+    moved = [
+        tuple(float(v) for v in matmul(R, np.array(p) - np.array(o)) + np.array(o))
+        for p in pts[split:]
+    ]
+    return [*H[:split], *turn], [*pts[:split], *moved]  # type: ignore[list-item]
+
+
+def _rotation(k: Vec, t: float) -> np.ndarray:
+    """Rodrigues' rotation by ``t`` about the unit axis ``k``."""
+    c, s = math.cos(t), math.sin(t)
+    x, y, z = k
+    K = np.array(((0.0, -z, y), (z, 0.0, -x), (-y, x, 0.0)))
+    return np.eye(3) + s * K + (1.0 - c) * matmul(K, K)
+
+
+def _classify_held(H, pts, slide, pivot) -> tuple[str | None, list[Vec], str]:
+    """``_classify`` of the solved axes; with a held joint in the middle, at each of
+    ``PIVOT_SAMPLES`` (the class must fit at every held value: one that fits only at
+    some is refused), the points of its reference's."""
+    skip: set[str] = set()
+    while True:
+        name, points, why = _classify(H, pts, slide, frozenset(skip))
+        if pivot is None or name is None:
+            if skip:
+                why += (
+                    f"; {', '.join(sorted(skip))} fit at the held joint's reference but not at "
+                    "its other values"
+                )
+            return name, points, why
+        if all(
+            _classify(*_turned(H, pts, pivot, angle), slide, frozenset(skip))[0] == name
+            for angle in PIVOT_SAMPLES[1:]
+        ):
+            return name, points, why
+        skip.add(name)
+
+
+def _reverse_pivot(pivot, tip: np.ndarray):
+    """A held joint's (axis, point, split) in the chain read from the tip."""
+    axis, o, split = pivot
+    (h,), (p,), _ = _reverse([axis], [o], tip)
+    return h, p, 6 - split
+
+
+def _pivot(pivot, points: list[Vec]) -> Pivot:
+    """The :class:`Pivot` of (axis, point, split) with the solver's ``points``."""
+    axis, o, split = pivot
+    return Pivot(
+        axis=axis,
+        point=o,
+        split=split,
+        before=_sub(o, points[split - 1]),
+        after=_sub(points[split], o),
+        first=_sub(points[0], o),
+    )
 
 
 def _geometry(robot, name, H, points, tip, joints, **rest) -> IkGeometry:

@@ -411,6 +411,7 @@ class CExtensionPrinter(Printer):
         lines = [
             f"#define KM_IK_N {n}",
             f"#define KM_IK_MAX {g.max_solutions}",
+            f"#define KM_IK_PIVOT {int(g.pivot is not None)}",
             *(
                 f"static const double KM_IK_{name}[{n}] = "
                 f"{{{', '.join(number(v) for v in values)}}};"

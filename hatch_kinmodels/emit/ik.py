@@ -151,13 +151,20 @@ def python_solver(program: IkProgram, g: IkGeometry) -> str:
     lines = [
         f"def _ik_solve({', '.join(['T', 'hint', 'limits', *local])}):",
         '    """Every solution of the checked pose T (rows) with hints q_near - reference."""',
-        f"    {rows}, _ = T",
+        f"    {rows}, {_py_last(program)} = T",
         f"    {', '.join(program.hints)} = hint",
         "    found = []",
     ]
     lines += body
     lines.append("    return found")
     return "\n".join(lines)
+
+
+def _py_last(program: IkProgram) -> str:
+    """The target of the pose's last row: the held middle joint's cosine and sine, or _."""
+    if not program.pivot:
+        return "_"
+    return "(" + ", ".join([*program.pivot, "_", "_"]) + ")"
 
 
 def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
@@ -350,6 +357,7 @@ def c_solver(program: IkProgram) -> str:
         for j, name in enumerate(row)
         if name in used
     ]
+    inputs += [f"{name} = T[{12 + k}]" for k, name in enumerate(program.pivot) if name in used]
     inputs += [f"{name} = hint[{k}]" for k, name in enumerate(program.hints) if name in used]
     # (hint has KM_IK_N entries: a program reads only its solved joints' hints)
     lines = [

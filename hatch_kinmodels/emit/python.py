@@ -65,7 +65,7 @@ def literal(value: object) -> str:
         return ascii(value)
     if isinstance(value, float):
         return float_literal(value)
-    if isinstance(value, bool | int):
+    if isinstance(value, bool | int) or value is None:
         return repr(value)
     if isinstance(value, tuple):
         return _tuple([literal(v) for v in value])
@@ -347,6 +347,7 @@ class PythonModulePrinter(Printer):
             Constant("_IK_REF", g.reference),
             Constant("_IK_LO", g.lower),
             Constant("_IK_HI", g.upper),
+            Constant("_IK_PIVOT", g.pivot is not None),
         ]
         if _ik_general(function):
             constants += [

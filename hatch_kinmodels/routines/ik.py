@@ -54,6 +54,7 @@ __all__ = [
     "Store",
     "When",
     "ik_program",
+    "turns_before",
     "unit_normal",
 ]
 
@@ -169,6 +170,9 @@ class IkProgram:
     hints: tuple[str, ...]
     body: tuple[Statement, ...]
     geometry: IkGeometry | None = None
+    pivot: tuple[str, ...] = ()
+    """The names of the held middle joint's cosine and sine (the pose's last row, T[3][0]
+    and T[3][1], as the runtime's ``_ik_prepare`` puts them), or none."""
 
     def lets(self) -> int:
         """The number of operations (for the benchmark's report)."""
@@ -583,28 +587,36 @@ def _sp2(r, k1, p1, k2, p2, free, half: bool = False):
 
 @dataclass(frozen=True)
 class _Chain:
+    """The chain the solver reads: the geometry's axes ``H``, offsets ``P``, tip rotation
+    ``R`` and a unit normal of each axis, constants, or with a held joint in the middle
+    those of one side turned by its rotation (recorded values: :func:`_chain`)."""
+
     g: IkGeometry
+    H: tuple
+    P: tuple
+    R: Mat
+    normals: tuple
 
     def rot(self, k: int, j: _Joint) -> Mat:
-        return rot(self.g.H[k], j.c, j.s)
+        return rot(self.H[k], j.c, j.s)
 
     def head(self, k: int, j: _Joint, A: Mat, pos: Vec) -> tuple[Mat, Vec]:
         """The base-side product after joint k: A rot_k, pos + A rot_k P_{k+1}."""
         if self.g.slide[k]:
-            return A, vadd(pos, mv(A, vadd(scale(j.t, self.g.H[k]), self.g.P[k + 1])))
+            return A, vadd(pos, mv(A, vadd(scale(j.t, self.H[k]), self.P[k + 1])))
         A = mm(A, self.rot(k, j))
-        return A, vadd(pos, mv(A, self.g.P[k + 1]))
+        return A, vadd(pos, mv(A, self.P[k + 1]))
 
     def tail(self, k: int, j: _Joint, S: Mat, w: Vec) -> tuple[Mat, Vec]:
         """The tip-side product from joint k: rot_k S, rot_k (P_{k+1} + w)."""
         if self.g.slide[k]:
-            return S, vadd(scale(j.t, self.g.H[k]), vadd(self.g.P[k + 1], w))
+            return S, vadd(scale(j.t, self.H[k]), vadd(self.P[k + 1], w))
         R = self.rot(k, j)
-        return mm(R, S), mv(R, vadd(self.g.P[k + 1], w))
+        return mm(R, S), mv(R, vadd(self.P[k + 1], w))
 
     def start(self) -> tuple[Mat, Vec]:
         """The empty tip side: the tip's rotation, no offset."""
-        return self.g.R, (0.0, 0.0, 0.0)
+        return self.R, (0.0, 0.0, 0.0)
 
 
 def _rotation_residuals(R: Mat, T) -> list:
@@ -658,10 +670,10 @@ def _wrist(
     """Every (t4, t5, t6) of a spherical wrist after the arm: rot4 rot5 rot6 = R03^T R06.
     ``roots``: the arms differ by construction (each another root of an arc function):
     with a flipped twin, so do the candidates (:class:`Keep`'s ``distinct``)."""
-    H = ch.g.H
+    H = ch.H
     M = mm(tr(A3), R06)
     target = mv(M, H[5])
-    x = unit_normal(H[5])
+    x = ch.normals[5]
 
     def keep(J4, J5, J6, twin=None):
         S, u = ch.start()
@@ -691,7 +703,7 @@ def _flips(h4: Vec, h5: Vec, h6: Vec) -> bool:
 
 
 def _arm_head(ch: _Chain, joints: list[_Joint]) -> tuple[Mat, Vec]:
-    A, pos = IDENTITY, ch.g.P[0]
+    A, pos = IDENTITY, ch.P[0]
     for k, j in enumerate(joints):
         A, pos = ch.head(k, j, A, pos)
     return A, pos
@@ -699,7 +711,7 @@ def _arm_head(ch: _Chain, joints: list[_Joint]) -> tuple[Mat, Vec]:
 
 def _sw_parallel(r, ch, R06, w, hint, T) -> None:
     """Spherical wrist, axes 2 and 3 parallel: SP4 (t1), SP3 (t3), SP1 (t2), the wrist."""
-    H, P = ch.g.H, ch.g.P
+    H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
     d = dot(H[1], vadd(vadd(P[1], P[2]), P[3]))
     shared = _shared_elbow(H[0], P[1])
@@ -728,7 +740,7 @@ def _shared_elbow(h1: Vec, p2: Vec) -> bool:
 
 def _sw_intersecting(r, ch, R06, w, hint, T) -> None:
     """Spherical wrist, axes 1 and 2 intersecting: SP3 (t3), SP2 (t1, t2), the wrist."""
-    H, P = ch.g.H, ch.g.P
+    H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
     with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
         J3 = _Joint(*j3)
@@ -742,7 +754,7 @@ def _sw_intersecting(r, ch, R06, w, hint, T) -> None:
 def _sw_prismatic(r, ch, R06, w, hint, T) -> None:
     """Spherical wrist, axes 1 and 2 intersecting, joint 3 prismatic (Stanford arm): the
     slide from the distance to the shoulder (a quadratic), SP2 (t1, t2), the wrist."""
-    H, P = ch.g.H, ch.g.P
+    H, P = ch.H, ch.P
     u = vadd(P[2], P[3])
     w1 = vsub(w, P[0])
     ww = dot(w1, w1)
@@ -759,11 +771,12 @@ def _sw_prismatic(r, ch, R06, w, hint, T) -> None:
 def _three_parallel(r, ch, R06, e, hint, T) -> None:
     """Axes 2, 3, 4 parallel and axes 5, 6 intersecting (UR): SP4 (t1), SP4 (t5), SP1
     (t6), SP1 (t2 + t3 + t4), SP3 (t3), SP1 (t2)."""
-    H, P = ch.g.H, ch.g.P
-    s3 = 1.0 if dot(H[1], H[2]) > 0 else -1.0  # the sense of axes 3 and 4 along axis 2
-    s4 = 1.0 if dot(H[1], H[3]) > 0 else -1.0
+    H, P = ch.H, ch.P
+    # the sense of axes 3 and 4 along axis 2 (at the reference: parallel at every held value)
+    s3 = 1.0 if dot(ch.g.H[1], ch.g.H[2]) > 0 else -1.0
+    s4 = 1.0 if dot(ch.g.H[1], ch.g.H[3]) > 0 else -1.0
     e1 = vsub(e, P[0])
-    x = unit_normal(H[1])
+    x = ch.normals[1]
     d = dot(H[1], vadd(vadd(vadd(P[1], P[2]), P[3]), P[4]))
     with _sp4(r, H[1], H[0], e1, d, -hint[0]) as a:
         J1 = _neg(a)
@@ -827,7 +840,7 @@ def _elbows(r, ch, g, total, senses, head, joints, tail, T) -> None:
     """The elbows (t3, t2) of a three-parallel arm and the t4 that completes the total,
     each a candidate with its forward kinematics (the tip side ``tail`` from joint 5;
     its rotation None: checked by a guard, the product of joints 2-4 is rot(h2, total))."""
-    H, P = ch.g.H, ch.g.P
+    H, P = ch.H, ch.P
     s3, s4 = senses
     J1, J5, J6 = joints
     S, u = tail
@@ -849,7 +862,7 @@ def _elbows(r, ch, g, total, senses, head, joints, tail, T) -> None:
 def _position_parallel(r, ch, w, hint, T) -> None:
     """The tip's position of 3 joints, axes 2 and 3 parallel: SP4 (t1), SP3 (t3), SP1 (t2)
     (``_sw_parallel``'s arm, the tip for the wrist centre)."""
-    H, P = ch.g.H, ch.g.P
+    H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
     d = dot(H[1], vadd(vadd(P[1], P[2]), P[3]))
     with _sp4(r, H[1], H[0], w1, d, -hint[0]) as a:
@@ -865,7 +878,7 @@ def _position_parallel(r, ch, w, hint, T) -> None:
 
 def _position_intersecting(r, ch, w, hint, T) -> None:
     """The tip's position of 3 joints, axes 1 and 2 meeting: SP3 (t3), SP2 (t1, t2)."""
-    H, P = ch.g.H, ch.g.P
+    H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
     with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
         J3 = _Joint(*j3)
@@ -902,14 +915,54 @@ def ik_program(g: IkGeometry) -> IkProgram:
     hints = tuple(f"h{k}" for k in range(len(g.H)))
     T = tuple(tuple(X(r, Name(n)) for n in row) for row in rows)
     hint = tuple(X(r, Name(n)) for n in hints)
+    pivot = ("T30", "T31") if g.pivot is not None else ()
+    ch, T = _chain(r, g, T, tuple(X(r, Name(n)) for n in pivot))
     p = tuple(row[3] for row in T)
     if g.ik_class in _POSITION:
-        _POSITION[g.ik_class](r, _Chain(g), p, hint[:3], T)
+        _POSITION[g.ik_class](r, ch, p, hint[:3], T)
     else:
-        R06 = mm(tuple(row[:3] for row in T), tr(g.R))
-        _SOLVERS[g.ik_class](r, _Chain(g), R06, vsub(p, mv(R06, g.P[6])), hint, T)
-    inputs = {n for row in rows for n in row} | set(hints)
-    return IkProgram(rows, hints, _hoist(_live(tuple(r.blocks[0])), inputs), g)
+        R06 = mm(tuple(row[:3] for row in T), tr(ch.R))
+        _SOLVERS[g.ik_class](r, ch, R06, vsub(p, mv(R06, ch.P[6])), hint, T)
+    inputs = {n for row in rows for n in row} | set(hints) | set(pivot)
+    return IkProgram(rows, hints, _hoist(_live(tuple(r.blocks[0])), inputs), g, pivot)
+
+
+def turns_before(split: int, n: int) -> bool:
+    """Whether a held middle joint after ``split`` of ``n`` solved joints turns the joints
+    before it (fewer than after it) rather than those after it."""
+    return split < n - split
+
+
+def _chain(r: _Recorder, g: IkGeometry, T, turn: tuple) -> tuple[_Chain, tuple]:
+    """The chain the solver reads, and the pose it solves. With a held joint in the
+    middle (``g.pivot``; ``turn``: the cosine and sine of its value, from the pose's last
+    row) the side with fewer solved joints turns: the joints after it about its line by
+    the held value (their axes, offsets and the tip's rotation rotated: T as it is), or
+    those before it by minus the value with the pose (T taken to the frame after the held
+    joint's motion, G^-1 T), so that the other side's axes stay constants."""
+    normals = tuple(unit_normal(h) for h in g.H)
+    if g.pivot is None:
+        return _Chain(g, g.H, g.P, g.R, normals), T
+    pv, (c, s) = g.pivot, turn
+    n, k = len(g.H), pv.split
+    Rt = rot(pv.axis, c, s)
+    if turns_before(k, n):  # the joints before it turn back: rot^T, the pose too
+        Rt = tr(Rt)
+        turned = range(k)
+        P = [vadd(pv.point, mv(Rt, pv.first)), *(mv(Rt, g.P[j]) for j in range(1, k))]
+        P += [vadd(pv.after, mv(Rt, pv.before)), *g.P[k + 1 :]]
+        rows = mm(Rt, tuple(row[:3] for row in T))
+        p = vadd(pv.point, mv(Rt, vsub(tuple(row[3] for row in T), pv.point)))
+        T = tuple((*rows[i], p[i]) for i in range(3))
+        R = g.R
+    else:
+        turned = range(k, n)
+        P = [*g.P[:k], vadd(pv.before, mv(Rt, pv.after))]
+        P += [mv(Rt, g.P[j]) for j in range(k + 1, n + 1)]
+        R = mm(Rt, g.R)
+    H = tuple(mv(Rt, h) if j in turned else h for j, h in enumerate(g.H))
+    normals = tuple(mv(Rt, v) if j in turned else v for j, v in enumerate(normals))
+    return _Chain(g, H, tuple(P), R, normals), T
 
 
 def _pure(s: Let) -> bool:

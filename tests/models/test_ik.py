@@ -667,8 +667,8 @@ def test_a_seven_joint_arm_with_its_last_joint_free_round_trips():
 
 
 def test_free_joints_are_checked_against_the_chain():
-    with pytest.raises(DescriptionError, match="free joint 'panda_joint4' is in the middle"):
-        module_of(_panda(("panda_joint4",)))
+    with pytest.raises(DescriptionError, match=r"panda_joint3, panda_joint5, .*none fits either"):
+        module_of(_panda(("panda_joint4",)))  # the middle held, no class (the wrist's offset)
     with pytest.raises(DescriptionError, match="'elbow', which is no joint of the chain"):
         module_of(_panda(("elbow",)))
     with pytest.raises(DescriptionError, match=r"of its joints panda_joint2, .*none fits either"):

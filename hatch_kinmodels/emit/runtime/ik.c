@@ -4,7 +4,8 @@
 
    The extension defines the number of solved joints KM_IK_N (6, or 3 for position only),
    the largest number of solutions KM_IK_MAX, the chain's references and limits
-   (KM_IK_REF/LO/HI, KM_IK_SLIDE) and, after this text, km_ik_solve: its class's solver printed as straight-line code
+   (KM_IK_REF/LO/HI, KM_IK_SLIDE), KM_IK_PIVOT (1: a held joint in the middle, whose cosine
+   and sine the prepared pose carries in its last row) and, after this text, km_ik_solve: its class's solver printed as straight-line code
    with the chain's constants folded in (routines/ik.py records it, emit/ik.py prints it,
    the same operations as the Python module's _ik_solve). py_ik below is the module's
    `ik`:
@@ -31,6 +32,7 @@ static const double KM_IK_HI[6] = {INFINITY, INFINITY, INFINITY, INFINITY, INFIN
 static const int KM_IK_SLIDE[6] = {0, 0, 0, 0, 0, 0};
 #define KM_IK_N 6
 #define KM_IK_MAX 8
+#define KM_IK_PIVOT 0
 
 /* == section runtime: pasted after the extension's constants == */
 #define KM_IK_TOL 1e-9
@@ -146,8 +148,9 @@ static int km_ik_check(const double *T) {
         }
     const double det = T[0] * (T[5] * T[10] - T[6] * T[9]) - T[1] * (T[4] * T[10] - T[6] * T[8]) +
                        T[2] * (T[4] * T[9] - T[5] * T[8]);
-    if (off > 1e-6 || det <= 0.0 || T[12] != 0.0 || T[13] != 0.0 || T[14] != 0.0 ||
-        T[15] != 1.0) {
+    /* a held joint in the middle: its cosine and sine in T[12], T[13] (_ik_prepare) */
+    if (off > 1e-6 || det <= 0.0 || (!KM_IK_PIVOT && (T[12] != 0.0 || T[13] != 0.0)) ||
+        T[14] != 0.0 || T[15] != 1.0) {
         PyErr_SetString(PyExc_ValueError,
                         "T is not a pose: its upper-left 3x3 must be a rotation (orthonormal, "
                         "det +1) and its last row 0 0 0 1");

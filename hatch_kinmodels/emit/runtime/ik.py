@@ -20,8 +20,9 @@ pose it gives must match to ``_IK_TOL``), so no wrong solution leaves; a family 
 solutions (wrist axes aligned, the wrist centre on the first axis) gives the free joint
 ``q_near``'s value (0 from its reference without it). Pure Python floats per pose, no
 NumPy call per branch. ``_ik_prepare`` and ``_ik_place`` serve a module with held joints
-(``[ik] free``: their motion taken out of T) or a chain solved from the tip (T inverted,
-the solver's joints in reverse order), for both backends.
+(``[ik] free``: the motion of a first or last joint taken out of T; a held joint in the
+middle passes its cosine and sine in T's last row, which the solver reads) or a chain
+solved from the tip (T inverted, the solver's joints in reverse order), for both backends.
 """
 
 import math as _math
@@ -34,6 +35,7 @@ _IK_REF = ()  # defined by the generated module
 _IK_N = 6  # the number of solved joints (3: position only): defined by the generated module
 _IK_ORDER = _IK_FREE = ()  # defined by a generated module with free joints or reversed
 _IK_REVERSED = False
+_IK_PIVOT = False  # a held joint in the middle: defined by the generated module
 
 
 def _ik_solve(T, hint, limits):  # defined by the generated module
@@ -140,7 +142,8 @@ def _check_pose(T):
         and -1e-6 <= a0 * a2 + b0 * b2 + c0 * c2 <= 1e-6
         and -1e-6 <= a1 * a2 + b1 * b2 + c1 * c2 <= 1e-6
         and det > 0.0
-        and last == [0.0, 0.0, 0.0, 1.0]
+        and last[2:] == [0.0, 1.0]
+        and (_IK_PIVOT or last[:2] == [0.0, 0.0])
     ):
         raise ValueError(
             "T is not a pose: its upper-left 3x3 must be a rotation (orthonormal, det +1) and "
@@ -218,13 +221,19 @@ def _ik_prepare(T, q_near, free):
             raise ValueError("free holds NaN or infinite values")
         if not _np.isfinite(a).all():
             raise ValueError("T holds NaN or infinite values")
+        if _IK_PIVOT and not (a[..., 3, :] == (0.0, 0.0, 0.0, 1.0)).all():
+            raise ValueError("T is not a pose: its last row must be 0 0 0 1")
         for k, (_, last, axis, point, ref) in enumerate(_IK_FREE):
-            M = _ik_motion(axis, point, -(f[..., k] - ref))
-            a = a @ M if last else M @ a
+            if last is not None:
+                M = _ik_motion(axis, point, -(f[..., k] - ref))
+                a = a @ M if last else M @ a
     if _IK_REVERSED:
         R = _np.swapaxes(a[..., :3, :3], -1, -2).copy()
         a[..., :3, 3] = -(R @ a[..., :3, 3, None])[..., 0]
         a[..., :3, :3] = R
+    for k, (_, last, _, _, ref) in enumerate(_IK_FREE):
+        if last is None:  # the held middle joint: its cosine and sine in T's last row
+            a[..., 3, 0], a[..., 3, 1] = _np.cos(f[..., k] - ref), _np.sin(f[..., k] - ref)
     near = None
     if q_near is not None:
         near = _np.asarray(q_near, dtype=float)
