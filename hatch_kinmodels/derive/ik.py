@@ -16,7 +16,9 @@ directly (``routines/ik.py``):
 - ``spherical_wrist_prismatic``: joint 3 prismatic, axes 1, 2 meet, axes 4, 5, 6 meet
   (Stanford arm): the slide from a quadratic, SP2, then the wrist;
 - a 3-joint chain, for the position of its tip alone: ``position_parallel`` (axes 2, 3
-  parallel: SP4, SP3, SP1) or ``position_intersecting`` (axes 1, 2 meet: SP3, SP2).
+  parallel: SP4, SP3, SP1) or ``position_intersecting`` (axes 1, 2 meet: SP3, SP2);
+- chains of 1, 2, 4 and 5 joints, for the poses they reach (``SHORT_CLASSES``,
+  ``_short_geometry``).
 
 Two axes are parallel when the sine of their angle is at most ``ANGLE_TOL``; two lines
 meet when they are at most ``DISTANCE_TOL`` (m) apart. When no class fits, the chain is
@@ -61,9 +63,17 @@ CLASSES = (
     "spherical_wrist_prismatic",
     "position_parallel",
     "position_intersecting",
+    "one_axis",
+    "two_axes",
+    "two_parallel",
+    "roll_parallel",
+    "roll_intersecting",
+    "wrist2_parallel",
+    "wrist2_intersecting",
 )
-"""The classes, in the order they are tried (their solvers: ``routines/ik.py``); the last
-two are 3-joint chains', solved for the position of the tip alone."""
+"""The classes (their solvers: ``routines/ik.py``): the 6-joint ones in the order they
+are tried; then 3-joint chains', solved for the position of the tip alone, and those of
+chains of 1, 2, 4 and 5 joints (``SHORT_CLASSES``)."""
 
 Vec = tuple[float, float, float]
 
@@ -242,15 +252,15 @@ def ik_geometry(request, plan: Plan) -> IkGeometry:
         raise _refuse(robot, f"[ik] free names {unknown[0]!r}, which is no joint of the chain")
     if len(plan.variables) != len(path):
         raise _refuse(robot, "the chain has joints off the path to the tip")
-    if len(plan.variables) - len(free) != 6 and (free or len(plan.variables) != 3):
+    if len(plan.variables) - len(free) != 6 and (free or len(plan.variables) > 6):
         raise _refuse(
             robot,
             f"the chain has {len(plan.variables)} joint variables and {len(free)} free, "
-            "not 6 to solve (or 3, none free, for the position of the tip alone)",
+            "not 6 to solve (or 1-5, none free)",
         )
     H_all, points_all, tip = _frames(plan)
-    if len(path) == 3:
-        return _position_geometry(robot, plan, H_all, points_all, tip)
+    if len(path) < 6:
+        return _short_geometry(robot, plan, H_all, points_all, tip)
     names = [plan.variables[step.variable] for step in path]
     held = [k for k, name in enumerate(names) if name in free]
     if any(not path[k].joint.revolute for k in held):
@@ -393,41 +403,101 @@ def _offsets(points: list[Vec], tip: np.ndarray) -> tuple[Vec, ...]:
     return (points[0], *inner, _sub(tip_p, points[n - 1]))  # type: ignore[return-value]
 
 
-def _position_geometry(robot: str, plan: Plan, H: list[Vec], pts: list[Vec], tip) -> IkGeometry:
-    """A 3-joint chain solved for the position of its tip: axes 2 and 3 parallel
-    (``position_parallel``: SP4 for t1, SP3, SP1) or axes 1 and 2 meeting
-    (``position_intersecting``: SP3, SP2), axis 1 not parallel to axis 2 (three
-    parallel axes reach a point along a family of configurations)."""
+SHORT_CLASSES = {
+    1: ("one_axis",),
+    2: ("two_axes", "two_parallel"),
+    3: ("position_parallel", "position_intersecting"),
+    4: ("roll_parallel", "roll_intersecting"),
+    5: ("wrist2_parallel", "wrist2_intersecting"),
+}
+"""The classes of chains of 1-5 joints (none held), by their number of joints: what each
+reaches is in ``_short_geometry``."""
+
+
+def _short_geometry(robot: str, plan: Plan, H: list[Vec], pts: list[Vec], tip) -> IkGeometry:
+    """A chain of 1-5 revolute joints, solved for what it reaches:
+
+    - 1 joint (``one_axis``): the rotation about its axis (SP1 on T's rotation);
+    - 2 joints: axes not parallel (``two_axes``): T's rotation (SP1, SP1); parallel
+      (``two_parallel``, a planar arm): the tip's position in its plane (SP3, SP1);
+    - 3 joints: the tip's position alone, whatever T's rotation: axes 2, 3 parallel
+      (``position_parallel``: SP4 for t1, SP3, SP1) or axes 1, 2 meeting
+      (``position_intersecting``: SP3, SP2), axis 1 not parallel to axis 2;
+    - 4 joints (``roll_...``): joints 1-3 as a 3-joint chain for a point of axis 4
+      (where T puts it: the roll about axis 4 does not move it), then SP1 for t4;
+    - 5 joints (``wrist2_...``): axes 4 and 5 meet; joints 1-3 for their meeting point,
+      then t4 and t5 from T's rotation (SP1, SP1).
+
+    Chains of 1, 2, 4 and 5 joints are checked against the whole pose: a pose they
+    cannot reach (most poses: they have fewer than six joints) has no solution."""
     path = plan.tip_path
     joints = [step.joint for step in path]
+    n = len(joints)
+    names = ", ".join(j.name for j in joints)
     if not all(j.revolute for j in joints):
-        raise _refuse(robot, "a 3-joint chain is solved for its position only with revolute joints")
-    tip_p = tuple(float(v) for v in tip[:3, 3])
-    off = _sub(tip_p, pts[2])
-    along = dot(off, H[2])
-    rest = _sub(off, tuple(along * x for x in H[2]))
-    if math.sqrt(dot(rest, rest)) <= DISTANCE_TOL:
-        raise _refuse(robot, "the tip lies on axis 3: its angle does not move the tip")
+        raise _refuse(robot, f"a chain of {n} joints is solved only with revolute joints")
+    points = list(pts)
+    order = tuple(step.variable for step in path)
+    if n < 3:
+        name, count = "one_axis", 1
+        if n == 2 and _sine(H[0], H[1]) <= ANGLE_TOL:
+            name, count = "two_parallel", 2
+            if _distance_to_axis(_tip(tip), points[1], H[1]) <= DISTANCE_TOL:
+                raise _refuse(robot, "the tip lies on axis 2: its angle does not move the tip")
+        elif n == 2:
+            name = "two_axes"
+        return _geometry(
+            robot, name, H, points, tip, joints,
+            max_solutions=count, order=order, slide=(False,) * n,
+        )  # fmt: skip
+    reach = _tip(tip)
+    if n == 5:
+        d45, c45 = _meet(pts[3], H[3], pts[4], H[4])
+        if d45 > DISTANCE_TOL or _sine(H[3], H[4]) <= ANGLE_TOL:
+            raise _refuse(
+                robot,
+                f"of its joints {names} (1-5), axes 4, 5 miss by {d45:.3g} m or are parallel "
+                f"(sine {_sine(H[3], H[4]):.3g}): a 5-joint chain needs a 2-axis wrist",
+            )
+        points[3:5] = [c45] * 2
+        reach = c45
+    elif n == 4:
+        reach = pts[3]
+    if _distance_to_axis(reach, pts[2], H[2]) <= DISTANCE_TOL:
+        what = "the tip" if n == 3 else "the wrist point (axis 4's)"
+        raise _refuse(robot, f"{what} lies on axis 3: its angle does not move it")
     par12, par23 = _sine(H[0], H[1]), _sine(H[1], H[2])
     d12, c12 = _meet(pts[0], H[0], pts[1], H[1])
-    points = list(pts)
+    kind = {3: "position", 4: "roll", 5: "wrist2"}[n]
     if par23 <= ANGLE_TOL and par12 > ANGLE_TOL:
-        name = "position_parallel"
+        name = f"{kind}_parallel"
     elif d12 <= DISTANCE_TOL and par12 > ANGLE_TOL:
-        name = "position_intersecting"
+        name = f"{kind}_intersecting"
         points[0:2] = [c12] * 2
     else:
-        names = ", ".join(j.name for j in joints)
         raise _refuse(
             robot,
-            f"of its joints {names} (1-3, the position of the tip alone), axes 2, 3 are "
+            f"of its joints {names} (1-{n}, "
+            f"{'the position of the tip alone' if n == 3 else 'joints 1-3 for a wrist point'}), "
+            "axes 2, 3 are "
             f"{par23:.3g} from parallel (sine), axes 1, 2 miss by {d12:.3g} m, axes 1, 2 "
             f"are {par12:.3g} from parallel",
         )
     return _geometry(
-        robot, name, H, points, tip, joints,
-        max_solutions=4, order=tuple(step.variable for step in path), slide=(False,) * 3,
+        robot, name, H, points, tip, joints, max_solutions=4, order=order, slide=(False,) * n
     )  # fmt: skip
+
+
+def _tip(tip: np.ndarray) -> Vec:
+    return tuple(float(v) for v in tip[:3, 3])  # type: ignore[return-value]
+
+
+def _distance_to_axis(p: Vec, o: Vec, h: Vec) -> float:
+    """The distance of the point p from the line through o along the unit h."""
+    off = _sub(p, o)
+    along = dot(off, h)
+    rest = _sub(off, tuple(along * x for x in h))
+    return math.sqrt(dot(rest, rest))
 
 
 def _free_motion(h: Vec, o: Vec, tip: np.ndarray, last: bool) -> tuple[Vec, Vec]:

@@ -152,7 +152,7 @@ def python_solver(program: IkProgram, g: IkGeometry) -> str:
         f"def _ik_solve({', '.join(['T', 'hint', 'limits', *local])}):",
         '    """Every solution of the checked pose T (rows) with hints q_near - reference."""',
         f"    {rows}, {_py_last(program)} = T",
-        f"    {', '.join(program.hints)} = hint",
+        f"    {', '.join(program.hints)}{',' * (len(program.hints) == 1)} = hint",
         "    found = []",
     ]
     lines += body
@@ -270,7 +270,7 @@ def _py_accept(values, g: IkGeometry, _atom, distinct: bool) -> list[str]:
         f"{_atom(v)} + {ref!r}" if ref else _atom(v)
         for v, ref in zip(values, g.reference, strict=True)
     ]
-    inner = [f"{', '.join(names)}, = {', '.join(texts)}"]
+    inner = [f"{', '.join(names)}, = {', '.join(texts)}{',' * (n == 1)}"]
     turning = [k for k in range(n) if not g.slide[k]]
     if turning:
         inside = " and ".join(f"{-math.pi!r} < q{k} <= {math.pi!r}" for k in turning)

@@ -859,9 +859,10 @@ def _elbows(r, ch, g, total, senses, head, joints, tail, T) -> None:
         _keep(r, [J1, J2, J3, J4, J5, J6], *head, S, u, T)
 
 
-def _position_parallel(r, ch, w, hint, T) -> None:
-    """The tip's position of 3 joints, axes 2 and 3 parallel: SP4 (t1), SP3 (t3), SP1 (t2)
-    (``_sw_parallel``'s arm, the tip for the wrist centre)."""
+def _position_parallel(r, ch, w, hint, finish) -> None:
+    """Joints 1-3 putting their last point at w, axes 2 and 3 parallel: SP4 (t1), SP3
+    (t3), SP1 (t2) (``_sw_parallel``'s arm, w for the wrist centre); each arm, with its
+    base side (rotation and point), to ``finish``."""
     H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
     d = dot(H[1], vadd(vadd(P[1], P[2]), P[3]))
@@ -872,12 +873,12 @@ def _position_parallel(r, ch, w, hint, T) -> None:
             J3 = _Joint(*j3)
             v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
             J2 = _Joint(*_sp1(r, H[1], v, g, 0.0))
-            A, pos = _arm_head(ch, [J1, J2, J3])
-            _keep(r, [J1, J2, J3], A, pos, None, (0.0, 0.0, 0.0), T)
+            finish([J1, J2, J3], *_arm_head(ch, [J1, J2, J3]))
 
 
-def _position_intersecting(r, ch, w, hint, T) -> None:
-    """The tip's position of 3 joints, axes 1 and 2 meeting: SP3 (t3), SP2 (t1, t2)."""
+def _position_intersecting(r, ch, w, hint, finish) -> None:
+    """Joints 1-3 putting their last point at w, axes 1 and 2 meeting: SP3 (t3), SP2 (t1,
+    t2); each arm to ``finish``."""
     H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
     with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
@@ -885,14 +886,86 @@ def _position_intersecting(r, ch, w, hint, T) -> None:
         v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
         with _sp2(r, H[0], w1, H[1], v, -hint[0]) as (a, j2):
             J1, J2 = _neg(a), _Joint(*j2)
-            A, pos = _arm_head(ch, [J1, J2, J3])
-            _keep(r, [J1, J2, J3], A, pos, None, (0.0, 0.0, 0.0), T)
+            finish([J1, J2, J3], *_arm_head(ch, [J1, J2, J3]))
 
 
-_POSITION = {
-    "position_parallel": _position_parallel,
-    "position_intersecting": _position_intersecting,
-}
+def _tip_only(r, ch, R06, hint, T):
+    """A 3-joint chain's candidate: the tip's position alone."""
+    return lambda arm, A, pos: _keep(r, arm, A, pos, None, (0.0, 0.0, 0.0), T)
+
+
+def _roll(r, ch, R06, hint, T):
+    """A 4-joint chain's: t4 from rot4 = A3^T R06 (SP1 on a normal of axis 4), the pose."""
+
+    def finish(arm, A, pos):
+        M = mm(tr(A), R06)
+        x = ch.normals[3]
+        J4 = _Joint(*_sp1(r, ch.H[3], x, mv(M, x), hint[3]))
+        S, u = ch.tail(3, J4, *ch.start())
+        _keep(r, [*arm, J4], A, pos, S, u, T)
+
+    return finish
+
+
+def _wrist2(r, ch, R06, hint, T):
+    """A 5-joint chain's: rot4 rot5 = A3^T R06 = M, t4 from rot4 h5 = M h5 (SP1), t5 from
+    a normal of axis 5 (SP1), the pose."""
+    H = ch.H
+
+    def finish(arm, A, pos):
+        M = mm(tr(A), R06)
+        J4 = _Joint(*_sp1(r, H[3], H[4], mv(M, H[4]), hint[3]))
+        x = ch.normals[4]
+        J5 = _Joint(*_sp1(r, H[4], x, mtv(ch.rot(3, J4), mv(M, x)), hint[4]))
+        S, u = ch.start()
+        for k, j in ((4, J5), (3, J4)):
+            S, u = ch.tail(k, j, S, u)
+        _keep(r, [*arm, J4, J5], A, pos, S, u, T)
+
+    return finish
+
+
+def _one_axis(r, ch, R06, p, hint, T) -> None:
+    """One joint: rot1 = R06 (SP1 on a normal of axis 1), the pose."""
+    x = ch.normals[0]
+    J1 = _Joint(*_sp1(r, ch.H[0], x, mv(R06, x), hint[0]))
+    S, u = ch.tail(0, J1, *ch.start())
+    _keep(r, [J1], IDENTITY, ch.P[0], S, u, T)
+
+
+def _two_axes(r, ch, R06, p, hint, T) -> None:
+    """Two joints, axes not parallel: rot1 rot2 = R06, t1 from rot1 h2 = R06 h2 (SP1), t2
+    from a normal of axis 2 (SP1), the pose."""
+    H = ch.H
+    J1 = _Joint(*_sp1(r, H[0], H[1], mv(R06, H[1]), hint[0]))
+    x = ch.normals[1]
+    J2 = _Joint(*_sp1(r, H[1], x, mtv(ch.rot(0, J1), mv(R06, x)), hint[1]))
+    S, u = ch.start()
+    for k, j in ((1, J2), (0, J1)):
+        S, u = ch.tail(k, j, S, u)
+    _keep(r, [J1, J2], IDENTITY, ch.P[0], S, u, T)
+
+
+def _two_parallel(r, ch, R06, p, hint, T) -> None:
+    """Two parallel joints (a planar arm): |P1 + rot2 P2| = |p - P0| (SP3, t2), then
+    rot1 (P1 + rot2 P2) = p - P0 (SP1, t1), the pose."""
+    H, P = ch.H, ch.P
+    w1 = vsub(p, P[0])
+    with _sp3(r, H[1], P[2], scale(-1.0, P[1]), dot(w1, w1)) as j2:
+        J2 = _Joint(*j2)
+        v = vadd(P[1], mv(ch.rot(1, J2), P[2]))
+        J1 = _Joint(*_sp1(r, H[0], v, w1, hint[0]))
+        S, u = ch.start()
+        for k, j in ((1, J2), (0, J1)):
+            S, u = ch.tail(k, j, S, u)
+        _keep(r, [J1, J2], IDENTITY, P[0], S, u, T)
+
+
+_ARMS = {"parallel": _position_parallel, "intersecting": _position_intersecting}
+_FINISH = {"position": _tip_only, "roll": _roll, "wrist2": _wrist2}
+"""The chains of 3-5 joints: joints 1-3 (``_ARMS``, by the class's second word) for a
+point, then what the class's first word adds (``_FINISH``)."""
+_ONE_TWO = {"one_axis": _one_axis, "two_axes": _two_axes, "two_parallel": _two_parallel}
 
 
 _SOLVERS = {
@@ -918,8 +991,15 @@ def ik_program(g: IkGeometry) -> IkProgram:
     pivot = ("T30", "T31") if g.pivot is not None else ()
     ch, T = _chain(r, g, T, tuple(X(r, Name(n)) for n in pivot))
     p = tuple(row[3] for row in T)
-    if g.ik_class in _POSITION:
-        _POSITION[g.ik_class](r, ch, p, hint[:3], T)
+    n = len(g.H)
+    if n < 6:
+        R06 = None if n == 3 else mm(tuple(row[:3] for row in T), tr(ch.R))
+        if g.ik_class in _ONE_TWO:
+            _ONE_TWO[g.ik_class](r, ch, R06, p, hint, T)
+        else:
+            first, second = g.ik_class.split("_")
+            w = p if n == 3 else vsub(p, mv(R06, ch.P[n]))  # where T puts the arm's point
+            _ARMS[second](r, ch, w, hint, _FINISH[first](r, ch, R06, hint, T))
     else:
         R06 = mm(tuple(row[:3] for row in T), tr(ch.R))
         _SOLVERS[g.ik_class](r, ch, R06, vsub(p, mv(R06, ch.P[6])), hint, T)

@@ -645,7 +645,19 @@ def coriolis_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFu
     return ["coriolis_matrix"], [coriolis_routine(d, nj)]
 
 
-def _ik_doc(nj: int, free: tuple[str, ...], position: bool = False) -> Doc:
+def _ik_reach(n: int) -> tuple[str, ...]:
+    """What a chain of ``n`` solved joints (fewer than six) reaches, for ``ik``'s doc."""
+    if n == 3:
+        return ("The chain has three joints: they are solved for T's position alone.",)
+    if n < 6:
+        return (
+            f"The chain has {n} joints: T must be a pose they reach (fk of some",
+            "configuration, within 1e-9), others have no solution.",
+        )
+    return ()
+
+
+def _ik_doc(nj: int, free: tuple[str, ...], n: int = 6) -> Doc:
     held = (
         (
             DocEntry(
@@ -663,11 +675,7 @@ def _ik_doc(nj: int, free: tuple[str, ...], position: bool = False) -> Doc:
     return Doc(
         (
             "Every joint configuration whose ``fk`` is the pose T (closed form, ``IK_CLASS``).",
-            *(
-                ("The chain has three joints: they are solved for T's position alone.",)
-                if position
-                else ()
-            ),
+            *_ik_reach(n),
             "",
             "Revolute angles are wrapped into (-pi, pi]; with ``limits`` each solution is",
             "shifted by multiples of 2 pi into [Q_MIN, Q_MAX] where it can be, dropped where",
@@ -709,7 +717,7 @@ def ik_functions(d: Derivation, nj: int, names: tuple[str, str]) -> KindFunction
     function = IkFunction(
         geometry,
         ik_program(geometry),
-        _ik_doc(nj, free, geometry.ik_class.startswith("position")),
+        _ik_doc(nj, free, len(geometry.H)),
     )
     return ["IK_CLASS", "IK_MAX_SOLUTIONS", "ik"], [function]
 

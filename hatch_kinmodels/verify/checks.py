@@ -723,9 +723,11 @@ def verify_ik(spec: RobotSpec, module: types.ModuleType, samples: int = SAMPLES)
     each sampled configuration every solution reproduces the pose (the position, for a
     3-joint chain) and the configuration is among the solutions (revolute angles modulo
     2 pi)."""
+    held = [j[0] for j in getattr(module, "_IK_FREE", ())]
     for q in sample_configurations(module, f"{spec.name}/ik", samples):
         T = module.fk(q)
-        solutions = module.ik(T, q_near=q, limits=False)
+        free = {"free": q[held]} if held else {}  # held joints ([ik] free) at q's values
+        solutions = module.ik(T, q_near=q, limits=False, **free)
         part = (slice(0, 3), 3) if module.IK_CLASS.startswith("position") else ...
         errors = [float(np.abs((module.fk(s) - T)[part]).max()) for s in solutions]
         if errors and max(errors) > TOLERANCE:

@@ -227,3 +227,17 @@ def test_the_c_backend_holds_a_middle_joint_as_python_does(tmp_path):
     (s_c, n_c), (s_py, n_py) = c.ik(T, free=q[:, 2:3]), py.ik(T, free=q[:, 2:3])
     np.testing.assert_array_equal(n_c, n_py)
     np.testing.assert_array_equal(s_c, s_py)
+
+
+def test_verify_passes_the_held_values_and_fails_on_a_wrong_solver():
+    from hatch_kinmodels.spec import load_spec_file
+    from hatch_kinmodels.verify.checks import verify_ik
+    from tests.helpers.ik import REPO
+
+    spec = load_spec_file(REPO / "robot_specs" / "iiwa14.toml", root=REPO)
+    module = module_of(spec_request("iiwa14"))
+    verify_ik(spec, module)
+    right = module.ik
+    module.ik = lambda T, q_near=None, limits=True, free=None: right(T, q_near, limits, free) + 1e-6
+    with pytest.raises(DescriptionError, match="the pose of an ik solution differs"):
+        verify_ik(spec, module)
