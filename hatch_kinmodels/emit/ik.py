@@ -221,8 +221,13 @@ def _py_halfcone(s: Roots, used: set[str], pad: str, _atom) -> list[str]:
         f"{pad}    if {g} <= {tangent}:",
         f"{pad}        {z}, {pair} = 0.0, 0.0",
         f"{pad}    else:",
-        f"{pad}        {z}, {pair} = _sqrt({g} / {_atom(nn)}), 1.0",
+        f"{pad}        {z}, {pair} = _sqrt({_over(g, nn, _atom)}), 1.0",
     ]
+
+
+def _over(g: str, nn, _atom) -> str:
+    """g / nn, or g where nn is the number 1 (the same number)."""
+    return g if isinstance(nn, Num) and nn.value == 1.0 else f"{g} / {_atom(nn)}"
 
 
 def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:

@@ -552,10 +552,26 @@ def _sp3_store(r, k, p, q, dd) -> tuple[str, int]:
 
 
 def _sp1(r, k, p, q, free):
-    """(t, cos t, sin t) with rot(k, t) p = q (SP1)."""
+    """(t, cos t, sin t) with rot(k, t) p = q (SP1): y = k . (p x q), x = p . q -
+    (k . p)(k . q), which for k = +-e_i (exactly, as numbers) is the sum of p_j q_j over
+    j != i (the same number without the product added and taken away)."""
     y = dot(k, cross(p, q))
-    x = _sub(dot(p, q), _mul(dot(k, p), dot(k, q)))
+    i = _coordinate(k)
+    if i is None:
+        x = _sub(dot(p, q), _mul(dot(k, p), dot(k, q)))
+    else:
+        j, m = (j for j in range(3) if j != i)
+        x = _add(_mul(p[j], q[j]), _mul(p[m], q[m]))
     return r.angle(y, x, free)
+
+
+def _coordinate(k: Vec) -> int | None:
+    """i when the axis k is +-e_i exactly (numbers), else None."""
+    if any(isinstance(v, X) for v in k):
+        return None
+    ones = [i for i in range(3) if abs(k[i]) == 1.0]
+    zeros = [i for i in range(3) if k[i] == 0.0]
+    return ones[0] if len(ones) == 1 and len(zeros) == 2 else None
 
 
 @contextmanager

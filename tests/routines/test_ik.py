@@ -108,7 +108,8 @@ def test_the_printed_solver_runs_with_the_runtime_alone():
     g = derive(request).output("ik")
     source = python_solver(ik.ik_program(g), g)
     namespace: dict = {"math": math}
-    exec("import math as _math\n" + helper("ik").text + "\n" + source, namespace)
+    head = "import itertools as _itertools\nimport math as _math\n"
+    exec(head + helper("ik").text + "\n" + source, namespace)
     q = np.array([0.3, -1.1, 1.4, -0.2, 0.9, 2.1])
     T = module.fk(q)
     found = namespace["_ik_solve"](T.tolist(), (0.0,) * 6, False)
@@ -209,3 +210,35 @@ def test_a_pumas_elbow_is_solved_once_for_both_shoulders():
 
     walk(program.body)
     assert loops == ["trig", "stored", "halfcone"]
+
+
+@pytest.mark.parametrize("axis", [(0.0, 0.0, 1.0), (0.0, -1.0, 0.0), (0.6, 0.8, 0.0)])
+def test_sp1_of_a_coordinate_axis_reads_the_two_other_components(axis):
+    """SP1's x = p . q - (k . p)(k . q): for k = +-e_i, the two products off i and their
+    sum (no product added and taken away); any other axis, the general formula. Either
+    gives the angle of rot(k, t) p = q."""
+    r = _Recorder()
+    p = tuple(_names(r, "p0", "p1", "p2"))
+    q = tuple(_names(r, "q0", "q1", "q2"))
+    ik._sp1(r, axis, p, q, 0.0)
+    (angle,) = [s for s in r.blocks[0] if isinstance(s, ik.Angle)]
+    need = {a.name for a in (angle.y, angle.x) if isinstance(a, Name)}
+    x_ops = []
+    for s in reversed([s for s in r.blocks[0] if isinstance(s, Let)]):  # what the angle reads
+        if s.name in need:
+            x_ops.insert(0, s)
+            need.update(a.name for a in s.args if isinstance(a, Name))
+    k = np.array(axis)
+    rng = np.random.default_rng(1)
+    pv = rng.normal(size=3)
+    t = 0.7
+    K = np.array(((0.0, -k[2], k[1]), (k[2], 0.0, -k[0]), (-k[1], k[0], 0.0)))
+    qv = (np.eye(3) + math.sin(t) * K + (1 - math.cos(t)) * K @ K) @ pv
+    values = {f"p{i}": pv[i] for i in range(3)} | {f"q{i}": qv[i] for i in range(3)}
+    for s in x_ops:  # evaluate the recorded operations
+        a = [values[v.name] if isinstance(v, Name) else v.value for v in s.args]
+        values[s.name] = {"+": a[0] + a[-1], "-": a[0] - a[-1], "*": a[0] * a[-1]}.get(s.op, -a[0])
+    get = lambda v: values[v.name] if isinstance(v, Name) else v.value  # noqa: E731
+    assert math.isclose(math.atan2(get(angle.y), get(angle.x)), t, abs_tol=1e-12)
+    if axis[2] == 1.0:  # e_z: x = p0 q0 + p1 q1, y = p0 q1 - p1 q0
+        assert [s.op for s in x_ops].count("*") == 4 and len(x_ops) == 6

@@ -25,6 +25,7 @@ middle passes its cosine and sine in T's last row, which the solver reads) or a 
 solved from the tip (T inverted, the solver's joints in reverse order), for both backends.
 """
 
+import itertools as _itertools
 import math as _math
 
 import numpy as _np
@@ -52,6 +53,7 @@ _TWO_PI = 2.0 * _math.pi
 _PI = _math.pi
 _sqrt, _atan2, _acos, _cos, _sin = _math.sqrt, _math.atan2, _math.acos, _math.cos, _math.sin
 _remainder, _ceil = _math.remainder, _math.ceil
+_chain = _itertools.chain.from_iterable
 
 
 def _ik_arc(ratio, phi, ca, sa):
@@ -163,7 +165,7 @@ def _ik_one(m, q_near, limits, solve):
     found = solve(m, hint, limits)
     if not found:
         return _np.empty((0, _IK_N))
-    out = _np.array(found, dtype=float)
+    out = _np.fromiter(_chain(found), float, len(found) * _IK_N).reshape(len(found), _IK_N)
     if q_near is not None and len(found) > 1:
         out = out[_np.argsort(((out - near) ** 2).sum(axis=1), kind="stable")]
     return out
