@@ -41,6 +41,7 @@ from .python import (
     SEED_GRAVITY_PARAMETERS,
     SEED_POSE_PARAMETERS,
     PythonModulePrinter,
+    _ik_general,
     doc_lines,
 )
 from .rules import FUNCTIONS, ExactRules
@@ -422,7 +423,21 @@ class CExtensionPrinter(Printer):
             "",
             c_solver(function.program),
         ]
-        self.entries.append('{"ik", (PyCFunction)(void (*)(void))py_ik, METH_FASTCALL, NULL},')
+        self.entries.append('{"_ik", (PyCFunction)(void (*)(void))py_ik, METH_FASTCALL, NULL},')
+        if not _ik_general(function):  # the public ik itself: no Python call in between
+            text = "\n".join(
+                ["ik($module, T, q_near=None, limits=True)", "--", "", *doc_lines(function.doc)]
+            )
+            lines[0:0] = ["#define KM_IK_DIRECT"]
+            lines += [
+                "static const char doc_ik[] =",
+                *(f"    {x}" for x in c_string(text)),
+                "    ;",
+            ]
+            flags = "METH_FASTCALL | METH_KEYWORDS"
+            self.entries.append(
+                f'{{"ik", (PyCFunction)(void (*)(void))py_ik_direct, {flags}, doc_ik}},'
+            )
         return "\n".join(lines)
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:

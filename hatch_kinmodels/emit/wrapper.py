@@ -22,7 +22,13 @@ from collections.abc import Sequence
 from ..routines.model import IkFunction, ModelFunction, ModelModule, SeedGravity, SeedPose
 from ..routines.routine import ArgumentKind, Routine
 from .c import extension_name
-from .python import SEED_GRAVITY_PARAMETERS, SEED_POSE_PARAMETERS, PythonModulePrinter, indent
+from .python import (
+    SEED_GRAVITY_PARAMETERS,
+    SEED_POSE_PARAMETERS,
+    PythonModulePrinter,
+    _ik_general,
+    indent,
+)
 from .runtime import Helper, helper
 
 __all__ = ["CWrapperPrinter"]
@@ -48,13 +54,16 @@ class CWrapperPrinter(PythonModulePrinter):
         return ""
 
     def _ik_direct(self, function: IkFunction) -> list[str]:
-        """One C call when T (and q_near) are float64 arrays already."""
-        return [
-            "res = _c.ik(T, q_near, limits, False)",
-            "if res is None:  # not float64 arrays: converted, then passed strictly",
-            f"    res = {self._ik_solve(function)}",
-            "return res",
-        ]
+        """The converted arguments' C call (the extension's public ``ik``, bound to this
+        function below, takes float64 arrays without it)."""
+        return [f"return {self._ik_solve(function)}"]
+
+    def _print_IkFunction(self, function: IkFunction) -> str:
+        """The Python module's ``ik``; a chain solved as it is: the extension's ``ik``
+        bound to it (``_bind``: the function is the C one, which calls this one for
+        arguments in another form)."""
+        text = super()._print_IkFunction(function)
+        return text if _ik_general(function) else text + "\n\n\n" + self._bind("ik")
 
     def _ik_solve(self, function: IkFunction) -> str:
         """The compiled solver (``emit/runtime/ik.c``); arguments in another form are

@@ -598,6 +598,11 @@ def test_the_c_backend_gives_the_python_solutions(name, tmp_path):
         np.testing.assert_array_equal(c.ik(pose, limits=False), py.ik(pose, limits=False))
     (s_py, n_py), (s_c, n_c) = py.ik(T), c.ik(T.tolist())  # a list: converted, then strict
     np.testing.assert_array_equal(n_py, n_c)
+    # the public ik is the extension's own (no Python call in between), keywords included
+    assert type(c.ik).__name__ == "builtin_function_or_method"
+    np.testing.assert_array_equal(c.ik(T=T[0], limits=False, q_near=q[0]), py.ik(T[0], q[0], False))
+    with pytest.raises(TypeError, match="unexpected keyword argument 'qnear'"):
+        c.ik(T[0], qnear=q[0])
     _same_solutions(s_c, s_py)
     assert np.isnan(s_c[0, n_c[0] :]).all()
     for bad, message in ((np.eye(3), "4x4 pose"), (np.full((4, 4), np.nan), "NaN")):

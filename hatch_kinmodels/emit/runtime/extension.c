@@ -751,16 +751,15 @@ static PyObject *km_bind(PyObject *module, PyObject *const *args, Py_ssize_t nar
     return PyObject_GetAttr(module, args[0]);
 }
 
-/* The wrapper's function of `e` called with the same arguments. */
-static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *const *args,
-                             Py_ssize_t nargs, PyObject *kwnames) {
+/* The wrapper's function `name` (bound by `_bind`) called with the same arguments. */
+static PyObject *km_call_fallback(PyObject *module, const char *name, PyObject *const *args,
+                                  Py_ssize_t nargs, PyObject *kwnames) {
     km_state *state = (km_state *)PyModule_GetState(module);
     PyObject *function = state == NULL || state->fallbacks == NULL
                              ? NULL
-                             : PyDict_GetItemString(state->fallbacks, e->f->name);
+                             : PyDict_GetItemString(state->fallbacks, name);
     if (function == NULL) {
-        PyErr_Format(PyExc_RuntimeError, "%s: load this extension through its module",
-                     e->f->name);
+        PyErr_Format(PyExc_RuntimeError, "%s: load this extension through its module", name);
         return NULL;
     }
     PyObject *tuple = PyTuple_New(nargs), *keywords = NULL, *result = NULL;
@@ -782,6 +781,12 @@ done:
     Py_DECREF(tuple);
     Py_XDECREF(keywords);
     return result;
+}
+
+/* The wrapper's function of `e` called with the same arguments. */
+static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *const *args,
+                             Py_ssize_t nargs, PyObject *kwnames) {
+    return km_call_fallback(module, e->f->name, args, nargs, kwnames);
 }
 
 /* A call of `e` (METH_FASTCALL | METH_KEYWORDS): its parameters by position or name, then

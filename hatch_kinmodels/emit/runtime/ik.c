@@ -8,9 +8,9 @@
    and sine the prepared pose carries in its last row) and, after this text, km_ik_solve: its class's solver printed as straight-line code
    with the chain's constants folded in (routines/ik.py records it, emit/ik.py prints it,
    the same operations as the Python module's _ik_solve). py_ik below is the module's
-   `ik`:
+   `_ik` (py_ik_direct, with KM_IK_DIRECT, its public `ik`):
 
-   - _c.ik(T, q_near, limits, strict): T a C-contiguous native float64 ndarray (4, 4) or
+   - _c._ik(T, q_near, limits, strict): T a C-contiguous native float64 ndarray (4, 4) or
      (N, 4, 4), q_near None or such an array (KM_IK_N,) (or (N, KM_IK_N) for a batch), in
      the solver's order, limits a bool. One pose: a new (K, KM_IK_N) array; a batch:
      (solutions (N, KM_IK_MAX, KM_IK_N) NaN-padded, counts (N,) intp). Arguments in another form return None (strict = 0:
@@ -289,6 +289,36 @@ static PyObject *py_ik(PyObject *self, PyObject *const *args, Py_ssize_t nargs) 
     Py_DECREF(counts);
     return pair;
 }
+
+#ifdef KM_IK_DIRECT
+/* The module's public `ik(T, q_near=None, limits=True)` of a chain solved as it is (no
+   held joints, not reversed): T, q_near and limits by position or name, in the fast form
+   of py_ik; anything else (and a wrong keyword) goes to the wrapper's `ik` (bound by
+   `_bind`), which converts and calls `_ik` strictly, with the Python module's errors. */
+static PyObject *py_ik_direct(PyObject *self, PyObject *const *args, Py_ssize_t nargs,
+                              PyObject *kwnames) {
+    static const char *const names[3] = {"T", "q_near", "limits"};
+    PyObject *pass[4] = {NULL, Py_None, Py_True, Py_False};
+    int fast = nargs <= 3, given[3] = {0, 0, 0};
+    for (Py_ssize_t i = 0; fast && i < nargs; i++) pass[i] = args[i], given[i] = 1;
+    const Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
+    for (Py_ssize_t k = 0; fast && k < nkw; k++) {
+        PyObject *key = PyTuple_GetItem(kwnames, k);
+        int j = 0;
+        while (j < 3 && PyUnicode_CompareWithASCIIString(key, names[j]) != 0) j++;
+        if (j == 3 || given[j])
+            fast = 0;
+        else
+            pass[j] = args[nargs + k], given[j] = 1;
+    }
+    if (fast && given[0]) {
+        PyObject *result = py_ik(self, pass, 4);
+        if (result != Py_None) return result; /* the solutions, or an error */
+        Py_DECREF(result);
+    }
+    return km_call_fallback(self, "ik", args, nargs, kwnames);
+}
+#endif
 
 /* == section solver: not pasted, each extension prints its own after the runtime == */
 static int km_ik_solve(const double *T, const double *hint, int limits, double (*out)[KM_IK_N]) {
