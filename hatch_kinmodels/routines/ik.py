@@ -535,9 +535,10 @@ def _sp4(r, h, k, p, d, free, half: bool = False):
     return _trig(r, a, b, _sub(d, _mul(hk, kp)), free, half)
 
 
-def _sp3(r, k, p, q, dd):
-    """Every t with |rot(k, t) p - q|^2 = dd (SP3), as SP4 over q."""
-    return _sp4(r, q, k, p, _mul(0.5, _sub(_add(dot(p, p), dot(q, q)), dd)), 0.0)
+def _sp3(r, k, p, q, dd, free=0.0):
+    """Every t with |rot(k, t) p - q|^2 = dd (SP3), as SP4 over q (``free`` where every
+    t is one: p's circle about k all at q's distance, a family)."""
+    return _sp4(r, q, k, p, _mul(0.5, _sub(_add(dot(p, p), dot(q, q)), dd)), free)
 
 
 def _sp3_store(r, k, p, q, dd) -> tuple[str, int]:
@@ -758,7 +759,7 @@ def _sw_intersecting(r, ch, R06, w, hint, T) -> None:
     """Spherical wrist, axes 1 and 2 intersecting: SP3 (t3), SP2 (t1, t2), the wrist."""
     H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
-    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
+    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1), hint[2]) as j3:
         J3 = _Joint(*j3)
         v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
         with _sp2(r, H[0], w1, H[1], v, -hint[0]) as (a, j2):
@@ -897,7 +898,7 @@ def _position_intersecting(r, ch, w, hint, finish) -> None:
     t2); each arm to ``finish``."""
     H, P = ch.H, ch.P
     w1 = vsub(w, P[0])
-    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1)) as j3:
+    with _sp3(r, H[2], P[3], scale(-1.0, P[2]), dot(w1, w1), hint[2]) as j3:
         J3 = _Joint(*j3)
         v = vadd(P[2], mv(ch.rot(2, J3), P[3]))
         with _sp2(r, H[0], w1, H[1], v, -hint[0]) as (a, j2):

@@ -113,6 +113,22 @@ def test_the_iiwa_equals_eaik_with_joint_3_fixed():
     _eaik_agrees(module, np.random.default_rng(5), 25)
 
 
+def test_the_iiwa_holding_its_elbow_returns_a_member_of_its_family():
+    """Holding joint 4 leaves joints 1-3 a ball (axis 3 through the shoulder): the arm
+    turns about the shoulder-wrist line (a family), joint 3 the free joint of the elbow's
+    SP3, at q_near's value. Each solution reproduces the pose; on random configurations the
+    sample is among them (on the grid a second family at once may hide it)."""
+    request = dataclasses.replace(spec_request("iiwa14"), ik_free=("iiwa_joint_4",))
+    module = module_of(request)
+    assert module.IK_CLASS == "spherical_wrist_intersecting" and _held(module) == [3]
+    rng = np.random.default_rng(13)
+    for q in samples(module, rng, 30, grid=False):
+        T = module.fk(q)
+        solutions = module.ik(T, q_near=q, limits=False, free=[q[3]])
+        assert np.abs(module.fk(solutions) - T).max() <= 1e-10
+        assert min(wrapped_gap(s, q).max() for s in solutions) <= 1e-8
+
+
 def test_either_side_of_the_held_joint_may_turn():
     """The iiwa solved with the joints after the held one turned (not the two before it,
     as chosen): the same solutions, within rounding."""
