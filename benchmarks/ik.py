@@ -11,6 +11,7 @@ largest pose error of any solution through the module's own ``fk``. EAIK is opti
 from __future__ import annotations
 
 import dataclasses
+import time
 import timeit
 from pathlib import Path
 from types import ModuleType
@@ -21,13 +22,22 @@ ROOT = Path(__file__).resolve().parent.parent
 ROBOTS = ("ur5", "puma560")
 
 
+WALL = ("e3",)
+"""Candidates timed by the wall clock: EAIK's IK_batched runs threads (their CPU times
+would add up); every other candidate runs on one thread and is timed by the process's
+CPU time (``time.process_time``), which does not count the time the shared cores give
+to other processes (at a load average of 4-5 on 2 cores the wall clock's best of 15
+rounds still moved by 2x between runs)."""
+
+
 def _interleaved(timed: dict, rounds: int = 15) -> dict[str, float]:
     """Best time per call (us) of each ``name: (fn, number)``, the candidates measured in
     turn in each round, so that a change of the machine's load meets them all alike."""
     best = dict.fromkeys(timed, float("inf"))
     for _ in range(rounds):
         for name, (fn, number) in timed.items():
-            seconds = timeit.timeit(fn, number=number)
+            clock = time.perf_counter if name in WALL else time.process_time
+            seconds = timeit.Timer(fn, timer=clock).timeit(number=number)
             best[name] = min(best[name], seconds / number * 1e6)
     return best
 

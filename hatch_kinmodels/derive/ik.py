@@ -23,9 +23,10 @@ directly (``routines/ik.py``):
 Two axes are parallel when the sine of their angle is at most ``ANGLE_TOL``; two lines
 meet when they are at most ``DISTANCE_TOL`` (m) apart. When no class fits, the chain is
 read from the tip (the axes of T^-1, last joint first: a spherical shoulder becomes a
-spherical wrist). Joints named by ``[ik] free`` (the first or last of the chain) are held
-as parameters and the other six classified. A chain that fits no class stops the build
-with one line saying which axes miss by how much.
+spherical wrist). Joints named by ``[ik] free`` (the first or last of the chain, and at
+most one between solved joints: a :class:`Pivot`, classified at each of
+``PIVOT_SAMPLES``) are held as parameters and the other six classified. A chain that
+fits no class stops the build with one line saying which axes miss by how much.
 """
 
 from __future__ import annotations

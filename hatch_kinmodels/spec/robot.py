@@ -632,7 +632,8 @@ class RobotSpec:
                     "array of joint names",
                     "`[]`",
                     'joints held as parameters of `ik(T, free=...)` (a 7-joint arm); needs `"ik"` '
-                    "in `models`; the first or the last joints of the chain",
+                    "in `models`; the first or the last joints of the chain, and one between "
+                    "solved joints",
                 ),
             ),
         ),
