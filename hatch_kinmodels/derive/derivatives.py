@@ -30,18 +30,39 @@ from typing import Any
 __all__ = ["derivatives"]
 
 
-def _tangents(c: Any, entries: list[Any], seeds: tuple[Any, ...], held=frozenset()):
-    """Columns ``d entries / d seeds[k]``, one direction per seed, through the bindings
-    ``entries`` need (``held`` symbols are leaves: their values are not differentiated)."""
-    import sympy as sp
-
+def _tangents(c: Any, entries: list[Any], seeds: list[dict[Any, Any]], held=frozenset()):
+    """Columns ``d entries / d x_k``, one direction per seed map (input symbol -> its
+    derivative along ``x_k``), through the bindings ``entries`` need (``held`` symbols
+    are leaves: their values are not differentiated)."""
     from .autodiff import Differentiator, bound_trig
     from .passes import prune
 
     b = c.bindings
     walk = prune([a for a in b.assignments if a[0] not in held], entries)
     ad = Differentiator(b, walk, bound_trig(b), share=True)
-    return [ad.along({s: sp.Integer(1)}, entries) for s in seeds]
+    return [ad.along(s, entries) for s in seeds]
+
+
+def _directions(c: Any) -> tuple[list[dict[Any, Any]], list[dict[Any, Any]]]:
+    """The seeds of the NV configuration directions and of the NV velocity directions.
+
+    A configuration direction is the tangent along ``integrate(q, e_k t)`` at ``t = 0``
+    (``floating.motion_seeds`` at the unit velocity ``e_k``): a joint variable's own
+    symbol; for a floating base ``dp = R e_k`` (linear) or ``dR = R [e_k]x`` (angular),
+    for a ball joint ``dR = R [e_k]x``, the quaternion's symbols untouched (the rotation's
+    nine bound symbols are the leaves). Pinocchio's tangent-space convention
+    (``computeRNEADerivatives``: d/dq along ``q (+) dq``)."""
+    import sympy as sp
+
+    from .floating import motion_seeds
+
+    nv, one, zero = len(c.qd), sp.Integer(1), sp.Integer(0)
+    if c.base is None and c.plan.nq == c.plan.nv:  # a variable per direction: as before
+        along_q = [{s: one} for s in c.q]
+    else:
+        unit = [tuple(one if i == k else zero for i in range(nv)) for k in range(nv)]
+        along_q = [motion_seeds(c, e) for e in unit]
+    return along_q, [{s: one} for s in c.qd]
 
 
 def _matrix(columns: list[list[Any]]):
@@ -58,26 +79,30 @@ def derivatives(c: Any) -> dict[str, Any]:
 
     from .dynamics import ChainDynamics, inverse_ldlt, solve_ldlt
 
-    n, b, q, qd = len(c.q), c.bindings, c.q, c.qd
+    n, b, qd = len(c.qd), c.bindings, c.qd
+    q, v = _directions(c)
     out: dict[str, Any] = {}
     tau = list(c.out["inverse_dynamics"])
     out["dtau_dq"] = _matrix(_tangents(c, tau, q))
-    out["dtau_dqd"] = _matrix(_tangents(c, tau, qd))
+    out["dtau_dqd"] = _matrix(_tangents(c, tau, v))
     out["dg_dq"] = _matrix(_tangents(c, list(c.out["gravity"]), q))
 
     M = c.out["mass_matrix"]
     acc = [b.let(e) for e in c.out["forward_dynamics"]]
-    inputs = {*q, *qd}  # held: every bound value the accelerations read (a solution's
+    inputs = {*c.q, *qd}  # held: every bound value the accelerations read (a solution's
     # entry may be a negated symbol of the solve, ``-y3``, rather than its own binding)
     held = frozenset(s for a in acc for s in getattr(a, "free_symbols", ()) if s not in inputs)
-    dyn = ChainDynamics(c.request, c.plan, b, c.trig)
+    dyn = ChainDynamics(c.request, c.plan, b, c.trig, c.base)
     at_fd = list(dyn.rnea(qd, acc, c.load, c.com, c.request.armature))
-    variables, source = c.plan.variables, c.request.model.source
+    from .kinds import dof_names
+
+    variables = dof_names(c.request.model, c.plan.variables, c.base is not None)
+    source = c.request.model.source
 
     def solve(rhs: list[Any]) -> list[Any]:
         return solve_ldlt(b, M, rhs, variables, source)
 
-    for name, seeds in (("dqdd_dq", q), ("dqdd_dqd", qd)):
+    for name, seeds in (("dqdd_dq", q), ("dqdd_dqd", v)):
         columns = _tangents(c, at_fd, seeds, held)
         out[name] = _matrix([solve([-e for e in col]) for col in columns])
     out["minv"] = inverse_ldlt(b, M, variables, source)

@@ -22,6 +22,7 @@ __all__ = [
     "NV_BASE",
     "FloatingBase",
     "floating_base",
+    "motion_seeds",
     "quaternion_rotation",
     "rotation_rates",
 ]
@@ -134,3 +135,25 @@ def floating_base(b: Bindings, q) -> FloatingBase:
     import sympy as sp
 
     return FloatingBase(R=quaternion_rotation(b, q[3:7]), p=sp.Matrix(q[0:3]))
+
+
+def motion_seeds(c: Any, v) -> dict[Any, Any]:
+    """The derivatives of a ``kinds.Context``'s configuration symbols along the velocity
+    ``v`` (NV entries): each joint variable's rate; a floating base's rotation and
+    position, and a ball joint's rotation, by their angular (and linear) velocity
+    (``rotation_rates``). At ``v = qd`` these are the time derivatives along the motion;
+    at a unit ``v = e_k`` the tangent along ``integrate(q, e_k t)`` at ``t = 0``
+    (``R [e_k]x``, ``R e_k``): the derivatives' k-th direction."""
+    plan, o = c.plan, 0 if c.base is None else NV_BASE
+    if c.base is None and plan.nq == plan.nv:  # one rate per variable
+        return dict(zip(c.q, v, strict=True))
+    seeds = {} if c.base is None else c.base.rates(c.bindings, v)
+    balls = {s.variable: s for s in plan.steps if s.joint.ball}
+    for i, start in enumerate(plan.q_index):
+        at = o + plan.v_index[i]
+        if i in balls:
+            R = c.trig.rotation(balls[i])
+            seeds.update(rotation_rates(c.bindings, R, v[at : at + 3]))
+        else:
+            seeds[c.joint_q[start]] = v[at]
+    return seeds

@@ -112,29 +112,10 @@ def _jacobian_dot(c: Context) -> None:
 
     entries = list(c.out["jacobian"])
     ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), bound_trig(c.bindings))
-    seeds = _motion_seeds(c)
+    from .floating import motion_seeds
+
+    seeds = motion_seeds(c, c.qd)
     c.out["jacobian_dot"] = sp.Matrix(6, len(c.qd), ad.along(seeds, entries))
-
-
-def _motion_seeds(c: Context) -> dict[Any, Any]:
-    """The time derivatives of the configuration's symbols along the velocity ``qd``: each
-    joint variable's rate; a floating base's rotation and position, and a ball joint's
-    rotation, by their angular (and linear) velocity (``floating.rotation_rates``)."""
-    from .floating import rotation_rates
-
-    plan, o = c.plan, 0 if c.base is None else 6
-    if c.base is None and plan.nq == plan.nv:  # one rate per variable
-        return dict(zip(c.q, c.qd, strict=True))
-    seeds = {} if c.base is None else c.base.rates(c.bindings, c.qd)
-    balls = {s.variable: s for s in plan.steps if s.joint.ball}
-    for i, start in enumerate(plan.q_index):
-        v = o + plan.v_index[i]
-        if i in balls:
-            R = c.trig.rotation(balls[i])
-            seeds.update(rotation_rates(c.bindings, R, c.qd[v : v + 3]))
-        else:
-            seeds[c.joint_q[start]] = c.qd[v]
-    return seeds
 
 
 def _gravity(c: Context) -> None:
@@ -279,7 +260,6 @@ def _ik(c: Context) -> None:
 def _derivatives(c: Context) -> None:
     from .derivatives import derivatives
 
-    _refuse_balls(c, "derivatives")
     c.out.update(derivatives(c))
 
 

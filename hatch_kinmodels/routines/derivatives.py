@@ -16,6 +16,18 @@ Spec = tuple[str, tuple[Argument, ...], tuple[Output, ...], Doc]
 """(name, arguments, outputs, docstring) of one function."""
 
 
+_TANGENT = (
+    "By q means in the tangent space, as Pinocchio's derivatives: column k is the",
+    "derivative along ``integrate(q, e_k t)`` at t = 0, NV columns (a floating base's",
+    "six: its linear then angular velocity in the base frame; a ball joint's three:",
+    "its angular velocity in the child frame).",
+)
+_TANGENT_HESSIAN = (
+    "k runs over the NV tangent directions (``integrate(q, e_k t)``); the Jacobian is",
+    "``jacobian``'s (world frame for a floating base).",
+)
+
+
 def _square(d: Any, name: str, output: str, nj: int) -> Output:
     M = d.output(output)
     return Output(name, (nj, nj), tuple(M[i, j] for i in range(nj) for j in range(nj)))
@@ -38,6 +50,8 @@ def derivative_specs(
     q_doc = _vector("q", nj, "Joint variables")
     qd_doc = _vector("qd", nj, "Joint velocities")
     square = (f"Shape ({nj}, {nj}), or (N, {nj}, {nj}) for a batch; entry (i, k) is the",)
+    tangent = len(d.q) != len(d.qd)  # a floating base or ball joints: NQ > NV
+    by_q = _TANGENT if tangent else ()
 
     def ret(name: str, of: str) -> DocEntry:
         return DocEntry(name, "ndarray", (*square, f"derivative of {of}_i by the k-th variable."))
@@ -52,6 +66,7 @@ def derivative_specs(
                     "Partial derivatives of ``inverse_dynamics`` by q and by qd (exact: forward-",
                     "mode tangents of the same RNEA; d tau / d qdd is ``mass_matrix(q)``).",
                     "Pinocchio's computeRNEADerivatives (dtau_dq, dtau_dv).",
+                    *by_q,
                 ),
                 (q_doc, qd_doc, _vector("qdd", nj, "Joint accelerations"), *payload_docs),
                 (ret("dtau_dq", "tau"), ret("dtau_dqd", "tau")),
@@ -71,6 +86,7 @@ def derivative_specs(
                     "dqdd/dx = -M^-1 dtau/dx at qdd = forward_dynamics(q, qd, tau) (d qdd /",
                     "d tau is ``minv``), from the LDL^T factors forward dynamics uses.",
                     "Pinocchio's computeABADerivatives (ddq_dq, ddq_dv, Minv).",
+                    *by_q,
                 ),
                 (q_doc, qd_doc, _vector("tau", nj, "Joint torques"), *payload_docs),
                 (
@@ -92,6 +108,7 @@ def derivative_specs(
                 (
                     "Derivative of ``gravity`` by q (Pinocchio's",
                     "computeGeneralizedGravityDerivatives).",
+                    *by_q,
                 ),
                 (q_doc, *payload_docs),
                 (ret("dg_dq", "g"),),
@@ -111,6 +128,7 @@ def derivative_specs(
                         "each joint variable: ``H[r, j, k] = d J[r, j] / d q_k`` (Pinocchio's",
                         "getFrameKinematicHessian(..., LOCAL_WORLD_ALIGNED) of the tip, element",
                         "(r, j, k) of its Eigen tensor); ``H @ qd`` is ``jacobian_dot(q, qd)``.",
+                        *(_TANGENT_HESSIAN if tangent else ()),
                     ),
                     (q_doc,),
                     (

@@ -301,7 +301,7 @@ def _read_ik_free(
     return _ik_free(table, where, values["models"])
 
 
-FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives")
+FLOATING_REFUSED: tuple[str, ...] = ("ik",)
 """Model kinds not built for a floating base yet."""
 
 

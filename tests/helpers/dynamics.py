@@ -59,6 +59,19 @@ def _rate_map(model: RobotModel, variables, base, index_of) -> list[tuple[int, i
     return rows
 
 
+def kinematic_hessian(pin, m, d, qq, frame: int, G) -> np.ndarray:
+    """Pinocchio's ``getFrameKinematicHessian`` (LOCAL_WORLD_ALIGNED) of ``frame`` at
+    ``qq``, mapped through ``G``: ``H[r, j, k] = sum H_ref[r, a, b] G[a, j] G[b, k]``. The
+    Hessian comes back from the bindings as Eigen's column-major buffer in a C-ordered
+    array, so it is read in that order. Leaves ``d`` with the frames placed at ``qq``."""
+    pin.computeJointJacobians(m, d, qq)
+    pin.framesForwardKinematics(m, d, qq)
+    pin.computeJointKinematicHessians(m, d, qq)
+    raw = pin.getFrameKinematicHessian(m, d, frame, pin.LOCAL_WORLD_ALIGNED)
+    H = np.asarray(raw).ravel(order="K").reshape(raw.shape, order="F")
+    return np.einsum("rab,aj,bk->rjk", H, G, G)
+
+
 class PinocchioDynamics:
     """Pinocchio (``crba``, ``nonLinearEffects``, ``rnea``, ``computeCoriolisMatrix``,
     ``aba``, ``getFrameJacobianTimeVariation``) on the URDF of ``model``."""
@@ -121,19 +134,13 @@ class PinocchioDynamics:
     def derivatives(self, q, qd, qdd) -> dict[str, np.ndarray]:
         """``computeRNEADerivatives``, ``computeGeneralizedGravityDerivatives`` and the tip's
         ``getFrameKinematicHessian`` (LOCAL_WORLD_ALIGNED, rotated into the base frame),
-        mapped through ``G``: ``d/dq = G^T (d/dq_ref) G`` for torques, ``H[r, j, k] =
-        sum H_ref[r, a, b] G[a, j] G[b, k]``. The Hessian comes back from the bindings as
-        Eigen's column-major buffer in a C-ordered array, so it is read in that order."""
+        mapped through ``G``: ``d/dq = G^T (d/dq_ref) G`` for torques, the Hessian as
+        ``kinematic_hessian`` maps it."""
         pin, m, d, G = self.pin, self.m, self.d, self.G
         qq, v, a = self._q(q), G @ np.asarray(qd), G @ np.asarray(qdd)
         dq, dv, _ = pin.computeRNEADerivatives(m, d, qq, v, a)
         dg = pin.computeGeneralizedGravityDerivatives(m, d, qq)
-        pin.computeJointJacobians(m, d, qq)
-        pin.framesForwardKinematics(m, d, qq)
-        pin.computeJointKinematicHessians(m, d, qq)
-        raw = pin.getFrameKinematicHessian(m, d, self.tip, pin.LOCAL_WORLD_ALIGNED)
-        H = np.asarray(raw).ravel(order="K").reshape(raw.shape, order="F")
-        H = np.einsum("rab,aj,bk->rjk", H, G, G)
+        H = kinematic_hessian(pin, m, d, qq, self.tip, G)
         Rb = d.oMf[self.base].rotation
         H = np.concatenate([np.einsum("xy,yjk->xjk", Rb.T, H[3 * i : 3 * i + 3]) for i in (0, 1)])
         return {"dtau_dq": G.T @ dq @ G, "dtau_dqd": G.T @ dv @ G, "dg_dq": G.T @ dg @ G, "H": H}

@@ -75,10 +75,10 @@ class PinocchioFloating:
         out["Jdot"] = np.array([pin.getFrameJacobianTimeVariation(m, d, i, lwa) @ G for i in ids])
         return out
 
-    def aba(self, q, v, tau) -> np.ndarray:
-        """``aba`` on the model reduced to the free-flyer and the variables' joints (the
-        others locked at their reference; models without mimic joints), the variables
-        mapped to the reduced model's order."""
+    def _reduced(self, q):
+        """The model reduced to the free-flyer and the variables' joints (the others locked
+        at their reference; models without mimic joints: Pinocchio's aba sees them as
+        free), its configuration at ``q`` and ``P``, the variables' columns in its order."""
         pin, m = self.pin, self.m
         keep = set(self.variables)
         locked = [i for i in range(2, m.njoints) if m.names[i] not in keep]
@@ -93,8 +93,48 @@ class PinocchioFloating:
             assert joint.nq == 1, "one q entry per variable"
             P[joint.idx_v, 6 + i] = 1.0
             qq[joint.idx_q] = q[7 + i]
+        return reduced, qq, P
+
+    def aba(self, q, v, tau) -> np.ndarray:
+        """``aba`` on the reduced model (``_reduced``), the variables in its order."""
+        reduced, qq, P = self._reduced(q)
         data = reduced.createData()
-        return P.T @ pin.aba(reduced, data, qq, P @ np.asarray(v), P @ np.asarray(tau))
+        return P.T @ self.pin.aba(reduced, data, qq, P @ np.asarray(v), P @ np.asarray(tau))
+
+    def aba_derivatives(self, q, v, tau) -> dict[str, np.ndarray]:
+        """``computeABADerivatives`` on the reduced model (``_reduced``): ddq_dq, ddq_dv
+        and Minv in the module's columns."""
+        reduced, qq, P = self._reduced(q)
+        data = reduced.createData()
+        self.pin.computeABADerivatives(reduced, data, qq, P @ np.asarray(v), P @ np.asarray(tau))
+        minv = np.triu(data.Minv) + np.triu(data.Minv, 1).T
+        return {
+            "dqdd_dq": P.T @ data.ddq_dq @ P,
+            "dqdd_dqd": P.T @ data.ddq_dv @ P,
+            "minv": P.T @ minv @ P,
+        }
+
+    def derivatives(self, q, v, a, tip: str) -> dict[str, np.ndarray]:
+        """``computeRNEADerivatives`` and ``computeGeneralizedGravityDerivatives`` (tangent
+        space: NV columns), the forward dynamics' derivatives they give at ``a``
+        (``-M^-1 dtau``, mimic joints included, where ``computeABADerivatives`` cannot go)
+        and the ``tip``'s ``getFrameKinematicHessian`` (LOCAL_WORLD_ALIGNED: world axes),
+        mapped through ``G``."""
+        from tests.helpers.dynamics import kinematic_hessian
+
+        pin, m, d, G = self.pin, self.m, self.d, self.G
+        qq, vv, aa = self.q(q), G @ np.asarray(v), G @ np.asarray(a)
+        dq, dv, _ = (np.array(x, copy=True) for x in pin.computeRNEADerivatives(m, d, qq, vv, aa))
+        dg = np.array(pin.computeGeneralizedGravityDerivatives(m, d, qq), copy=True)
+        M = pin.crba(m, d, qq)
+        M = G.T @ (np.triu(M) + np.triu(M, 1).T) @ G
+        minv = np.linalg.inv(M)
+        out = {"dtau_dq": G.T @ dq @ G, "dtau_dqd": G.T @ dv @ G, "dg_dq": G.T @ dg @ G}
+        out["dqdd_dq"] = -minv @ out["dtau_dq"]
+        out["dqdd_dqd"] = -minv @ out["dtau_dqd"]
+        out["minv"] = minv
+        out["H"] = kinematic_hessian(pin, m, d, qq, m.getFrameId(tip), G)
+        return out
 
 
 def pinocchio_centroidal(ref: PinocchioFloating, q, v) -> dict[str, np.ndarray]:
