@@ -10,7 +10,8 @@ armature included), the bias at a random velocity (``mj_rne``), the Jacobian's t
 derivative (``mj_jacDot``), and the functions against each other (``C qd + g`` is the
 bias, inverse dynamics is ``M qdd + bias``, forward dynamics inverts it). With
 derivatives: each against fourth-order central differences of the module's own dynamics
-and Jacobian (``DERIVATIVE_TOLERANCE`` of the values' scale). DH robots are
+and Jacobian (``DERIVATIVE_TOLERANCE`` of the values' scale; by q along ``integrate`` for a
+floating base or ball joints, the tangent space). DH robots are
 compared with a closed-form numpy product of the DH transforms (pose, Jacobian from the
 joint axes, gravity from the link masses), their dynamics functions with each other.
 
@@ -187,50 +188,70 @@ to ~1e-10 of the value's scale, so a wrong derivative stands far above it."""
 STEP = 1e-3
 
 
-def _central(f: Callable[[np.ndarray], Any], x: np.ndarray) -> np.ndarray:
-    """``d f / d x`` (direction last) by fourth-order central differences."""
+def _central(
+    f: Callable[[np.ndarray], Any],
+    x: np.ndarray,
+    tangent: Callable[..., np.ndarray] | None = None,
+    nv: int = 0,
+) -> np.ndarray:
+    """``d f / d x`` (direction last) by fourth-order central differences: along ``x + t
+    e_k``, or, given ``tangent`` (a module's ``integrate``, for a configuration with a
+    floating base or ball joints), along ``tangent(x, e_k, t)``, one direction per velocity
+    entry (``nv``): the tangent-space derivative the module's derivatives give."""
+
+    def at(t: float, e: np.ndarray) -> Any:
+        return np.asarray(f(x + t * e if tangent is None else tangent(x, e, t)))
+
     columns = []
-    for e in np.eye(len(x)) * STEP:
-        near = np.asarray(f(x + e)) - np.asarray(f(x - e))
-        far = np.asarray(f(x + 2 * e)) - np.asarray(f(x - 2 * e))
+    for e in np.eye(len(x) if tangent is None else nv):
+        near, far = at(STEP, e) - at(-STEP, e), at(2 * STEP, e) - at(-2 * STEP, e)
         columns.append((8 * near - far) / (12 * STEP))
     return np.stack(columns, axis=-1)
 
 
 def _compare_derivatives(
-    spec: RobotSpec, module: types.ModuleType, q: np.ndarray, qd: np.ndarray, qdd: np.ndarray
+    spec: RobotSpec,
+    module: types.ModuleType,
+    q: np.ndarray,
+    qd: np.ndarray,
+    qdd: np.ndarray,
+    names: list[str] | None = None,
 ) -> None:
     """The derivatives (``derivatives`` kind) against central differences of the module's
-    own dynamics: the worst variable (column) is named."""
+    own dynamics, by q along ``integrate`` when the module has it (a floating base, ball
+    joints): the worst velocity entry (column, of ``names``) is named."""
     if not hasattr(module, "inverse_dynamics_derivatives"):
         return
-    names = list(module.JOINT_NAMES)
+    names = list(module.JOINT_NAMES) if names is None else names
     at = np.concatenate([q, qd])
     tau = np.asarray(module.inverse_dynamics(q, qd, qdd))
     fd = module.forward_dynamics
+    tangent = getattr(module, "integrate", None)
+
+    def by_q(f: Callable[[np.ndarray], Any]) -> np.ndarray:
+        return _central(f, q, tangent, len(qd))
+
     pairs = [
         (
             "d tau / d q",
             module.inverse_dynamics_derivatives(q, qd, qdd)[0],
-            _central(lambda x: module.inverse_dynamics(x, qd, qdd), q),
+            by_q(lambda x: module.inverse_dynamics(x, qd, qdd)),
         ),
         (
             "d tau / d qd",
             module.inverse_dynamics_derivatives(q, qd, qdd)[1],
             _central(lambda x: module.inverse_dynamics(q, x, qdd), qd),
         ),
-        ("d g / d q", module.gravity_derivative(q), _central(module.gravity, q)),
+        ("d g / d q", module.gravity_derivative(q), by_q(module.gravity)),
     ]
     dq, dqd, minv = module.forward_dynamics_derivatives(q, qd, tau)
     pairs += [
-        ("d qdd / d q", dq, _central(lambda x: fd(x, qd, tau), q)),
+        ("d qdd / d q", dq, by_q(lambda x: fd(x, qd, tau))),
         ("d qdd / d qd", dqd, _central(lambda x: fd(q, x, tau), qd)),
         ("inverse mass matrix", minv, _central(lambda x: fd(q, qd, x), tau)),
     ]
     if hasattr(module, "kinematic_hessian"):
-        pairs.append(
-            ("kinematic Hessian", module.kinematic_hessian(q), _central(module.jacobian, q))
-        )
+        pairs.append(("kinematic Hessian", module.kinematic_hessian(q), by_q(module.jacobian)))
     for what, ours, reference in pairs:
         scale = max(1.0, float(np.abs(reference).max()))
         diff = np.abs(np.asarray(ours) - reference) / scale
@@ -417,6 +438,7 @@ def verify_floating(
             _check(spec, names, "inverse dynamics torque", tau, M @ a + bias, at, "entry")
             fd = module.forward_dynamics(q, v, tau)
             _check(spec, names, "forward dynamics", fd, a, at, "entry")
+            _compare_derivatives(spec, module, q, v, a, names)  # along integrate
         if free:
             _compare_free(spec, module, m, d, base, names, q, v)
     return samples
@@ -617,7 +639,7 @@ def _verify_fixed(
         mujoco.mj_rne(m, d, 0, bias)  # qfrc_bias at this velocity
         M_ref = G.T @ full @ G + armature
         _compare_dynamics(spec, module, q, qd, qdd, M_ref, G.T @ bias, Jdot_ref, names)
-        _compare_derivatives(spec, module, q, qd, qdd)
+        _compare_derivatives(spec, module, q, qd, qdd, names)
         if hasattr(module, "com") and module.NQ == module.NV:  # ball joints: not yet
             com_ref, h_ref = _subtree_momentum(mujoco, m, d, roots, T_wb)
             _compare_centroidal(spec, module, q, qd, com_ref, h_ref)

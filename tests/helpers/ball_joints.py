@@ -28,18 +28,16 @@ def ball_arm_mjcf(floating: bool) -> str:
     return f"<mujoco><worldbody>{body}</worldbody></mujoco>"
 
 
-def ball_arm(folder: Path, floating: bool, name: str, kinds: frozenset[str]) -> tuple[Any, Any]:
-    """(MuJoCo model, generated module ``name`` of ``kinds``) of the arm, the trunk its base
-    when ``floating`` (else the world), its tip the hand and ``f`` a frame."""
+def ball_arm_request(floating: bool, name: str, kinds: frozenset[str]) -> Any:
+    """The request of the arm's module ``name`` of ``kinds``: the trunk its base when
+    ``floating`` (else the world), its tip the hand and ``f`` a frame."""
     from hatch_kinmodels.derive import ModelRequest
     from hatch_kinmodels.describe.mjcf import model_from_mujoco
-    from hatch_kinmodels.emit import emit_module
     from tests.helpers import require
-    from tests.helpers.robots import import_source
 
     mujoco = require("mujoco")
     m = mujoco.MjModel.from_xml_string(ball_arm_mjcf(floating))
-    request = ModelRequest(
+    return ModelRequest(
         name=name,
         model=model_from_mujoco(m, name=name, source="ball.xml"),
         base="trunk" if floating else "world",
@@ -48,4 +46,38 @@ def ball_arm(folder: Path, floating: bool, name: str, kinds: frozenset[str]) -> 
         kinds=kinds,
         floating=floating,
     )
+
+
+def ball_arm(folder: Path, floating: bool, name: str, kinds: frozenset[str]) -> tuple[Any, Any]:
+    """(MuJoCo model, generated module) of ``ball_arm_request``."""
+    from hatch_kinmodels.emit import emit_module
+    from tests.helpers import require
+    from tests.helpers.robots import import_source
+
+    mujoco = require("mujoco")
+    m = mujoco.MjModel.from_xml_string(ball_arm_mjcf(floating))
+    request = ball_arm_request(floating, name, kinds)
     return m, import_source(emit_module(request), folder / f"{name}.py", name)
+
+
+def pinocchio_ball_arm(folder: Path, floating: bool) -> Any:
+    """Pinocchio's model of the arm, read from the same MJCF (``buildModelFromMJCF``: the
+    ball joints as ``JointModelSpherical``, the free joint as ``JointModelFreeFlyer``, the
+    shoulder's armature on its three velocity entries); its q and v are the module's."""
+    from tests.helpers import require
+
+    pin = require("pinocchio")
+    path = folder / ("ball_arm_floating.xml" if floating else "ball_arm.xml")
+    path.write_text(ball_arm_mjcf(floating), encoding="utf-8")
+    return pin.buildModelFromMJCF(str(path))
+
+
+def unit_quaternions(mod: Any, q) -> Any:
+    """``q`` of module ``mod`` with its base's and ball joints' quaternions normalised
+    (what Pinocchio and MuJoCo take)."""
+    import numpy as np
+
+    out = np.array(q, dtype=float)
+    for at in [3] * bool(mod.FLOATING) + [b[0] for b in mod._BALLS]:
+        out[at : at + 4] /= np.linalg.norm(out[at : at + 4])
+    return out

@@ -11,8 +11,45 @@ from __future__ import annotations
 
 import numpy as np
 
+from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.model import RobotModel
-from tests.helpers.robots import full_values, moving_joints, pinocchio_q, to_urdf
+from tests.helpers.robots import full_values, moving_joints, pinocchio_q, random_model, to_urdf
+
+
+def random_floating_request(
+    seed: int, n: int, branches: int, name: str, kinds, frames: int = 0, **kw
+) -> ModelRequest:
+    """A random floating tree (``robots.random_model``: prismatic joints, mimic joints unless
+    ``mimic=False``) as a request of ``kinds``, its last ``frames`` links off the tip as
+    frames; ``kw`` other ``random_model`` options or request fields (``gravity_vector``,
+    ``armature``)."""
+    fields = {k: kw.pop(k) for k in ("gravity_vector", "armature") if k in kw}
+    model, base, tip = random_model(seed, n, branches, **kw)
+    chosen = tuple(j.child for j in model.joints if j.child != tip)[-frames:] if frames else ()
+    return ModelRequest(
+        name=name,
+        model=model,
+        base=base,
+        tip=tip,
+        frames=chosen,
+        kinds=frozenset(kinds),
+        floating=True,
+        **fields,
+    )
+
+
+def tangent_central(f, integrate, q, nv: int, h: float = 1e-3) -> np.ndarray:
+    """``d f / d q`` in the tangent space by fourth-order central differences along
+    ``integrate(q, e_k, t)`` (the module's own ``integrate``): one column (last axis) per
+    velocity entry, Pinocchio's convention for derivatives by q."""
+
+    def at(t: float, e: np.ndarray) -> np.ndarray:
+        return np.asarray(f(integrate(q, e, t)))
+
+    columns = [
+        (8 * (at(h, e) - at(-h, e)) - (at(2 * h, e) - at(-2 * h, e))) / (12 * h) for e in np.eye(nv)
+    ]
+    return np.stack(columns, axis=-1)
 
 
 def random_state(rng: np.random.Generator, nj: int, nv: int):

@@ -16,7 +16,7 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
-from tests.helpers.ball_joints import ball_arm
+from tests.helpers.ball_joints import ball_arm, ball_arm_request
 from tests.helpers.ball_joints import ball_arm_mjcf as mjcf
 from tests.helpers.robots import import_source
 
@@ -171,7 +171,7 @@ def test_a_batch_equals_its_rows(arm):
             np.testing.assert_allclose(batch[k], f(*(x[k] for x in args)), atol=1e-12)
 
 
-def test_ik_and_derivatives_refuse_ball_joints():
+def test_ik_refuses_ball_joints():
     mujoco = require("mujoco")
     from hatch_kinmodels.describe.mjcf import model_from_mujoco
     from hatch_kinmodels.routines import model_module
@@ -179,26 +179,17 @@ def test_ik_and_derivatives_refuse_ball_joints():
     model = model_from_mujoco(
         mujoco.MjModel.from_xml_string(mjcf(False)), name="b", source="ball.xml"
     )
-    req = ModelRequest(
-        name="b", model=model, base="world", tip="hand", kinds=frozenset({"derivatives"})
-    )
+    req = ModelRequest(name="b", model=model, base="world", tip="hand", kinds=frozenset({"ik"}))
     with pytest.raises(DescriptionError, match=r"^ball.xml: joint 'shoulder' is a ball joint; "):
         model_module(req)
 
 
 @pytest.mark.compiler
 def test_c_backend_equals_python(tmp_path):
-    mujoco = require("mujoco")
-    from hatch_kinmodels.describe.mjcf import model_from_mujoco
     from tests.helpers.compiled import both
 
-    m = mujoco.MjModel.from_xml_string(mjcf(True))
-    model = model_from_mujoco(m, name="ball", source="ball.xml")
-    req = ModelRequest(
-        name="ballc", model=model, base="trunk", tip="hand", frames=("f",),
-        kinds=frozenset({"kinematics", "dynamics", "coriolis"}), floating=True,
-    )  # fmt: skip
-    py, c = both(req, tmp_path)
+    kinds = frozenset({"kinematics", "dynamics", "coriolis"})
+    py, c = both(ball_arm_request(True, "ballc", kinds), tmp_path)
     rng = np.random.default_rng(6)
     rows = [state(rng, py) for _ in range(3)]
     Q, V, A = (np.array([r[k] for r in rows]) for k in range(3))

@@ -21,7 +21,12 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
-from tests.helpers.floating import PinocchioFloating, random_state, unit_q
+from tests.helpers.floating import (
+    PinocchioFloating,
+    random_floating_request,
+    random_state,
+    unit_q,
+)
 from tests.helpers.robots import import_source, random_model
 
 TOL = 1e-9
@@ -31,17 +36,9 @@ DYNAMICS = frozenset({"kinematics", "dynamics", "coriolis"})
 
 
 def floating_request(seed: int, n: int, branches: int, **kw) -> ModelRequest:
-    model, base, tip = random_model(seed, n, branches, **kw)
-    frames = tuple(j.child for j in model.joints if j.child != tip)[-2:]
-    return ModelRequest(
-        name=f"float{seed}",
-        model=model,
-        base=base,
-        tip=tip,
-        frames=frames,
-        kinds=DYNAMICS,
-        floating=True,
-        gravity_vector=(0.3, -0.2, -9.81),
+    gravity = (0.3, -0.2, -9.81)
+    return random_floating_request(
+        seed, n, branches, f"float{seed}", DYNAMICS, frames=2, gravity_vector=gravity, **kw
     )
 
 
@@ -294,11 +291,6 @@ def _spec(tmp_path: Path, text: str):
             r"asks for 'ik', which floating-base modules do not have yet; remove it$",
         ),
         (
-            'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\nfloating = true\n'
-            'models = ["kinematics", "derivatives"]\n',
-            r"asks for 'derivatives', which floating-base modules do not have yet; remove it$",
-        ),
-        (
             'mjcf = "descriptions/quadruped.xml"\ntip = "trunk"\nbase = "fl_shank"\n'
             "floating = true\n",
             r"^robot.toml: option `tip` of robot 'robot': .*'trunk'",
@@ -424,10 +416,10 @@ def test_a_urdf_floating_joint_is_the_base(tmp_path):
         np.testing.assert_allclose(got, want, rtol=0, atol=TOL * 10, err_msg=name)
 
 
-def test_a_floating_request_with_derivatives_is_refused():
+def test_a_floating_request_with_ik_is_refused():
     """The spec refuses it first; a request made in code gets the same one line."""
     from hatch_kinmodels.routines import model_module
 
-    req = dataclasses.replace(REQUESTS["plain"](), kinds=frozenset({"derivatives"}))
-    with pytest.raises(KinModelsError, match=r'^rand.urdf: a floating base has no "derivatives"'):
+    req = dataclasses.replace(REQUESTS["plain"](), kinds=frozenset({"ik"}))
+    with pytest.raises(KinModelsError, match=r'^rand.urdf: a floating base has no "ik" yet'):
         model_module(req)

@@ -24,7 +24,12 @@ from hatch_kinmodels.emit import emit_module
 from tests.helpers import require
 from tests.helpers.ball_joints import ball_arm as build_ball_arm
 from tests.helpers.dynamics import with_payload
-from tests.helpers.floating import PinocchioFloating, pinocchio_centroidal, random_state
+from tests.helpers.floating import (
+    PinocchioFloating,
+    pinocchio_centroidal,
+    random_floating_request,
+    random_state,
+)
 from tests.helpers.robots import import_source, random_model
 
 TOL = 1e-9
@@ -35,10 +40,7 @@ FUNCTIONS = ("com", "com_jacobian", "centroidal_momentum_matrix")
 
 
 def floating_request(seed: int, n: int, branches: int, **kw) -> ModelRequest:
-    model, base, tip = random_model(seed, n, branches, **kw)
-    return ModelRequest(
-        name=f"fc{seed}", model=model, base=base, tip=tip, kinds=KINDS, floating=True
-    )
+    return random_floating_request(seed, n, branches, f"fc{seed}", KINDS, **kw)
 
 
 REQUESTS = {
