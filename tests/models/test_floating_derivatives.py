@@ -56,7 +56,13 @@ def tree(request, tmp_path_factory):
     return req, import_source(emit_module(req), folder / f"{req.name}.py", req.name)
 
 
-@pytest.fixture(scope="module", params=[False, True], ids=["fixed", "floating"])
+@pytest.fixture(
+    scope="module",
+    params=[
+        pytest.param(False, id="fixed"),
+        pytest.param(True, id="floating", marks=pytest.mark.seeds),
+    ],
+)
 def balls(request, tmp_path_factory):
     """(module, Pinocchio model) of the arm with two ball joints, a hinge and a slide."""
     folder = tmp_path_factory.mktemp("dball")

@@ -249,6 +249,42 @@ def test_ball_joints_verify_and_a_wrong_column_is_named(tmp_path, floating):
         verify_all(spec, bad)
 
 
+@pytest.mark.parametrize(
+    ("floating", "column", "name"),
+    [
+        pytest.param(False, 1, "shoulder wy", id="fixed"),
+        pytest.param(True, 4, "base wy", id="floating", marks=pytest.mark.seeds),
+    ],
+)
+def test_ball_and_floating_derivatives_are_checked_along_integrate(
+    tmp_path, floating, column, name
+):
+    """The ball-joint arm with derivatives: verify compares them with central differences
+    along ``integrate`` (the tangent space) and passes, and names the velocity entry (a
+    ball joint's or the base's axis) of a d tau / d q column off by 1e-5."""
+    from tests.helpers.ball_joints import ball_arm_mjcf
+
+    (tmp_path / "arm.xml").write_text(ball_arm_mjcf(floating), encoding="utf-8")
+    extra = {"floating": True} if floating else {}
+    spec = robot_spec(
+        tmp_path, "mjcf", "arm.xml", "trunk" if floating else "world", "hand",
+        frames=["f"], models=["kinematics", "derivatives"], **extra,
+    )  # fmt: skip
+    good = generate_one(spec).text
+    shown: list[str] = []
+    verify_all(spec, good, display=shown.append)
+    assert "derivatives (central differences, 1e-7 of scale)" in shown[-1]
+    bad = good + (
+        "\n_good = inverse_dynamics_derivatives\n"
+        "def inverse_dynamics_derivatives(q, qd, qdd, load=0.0, com=(0.0, 0.0, 0.0)):\n"
+        "    dq, dqd = _good(q, qd, qdd, load, com)\n"
+        f"    dq[2, {column}] += 1e-5\n"
+        "    return dq, dqd\n"
+    )
+    with pytest.raises(DescriptionError, match=rf"robot 'r': d tau / d q, variable '{name}'"):
+        verify_all(spec, bad)
+
+
 @pytest.mark.parametrize("kind", ["urdf", "mjcf"])
 def test_centroidal_quantities_are_checked_against_mujocos_subtrees(kind, tmp_path):
     """``models`` with centroidal: verify compares the centre of mass and the momentum with
