@@ -28,7 +28,7 @@ import tempfile
 import time
 import timeit
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from types import ModuleType
 from typing import Any
@@ -1191,6 +1191,105 @@ def bench_derivatives(urdf: Path, tmp: Path, qs: np.ndarray, big: np.ndarray) ->
     return out
 
 
+def bench_floating_derivatives(tmp: Path, n_batch: int) -> str:
+    """The example project's quadruped (MJCF, floating, 12 joints, NV = 18) with
+    derivatives: generation (CPU: derive and emit the Python module, then the C source, then
+    the compiler's CPU), the C backend's inverse and forward dynamics derivatives (one call,
+    a batch of ``n_batch``) against Pinocchio's computeRNEADerivatives and
+    computeABADerivatives on its model of the same MJCF (the same q and v), one call and a
+    Python loop; the largest difference from Pinocchio."""
+    import pinocchio as pin
+
+    from hatch_kinmodels.derive import derive
+    from hatch_kinmodels.emit import emit_sources
+    from hatch_kinmodels.emit.backends import extension_name
+    from hatch_kinmodels.pipeline.generate import build_request
+    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
+    from hatch_kinmodels.spec import load_spec_file
+
+    example = ROOT / "example_project"
+    spec = load_spec_file(example / "robot_specs" / "quadruped.toml", root=example)
+    request = build_request(spec)
+    request = replace(request, name="quadder", kinds=frozenset(request.kinds | {"derivatives"}))
+    _clear_sympy_cache()
+    start = time.process_time()
+    derivation = derive(request)
+    emit_sources(request, "python", derivation)
+    generation = time.process_time() - start
+    start = time.process_time()
+    text, c_source = emit_sources(request, "c", derivation)
+    emit_c = time.process_time() - start
+    before = _child_cpu()
+    binary = compile_extension(find_toolchain(), extension_name("quadder"), c_source)
+    compiled = _child_cpu() - before
+    folder = tmp / "quadder-c"
+    folder.mkdir(exist_ok=True)
+    (folder / f"{extension_name('quadder')}{find_toolchain().suffix}").write_bytes(binary)
+    (folder / "quadder.py").write_text(text, encoding="utf-8")
+    mod = import_file(folder / "quadder.py", "kin_quadder_c")
+
+    pm = pin.buildModelFromMJCF(str(example / "descriptions" / "quadruped.xml"))
+    pm.gravity.linear = np.asarray(mod.GRAVITY, dtype=float)
+    pd = pm.createData()
+    rng = np.random.default_rng(5)
+
+    def state(count: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        q = np.concatenate(
+            [rng.normal(size=(count, 7)), rng.uniform(-1, 1, (count, mod.NJ))], axis=1
+        )
+        q[:, 3:7] /= np.linalg.norm(q[:, 3:7], axis=1, keepdims=True)
+        return q, rng.normal(size=(count, mod.NV)), rng.normal(size=(count, mod.NV))
+
+    Q, V, A = state(n_batch)
+    T = mod.inverse_dynamics(Q, V, A)
+    q, v, a, tau = Q[0], V[0], A[0], T[0]
+    worst = 0.0
+    for i in range(5):
+        dq, dv, _ = pin.computeRNEADerivatives(pm, pd, Q[i], V[i], A[i])
+        ours = mod.inverse_dynamics_derivatives(Q[i], V[i], A[i])
+        worst = max(worst, float(np.abs(ours[0] - dq).max()), float(np.abs(ours[1] - dv).max()))
+        pin.computeABADerivatives(pm, pd, Q[i], V[i], T[i])
+        ours = mod.forward_dynamics_derivatives(Q[i], V[i], T[i])
+        worst = max(worst, float(np.abs(ours[0] - pd.ddq_dq).max()))
+        worst = max(worst, float(np.abs(ours[1] - pd.ddq_dv).max()))
+    rows = []
+    for ours, theirs, single, batch, ref, loop in (
+        (
+            "inverse_dynamics_derivatives",
+            "computeRNEADerivatives",
+            lambda: mod.inverse_dynamics_derivatives(q, v, a),
+            lambda: mod.inverse_dynamics_derivatives(Q, V, A),
+            lambda: pin.computeRNEADerivatives(pm, pd, q, v, a),
+            lambda: [pin.computeRNEADerivatives(pm, pd, *x) for x in zip(Q, V, A, strict=True)],
+        ),
+        (
+            "forward_dynamics_derivatives",
+            "computeABADerivatives",
+            lambda: mod.forward_dynamics_derivatives(q, v, tau),
+            lambda: mod.forward_dynamics_derivatives(Q, V, T),
+            lambda: pin.computeABADerivatives(pm, pd, q, v, tau),
+            lambda: [pin.computeABADerivatives(pm, pd, *x) for x in zip(Q, V, T, strict=True)],
+        ),
+    ):
+        t_ours, t_pin = per_call(single), per_call(ref)
+        t_batch, t_loop = once(batch) / n_batch, once(loop, repeat=3) / n_batch
+        rows.append(
+            f"| {ours} vs {theirs} | {us(t_ours)} | {us(t_pin)} | {t_pin / t_ours:.2f} | "
+            f"{us(t_batch)} | {us(t_loop)} | {t_loop / t_batch:.1f} |"
+        )
+    head = (
+        f"Floating quadruped (example project), {mod.NJ} joints (NV = {mod.NV}), "
+        f'"derivatives": generation {generation:.1f} s of CPU (derive, emit Python), C '
+        f"emission {emit_c:.1f} s and compilation {compiled:.1f} s of CPU more; largest "
+        f"difference from Pinocchio {worst:.1e}; best of repeated runs, us per call (batch "
+        f"of {n_batch}: per row; C batch on the default threads):\n\n"
+        "| function | C, one call | Pinocchio, one call | Pinocchio / C | C batch, per row "
+        "| Python loop over Pinocchio, per call | loop / batch |\n"
+        "|---|---|---|---|---|---|---|\n"
+    )
+    return head + "\n".join(rows)
+
+
 def kind_table(
     result: dict[str, Any], rows: Sequence[str], n_batch: int, generation: str, goals: bool = False
 ) -> str:
@@ -1482,6 +1581,11 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument(
         "--only-derivatives", action="store_true", help="only the derivatives' rows"
     )
+    parser.add_argument(
+        "--only-floating-derivatives",
+        action="store_true",
+        help="only the floating quadruped's derivatives table",
+    )
     parser.add_argument("--only-centroidal", action="store_true", help="only the centroidal rows")
     parser.add_argument("--quick", action="store_true", help="batch 1000, chains 2,7")
     parser.add_argument("--ik", action="store_true", help="only the inverse-kinematics table")
@@ -1493,6 +1597,11 @@ def main(argv: list[str] | None = None) -> int:
         return main_derivatives(args)
     if args.only_centroidal:
         return main_centroidal(args)
+    if args.only_floating_derivatives:
+        print(f"Machine: {machine()}\n")
+        with tempfile.TemporaryDirectory() as folder:
+            print(bench_floating_derivatives(Path(folder), 1000 if args.quick else args.batch))
+        return 0
     if args.only_humanoid:
         print(f"Machine: {machine()}\n")
         with tempfile.TemporaryDirectory() as folder:
@@ -1542,6 +1651,7 @@ def main(argv: list[str] | None = None) -> int:
         derivatives = bench_derivatives(urdf, tmp, qs, big)
         centroidal = bench_centroidal(urdf, tmp, qs, big)
         der_rows = scaling(tmp, [2, 7] if args.quick else [2, 4, 7, 10], derivatives=True)
+        floating_der = bench_floating_derivatives(tmp, n_batch)
     print(f"Machine: {machine()}\n")
     print(f"Franka Panda, {BASE} -> {TIP}, 7 joints ({urdf.name}); best of repeated runs.\n")
     print(table(results, n_batch))
@@ -1615,6 +1725,7 @@ def main(argv: list[str] | None = None) -> int:
     print(growth_text)
     print("\nDerivatives, the same Panda; best of repeated runs:\n")
     print_derivatives(derivatives, der_rows, n_batch)
+    print(floating_der)
     print("\nCentroidal quantities, the same Panda; best of repeated runs:\n")
     print(centroidal_report(centroidal, n_batch))
     print(_ik_section(n_batch))
@@ -1644,9 +1755,11 @@ def main_derivatives(args: argparse.Namespace) -> int:
         urdf, qs, big = panda_inputs(tmp, n_batch)
         result = bench_derivatives(urdf, tmp, qs, big)
         rows = scaling(tmp, sizes, derivatives=True)
+        floating = bench_floating_derivatives(tmp, n_batch)
     print(f"Machine: {machine()}\n")
     print(f"Derivatives, Franka Panda {BASE} -> {TIP} ({urdf.name}); best of repeated runs:\n")
     print_derivatives(result, rows, n_batch)
+    print(floating)
     return 0
 
 

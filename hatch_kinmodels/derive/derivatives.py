@@ -6,7 +6,10 @@ Mansard's quantities, RSS 2018; no finite differences, no Lagrangian expansion):
 tangents bind into the same ``Bindings``, so they share the values' subexpressions
 (value numbering), and each direction costs a small multiple of one RNEA.
 
-Outputs (n joint variables), by name:
+Outputs (n velocity entries: the joint variables, and a floating base's six and a ball
+joint's three), by name; "by q_k" is along the k-th tangent direction, the derivative along
+``integrate(q, e_k t)`` at t = 0 (``_directions``: a joint variable's own symbol for a
+fixed base without ball joints), as Pinocchio's derivatives are:
 
 - ``dtau_dq``, ``dtau_dqd`` (n x n): of ``inverse_dynamics`` at (q, qd, qdd), entry
   (i, k) = d tau_i / d q_k (qd_k); d tau / d qdd is the mass matrix.

@@ -651,8 +651,9 @@ class RobotSpec:
                     "`false`",
                     "the base moves freely in the world (Pinocchio's free-flyer; [Floating "
                     "bases](#floating-bases)): `q` starts with its position and quaternion, "
-                    "velocities with its twist; URDF or MJCF only; not with "
-                    '`"ik"` or `"derivatives"`',
+                    "velocities with its twist ("
+                    '`"derivatives"` then derive by q in the tangent space, NV columns); URDF '
+                    'or MJCF only; not with `"ik"`',
                 ),
             ),
         ),
