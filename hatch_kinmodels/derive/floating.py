@@ -21,6 +21,7 @@ __all__ = [
     "NQ_BASE",
     "NV_BASE",
     "FloatingBase",
+    "dof_names",
     "floating_base",
     "motion_seeds",
     "quaternion_rotation",
@@ -157,3 +158,19 @@ def motion_seeds(c: Any, v) -> dict[Any, Any]:
         else:
             seeds[c.joint_q[start]] = v[at]
     return seeds
+
+
+_BASE_NAMES = tuple(f"base {x}" for x in ("vx", "vy", "vz", "wx", "wy", "wz"))
+"""The floating base's velocity entries, as messages name them."""
+
+
+def dof_names(model: Any, variables: tuple[str, ...], floating: bool) -> tuple[str, ...]:
+    """The name of each velocity entry, as messages give them: the floating base's six,
+    then each variable (a ball joint's three as ``<name> wx``, ``wy``, ``wz``)."""
+    out = list(_BASE_NAMES) if floating else []
+    for name in variables:
+        if model.joint(name).ball:
+            out += [f"{name} {a}" for a in ("wx", "wy", "wz")]
+        else:
+            out.append(name)
+    return tuple(out)

@@ -167,6 +167,8 @@ def _forward_dynamics(c: Context) -> None:
 
     n, M, bias = len(c.qd), c.out["mass_matrix"], c.out["bias"]
     rhs = [c.tau[i] - bias[i] for i in range(n)]
+    from .floating import dof_names
+
     names = dof_names(c.request.model, c.plan.variables, c.base is not None)
     solution = solve_ldlt(c.bindings, M, rhs, names, c.request.model.source)
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
@@ -208,22 +210,6 @@ def _ball_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list, at: int) -
             extra = sum(M[row, at + k] * skew[k][col] for k in range(3) if skew[k][col] != 0)
             out[at + col][row] = b.let(out[at + col][row] + extra / 2)
     return out
-
-
-_BASE_NAMES = tuple(f"base {x}" for x in ("vx", "vy", "vz", "wx", "wy", "wz"))
-"""The floating base's velocity entries, as messages name them."""
-
-
-def dof_names(model: Any, variables: tuple[str, ...], floating: bool) -> tuple[str, ...]:
-    """The name of each velocity entry, as messages give them: the floating base's six,
-    then each variable (a ball joint's three as ``<name> wx``, ``wy``, ``wz``)."""
-    out = list(_BASE_NAMES) if floating else []
-    for name in variables:
-        if model.joint(name).ball:
-            out += [f"{name} {a}" for a in ("wx", "wy", "wz")]
-        else:
-            out.append(name)
-    return tuple(out)
 
 
 def _refuse_balls(c: Context, kind: str) -> None:

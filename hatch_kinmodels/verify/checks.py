@@ -37,7 +37,8 @@ from typing import Any
 import numpy as np
 
 from ..derive import ModelRequest
-from ..derive.kinds import dof_names, ordered
+from ..derive.floating import dof_names
+from ..derive.kinds import ordered
 from ..describe import Reference
 from ..emit.backends import DEFAULT_BACKEND, get_backend
 from ..errors import DescriptionError, KinModelsWarning
