@@ -781,8 +781,8 @@ def _floating_docs(function: Any, nq: int, floating: bool = True) -> Any:
     def routine(r: Routine) -> Routine:
         return replace(r, doc=doc(r.doc))
 
-    if isinstance(function, ModelFunction):
-        return ModelFunction(routine(function.single), routine(function.batch))
+    if isinstance(function, ModelFunction):  # (keeping ``wide``: the derivatives' kernels)
+        return replace(function, single=routine(function.single), batch=routine(function.batch))
     if isinstance(function, (SeedPose, SeedGravity)):
         return type(function)(routine(function.routine))
     return function

@@ -19,7 +19,6 @@ import pytest
 from hatch_kinmodels.emit import emit_module
 from tests.helpers import REPO, require
 from tests.helpers.ball_joints import (
-    ball_arm,
     ball_arm_request,
     pinocchio_ball_arm,
     unit_quaternions,
@@ -64,11 +63,16 @@ def tree(request, tmp_path_factory):
     ],
 )
 def balls(request, tmp_path_factory):
-    """(module, Pinocchio model) of the arm with two ball joints, a hinge and a slide."""
+    """(module, Pinocchio model, (request, derivation)) of the arm with two ball joints, a
+    hinge and a slide."""
+    from hatch_kinmodels.derive import derive
+
     folder = tmp_path_factory.mktemp("dball")
     name = f"dball{int(request.param)}"
-    _, mod = ball_arm(folder, request.param, name, KINDS)
-    return mod, pinocchio_ball_arm(folder, request.param)
+    req = ball_arm_request(request.param, name, KINDS)
+    d = derive(req)
+    mod = import_source(emit_module(req, d), folder / f"{name}.py", name)
+    return mod, pinocchio_ball_arm(folder, request.param), (req, d)
 
 
 def parts(result) -> tuple:
@@ -171,7 +175,7 @@ def test_ball_joints_like_pinocchios_spherical_joints(balls):
     """The arm's MJCF read by Pinocchio (spherical joints, armature, a free-flyer): the
     module's world (fixed) or world frame (floating) is Pinocchio's."""
     pin = require("pinocchio")
-    mod, m = balls
+    mod, m, _ = balls
     assert (m.nq, m.nv) == (mod.NQ, mod.NV)
     m.gravity.linear = np.asarray(mod.GRAVITY, dtype=float)
     rng = np.random.default_rng(6)
@@ -211,7 +215,7 @@ def test_the_quadruped_like_pinocchio(tmp_path):
 
 
 def test_batches_equal_single_calls_and_say_the_tangent_space(balls):
-    mod, _ = balls
+    mod, _, _ = balls
     rng = np.random.default_rng(7)
     Q = rng.uniform(-1.0, 1.0, (3, mod.NQ))
     V, A = rng.normal(size=(3, mod.NV)), rng.normal(size=(3, mod.NV))
@@ -228,6 +232,22 @@ def test_batches_equal_single_calls_and_say_the_tangent_space(balls):
                 assert b.shape[1:] == s.shape
                 np.testing.assert_array_equal(b[i], s, err_msg=f.__name__)
         assert "integrate(q, e_k t)" in f.__doc__ and "quaternion" in f.__doc__
+
+
+def test_c_batches_run_wide_kernels(balls):
+    """A module with ball joints asks the C backend for the derivatives' wide kernels, as a
+    fixed base's does (the floating docstrings keep ``wide``)."""
+    from hatch_kinmodels.routines.model import ModelFunction, model_module
+
+    module = model_module(*balls[2])
+    wide = {f.single.name for f in module.functions if isinstance(f, ModelFunction) and f.wide}
+    assert wide == {
+        "inverse_dynamics_derivatives",
+        "forward_dynamics_derivatives",
+        "gravity_derivative",
+        "kinematic_hessian",
+    }
+    assert "quaternion" in module.functions[0].single.doc.parameters[0].text[0]
 
 
 @pytest.mark.compiler
