@@ -1253,29 +1253,37 @@ def bench_floating_derivatives(tmp: Path, n_batch: int) -> str:
         worst = max(worst, float(np.abs(ours[0] - pd.ddq_dq).max()))
         worst = max(worst, float(np.abs(ours[1] - pd.ddq_dv).max()))
     rows = []
-    for ours, theirs, single, batch, ref, loop in (
+    square = (n_batch, mod.NV, mod.NV)
+    two = (np.empty(square), np.empty(square))
+    three = (*two, np.empty(square))
+    inverse, forward = mod.inverse_dynamics_derivatives, mod.forward_dynamics_derivatives
+    for ours, theirs, single, batch, into, ref, loop in (
         (
             "inverse_dynamics_derivatives",
             "computeRNEADerivatives",
-            lambda: mod.inverse_dynamics_derivatives(q, v, a),
-            lambda: mod.inverse_dynamics_derivatives(Q, V, A),
+            lambda: inverse(q, v, a),
+            lambda: inverse(Q, V, A),
+            lambda: inverse(Q, V, A, out=two),
             lambda: pin.computeRNEADerivatives(pm, pd, q, v, a),
             lambda: [pin.computeRNEADerivatives(pm, pd, *x) for x in zip(Q, V, A, strict=True)],
         ),
         (
             "forward_dynamics_derivatives",
             "computeABADerivatives",
-            lambda: mod.forward_dynamics_derivatives(q, v, tau),
-            lambda: mod.forward_dynamics_derivatives(Q, V, T),
+            lambda: forward(q, v, tau),
+            lambda: forward(Q, V, T),
+            lambda: forward(Q, V, T, out=three),
             lambda: pin.computeABADerivatives(pm, pd, q, v, tau),
             lambda: [pin.computeABADerivatives(pm, pd, *x) for x in zip(Q, V, T, strict=True)],
         ),
     ):
         t_ours, t_pin = per_call(single), per_call(ref)
-        t_batch, t_loop = once(batch) / n_batch, once(loop, repeat=3) / n_batch
+        t_batch, t_into = once(batch) / n_batch, once(into) / n_batch
+        t_loop = once(loop, repeat=3) / n_batch
         rows.append(
             f"| {ours} vs {theirs} | {us(t_ours)} | {us(t_pin)} | {t_pin / t_ours:.2f} | "
-            f"{us(t_batch)} | {us(t_loop)} | {t_loop / t_batch:.1f} |"
+            f"{us(t_batch)} | {us(t_into)} | {us(t_loop)} | {t_loop / t_batch:.1f} | "
+            f"{t_loop / t_into:.1f} |"
         )
     head = (
         f"Floating quadruped (example project), {mod.NJ} joints (NV = {mod.NV}), "
@@ -1284,8 +1292,8 @@ def bench_floating_derivatives(tmp: Path, n_batch: int) -> str:
         f"difference from Pinocchio {worst:.1e}; best of repeated runs, us per call (batch "
         f"of {n_batch}: per row; C batch on the default threads):\n\n"
         "| function | C, one call | Pinocchio, one call | Pinocchio / C | C batch, per row "
-        "| Python loop over Pinocchio, per call | loop / batch |\n"
-        "|---|---|---|---|---|---|---|\n"
+        "| C batch with out=, per row | Python loop over Pinocchio, per call | loop / batch "
+        "| loop / batch with out= |\n|---|---|---|---|---|---|---|---|---|\n"
     )
     return head + "\n".join(rows)
 
