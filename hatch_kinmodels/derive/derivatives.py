@@ -81,6 +81,7 @@ def derivatives(c: Any) -> dict[str, Any]:
     (and, for the kinematic Hessian, kinematics) parts have run."""
 
     from .dynamics import ChainDynamics, inverse_ldlt, solve_ldlt
+    from .floating import dof_names
 
     n, b, qd = len(c.qd), c.bindings, c.qd
     q, v = _directions(c)
@@ -97,8 +98,6 @@ def derivatives(c: Any) -> dict[str, Any]:
     held = frozenset(s for a in acc for s in getattr(a, "free_symbols", ()) if s not in inputs)
     dyn = ChainDynamics(c.request, c.plan, b, c.trig, c.base)
     at_fd = list(dyn.rnea(qd, acc, c.load, c.com, c.request.armature))
-    from .floating import dof_names
-
     variables = dof_names(c.request.model, c.plan.variables, c.base is not None)
     source = c.request.model.source
 
