@@ -112,29 +112,10 @@ def _jacobian_dot(c: Context) -> None:
 
     entries = list(c.out["jacobian"])
     ad = Differentiator(c.bindings, prune(c.bindings.assignments, entries), bound_trig(c.bindings))
-    seeds = _motion_seeds(c)
+    from .floating import motion_seeds
+
+    seeds = motion_seeds(c, c.qd)
     c.out["jacobian_dot"] = sp.Matrix(6, len(c.qd), ad.along(seeds, entries))
-
-
-def _motion_seeds(c: Context) -> dict[Any, Any]:
-    """The time derivatives of the configuration's symbols along the velocity ``qd``: each
-    joint variable's rate; a floating base's rotation and position, and a ball joint's
-    rotation, by their angular (and linear) velocity (``floating.rotation_rates``)."""
-    from .floating import rotation_rates
-
-    plan, o = c.plan, 0 if c.base is None else 6
-    if c.base is None and plan.nq == plan.nv:  # one rate per variable
-        return dict(zip(c.q, c.qd, strict=True))
-    seeds = {} if c.base is None else c.base.rates(c.bindings, c.qd)
-    balls = {s.variable: s for s in plan.steps if s.joint.ball}
-    for i, start in enumerate(plan.q_index):
-        v = o + plan.v_index[i]
-        if i in balls:
-            R = c.trig.rotation(balls[i])
-            seeds.update(rotation_rates(c.bindings, R, c.qd[v : v + 3]))
-        else:
-            seeds[c.joint_q[start]] = c.qd[v]
-    return seeds
 
 
 def _gravity(c: Context) -> None:
@@ -186,6 +167,8 @@ def _forward_dynamics(c: Context) -> None:
 
     n, M, bias = len(c.qd), c.out["mass_matrix"], c.out["bias"]
     rhs = [c.tau[i] - bias[i] for i in range(n)]
+    from .floating import dof_names
+
     names = dof_names(c.request.model, c.plan.variables, c.base is not None)
     solution = solve_ldlt(c.bindings, M, rhs, names, c.request.model.source)
     c.out["forward_dynamics"] = sp.Matrix(n, 1, solution)
@@ -229,22 +212,6 @@ def _ball_columns(b: Any, M: Any, qd: tuple[Any, ...], columns: list, at: int) -
     return out
 
 
-_BASE_NAMES = tuple(f"base {x}" for x in ("vx", "vy", "vz", "wx", "wy", "wz"))
-"""The floating base's velocity entries, as messages name them."""
-
-
-def dof_names(model: Any, variables: tuple[str, ...], floating: bool) -> tuple[str, ...]:
-    """The name of each velocity entry, as messages give them: the floating base's six,
-    then each variable (a ball joint's three as ``<name> wx``, ``wy``, ``wz``)."""
-    out = list(_BASE_NAMES) if floating else []
-    for name in variables:
-        if model.joint(name).ball:
-            out += [f"{name} {a}" for a in ("wx", "wy", "wz")]
-        else:
-            out.append(name)
-    return tuple(out)
-
-
 def _refuse_balls(c: Context, kind: str) -> None:
     """A DescriptionError for a floating base or naming the first ball joint: ``kind`` is
     not built with them (the spec refuses it first for a floating base)."""
@@ -279,7 +246,6 @@ def _ik(c: Context) -> None:
 def _derivatives(c: Context) -> None:
     from .derivatives import derivatives
 
-    _refuse_balls(c, "derivatives")
     c.out.update(derivatives(c))
 
 
