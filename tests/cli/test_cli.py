@@ -466,12 +466,12 @@ def test_generate_spec_errors_write_nothing(
     ],
 )
 def test_generate_description_errors_write_nothing(
-    urdf: str, named: str, project: Path, tmp_path: Path, run_cli: RunCli, session_cache: Path
+    urdf: str, named: str, project: Path, tmp_path: Path, run_cli: RunCli, fresh_cache: Path
 ) -> None:
+    """(A cache of its own: other xdist workers write the session's while this runs.)"""
     write(project / "descriptions" / "bad.urdf", urdf)
     write(project / "robot_specs" / "bad.toml", 'urdf = "../descriptions/bad.urdf"\ntip = "tip"\n')
     out = tmp_path / "out"
-    cached = snapshot(session_cache)
     # the good robot and the bad one go to two worker processes; neither is written
     result = run_cli(
         "generate", "robot_specs/arm.toml", "robot_specs/bad.toml", "-o", out, "--jobs", "2",
@@ -480,7 +480,7 @@ def test_generate_description_errors_write_nothing(
     line = result.error_line()
     assert "bad.urdf" in line and named in line, line
     assert not out.exists()
-    assert snapshot(session_cache) == cached  # a failed generation stores nothing
+    assert snapshot(fresh_cache) == {}  # a failed generation stores nothing, not the good one
 
 
 def test_a_failed_generation_stores_not_even_the_robots_that_generated(
