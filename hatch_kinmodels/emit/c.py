@@ -27,6 +27,7 @@ import math
 from collections.abc import Sequence
 from typing import Any
 
+import sympy as sp
 from sympy.printing.c import C99CodePrinter, known_functions_C99
 from sympy.printing.printer import Printer
 
@@ -41,18 +42,65 @@ from .python import (
     SEED_GRAVITY_PARAMETERS,
     SEED_POSE_PARAMETERS,
     PythonModulePrinter,
+    _ik_general,
     doc_lines,
 )
 from .rules import FUNCTIONS, ExactRules
 from .runtime import c_helper, extension_name
 
-__all__ = ["ZERO_FILL", "CExpressionPrinter", "CExtensionPrinter", "extension_name"]
+__all__ = [
+    "ZERO_FILL",
+    "ZERO_SHARE",
+    "ZERO_STORES",
+    "CExpressionPrinter",
+    "CExtensionPrinter",
+    "extension_name",
+]
 
 ZERO_FILL = 16
-"""An output with at least this many structural zeros (the Jacobian columns of joints
-that do not move a frame, M between branches) is zero-filled by one ``memset`` and only
-its other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and
-one store each doubled the kernel the compiler has to optimise."""
+ZERO_SHARE = 0.4
+ZERO_STORES = 256
+"""An output with at least ``ZERO_FILL`` structural zeros (the Jacobian columns of joints
+that do not move a frame, M between branches) is zero-filled by one ``memset`` and only its
+other entries are stored: a frames Jacobian of a 30-joint tree is mostly zeros, and one
+store each doubled the kernel the compiler has to optimise. Except a small output (at most
+``ZERO_STORES`` entries) with fewer than ``ZERO_SHARE`` zeros, such as the poses of a few
+frames (a quarter zeros: their last rows), whose zeros are stored one by one: the ``memset``
+of its whole block before its stores made the Panda's ``fk_frames`` batch 0.17 instead of
+0.13 us per configuration."""
+
+
+SINCOS_GROUP = 4
+"""A kernel's angles go to the runtime's ``km_sincos`` in groups of this many (the lanes
+of a vector on x86: four; two on arm64, which divides it), padded with zeros."""
+
+
+def sincos_angles(routine: Routine) -> tuple[Any, ...]:
+    """The angles of the routine's bindings ``cos(angle)`` and ``sin(angle)`` whose angle
+    reads only its arguments, in their order: a kernel computes their cosines and sines
+    together, up front, by the runtime's ``km_sincos`` (a wide kernel by ``kmv_sincos``,
+    the same operations in each lane), not one libm call each. Any other sine or cosine
+    is libm's, in a kernel and a wide kernel alike."""
+    inputs = {symbol for argument in routine.arguments for symbol in argument.symbols}
+    angles: dict[Any, None] = {}
+    for _, expr in routine.bindings:
+        if expr.func in (sp.cos, sp.sin) and expr.args[0].free_symbols <= inputs:
+            angles.setdefault(expr.args[0])
+    return tuple(angles)
+
+
+FAST_LINES = 1000
+"""A kernel of at most this many lines (bindings and outputs) also gets a fast copy,
+compiled for AVX on x86 (``x_<name>``), which one configuration runs where the processor
+has AVX: VEX's three-operand instructions need fewer register copies (about 8% off one call
+of the Panda's ``fk_jacobian``). Larger kernels do not: their compile time would double for
+a gain that their arithmetic, not the call, dwarfs (a wide function has one anyway)."""
+
+
+def fast_kernel(routine: Routine) -> bool:
+    """Whether ``routine``'s kernel gets a fast (AVX) copy: ``FAST_LINES``."""
+    lines = len(routine.bindings) + sum(len(o.entries) for o in routine.outputs)
+    return lines <= FAST_LINES
 
 
 def within_limits(routine: str, **sizes: int) -> None:
@@ -68,11 +116,6 @@ def within_limits(routine: str, **sizes: int) -> None:
                 f"function {routine} needs {size} {name}, more than the C runtime holds "
                 f'(KM_MAX_{name.upper()} = {limit}); use backend = "python" for this robot'
             )
-
-
-TRIG = {"sin": "km_sin", "cos": "km_cos"}
-"""The kernels' sin and cos are the runtime's (``km_sincos``: the same operations in a wide
-kernel's lanes, where libm's would be called lane by lane)."""
 
 
 class CExpressionPrinter(ExactRules, C99CodePrinter):
@@ -102,7 +145,7 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
         return f"{value}.0"
 
     def function(self, name: str) -> str:
-        return TRIG.get(name, name)
+        return name
 
     def power(self, base, exp) -> str:
         return f"pow({self._print(base)}, {self._print(exp)})"
@@ -116,9 +159,8 @@ class CExpressionPrinter(ExactRules, C99CodePrinter):
 
 class CWideExpressionPrinter(CExpressionPrinter):
     """The same C text over ``km_v``, a vector of doubles, one configuration in each lane:
-    the functions through the runtime's ``kmv_<name>`` (each lane the kernel's operations:
-    sin and cos the runtime's vector ``kmv_sincos``, sqrt, atan2 and pow libm's lane by
-    lane), numbers as scalars (C widens them to every lane)."""
+    the functions through the runtime's lane-by-lane ``kmv_<name>`` (each lane calls the
+    same libm function as the kernel), numbers as scalars (C widens them to every lane)."""
 
     def function(self, name: str) -> str:
         return f"kmv_{name}"
@@ -168,6 +210,9 @@ class CExtensionPrinter(Printer):
         self.wide = CWideExpressionPrinter()
         self.entries: list[str] = []
         """``{"name", (PyCFunction)..., METH_FASTCALL, doc}`` lines of the method table."""
+        self.slots = 0
+        """The public functions printed so far (``km_entry``), each with its pool of
+        results (``KM_ENTRIES``)."""
 
     def doprint(self, node: Any) -> str:  # type: ignore[override]
         return self._print(node)
@@ -175,6 +220,7 @@ class CExtensionPrinter(Printer):
     # -- the module -------------------------------------------------------------------
     def _print_ModelModule(self, module: ModelModule) -> str:
         self.entries = []
+        self.slots = 0
         name = extension_name(module.name)
         runtime = c_helper("extension")
         pose = any(isinstance(f, SeedPose) for f in module.functions)  # km_pose is used
@@ -192,6 +238,7 @@ class CExtensionPrinter(Printer):
             f"#define KM_NQ {module.nq}",
             f"#define KM_NV {module.nv}",
             *(["#define KM_POSE"] if pose else []),
+            f"#define KM_ENTRIES {max(self.slots, 1)}",
             "",
             runtime.text.rstrip("\n"),
         ]
@@ -224,7 +271,9 @@ class CExtensionPrinter(Printer):
         signature = "(const double *const *a, const double *s, double *const *o) {"
         lines = self._body(routine, f"{head}{cname}{signature}", "double", self.expr)
         for k, output in enumerate(routine.outputs):
-            fill = sum(1 for e in output.entries if e == 0) >= ZERO_FILL
+            zeros = sum(1 for e in output.entries if e == 0)
+            size = len(output.entries)
+            fill = zeros >= ZERO_FILL and (zeros >= ZERO_SHARE * size or size > ZERO_STORES)
             if fill:
                 lines.append(f"    memset(o[{k}], 0, {len(output.entries)} * sizeof(double));")
             for i, entry in enumerate(output.entries):
@@ -240,7 +289,8 @@ class CExtensionPrinter(Printer):
         ``KM_LANES`` configurations (``a[l]``, ``o[l]`` lane l's arrays and outputs), the
         same operations in each lane; a batch runs it (the runtime's ``km_run``). Its
         outputs are stored four entries at a time (``km_store4``: a transpose, then one
-        store of four numbers a lane), zeros too."""
+        store of four numbers a lane; one store a number was the largest cost of a
+        floating humanoid's mass matrix), zeros too."""
         head = (
             f"KM_WIDE static void w_{cname}(const double *(*a)[KM_MAX_ARRAYS], const double *s, "
             "double *(*o)[KM_MAX_OUTPUTS]) {"
@@ -278,17 +328,26 @@ class CExtensionPrinter(Printer):
             if symbol in used:
                 value = f"KM_SPLAT(s[{i}])" if lane else f"s[{i}]"
                 lines.append(f"    const {kind} {symbol} = {value};")
-        pairs = sincos_pairs(routine.bindings)
-        paired = {symbol for pair in pairs.values() for symbol in pair}
-        sincos = "kmv_sincos" if lane else "km_sincos"
+        angles = sincos_angles(routine)
+        if angles and lane:
+            for k, angle in enumerate(angles):
+                lines.append(f"    km_v km_c{k}, km_s{k};")
+                lines.append(f"    kmv_sincos({printer.doprint(angle)}, &km_c{k}, &km_s{k});")
+        elif angles:
+            size = -(-len(angles) // SINCOS_GROUP) * SINCOS_GROUP
+            values = [printer.doprint(a) for a in angles] + ["0.0"] * (size - len(angles))
+            lines.append(f"    double km_x[{size}] = {{{', '.join(values)}}};")
+            lines.append(f"    double km_c[{size}], km_s[{size}];")
+            lines.append(f"    km_sincos({size}, km_x, km_c, km_s);")
+        index = {angle: k for k, angle in enumerate(angles)}
         for symbol, expr in routine.bindings:
-            if symbol in pairs:
-                sine, cosine = pairs[symbol]
-                argument = printer.doprint(expr.args[0])
-                lines.append(f"    {kind} {sine}, {cosine};")
-                lines.append(f"    {sincos}({argument}, &{sine}, &{cosine});")
-            elif symbol not in paired:
-                lines.append(f"    const {kind} {symbol} = {printer.doprint(expr)};")
+            k = index.get(expr.args[0]) if expr.func in (sp.cos, sp.sin) else None
+            if k is None:
+                text = printer.doprint(expr)
+            else:
+                part = "c" if expr.func is sp.cos else "s"
+                text = f"km_{part}{k}" if lane else f"km_{part}[{k}]"
+            lines.append(f"    const {kind} {symbol} = {text};")
         return lines
 
     def descriptor(
@@ -306,8 +365,9 @@ class CExtensionPrinter(Printer):
         (``zero``: the descriptor of its payload-free variant; ``none_is_zero``: a mass of
         None runs it too, as the seed's gravity function has it; ``out``: a model
         function, which takes ``out=`` and batches; ``wide``: a batch runs ``w_<cname>``,
-        ``KM_LANES`` configurations at a time; ``fast``: on x86 one configuration runs
-        ``x_<cname>``, the kernel compiled for AVX, where it can)."""
+        ``KM_LANES`` configurations at a time; ``fast``: on x86 one configuration (and a
+        batch's rows without a wide kernel) runs ``x_<cname>``, the kernel compiled for
+        AVX, where it can)."""
         arrays = sum(1 for a in routine.arguments if a.per_configuration)
         kinds = [a.kind for a in routine.arguments if not a.per_configuration]
         if kinds not in ([], [ArgumentKind.MASS, ArgumentKind.POINT]):  # what the runtime reads
@@ -349,11 +409,12 @@ class CExtensionPrinter(Printer):
             f'{{"_{name}", (PyCFunction)(void (*)(void))ps_{name}, {flags}, NULL}},',
         ]
         quoted = ", ".join(f'"{n}"' for n in names)
+        slot, self.slots = self.slots, self.slots + 1
         lines = [
             f"static const char *const n_{name}[] = {{{quoted}}};",
             f"static PyObject *i_{name}[{len(names)}];",
             f"static const km_entry e_{name} = {{&f_{name}, {runner}, {len(names)}, n_{name}, "
-            f"i_{name}}};",
+            f"i_{name}, {slot}}};",
             f"static const char doc_{name}[] =",
             *(f"    {line}" for line in c_string(text)),
             "    ;",
@@ -378,17 +439,18 @@ class CExtensionPrinter(Printer):
         out: bool = False,
         names: Sequence[str] | None = None,
         wide: bool = False,
-        fast: bool = False,
+        copy: bool = True,
     ) -> str:
         """Kernel, descriptor and entry points of one routine (and the kernel of its
         payload-free variant, run when the mass is 0), run by ``runner``; with ``out``,
         it takes ``out=`` and batches (the kernel for each row; with ``wide``, its wide
-        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest; with
-        ``fast``, its fast kernel, compiled for AVX on x86). ``names``: its parameters when they
-        are not the routine's arguments (and ``out``)."""
+        kernel over ``KM_LANES`` configurations at a time, the kernel for the rest, and
+        its fast kernel, compiled for AVX on x86, unless ``copy`` is false). ``names``: its
+        parameters when they are not the routine's arguments (and ``out``)."""
         name = routine.name
         parts = []
         zero = routine.zero_load
+        fast = (wide and copy) or fast_kernel(routine)
         if zero is not None:
             cname = f"{name}_zero"
             if wide:
@@ -418,8 +480,8 @@ class CExtensionPrinter(Printer):
         # the same operations lane by lane): batch equals scalar
         single = function.single
         parameters = PythonModulePrinter.parameters(single)
-        wide, fast = function.wide, function.wide and function.fast
-        return self._function(single, parameters, function.doc, out=True, wide=wide, fast=fast)
+        wide, copy = function.wide, function.fast
+        return self._function(single, parameters, function.doc, out=True, wide=wide, copy=copy)
 
     def _print_SeedPose(self, function: SeedPose) -> str:
         # km_pose(q, tcp, out): the whole result when there is no tool
@@ -442,6 +504,7 @@ class CExtensionPrinter(Printer):
         lines = [
             f"#define KM_IK_N {n}",
             f"#define KM_IK_MAX {g.max_solutions}",
+            f"#define KM_IK_PIVOT {int(g.pivot is not None)}",
             *(
                 f"static const double KM_IK_{name}[{n}] = "
                 f"{{{', '.join(number(v) for v in values)}}};"
@@ -452,30 +515,27 @@ class CExtensionPrinter(Printer):
             "",
             c_solver(function.program),
         ]
-        self.entries.append('{"ik", (PyCFunction)(void (*)(void))py_ik, METH_FASTCALL, NULL},')
+        self.entries.append('{"_ik", (PyCFunction)(void (*)(void))py_ik, METH_FASTCALL, NULL},')
+        if not _ik_general(function):  # the public ik itself: no Python call in between
+            text = "\n".join(
+                ["ik($module, T, q_near=None, limits=True)", "--", "", *doc_lines(function.doc)]
+            )
+            lines[0:0] = ["#define KM_IK_DIRECT"]
+            lines += [
+                "static const char doc_ik[] =",
+                *(f"    {x}" for x in c_string(text)),
+                "    ;",
+            ]
+            flags = "METH_FASTCALL | METH_KEYWORDS"
+            self.entries.append(
+                f'{{"ik", (PyCFunction)(void (*)(void))py_ik_direct, {flags}, doc_ik}},'
+            )
         return "\n".join(lines)
 
     def _print_SeedGravity(self, function: SeedGravity) -> str:
         # the seed's load=None is no payload, as 0 is
         routine = function.routine
         return self._function(routine, SEED_GRAVITY_PARAMETERS, routine.doc, none_is_zero=True)
-
-
-def sincos_pairs(bindings: Sequence[tuple[Any, Any]]) -> dict[Any, tuple[Any, Any]]:
-    """The bindings ``s = sin(x)`` and ``c = cos(x)`` of one argument, by the first of each
-    pair: a kernel computes both in one ``km_sincos`` (``kmv_sincos`` in a wide kernel),
-    one reduction of x for the two."""
-    found: dict[tuple[str, Any], tuple[int, Any]] = {}
-    for k, (symbol, expr) in enumerate(bindings):
-        name = type(expr).__name__ if getattr(expr, "is_Function", False) else ""
-        if name in ("sin", "cos") and len(expr.args) == 1:
-            found.setdefault((name, expr.args[0]), (k, symbol))
-    pairs = {}
-    for (name, argument), (k, sine) in found.items():
-        if name == "sin" and ("cos", argument) in found:
-            j, cosine = found[("cos", argument)]
-            pairs[bindings[min(k, j)][0]] = (sine, cosine)
-    return pairs
 
 
 def c_string(text: str) -> list[str]:

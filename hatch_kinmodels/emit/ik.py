@@ -151,13 +151,20 @@ def python_solver(program: IkProgram, g: IkGeometry) -> str:
     lines = [
         f"def _ik_solve({', '.join(['T', 'hint', 'limits', *local])}):",
         '    """Every solution of the checked pose T (rows) with hints q_near - reference."""',
-        f"    {rows}, _ = T",
-        f"    {', '.join(program.hints)} = hint",
+        f"    {rows}, {_py_last(program)} = T",
+        f"    {', '.join(program.hints)}{',' * (len(program.hints) == 1)} = hint",
         "    found = []",
     ]
     lines += body
     lines.append("    return found")
     return "\n".join(lines)
+
+
+def _py_last(program: IkProgram) -> str:
+    """The target of the pose's last row: the held middle joint's cosine and sine, or _."""
+    if not program.pivot:
+        return "_"
+    return "(" + ", ".join([*program.pivot, "_", "_"]) + ")"
 
 
 def _py_block(body, used, g: IkGeometry, depth: int, once, inline) -> list[str]:
@@ -214,8 +221,13 @@ def _py_halfcone(s: Roots, used: set[str], pad: str, _atom) -> list[str]:
         f"{pad}    if {g} <= {tangent}:",
         f"{pad}        {z}, {pair} = 0.0, 0.0",
         f"{pad}    else:",
-        f"{pad}        {z}, {pair} = _sqrt({g} / {_atom(nn)}), 1.0",
+        f"{pad}        {z}, {pair} = _sqrt({_over(g, nn, _atom)}), 1.0",
     ]
+
+
+def _over(g: str, nn, _atom) -> str:
+    """g / nn, or g where nn is the number 1 (the same number)."""
+    return g if isinstance(nn, Num) and nn.value == 1.0 else f"{g} / {_atom(nn)}"
 
 
 def _py_angle(s: Angle, used: set[str], pad: str) -> list[str]:
@@ -263,7 +275,7 @@ def _py_accept(values, g: IkGeometry, _atom, distinct: bool) -> list[str]:
         f"{_atom(v)} + {ref!r}" if ref else _atom(v)
         for v, ref in zip(values, g.reference, strict=True)
     ]
-    inner = [f"{', '.join(names)}, = {', '.join(texts)}"]
+    inner = [f"{', '.join(names)}, = {', '.join(texts)}{',' * (n == 1)}"]
     turning = [k for k in range(n) if not g.slide[k]]
     if turning:
         inside = " and ".join(f"{-math.pi!r} < q{k} <= {math.pi!r}" for k in turning)
@@ -350,6 +362,7 @@ def c_solver(program: IkProgram) -> str:
         for j, name in enumerate(row)
         if name in used
     ]
+    inputs += [f"{name} = T[{12 + k}]" for k, name in enumerate(program.pivot) if name in used]
     inputs += [f"{name} = hint[{k}]" for k, name in enumerate(program.hints) if name in used]
     # (hint has KM_IK_N entries: a program reads only its solved joints' hints)
     lines = [

@@ -301,7 +301,7 @@ def _read_ik_free(
     return _ik_free(table, where, values["models"])
 
 
-FLOATING_REFUSED: tuple[str, ...] = ("ik", "derivatives")
+FLOATING_REFUSED: tuple[str, ...] = ("ik",)
 """Model kinds not built for a floating base yet."""
 
 
@@ -632,7 +632,8 @@ class RobotSpec:
                     "array of joint names",
                     "`[]`",
                     'joints held as parameters of `ik(T, free=...)` (a 7-joint arm); needs `"ik"` '
-                    "in `models`; the first or the last joints of the chain",
+                    "in `models`; the first or the last joints of the chain, and one between "
+                    "solved joints",
                 ),
             ),
         ),
@@ -651,8 +652,9 @@ class RobotSpec:
                     "`false`",
                     "the base moves freely in the world (Pinocchio's free-flyer; [Floating "
                     "bases](#floating-bases)): `q` starts with its position and quaternion, "
-                    "velocities with its twist; URDF or MJCF only; not with "
-                    '`"ik"` or `"derivatives"`',
+                    "velocities with its twist ("
+                    '`"derivatives"` then derive by q in the tangent space, NV columns); URDF '
+                    'or MJCF only; not with `"ik"`',
                 ),
             ),
         ),

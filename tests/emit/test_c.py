@@ -15,10 +15,9 @@ from __future__ import annotations
 import gc
 import inspect
 import itertools
-import math
 import re
-import sys
 import tracemalloc
+import weakref
 
 import numpy as np
 import pytest
@@ -233,11 +232,93 @@ def test_outputs_of_one_call_are_views_into_one_block(modules):
     with pytest.raises(TypeError):
         type(block)()
     del x
-    before = sys.getrefcount(block)
     first = outputs[0].copy()
     outputs = outputs[0]  # the other arrays go: the block stays with this one
-    assert sys.getrefcount(block) == before - (len(tuples(getattr(c, name)(q))) - 1)
-    assert np.array_equal(outputs, first)
+    for _ in range(2 * POOL):  # (and it is not written over while this one holds it)
+        getattr(c, name)(random_inputs(py, None, 7)["q"])
+    assert outputs.base is block and np.array_equal(outputs, first)
+
+
+POOL = 4
+"""Results of one function the C runtime keeps to write over (KM_POOL)."""
+
+
+def test_a_result_is_written_over_only_once_nothing_else_holds_it(modules):
+    """A dropped result (no reference, view, buffer or weak reference left, its arrays as
+    they were made) is reused by a later call of the same function; one still held in any
+    way, or changed in place, is never written over."""
+    py, c = modules
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    fn = getattr(c, name)
+    qs = random_inputs(py, 40, 9)["q"]
+    results = [tuples(fn(q)) for q in qs]  # all held: all new
+    assert len({id(x) for r in results for x in r}) == sum(len(r) for r in results)
+    for q, r in zip(qs, results, strict=True):
+        for x, y in zip(r, tuples(fn(q)), strict=True):
+            assert np.array_equal(x, y)
+    del results, r, x, y
+    seen = set()
+    for q in qs:  # each result dropped: written over by a later call
+        r = tuples(fn(q))
+        seen.add(tuple(id(x) for x in r))
+        for x, y in zip(r, tuples(fn(q).copy() if len(r) == 1 else fn(q)), strict=True):
+            assert np.array_equal(x, y)
+    assert len(seen) <= POOL
+    del r, x, y
+    holds = {  # how a caller keeps the last array of a result: what it must still read
+        "view": (lambda x: x[..., :1], lambda x: x[..., :1]),
+        "memoryview": (memoryview, np.asarray),
+        "weakref": (weakref.ref, lambda x: x),
+        "array": (lambda x: x, lambda x: x),
+        "reshaped": (lambda x: x.reshape(-1), lambda x: x.reshape(-1)),
+    }
+    for kind, (hold, read) in holds.items():
+        r = tuples(fn(qs[1]))
+        want = read(r[-1].copy())
+        kept = hold(r[-1])
+        del r
+        for q in qs[2:12]:
+            fn(q)
+        got = kept() if kind == "weakref" else kept
+        assert got is not None and np.array_equal(np.asarray(got), want), kind
+        del kept, got
+    r = tuples(fn(qs[1]))
+    r[0].shape = (r[0].size,)  # changed in place, then dropped: not reused as it is
+    flat = r[0]
+    del r
+    for q in qs[2:12]:
+        for x in tuples(fn(q)):
+            assert x.ndim > 1 or x.shape != flat.shape or x is not flat
+    del flat
+    for q in qs[:5]:
+        T = tuples(fn(q))
+        writeable = T[0]
+        writeable.flags.writeable = False
+        del T, writeable
+    for q in qs[5:20]:
+        assert all(x.flags.writeable for x in tuples(fn(q)))
+
+
+def test_calls_that_drop_their_results_allocate_nothing(modules):
+    """Without out=, a loop that keeps each result until the next call (or drops it) has the
+    C backend allocate nothing once warm: its results are written over (the seed's pose
+    function too)."""
+    py, c = modules
+    nothing = _allocations(lambda: None)
+    name = "fk_jacobian" if hasattr(c, "fk_jacobian") else "gravity"
+    fn, q = getattr(c, name), random_inputs(py, None, 3)["q"]
+    state = {}
+
+    def keep() -> None:
+        state["r"] = fn(q)
+
+    calls = [lambda: fn(q), keep]
+    kin = [n for n in c.__all__ if n.startswith("kinmodel_")]
+    if kin:
+        pose = getattr(c, kin[0])
+        calls.append(lambda: pose(q, out="pR"))
+    for call in calls:
+        assert _allocates_nothing(call, nothing), _allocations(call)
 
 
 def test_any_array_like_is_accepted(modules):
@@ -429,6 +510,13 @@ def test_out_refuses_what_it_cannot_write_into(modules):
             assert _error(fc, q, *args[1:], out=out) == (kind, message)
 
 
+def _allocates_nothing(call, nothing: tuple[int, int]) -> bool:
+    """Whether 10,000 calls of ``call`` trace as calling nothing does, in one of three tries:
+    the xdist worker's own thread (execnet) allocates now and then while a test runs, and
+    tracemalloc sees every thread; an allocation of the calls shows in every try."""
+    return any(_allocations(call) == nothing for _ in range(3))
+
+
 def _allocations(call, calls: int = 10_000) -> tuple[int, int]:
     """(bytes still held once garbage is collected, peak bytes above the start) that
     tracemalloc (which sees NumPy's allocations) traces over ``calls`` calls, after warm-up,
@@ -475,10 +563,10 @@ def test_out_allocates_nothing(modules):
             g, q, out = mod.gravity, random_inputs(mod, None, 4)["q"], np.empty(mod.NJ)
             calls.append(lambda g=g, q=q, out=out: g(q, 1.5, com, out=out))
         for call in calls:
-            held, peak = _allocations(call, 10_000 if mod is c else 200)
             if mod is c:
-                assert (held, peak) == nothing, (held, peak)
+                assert _allocates_nothing(call, nothing), _allocations(call)
             else:
+                held, _ = _allocations(call, 200)
                 assert held < 1000, held
 
 
@@ -578,11 +666,38 @@ def test_c_source_is_deterministic_ascii_and_names_no_path():
     assert "/tmp" not in first and "/work" not in first
 
 
+def test_only_small_kernels_get_a_fast_avx_copy():
+    """A kernel of at most FAST_LINES lines (bindings and outputs) gets ``x_<name>``, compiled
+    for AVX, that its descriptor names; a larger one (compiling twice would cost more than
+    the copy saves) does not, unless it is wide."""
+    import sympy as sp
+
+    from hatch_kinmodels.emit.c import FAST_LINES, CExtensionPrinter, fast_kernel
+    from hatch_kinmodels.routines.routine import Argument, Doc, Output, Routine
+
+    q = sp.Symbol("q0")
+    xs = sp.symbols(f"x0:{FAST_LINES + 1}")
+
+    def routine(lines: int) -> Routine:
+        bindings = tuple((xs[k], (xs[k - 1] if k else q) * 2 + 1) for k in range(lines - 1))
+        output = Output("y", (1,), (xs[lines - 2],))
+        return Routine("f", (Argument("q", (q,)),), (output,), bindings)
+
+    small, large = routine(FAST_LINES), routine(FAST_LINES + 1)
+    assert fast_kernel(small) and not fast_kernel(large)
+    printer = CExtensionPrinter()
+    for r, fast in ((small, True), (large, False)):
+        text = printer._function(r, "q", Doc(("f",)), out=True)
+        assert ("KM_WIDE static void x_f(" in text) is fast
+        assert ("KM_X86_ONLY(x_f)" in text) is fast
+        printer.slots = 0
+
+
 def test_structural_zeros_are_one_memset_not_one_store_each():
     """The frames Jacobian of a tree is mostly the zero columns of joints off each frame's
     path: its kernel zero-fills the output and stores only the rest (the numbers are the
     Python module's: the tests above run the same robot)."""
-    from hatch_kinmodels.emit.c import ZERO_FILL
+    from hatch_kinmodels.emit.c import ZERO_FILL, ZERO_SHARE
 
     _, source = emit_sources(REQUESTS["frames"], "c")
     kernel = source.split("static void k_jacobian_frames(", 1)[1].split("\n}\n", 1)[0]
@@ -590,9 +705,11 @@ def test_structural_zeros_are_one_memset_not_one_store_each():
     assert "] = 0.0;" not in kernel
     stores = len(re.findall(r"o\[0\]\[\d+\] = ", kernel))
     size = int(re.search(r"memset\(o\[0\], 0, (\d+) \* sizeof", kernel).group(1))
-    assert size - stores >= ZERO_FILL
+    assert size - stores >= max(ZERO_FILL, ZERO_SHARE * size)
     small = source.split("static void k_gravity(", 1)[1].split("\n}\n", 1)[0]
     assert "memset" not in small  # a few zeros: stored one by one
+    poses = source.split("static void k_fk_frames(", 1)[1].split("\n}\n", 1)[0]
+    assert "memset" not in poses and "] = 0.0;" in poses  # a quarter zeros: stored too
 
 
 def test_wrapper_has_no_arithmetic_in_python():
@@ -647,86 +764,3 @@ def test_a_routine_beyond_the_runtimes_stack_arrays_is_refused_in_one_line():
     args = tuple(Argument(f"a{k}", (sp.Symbol(f"a{k}"),)) for k in range(arrays + 1))
     with pytest.raises(KinModelsError, match=rf"needs {arrays + 1} arrays.*KM_MAX_ARRAYS"):
         printer.descriptor("many", Routine("many", args, outputs[:1], ()), outputs[:1])
-
-
-# -- the kernels' sin and cos ----------------------------------------------------------------
-
-TRIG_TEST = r"""
-#include <math.h>
-#include <stdint.h>
-#include <string.h>
-#if defined(__x86_64__) || defined(__i386__)
-#include <immintrin.h>
-#endif
-#define KM_MAX_ARRAYS 4
-#define KM_MAX_OUTPUTS 4
-%s
-__attribute__((visibility("default"))) void t_one(const double *x, double *s, double *c,
-                                                  long n) {
-    for (long i = 0; i < n; i++) km_sincos(x[i], s + i, c + i);
-}
-KM_WIDE static void t_lanes(const double *x, double *s, double *c, long n) {
-    for (long i = 0; i + KM_LANES <= n; i += KM_LANES) {
-        km_v v, vs, vc;
-        for (int l = 0; l < KM_LANES; l++) v[l] = x[i + l];
-        kmv_sincos(v, &vs, &vc);
-        for (int l = 0; l < KM_LANES; l++) s[i + l] = vs[l], c[i + l] = vc[l];
-    }
-}
-__attribute__((visibility("default"))) int t_wide(const double *x, double *s, double *c,
-                                                  long n) {
-    if (!KM_HAVE_WIDE()) return 0;
-    t_lanes(x, s, c, n);
-    return KM_LANES;
-}
-"""
-
-
-@pytest.mark.compiler
-def test_kernels_sin_and_cos_are_libms_within_two_ulps_the_same_in_every_lane(tmp_path):
-    """The kernels' own sin and cos (``km_sincos``, and ``kmv_sincos`` for a wide kernel's
-    lanes): within 2 units in the last place of libm's on small angles, many turns, near
-    the multiples of pi/2 and up to the 1e5 beyond which libm's are called; the lanes give
-    the one-configuration bits; -0, infinities, NaN and huge angles as libm."""
-    import ctypes
-
-    from hatch_kinmodels.emit.runtime import c_helper
-    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
-
-    runtime = c_helper("extension").text
-    start = runtime.index("/* A wide kernel: KM_LANES configurations")
-    part = runtime[start : runtime.index("typedef struct km_function")]
-    library = tmp_path / "trig.so"
-    library.write_bytes(compile_extension(find_toolchain(), "trig", TRIG_TEST % part))
-    lib = ctypes.CDLL(str(library))
-    rng = np.random.default_rng(4)
-    x = np.concatenate(
-        [
-            rng.uniform(-4, 4, 40000),
-            rng.uniform(-300, 300, 40000),
-            rng.uniform(-1e5, 1e5, 40000),
-            np.arange(-2000, 2000) * (np.pi / 2) + rng.uniform(-1e-6, 1e-6, 4000),
-            [0.0, -0.0, 1e-300, -1e-300, 1e5, -1e5, 1.5e5, 1e300, np.inf, -np.inf, np.nan, 0.5],
-        ]
-    )
-    pointer = ctypes.POINTER(ctypes.c_double)
-
-    def run(fn):
-        s, c = np.empty_like(x), np.empty_like(x)
-        got = fn(*(a.ctypes.data_as(pointer) for a in (x, s, c)), ctypes.c_long(len(x)))
-        return got, s, c
-
-    _, s, c = run(lib.t_one)
-    lanes, ws, wc = run(lib.t_wide)
-    assert len(x) % 4 == 0  # every value in a lane of t_wide
-    want_s = np.array([math.sin(v) if math.isfinite(v) else np.nan for v in x])  # libm's
-    want_c = np.array([math.cos(v) if math.isfinite(v) else np.nan for v in x])
-    finite = np.isfinite(x)
-    for got, want in ((s, want_s), (c, want_c)):
-        ulps = np.abs(got - want)[finite] / np.spacing(np.abs(want[finite]))
-        assert ulps.max() <= 2.0, x[finite][ulps.argmax()]
-        assert np.isnan(got[~finite]).all()
-    minus_zero = (x == 0.0) & np.signbit(x)
-    assert np.signbit(s[minus_zero]).all() and (c[minus_zero] == 1.0).all()
-    if lanes:
-        assert np.array_equal(ws, s, equal_nan=True) and np.array_equal(wc, c, equal_nan=True)

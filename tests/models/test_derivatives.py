@@ -230,7 +230,9 @@ def test_c_batches_of_derivatives_run_wide_kernels():
     """The C source of a module with derivatives gives each derivative function a wide
     kernel (KM_LANES configurations at a time, one per vector lane) and, on x86, a fast
     kernel (its statements compiled for AVX) that its descriptor names; the dynamics
-    functions a wide kernel alone; no other function either (they run their one kernel)."""
+    functions a wide kernel (an AVX copy only when small); no other function has a wide
+    kernel (their batches run the kernel row by row), and these small ones have a fast
+    kernel too (emit/c.py FAST_LINES)."""
     from hatch_kinmodels.emit import emit_sources
 
     model, base, tip = random_model(0, n=2)
@@ -244,8 +246,8 @@ def test_c_batches_of_derivatives_run_wide_kernels():
         assert f"#ifdef KM_X86\nKM_WIDE static void x_{name}(" in source
     dynamics = ("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics")
     for name in (*dynamics, "gravity_zero"):
-        assert named.pop(name) == [f"w_{name}", "NULL"]  # wide batches, no AVX copy
-    assert named and all(rest == ["NULL", "NULL"] for rest in named.values()), named
+        assert named.pop(name)[0] == f"w_{name}"  # wide batches (AVX copy: FAST_LINES)
+    assert named and all(rest == ["NULL", f"KM_X86_ONLY(x_{n})"] for n, rest in named.items())
 
 
 @pytest.mark.compiler

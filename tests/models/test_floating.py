@@ -22,7 +22,12 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
-from tests.helpers.floating import PinocchioFloating, random_state, unit_q
+from tests.helpers.floating import (
+    PinocchioFloating,
+    random_floating_request,
+    random_state,
+    unit_q,
+)
 from tests.helpers.robots import import_source, random_model
 
 TOL = 1e-9
@@ -32,17 +37,9 @@ DYNAMICS = frozenset({"kinematics", "dynamics", "coriolis"})
 
 
 def floating_request(seed: int, n: int, branches: int, **kw) -> ModelRequest:
-    model, base, tip = random_model(seed, n, branches, **kw)
-    frames = tuple(j.child for j in model.joints if j.child != tip)[-2:]
-    return ModelRequest(
-        name=f"float{seed}",
-        model=model,
-        base=base,
-        tip=tip,
-        frames=frames,
-        kinds=DYNAMICS,
-        floating=True,
-        gravity_vector=(0.3, -0.2, -9.81),
+    gravity = (0.3, -0.2, -9.81)
+    return random_floating_request(
+        seed, n, branches, f"float{seed}", DYNAMICS, frames=2, gravity_vector=gravity, **kw
     )
 
 
@@ -295,11 +292,6 @@ def _spec(tmp_path: Path, text: str):
             r"asks for 'ik', which floating-base modules do not have yet; remove it$",
         ),
         (
-            'mjcf = "descriptions/quadruped.xml"\ntip = "fl_foot"\nfloating = true\n'
-            'models = ["kinematics", "derivatives"]\n',
-            r"asks for 'derivatives', which floating-base modules do not have yet; remove it$",
-        ),
-        (
             'mjcf = "descriptions/quadruped.xml"\ntip = "trunk"\nbase = "fl_shank"\n'
             "floating = true\n",
             r"^robot.toml: option `tip` of robot 'robot': .*'trunk'",
@@ -337,7 +329,7 @@ def test_c_batches_of_a_floating_module_run_wide_kernels():
     assert source is not None
     for name in ("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics"):
         assert f"KM_WIDE static void w_{name}(" in source
-        assert re.search(rf'f_{name} = {{"{name}", .*, w_{name}, NULL, \d+}};', source), name
+        assert re.search(rf'f_{name} = {{"{name}", .*, w_{name}, [\w()]+, \d+}};', source), name
 
 
 @pytest.mark.compiler
@@ -481,10 +473,10 @@ def test_a_urdf_floating_joint_with_an_origin_is_refused_in_one_line(tmp_path, o
     assert build_request(spec).base == "pelvis"
 
 
-def test_a_floating_request_with_derivatives_is_refused():
+def test_a_floating_request_with_ik_is_refused():
     """The spec refuses it first; a request made in code gets the same one line."""
     from hatch_kinmodels.routines import model_module
 
-    req = dataclasses.replace(REQUESTS["plain"](), kinds=frozenset({"derivatives"}))
-    with pytest.raises(KinModelsError, match=r'^rand.urdf: a floating base has no "derivatives"'):
+    req = dataclasses.replace(REQUESTS["plain"](), kinds=frozenset({"ik"}))
+    with pytest.raises(KinModelsError, match=r'^rand.urdf: a floating base has no "ik" yet'):
         model_module(req)

@@ -58,7 +58,6 @@
 #include <Python.h>
 #include <numpy/arrayobject.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #if defined(__x86_64__) || defined(__i386__)
@@ -75,6 +74,7 @@
 #define KM_NQ 1
 #define KM_NV 1
 #define KM_POSE /* as an extension with the seed's pose function does */
+#define KM_ENTRIES 1 /* its public functions (km_entry) */
 
 /* == section runtime: pasted after the extension's KM_NJ == */
 
@@ -97,9 +97,8 @@
 typedef void (*km_kernel)(const double *const *a, const double *s, double *const *o);
 /* A wide kernel: KM_LANES configurations at once, one in each lane of a vector of doubles
    (GCC's and clang's vector extension): a[l][k] / o[l][k] are the arrays and outputs of
-   lane l. Each lane runs the same operations as the kernel (no fused multiply-add; sin and
-   cos the runtime's km_sincos, below, in vector arithmetic; libm for sqrt, atan2 and pow lane
-   by lane), so the same numbers as KM_LANES kernel calls. On x86
+   lane l. Each lane runs the same operations as the kernel (no fused multiply-add, libm
+   for cos, sin, ... lane by lane), so the same numbers as KM_LANES kernel calls. On x86
    four lanes in AVX, compiled for it alone (target attribute, no -march) and run only
    where the CPU has it (KM_HAVE_WIDE, at run time); elsewhere two lanes (NEON on arm64).
    On x86 such a function also has a fast kernel: the kernel's own statements compiled for
@@ -127,12 +126,13 @@ typedef void (*km_kernel)(const double *const *a, const double *s, double *const
 #endif
 
 typedef double km_v __attribute__((vector_size(8 * KM_LANES)));
+typedef unsigned long long km_u __attribute__((vector_size(8 * KM_LANES))); /* its bits */
 typedef void (*km_wide)(const double *(*a)[KM_MAX_ARRAYS], const double *s,
                         double *(*o)[KM_MAX_OUTPUTS]);
 
 /* Entries i..i+3 of output k in every lane (e0..e3 each over the lanes): on x86 a 4 x 4
    transpose (moves only) and one store of four doubles a lane, where one store a number
-   (KM_STORE) made the stores a mass matrix's largest cost. */
+   (KM_STORE) made the stores a floating humanoid's mass matrix's largest cost. */
 #ifdef KM_X86
 KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
                                      km_v e1, km_v e2, km_v e3) {
@@ -155,112 +155,109 @@ KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i,
 }
 #endif
 
+/* The cosine and sine of KM_LANES numbers at once, every kernel's for its joint angles
+   (km_sincos, printed by emit/c.py for each sin and cos of the kernel's arguments):
+   fdlibm's algorithm (FreeBSD's e_rem_pio2.c, medium case, two steps: pi/2 to 118 bits;
+   k_sin.c and k_cos.c with the reduction's tail), the same operations in each lane and in
+   a kernel as in a wide one, so a batch equals its rows and every x86 or arm64 machine
+   gives the same bits (no fused multiply-add: -ffp-contract=off). A lane whose reduction
+   would not be exact (|x| >= 2^19 pi/2, not finite, or more than 49 bits cancelled) takes
+   libm's cos and sin. Within 1 ulp of libm's correctly rounded results (tests/emit: about
+   2% of them differ by 1 ulp); about a third of libm's time for seven angles. */
+#define KM_SINCOS_BODY(x, c, s)                                                              \
+    do {                                                                                     \
+        const km_v km_magic_ = (km_v){0} + 0x1.8p52;                                         \
+        const km_v km_t_ = (x) * 6.36619772367581382433e-01 + km_magic_;                     \
+        const km_v km_n_ = km_t_ - km_magic_; /* the nearest integer to x 2/pi */            \
+        const km_v km_r0_ = (x) - km_n_ * 1.57079632673412561417e+00;                        \
+        const km_v km_w0_ = km_n_ * 6.07710050630396597660e-11;                              \
+        const km_v km_r_ = km_r0_ - km_w0_;                                                  \
+        const km_v km_w_ = km_n_ * 2.02226624879595063154e-21 - ((km_r0_ - km_r_) - km_w0_); \
+        const km_v km_y_ = km_r_ - km_w_;                                                    \
+        const km_v km_yt_ = (km_r_ - km_y_) - km_w_;                                         \
+        const km_v km_z_ = km_y_ * km_y_, km_zz_ = km_z_ * km_z_, km_v_ = km_z_ * km_y_;     \
+        const km_v km_rs_ = 8.33333333332248946124e-03 +                                     \
+                            km_z_ * (-1.98412698298579493134e-04 +                           \
+                                     km_z_ * 2.75573137070700676789e-06) +                   \
+                            km_z_ * km_zz_ *                                                 \
+                                (-2.50507602534068634195e-08 +                               \
+                                 km_z_ * 1.58969099521155010221e-10);                        \
+        const km_v km_sn_ =                                                                  \
+            km_y_ - ((km_z_ * (0.5 * km_yt_ - km_v_ * km_rs_) - km_yt_) -                    \
+                     km_v_ * -1.66666666666666324348e-01);                                   \
+        const km_v km_rc_ =                                                                  \
+            km_z_ * (4.16666666666666019037e-02 +                                            \
+                     km_z_ * (-1.38888888888741095749e-03 +                                  \
+                              km_z_ * 2.48015872894767294178e-05)) +                         \
+            km_zz_ * km_zz_ *                                                                \
+                (-2.75573143513906633035e-07 +                                               \
+                 km_z_ * (2.08757232129817482790e-09 + km_z_ * -1.13596475577881948265e-11)); \
+        const km_v km_hz_ = 0.5 * km_z_, km_wc_ = 1.0 - km_hz_;                              \
+        const km_v km_cs_ =                                                                  \
+            km_wc_ + (((1.0 - km_wc_) - km_hz_) + (km_z_ * km_rc_ - km_y_ * km_yt_));       \
+        /* the quadrant n mod 4: an odd n swaps them, sin's sign is n's bit 1, cos's   \
+           (n + 1)'s */                                                                    \
+        km_u km_q_, km_sb_, km_cb_, km_xb_, km_yb_;                                        \
+        memcpy(&km_q_, &km_t_, sizeof km_q_);                                              \
+        memcpy(&km_sb_, &km_sn_, sizeof km_sb_);                                           \
+        memcpy(&km_cb_, &km_cs_, sizeof km_cb_);                                           \
+        const km_u km_swap_ = -(km_q_ & 1u);                                               \
+        const km_u km_so_ = ((km_sb_ & ~km_swap_) | (km_cb_ & km_swap_)) ^ ((km_q_ & 2u) << 62); \
+        const km_u km_co_ =                                                                \
+            ((km_cb_ & ~km_swap_) | (km_sb_ & km_swap_)) ^ (((km_q_ + 1u) & 2u) << 62);    \
+        memcpy(&(s), &km_so_, sizeof km_so_);                                              \
+        memcpy(&(c), &km_co_, sizeof km_co_);                                              \
+        /* |x| and |y|, to find the lanes libm takes */                                    \
+        const km_u km_abs_ = (km_u){0} + 0x7fffffffffffffffu;                              \
+        km_v km_ax_, km_ay_;                                                               \
+        memcpy(&km_xb_, &(x), sizeof km_xb_);                                              \
+        memcpy(&km_yb_, &km_y_, sizeof km_yb_);                                            \
+        km_xb_ &= km_abs_;                                                                 \
+        km_yb_ &= km_abs_;                                                                 \
+        memcpy(&km_ax_, &km_xb_, sizeof km_ax_);                                           \
+        memcpy(&km_ay_, &km_yb_, sizeof km_ay_);                                           \
+        const km_u km_bad_ =                                                               \
+            (km_u) ~(km_ax_ < 823549.6653813595) | (km_u)(km_ay_ * 0x1p49 < km_ax_);       \
+        for (int km_l_ = 0; km_l_ < KM_LANES; km_l_++)                                     \
+            if (km_bad_[km_l_]) (c)[km_l_] = cos((x)[km_l_]), (s)[km_l_] = sin((x)[km_l_]); \
+    } while (0)
+
+/* km_sincos(n, x, c, s): the cosines and sines of x[0..n), n a multiple of KM_LANES; on
+   x86 compiled for AVX too, which runs where the processor has it (the same numbers). */
+#define KM_SINCOS_LOOP                                   \
+    for (int j = 0; j < n; j += KM_LANES) {              \
+        km_v xv, cv, sv;                                 \
+        memcpy(&xv, x + j, sizeof xv);                   \
+        KM_SINCOS_BODY(xv, cv, sv);                      \
+        memcpy(c + j, &cv, sizeof cv);                   \
+        memcpy(s + j, &sv, sizeof sv);                   \
+    }
+#ifdef KM_X86
+KM_WIDE static void km_sincos_avx(int n, const double *x, double *c, double *s) {
+    KM_SINCOS_LOOP
+}
+#endif
+static void km_sincos(int n, const double *x, double *c, double *s) {
+#ifdef KM_X86
+    if (KM_HAVE_WIDE()) {
+        km_sincos_avx(n, x, c, s);
+        return;
+    }
+#endif
+    KM_SINCOS_LOOP
+}
+
+KM_WIDE static inline void kmv_sincos(km_v x, km_v *c, km_v *s) { KM_SINCOS_BODY(x, *c, *s); }
+
 #define KM_LANEWISE(name, call)                       \
     KM_WIDE static inline km_v kmv_##name(km_v x) {   \
         km_v r = x;                                   \
         for (int l = 0; l < KM_LANES; l++) r[l] = call; \
         return r;                                     \
     }
+KM_LANEWISE(cos, cos(x[l]))
+KM_LANEWISE(sin, sin(x[l]))
 KM_LANEWISE(sqrt, sqrt(x[l]))
-
-/* sin and cos of the kernels: one configuration (km_sincos) and KM_LANES at once
-   (kmv_sincos) by the same operations, so a wide kernel's lanes are its rows bit for bit
-   while its trigonometry is vector arithmetic (libm's sin and cos, lane by lane, were about
-   half of a floating humanoid's batch). fdlibm's method (FreeBSD's k_sin.c and k_cos.c):
-   x less the multiple n of pi/2 nearest it (pi/2 in three 33-bit parts, so n times each is
-   exact: Cody and Waite), then fdlibm's polynomials of sin and cos on [-pi/4, pi/4]
-   (within one unit in the last place), exchanged and negated by n mod 4 (integer selects,
-   no arithmetic). Where |x| > KM_TRIG_MAX, an infinity or NaN (and at zero, for the sign
-   of sin(-0)), libm's sin and cos. */
-#define KM_TRIG_MAX 1.0e5
-#define KM_ROUND 6755399441055744.0 /* 1.5 * 2^52: (y + it) - it is y to the nearest integer */
-#define KM_INVPIO2 6.36619772367581382433e-01
-#define KM_PIO2_1 1.57079632673412561417e+00
-#define KM_PIO2_2 6.07710050630396597660e-11
-#define KM_PIO2_3 2.02226624871116645580e-21
-#define KM_S1 -1.66666666666666324348e-01
-#define KM_S2 8.33333333332248946124e-03
-#define KM_S3 -1.98412698298579493134e-04
-#define KM_S4 2.75573137070700676789e-06
-#define KM_S5 -2.50507602534068634195e-08
-#define KM_S6 1.58969099521155010221e-10
-#define KM_C1 4.16666666666666019037e-02
-#define KM_C2 -1.38888888888741095749e-03
-#define KM_C3 2.48015872894767294178e-05
-#define KM_C4 -2.75573143513906633035e-07
-#define KM_C5 2.08757232129817482790e-09
-#define KM_C6 -1.13596475577881948265e-11
-/* x (type T: double or km_v) reduced to y, t's low bits n; sin(y) and cos(y) */
-#define KM_SINCOS_BODY(T, x, t, sy, cy)                                                    \
-    const T t = (x) * KM_INVPIO2 + KM_ROUND;                                               \
-    const T n_ = t - KM_ROUND;                                                             \
-    const T y_ = (((x) - n_ * KM_PIO2_1) - n_ * KM_PIO2_2) - n_ * KM_PIO2_3;               \
-    const T z_ = y_ * y_;                                                                  \
-    const T w_ = z_ * z_;                                                                  \
-    const T rs_ = KM_S2 + z_ * (KM_S3 + z_ * (KM_S4 + z_ * (KM_S5 + z_ * KM_S6)));         \
-    const T sy = y_ + (z_ * y_) * (KM_S1 + z_ * rs_);                                      \
-    const T rc_ = z_ * (KM_C1 + z_ * (KM_C2 + z_ * KM_C3)) +                               \
-                  w_ * w_ * (KM_C4 + z_ * (KM_C5 + z_ * KM_C6));                           \
-    const T hz_ = 0.5 * z_;                                                                \
-    const T v_ = 1.0 - hz_;                                                                \
-    const T cy = v_ + (((1.0 - v_) - hz_) + z_ * rc_)
-/* the quadrant's exchange and signs, on the bits (U: uint64_t or km_u) */
-#define KM_QUADRANT(U, k, bs, bc, rs, rc)                    \
-    const U odd_ = -((k) & 1);                              \
-    const U rs = ((((bs) & ~odd_) | ((bc) & odd_)) ^ (((k) & 2) << 62)); \
-    const U rc = ((((bc) & ~odd_) | ((bs) & odd_)) ^ ((((k) + 1) & 2) << 62))
-
-__attribute__((noinline)) static void km_sincos(double x, double *s, double *c) {
-    if (!(fabs(x) <= KM_TRIG_MAX) || x == 0.0) { /* (and sin(-0) = -0) */
-        *s = sin(x);
-        *c = cos(x);
-        return;
-    }
-    KM_SINCOS_BODY(double, x, t, sy, cy);
-    uint64_t k, bs, bc;
-    memcpy(&k, &t, sizeof k);
-    memcpy(&bs, &sy, sizeof bs);
-    memcpy(&bc, &cy, sizeof bc);
-    KM_QUADRANT(uint64_t, k, bs, bc, rs, rc);
-    memcpy(s, &rs, sizeof rs);
-    memcpy(c, &rc, sizeof rc);
-}
-static inline double km_sin(double x) {
-    double s, c;
-    km_sincos(x, &s, &c);
-    return s;
-}
-static inline double km_cos(double x) {
-    double s, c;
-    km_sincos(x, &s, &c);
-    return c;
-}
-
-typedef uint64_t km_u __attribute__((vector_size(8 * KM_LANES)));
-KM_WIDE static inline void kmv_sincos(km_v x, km_v *s, km_v *c) {
-    KM_SINCOS_BODY(km_v, x, t, sy, cy);
-    const km_u k = (km_u)t;
-    KM_QUADRANT(km_u, k, (km_u)sy, (km_u)cy, rs, rc);
-    km_v vs = (km_v)rs, vc = (km_v)rc;
-    for (int l = 0; l < KM_LANES; l++) {
-        if (!(fabs(x[l]) <= KM_TRIG_MAX) || x[l] == 0.0) {
-            vs[l] = sin(x[l]);
-            vc[l] = cos(x[l]);
-        }
-    }
-    *s = vs;
-    *c = vc;
-}
-KM_WIDE static inline km_v kmv_sin(km_v x) {
-    km_v s, c;
-    kmv_sincos(x, &s, &c);
-    return s;
-}
-KM_WIDE static inline km_v kmv_cos(km_v x) {
-    km_v s, c;
-    kmv_sincos(x, &s, &c);
-    return c;
-}
 KM_WIDE static inline km_v kmv_atan2(km_v y, km_v x) {
     km_v r = x;
     for (int l = 0; l < KM_LANES; l++) r[l] = atan2(y[l], x[l]);
@@ -399,15 +396,93 @@ static int km_views(const npy_intp *const *dims, int count, PyObject **arrays, d
     return -1;
 }
 
+/* The results of one function's last calls (one configuration), kept to be written over
+   by a later call once nothing else holds them (km_result). */
+#define KM_POOL 4
+typedef struct {
+    PyObject *kept[KM_POOL];
+    int next; /* the slot a new result takes when none is free */
+} km_pool;
+
+/* `obj`, array k of a kept result, as km_views made it and as nothing but the result
+   holds it: an exact ndarray with no other reference and no weak reference, of shape `d`,
+   C-contiguous, aligned, writeable, native float64, its data at `data`. */
+static int km_untouched(PyObject *obj, const npy_intp *d, const double *data) {
+    if (!PyArray_CheckExact(obj) || Py_REFCNT(obj) != 1) return 0;
+    PyArrayObject *a = (PyArrayObject *)obj;
+    if (((PyArrayObject_fields *)obj)->weakreflist != NULL) return 0;
+    if (PyArray_NDIM(a) != (int)d[0] || PyArray_DATA(a) != (void *)data) return 0;
+    for (npy_intp j = 0; j < d[0]; j++)
+        if (PyArray_DIM(a, (int)j) != d[1 + j]) return 0;
+    int flags = NPY_ARRAY_C_CONTIGUOUS | NPY_ARRAY_ALIGNED | NPY_ARRAY_WRITEABLE;
+    return PyArray_TYPE(a) == NPY_DOUBLE && PyArray_ISNOTSWAPPED(a) && PyArray_CHKFLAGS(a, flags);
+}
+
+/* `kept` (a result: one array, or a tuple of `count`) written over as the result of this
+   call, o[k] its data: 1 when nothing but the pool holds it or its arrays or their block
+   (no view: a view's base is the block), and it is as it was made; else 0. */
+static int km_reusable(PyObject *kept, const npy_intp *const *dims, int count, double **o) {
+    if (Py_REFCNT(kept) != 1) return 0;
+    PyObject *arrays[KM_MAX_OUTPUTS] = {NULL};
+    if (count == 1) {
+        arrays[0] = kept;
+    } else {
+        if (!PyTuple_CheckExact(kept) || PyTuple_Size(kept) != count) return 0;
+        for (int k = 0; k < count; k++) arrays[k] = PyTuple_GetItem(kept, k);
+    }
+    if (arrays[0] == NULL || !PyArray_CheckExact(arrays[0])) return 0;
+    PyObject *block = PyArray_BASE((PyArrayObject *)arrays[0]);
+    if (block == NULL || Py_TYPE(block) != km_block || Py_REFCNT(block) != count) return 0;
+    double *data = (double *)((char *)block + KM_BLOCK_HEAD);
+    npy_intp total = 0;
+    for (int k = 0; k < count; k++) {
+        if (!km_untouched(arrays[k], dims[k], data + total)) return 0;
+        o[k] = data + total;
+        npy_intp size = 1;
+        for (npy_intp j = 0; j < dims[k][0]; j++) size *= dims[k][1 + j];
+        total += size;
+    }
+    return Py_SIZE(block) == total;
+}
+
+/* The result of one configuration: `count` arrays of the shapes dims[k] (alone, or a
+   tuple), o[k] their data. A result of this function's last KM_POOL calls that nothing
+   else holds any more is written over and returned again (a loop that keeps each result
+   until the next call, or drops it, allocates nothing); else new views into one new
+   block (km_views), kept in `pool`. A new reference, NULL on error. */
+static PyObject *km_result(km_pool *pool, const npy_intp *const *dims, int count, double **o) {
+    PyObject *arrays[KM_MAX_OUTPUTS], *result;
+    for (int j = 0; j < KM_POOL; j++)
+        if (pool->kept[j] != NULL && km_reusable(pool->kept[j], dims, count, o)) {
+            Py_INCREF(pool->kept[j]);
+            return pool->kept[j];
+        }
+    if (km_views(dims, count, arrays, o) < 0) return NULL;
+    result = count == 1 ? arrays[0] : km_tuple(arrays, count);
+    if (result == NULL) return NULL;
+    int slot = pool->next;
+    for (int j = 0; j < KM_POOL; j++)
+        if (pool->kept[j] == NULL || Py_REFCNT(pool->kept[j]) == 1) {
+            slot = j; /* an empty slot, or one holding a result that cannot be reused */
+            break;
+        }
+    pool->next = (slot + 1) % KM_POOL;
+    Py_INCREF(result);
+    PyObject *old = pool->kept[slot];
+    pool->kept[slot] = result;
+    Py_XDECREF(old);
+    return result;
+}
+
 /* The outputs of f (n < 0: one configuration, as views; else each a new (n, ...) array),
    o[k] their data; the result alone or as a tuple. NULL on error (nothing held). */
-static PyObject *km_outputs(const km_function *f, npy_intp n, double **o) {
+static PyObject *km_outputs(const km_function *f, npy_intp n, double **o, km_pool *pool) {
     PyObject *arrays[KM_MAX_OUTPUTS];
     const npy_intp *dims[KM_MAX_OUTPUTS];
     const npy_intp *d = f->dims;
     for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) dims[k] = d;
     if (n < 0) {
-        if (km_views(dims, f->outputs, arrays, o) < 0) return NULL;
+        return km_result(pool, dims, f->outputs, o);
     } else {
         for (int k = 0; k < f->outputs; k++) {
             arrays[k] = km_new(dims[k], n);
@@ -468,10 +543,10 @@ typedef struct {
     const char *start, *stop;
 } km_span;
 
-static km_span km_span_of(PyObject *array) {
+static km_span km_span_of(PyObject *array, npy_intp count) { /* `count` doubles */
     km_span span;
     span.start = (const char *)PyArray_DATA((PyArrayObject *)array);
-    span.stop = span.start + PyArray_NBYTES((PyArrayObject *)array);
+    span.stop = span.start + count * (npy_intp)sizeof(double);
     return span;
 }
 
@@ -514,11 +589,11 @@ static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *con
     }
     for (int k = 0; k < f->outputs; k++, d += 1 + d[0]) {
         if (!km_out_array(items[k], d, n, &o[k])) return 0;
-        spans[k] = km_span_of(items[k]);
+        spans[k] = km_span_of(items[k], f->sizes[k] * (n >= 0 ? n : 1)); /* (its shape) */
         for (int j = 0; j < k; j++)
             if (km_overlap(spans[j], spans[k])) return 0;
         for (int j = 0; n >= 0 && j < f->arrays; j++) /* (one configuration: copied first) */
-            if (km_overlap(km_span_of(inputs[j]), spans[k])) return 0;
+            if (km_overlap(km_span_of(inputs[j], KM_SIZE(j) * n), spans[k])) return 0;
     }
     return 1;
 }
@@ -687,7 +762,7 @@ static int km_loop(const km_function *f, npy_intp n, const double *const *a, con
    form: the outputs, written into `out` when it is given (and `out` returned), else new
    arrays. None when an argument is not in that form (the wrapper then checks and converts
    it, with the Python module's errors). */
-static PyObject *km_call(const km_function *f, PyObject *const *args) {
+static PyObject *km_call(const km_function *f, PyObject *const *args, km_pool *pool) {
     double in[KM_MAX_ARRAYS][KM_NMAX];
     const double *a[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
@@ -724,7 +799,7 @@ static PyObject *km_call(const km_function *f, PyObject *const *args) {
     }
     PyObject *out = f->out ? args[f->arrays + (f->shared ? 2 : 0)] : NULL;
     if (out == NULL || out == Py_None) {
-        out = km_outputs(run, n, o);
+        out = km_outputs(run, n, o, pool);
         if (out == NULL) return NULL;
     } else {
         if (!km_out(run, out, n, args, o)) Py_RETURN_NONE;
@@ -778,11 +853,10 @@ static int km_quaternion(const double *R, double *wxyz) {
 /* The seed's pose function (outputs p (3,), R (3, 3), J) with its parameters q, tcp and
    out (NULL: not given): the result when tcp is None and out one of "pR", "T", "x" (its
    default), "p", "R", else None. */
-static PyObject *km_pose(const km_function *f, PyObject *const *args) {
+static PyObject *km_pose(const km_function *f, PyObject *const *args, km_pool *pool) {
     double q[KM_NQ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     const double *a[1] = {q};
     double *o[3] = {p, R, NULL}, *data[3];
-    PyObject *items[3];
     Py_ssize_t len = 1;
     if (args[0] == NULL || !km_vector(args[0], q, KM_NQ) || (args[1] != NULL && args[1] != Py_None))
         Py_RETURN_NONE;
@@ -800,17 +874,18 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args) {
     const npy_intp *dims[3] = {kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp,
                                kind == 'B' ? dR : dJ, dJ};
     int n = kind == 'B' ? 3 : 2;
-    if (km_views(dims, n, items, data) < 0) return NULL;
+    PyObject *result = km_result(pool, dims, n, data);
+    if (result == NULL) return NULL;
     if (kind == 'B' || kind == 'p') o[0] = data[0];
     if (kind == 'B') o[1] = data[1];
     if (kind == 'R') o[1] = data[0];
     o[2] = data[n - 1];
-    f->kernel(a, s, o);
+    km_one(f)(a, s, o);
     double *d = data[0];
     if (kind == 'x') {
         memcpy(d, p, sizeof p);
         if (!km_quaternion(R, d + 3)) {
-            for (int k = 0; k < n; k++) Py_DECREF(items[k]);
+            Py_DECREF(result);
             Py_RETURN_NONE;
         }
     } else if (kind == 'T') { /* [[R, p], [0, 0, 0, 1]], as numpy.eye(4) filled in */
@@ -821,26 +896,28 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args) {
         d[12] = d[13] = d[14] = 0.0;
         d[15] = 1.0;
     }
-    return km_tuple(items, n);
+    return result;
 }
 
 #endif /* KM_POSE */
 
 /* == the public functions: C functions with the Python module's signature == */
 
-typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args);
+typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args, km_pool *pool);
 
 #define KM_MAX_PARAMS 8
 
 /* A public function: what it computes, how, and its parameters' names in order (and
    `interned`, the same as interned str, made at its first call: a keyword of a call in
-   Python code is an interned str, so it is found by its address). */
+   Python code is an interned str, so it is found by its address); `slot`, its pool of
+   kept results in the module's state (0 .. KM_ENTRIES - 1). */
 typedef struct {
     const km_function *f;
     km_runner run;
     int params;
     const char *const *names;
     PyObject **interned;
+    int slot;
 } km_entry;
 
 /* The index of parameter `key` of `e`, or -1. */
@@ -864,17 +941,24 @@ static int km_param(const km_entry *e, PyObject *key) {
    module's errors, then call the strict entry `_<name>`). */
 typedef struct {
     PyObject *fallbacks; /* dict: name -> function */
+    km_pool pools[KM_ENTRIES]; /* each public function's kept results (km_entry.slot) */
 } km_state;
 
 static int km_traverse(PyObject *module, visitproc visit, void *arg) {
     km_state *state = (km_state *)PyModule_GetState(module);
-    if (state != NULL) Py_VISIT(state->fallbacks);
+    if (state == NULL) return 0;
+    Py_VISIT(state->fallbacks);
+    for (int e = 0; e < KM_ENTRIES; e++)
+        for (int j = 0; j < KM_POOL; j++) Py_VISIT(state->pools[e].kept[j]);
     return 0;
 }
 
 static int km_clear(PyObject *module) {
     km_state *state = (km_state *)PyModule_GetState(module);
-    if (state != NULL) Py_CLEAR(state->fallbacks);
+    if (state == NULL) return 0;
+    Py_CLEAR(state->fallbacks);
+    for (int e = 0; e < KM_ENTRIES; e++)
+        for (int j = 0; j < KM_POOL; j++) Py_CLEAR(state->pools[e].kept[j]);
     return 0;
 }
 
@@ -892,16 +976,15 @@ static PyObject *km_bind(PyObject *module, PyObject *const *args, Py_ssize_t nar
     return PyObject_GetAttr(module, args[0]);
 }
 
-/* The wrapper's function of `e` called with the same arguments. */
-static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *const *args,
-                             Py_ssize_t nargs, PyObject *kwnames) {
+/* The wrapper's function `name` (bound by `_bind`) called with the same arguments. */
+static PyObject *km_call_fallback(PyObject *module, const char *name, PyObject *const *args,
+                                  Py_ssize_t nargs, PyObject *kwnames) {
     km_state *state = (km_state *)PyModule_GetState(module);
     PyObject *function = state == NULL || state->fallbacks == NULL
                              ? NULL
-                             : PyDict_GetItemString(state->fallbacks, e->f->name);
+                             : PyDict_GetItemString(state->fallbacks, name);
     if (function == NULL) {
-        PyErr_Format(PyExc_RuntimeError, "%s: load this extension through its module",
-                     e->f->name);
+        PyErr_Format(PyExc_RuntimeError, "%s: load this extension through its module", name);
         return NULL;
     }
     PyObject *tuple = PyTuple_New(nargs), *keywords = NULL, *result = NULL;
@@ -925,6 +1008,12 @@ done:
     return result;
 }
 
+/* The wrapper's function of `e` called with the same arguments. */
+static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *const *args,
+                             Py_ssize_t nargs, PyObject *kwnames) {
+    return km_call_fallback(module, e->f->name, args, nargs, kwnames);
+}
+
 /* A call of `e` (METH_FASTCALL | METH_KEYWORDS): its parameters by position or name, then
    its runner; arguments it does not take in the fast form go to the wrapper's function
    (`strict`: a TypeError instead, for the wrapper's own call after its conversions). */
@@ -943,7 +1032,8 @@ static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
     }
     PyObject *result = NULL;
     if (fast) {
-        result = e->run(e->f, params);
+        km_state *state = (km_state *)PyModule_GetState(module);
+        result = e->run(e->f, params, state->pools + e->slot);
         if (result != Py_None) return result; /* the outputs, or NULL on an error */
         Py_DECREF(result);
     }
