@@ -246,6 +246,7 @@ def test_c_batches_run_wide_kernels(balls):
         "forward_dynamics_derivatives",
         "gravity_derivative",
         "kinematic_hessian",
+        *("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics"),
     }
     assert "quaternion" in module.functions[0].single.doc.parameters[0].text[0]
 
