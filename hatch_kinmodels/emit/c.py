@@ -344,6 +344,8 @@ class CExtensionPrinter(Printer):
             k = index.get(expr.args[0]) if expr.func in (sp.cos, sp.sin) else None
             if k is None:
                 text = printer.doprint(expr)
+                if lane and not expr.free_symbols:
+                    text = f"(km_v)KM_SPLAT({text})"  # a vector is not initialised by a double
             else:
                 part = "c" if expr.func is sp.cos else "s"
                 text = f"km_{part}{k}" if lane else f"km_{part}[{k}]"

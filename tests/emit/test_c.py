@@ -18,6 +18,7 @@ import itertools
 import re
 import tracemalloc
 import weakref
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -45,12 +46,21 @@ DH_TABLE = {
 }
 
 
+def repository_panda():
+    """(model, base, tip) of the repository's Panda (robot_specs/panda.toml), fingers and all."""
+    from hatch_kinmodels.describe import get_format
+
+    path = Path(__file__).parents[2] / "robot_specs" / "panda" / "panda.urdf"
+    return get_format("urdf").load_file(path, shown=path.name), "panda_link0", "panda_hand"
+
+
 def _requests() -> dict[str, ModelRequest]:
     panda, base, tip = panda_model()
     tree, tbase, ttip = random_model(3, n=5, branches=2)
     tree2, t2base, t2tip = random_model(11, n=4, branches=1, mimic=False)
     bush, bbase, btip = random_model(7, n=5, branches=3)
     every = tuple(bush.subtree(bbase)[1:])  # every link below the base a frame
+    hand, hbase, htip = repository_panda()
     tool = as_matrix4(make_transform((0.01, -0.02, 0.1), (0.3, -0.2, 0.1)))
     return {
         "panda": ModelRequest("panda", panda, base, tip, kinds=ALL_KINDS),
@@ -61,13 +71,15 @@ def _requests() -> dict[str, ModelRequest]:
         "dh": ModelRequest("dh", dh_robot(DH_TABLE), "base", "tool", kinds=ALL_KINDS),
         "kin": ModelRequest("kin", panda, base, tip, kinds=KINEMATICS),
         "grav": ModelRequest("grav", tree, tbase, ttip, kinds=GRAVITY),
+        "hand": ModelRequest("hand", hand, hbase, htip, frames=tuple(hand.subtree(hbase)[1:]),
+                             kinds=GRAVITY),  # the fingers: numbers bound in the wide gravity
     }  # fmt: skip
 
 
 REQUESTS = _requests()
 
 
-SLOW_REQUESTS = frozenset({"panda", "tree2", "grav"})
+SLOW_REQUESTS = frozenset({"panda", "tree2", "grav", "hand"})
 """Compiled only in the full run (the Panda with dynamics alone compiles for ~10 s); the
 inner loop keeps a tree with dynamics, the frames tree, DH and kinematics-only."""
 
@@ -691,6 +703,15 @@ def test_only_small_kernels_get_a_fast_avx_copy():
         assert ("KM_WIDE static void x_f(" in text) is fast
         assert ("KM_X86_ONLY(x_f)" in text) is fast
         printer.slots = 0
+
+
+def test_a_wide_kernel_binds_numbers_as_vectors():
+    """A binding without a symbol (the Panda's fingers give its gravity constant composite
+    terms) is splatted in a wide kernel: GCC does not initialise a vector from a double."""
+    _, source = emit_sources(REQUESTS["hand"], "c")
+    wide = re.findall(r"const km_v \w+ = ([^;]*);", source)
+    assert any(value.startswith("(km_v)KM_SPLAT(") for value in wide)
+    assert not [v for v in wide if re.fullmatch(r"-?[0-9.e+-]+", v)]
 
 
 def test_structural_zeros_are_one_memset_not_one_store_each():
