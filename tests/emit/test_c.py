@@ -523,10 +523,12 @@ def test_out_refuses_what_it_cannot_write_into(modules):
 
 
 def _allocates_nothing(call, nothing: tuple[int, int]) -> bool:
-    """Whether 10,000 calls of ``call`` trace as calling nothing does, in one of three tries:
-    the xdist worker's own thread (execnet) allocates now and then while a test runs, and
+    """Whether 10,000 calls of ``call`` trace no more than calling nothing does (bytes kept
+    and peak), in one of three tries: the xdist worker's own thread (execnet) allocates and
+    frees now and then while a test runs (a window can end below its start), and
     tracemalloc sees every thread; an allocation of the calls shows in every try."""
-    return any(_allocations(call) == nothing for _ in range(3))
+    held, peak = nothing
+    return any(kept <= held and top <= peak for kept, top in (_allocations(call) for _ in range(3)))
 
 
 def _allocations(call, calls: int = 10_000) -> tuple[int, int]:
