@@ -89,6 +89,14 @@ def sincos_angles(routine: Routine) -> tuple[Any, ...]:
     return tuple(angles)
 
 
+STREAM_ENTRIES = 256
+"""A wide kernel's output of at least this many entries (a multiple of four) also gets the
+non-temporal stores of a batch whose outputs do not fit in the caches (``wide_kernel``):
+a floating humanoid's mass matrix (1296 entries a row) and the like; smaller outputs keep
+one copy of their stores (their batches reach the runtime's ``KM_STREAM_BYTES`` only from
+thousands of rows, and the copies would cost compile time)."""
+
+
 FAST_LINES = 1000
 """A kernel of at most this many lines (bindings and outputs) also gets a fast copy,
 compiled for AVX on x86 (``x_<name>``), which one configuration runs where the processor
@@ -285,28 +293,62 @@ class CExtensionPrinter(Printer):
         return "\n".join(lines)
 
     def wide_kernel(self, cname: str, routine: Routine) -> str:
-        """``static void w_<cname>(a, s, o)``: the kernel's statements over ``km_v`` for
-        ``KM_LANES`` configurations (``a[l]``, ``o[l]`` lane l's arrays and outputs), the
+        """``static void w_<cname>(a, s, o, stream)``: the kernel's statements over ``km_v``
+        for ``KM_LANES`` configurations (``a[l]``, ``o[l]`` lane l's arrays and outputs), the
         same operations in each lane; a batch runs it (the runtime's ``km_run``). Its
         outputs are stored four entries at a time (``km_store4``: a transpose, then one
         store of four numbers a lane; one store a number was the largest cost of a
-        floating humanoid's mass matrix), zeros too."""
+        floating humanoid's mass matrix), zeros too, after the bindings, each lane's rows
+        from first to last. An output of at least ``STREAM_ENTRIES`` entries, a multiple of
+        four, also has the stores of a batch too large for the caches (``stream``, the
+        runtime's ``km_streams``): non-temporal, in groups of four entries 32-byte aligned
+        (``km_stream4``; from entry 2, after a pair, when its rows are 16 bytes off, bit
+        ``k + 1`` of ``stream``), so each line of memory is written whole by two
+        consecutive stores (groups across lines, or of 16-byte halves, made the humanoid's
+        batch slower than ordinary stores)."""
         head = (
             f"KM_WIDE static void w_{cname}(const double *(*a)[KM_MAX_ARRAYS], const double *s, "
-            "double *(*o)[KM_MAX_OUTPUTS]) {"
+            "double *(*o)[KM_MAX_OUTPUTS], int stream) {"
         )
         lines = self._body(routine, head, "km_v", self.wide)
+        lines.insert(3, "    (void)stream;")
         for k, output in enumerate(routine.outputs):
             values = []
             for entry in output.entries:
                 text = self.wide.doprint(entry)
                 symbolic = getattr(entry, "free_symbols", None)
                 values.append(text if symbolic else f"(km_v)KM_SPLAT({text})")
-            blocks = len(values) // 4 * 4
-            for i in range(0, blocks, 4):
-                lines.append(f"    km_store4(o, {k}, {i}, {', '.join(values[i : i + 4])});")
-            for i in range(blocks, len(values)):
-                lines.append(f"    {{ const km_v e = {values[i]}; KM_STORE(o, {k}, {i}, e); }}")
+            size = len(values)
+            blocks = size // 4 * 4
+            ordinary = [
+                f"km_store4(o, {k}, {i}, {', '.join(values[i : i + 4])});"
+                for i in range(0, blocks, 4)
+            ] + [
+                f"{{ const km_v e = {values[i]}; KM_STORE(o, {k}, {i}, e); }}"
+                for i in range(blocks, size)
+            ]
+            if size < STREAM_ENTRIES or size % 4:
+                lines += [f"    {line}" for line in ordinary]
+                continue
+            aligned = [
+                f"km_stream4(o, {k}, {i}, {', '.join(values[i : i + 4])});"
+                for i in range(0, size, 4)
+            ]
+            shifted = [
+                f"km_stream2(o, {k}, 0, {values[0]}, {values[1]});",
+                *(
+                    f"km_stream4(o, {k}, {i}, {', '.join(values[i : i + 4])});"
+                    for i in range(2, size - 2, 4)
+                ),
+                f"km_stream2(o, {k}, {size - 2}, {values[size - 2]}, {values[size - 1]});",
+            ]
+            lines.append(f"    if (stream & {2 << k}) {{")
+            lines += [f"        {line}" for line in shifted]
+            lines.append("    } else if (stream) {")
+            lines += [f"        {line}" for line in aligned]
+            lines.append("    } else {")
+            lines += [f"        {line}" for line in ordinary]
+            lines.append("    }")
         lines.append("}")
         return "\n".join(lines)
 

@@ -714,6 +714,46 @@ def test_a_wide_kernel_binds_numbers_as_vectors():
     assert not [v for v in wide if re.fullmatch(r"-?[0-9.e+-]+", v)]
 
 
+def test_a_wide_kernels_large_outputs_also_have_aligned_non_temporal_stores():
+    """An output of at least STREAM_ENTRIES entries, a multiple of four (a floating
+    humanoid's mass matrix), has three copies of its stores in the wide kernel: non-temporal
+    groups of four from entry 2 after a pair when its rows are 16 bytes off a multiple of 32
+    (bit k + 1 of stream), from entry 0 when they are not, and the ordinary ones; every
+    entry once in each, in order. A smaller output, or one of another size, has only the
+    ordinary stores."""
+    import sympy as sp
+
+    from hatch_kinmodels.emit.c import STREAM_ENTRIES, CExtensionPrinter
+    from hatch_kinmodels.routines.routine import Argument, Output, Routine
+
+    q = sp.symbols("q0")
+    n = STREAM_ENTRIES
+    small = Output("g", (6,), tuple(q * k for k in range(1, 7)))
+    big = Output("M", (n,), tuple(q + k for k in range(n)))
+    odd = Output("h", (n + 2,), tuple(q - k for k in range(n + 2)))
+    routine = Routine("w", (Argument("q", (q,)),), (small, big, odd), ())
+    printer = CExtensionPrinter()
+    text = printer.wide_kernel("w", routine)
+    assert text.count("if (stream &") == 1
+    shifted, rest = text.split("if (stream & 4) {")[1].split("} else if (stream) {")
+    aligned, ordinary = rest.split("} else {")
+    ordinary = ordinary.split("}\n", 1)[0]
+
+    def stored(section: str, call: str) -> list[int]:
+        return [int(i) for i in re.findall(rf"{call}\(o, 1, (\d+),", section)]
+
+    assert stored(shifted, "km_stream2") == [0, n - 2]
+    assert stored(shifted, "km_stream4") == list(range(2, n - 2, 4))
+    assert stored(aligned, "km_stream4") == list(range(0, n, 4))
+    assert stored(ordinary, "km_store4") == list(range(0, n, 4))
+    pairs = re.findall(r"km_stream2\(o, 1, \d+, ([^;]*)\);", shifted)
+    printed = [printer.wide.doprint(e) for e in big.entries]
+    assert pairs == [", ".join(printed[i : i + 2]) for i in (0, n - 2)]
+    for k in (0, 2):
+        assert not re.search(rf"km_stream[24]\(o, {k},", text)
+        assert re.search(rf"km_store4\(o, {k}, 0,", text)
+
+
 def test_structural_zeros_are_one_memset_not_one_store_each():
     """The frames Jacobian of a tree is mostly the zero columns of joints off each frame's
     path: its kernel zero-fills the output and stores only the rest (the numbers are the

@@ -380,6 +380,44 @@ def test_c_backend_equals_python(tmp_path):
     np.testing.assert_allclose(R, T[:3, :3], rtol=0, atol=1e-12)
 
 
+@pytest.mark.compiler
+def test_c_batches_too_large_for_the_caches_are_their_rows_bit_for_bit(tmp_path, monkeypatch):
+    """A mass matrix of at least STREAM_ENTRIES entries (NV = 16) over a batch of more than
+    KM_STREAM_BYTES is stored non-temporally by its wide kernel, in groups of four aligned
+    to 32 bytes (from entry 2 for rows 16 bytes off): every row is the one-configuration
+    call, bit for bit, into a new array and into out= 0, 16 and 8 bytes off a multiple of
+    32 (8: ordinary stores), on one thread and on two."""
+    from hatch_kinmodels.emit import emit_sources
+    from hatch_kinmodels.emit.c import STREAM_ENTRIES
+    from hatch_kinmodels.emit.runtime import c_helper
+    from tests.helpers.compiled import both
+
+    req = random_floating_request(13, 10, 2, "streamed", {"dynamics"}, mimic=False)
+    _, source = emit_sources(req, "c")
+    assert "km_stream2(o, 0, 0," in source and "if (stream & 2) {" in source
+    py, c = both(req, tmp_path)
+    size = c.NV * c.NV
+    assert size >= STREAM_ENTRIES and size % 4 == 0
+    text = c_helper("extension").text
+    limit = int(re.search(r"#define KM_STREAM_BYTES \((\d+)L << 20\)", text)[1])
+    n = (limit << 20) // (8 * size) + 7  # over the limit, and three rows past the wide kernel's
+    rng = np.random.default_rng(17)
+    Q = np.array([random_state(rng, py.NJ, py.NV)[0] for _ in range(n)])
+    want = np.array([c.mass_matrix(q) for q in Q])
+    assert want.nbytes >= limit << 20
+    buffer = np.empty(n * size + 8)
+    for threads in ("1", "2"):
+        monkeypatch.setenv("HATCH_KINMODELS_THREADS", threads)
+        np.testing.assert_array_equal(c.mass_matrix(Q), want)
+        for offset in (0, 16, 8):
+            start = (offset - buffer.ctypes.data % 32) % 32 // 8
+            out = buffer[start : start + n * size].reshape(n, c.NV, c.NV)
+            assert out.ctypes.data % 32 == offset
+            out[...] = np.nan
+            assert c.mass_matrix(Q, out=out) is out
+            np.testing.assert_array_equal(out, want, err_msg=f"{threads} {offset}")
+
+
 # -- a URDF floating joint ---------------------------------------------------------------------
 
 URDF = """<robot name="hopper">

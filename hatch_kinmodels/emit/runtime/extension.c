@@ -45,7 +45,9 @@
      configurations at a time. Every configuration is computed alone, so results do not
      depend on the number of threads. A function with a wide kernel (km_wide) runs
      KM_LANES configurations per call of it, the rest one at a time: each lane the same
-     operations as the kernel, so a batch still equals its rows bit for bit.
+     operations as the kernel, so a batch still equals its rows bit for bit. A batch
+     whose outputs are at least KM_STREAM_BYTES has the wide kernel store its large
+     outputs non-temporally (km_streams, km_stream4): the same numbers, other stores.
 
    Compiled against NumPy >= 2's headers (an extension built with NumPy 1's does not
    import on NumPy 2; one built with NumPy 2's runs on NumPy >= the NPY_TARGET_VERSION
@@ -91,6 +93,8 @@
                              KM_MIN_BATCH * KM_BATCH_COST / c configurations on, the same work,
                              and at least two chunks */
 #define KM_CHUNK 128     /* configurations a thread claims at a time */
+#define KM_STREAM_BYTES (4L << 20) /* a batch's outputs (bytes) from which a wide kernel
+                                      stores them non-temporally (README: measured) */
 #define KM_MAX_THREADS 256
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
 
@@ -127,8 +131,10 @@ typedef void (*km_kernel)(const double *const *a, const double *s, double *const
 
 typedef double km_v __attribute__((vector_size(8 * KM_LANES)));
 typedef unsigned long long km_u __attribute__((vector_size(8 * KM_LANES))); /* its bits */
+/* stream: 0, or the outputs stored non-temporally (km_streams: bit 0, and bit k + 1 when
+   output k's rows are 16 bytes off a multiple of 32) */
 typedef void (*km_wide)(const double *(*a)[KM_MAX_ARRAYS], const double *s,
-                        double *(*o)[KM_MAX_OUTPUTS]);
+                        double *(*o)[KM_MAX_OUTPUTS], int stream);
 
 /* Entries i..i+3 of output k in every lane (e0..e3 each over the lanes): on x86 a 4 x 4
    transpose (moves only) and one store of four doubles a lane, where one store a number
@@ -145,6 +151,41 @@ KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i,
     _mm256_storeu_pd(o[2][k] + i, _mm256_permute2f128_pd(t0, t2, 0x31));
     _mm256_storeu_pd(o[3][k] + i, _mm256_permute2f128_pd(t1, t3, 0x31));
 }
+
+/* km_store4 with non-temporal stores, for a batch whose outputs do not fit in the caches
+   (km_streams): no read of each line before it is written over, no eviction of other
+   lines for it. o[l][k] + i must be 32-byte aligned: each line of 64 bytes is then written
+   whole by two consecutive stores (the wide kernel's stores go from a row's first entry
+   to its last), which the processor sends to memory at once; stores of 32 bytes across
+   two lines, or of 16 bytes, made the floating humanoid's mass matrix batch slower than
+   ordinary stores (0.84 against 0.80 us a row, measured; 0.70 with these). */
+KM_WIDE static inline void km_stream4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
+                                      km_v e1, km_v e2, km_v e3) {
+    const __m256d t0 = _mm256_unpacklo_pd((__m256d)e0, (__m256d)e1);
+    const __m256d t1 = _mm256_unpackhi_pd((__m256d)e0, (__m256d)e1);
+    const __m256d t2 = _mm256_unpacklo_pd((__m256d)e2, (__m256d)e3);
+    const __m256d t3 = _mm256_unpackhi_pd((__m256d)e2, (__m256d)e3);
+    _mm256_stream_pd(o[0][k] + i, _mm256_permute2f128_pd(t0, t2, 0x20));
+    _mm256_stream_pd(o[1][k] + i, _mm256_permute2f128_pd(t1, t3, 0x20));
+    _mm256_stream_pd(o[2][k] + i, _mm256_permute2f128_pd(t0, t2, 0x31));
+    _mm256_stream_pd(o[3][k] + i, _mm256_permute2f128_pd(t1, t3, 0x31));
+}
+
+/* Entries i, i + 1 of output k in every lane, non-temporally (16-byte aligned): the first
+   and last two entries of a row 16 bytes off a multiple of 32, whose groups of four
+   (km_stream4) start at entry 2. */
+KM_WIDE static inline void km_stream2(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
+                                      km_v e1) {
+    const __m256d t0 = _mm256_unpacklo_pd((__m256d)e0, (__m256d)e1);
+    const __m256d t1 = _mm256_unpackhi_pd((__m256d)e0, (__m256d)e1);
+    _mm_stream_pd(o[0][k] + i, _mm256_castpd256_pd128(t0));
+    _mm_stream_pd(o[1][k] + i, _mm256_castpd256_pd128(t1));
+    _mm_stream_pd(o[2][k] + i, _mm256_extractf128_pd(t0, 1));
+    _mm_stream_pd(o[3][k] + i, _mm256_extractf128_pd(t1, 1));
+}
+
+/* The non-temporal stores of a batch made visible to every thread (before its end). */
+KM_WIDE static void km_fence(void) { _mm_sfence(); }
 #else
 KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
                                      km_v e1, km_v e2, km_v e3) {
@@ -152,6 +193,13 @@ KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i,
     KM_STORE(o, k, i + 1, e1);
     KM_STORE(o, k, i + 2, e2);
     KM_STORE(o, k, i + 3, e3);
+}
+/* (only x86 streams: km_streams is 0 elsewhere) */
+#define km_stream4 km_store4
+KM_WIDE static inline void km_stream2(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
+                                      km_v e1) {
+    KM_STORE(o, k, i, e0);
+    KM_STORE(o, k, i + 1, e1);
 }
 #endif
 
@@ -604,7 +652,34 @@ typedef struct {
     const double *a[KM_MAX_ARRAYS];
     const double *s;
     double *o[KM_MAX_OUTPUTS];
+    int stream; /* the wide kernel's `stream` (km_streams) */
 } km_range;
+
+/* The `stream` of f's wide kernel over a batch of n, outputs at o[k]: 0 (ordinary stores),
+   or, on x86, when the outputs are at least KM_STREAM_BYTES together (more than the
+   caches keep for it: ordinary stores first read each line from memory, and evict others
+   for it) and every output's rows are 16-byte aligned with a multiple of four entries (so
+   all rows alike, 0 or 16 bytes off a multiple of 32): bit 0, and bit k + 1 for an output
+   whose rows are 16 bytes off (the wide kernel then starts its groups of four at entry
+   2). The wide kernel's small outputs keep ordinary stores (emit/c.py: STREAM_ENTRIES). */
+static int km_streams(const km_function *f, npy_intp n, double *const *o) {
+#ifdef KM_X86
+    double bytes = 0.0;
+    int stream = 1;
+    if (f->wide == NULL) return 0;
+    for (int k = 0; k < f->outputs; k++) {
+        if (((size_t)o[k] & 15u) != 0 || f->sizes[k] % 4 != 0) return 0;
+        stream |= (int)(((size_t)o[k] >> 4) & 1u) << (k + 1);
+        bytes += (double)n * (double)f->sizes[k] * (double)sizeof(double);
+    }
+    return bytes >= (double)KM_STREAM_BYTES ? stream : 0;
+#else
+    (void)f;
+    (void)n;
+    (void)o;
+    return 0;
+#endif
+}
 
 static void km_run(const km_range *r) {
     const km_function *f = r->f;
@@ -617,8 +692,11 @@ static void km_run(const km_range *r) {
                 for (int k = 0; k < f->arrays; k++) a[l][k] = r->a[k] + (i + l) * KM_SIZE(k);
                 for (int k = 0; k < f->outputs; k++) o[l][k] = r->o[k] + (i + l) * f->sizes[k];
             }
-            f->wide(a, r->s, o);
+            f->wide(a, r->s, o, r->stream);
         }
+#ifdef KM_X86
+        if (r->stream) km_fence();
+#endif
     }
     km_kernel one = km_one(f);
     for (; i < r->stop; i++) { /* the rest (all without a wide kernel): one at a time */
@@ -743,6 +821,7 @@ static int km_loop(const km_function *f, npy_intp n, const double *const *a, con
     all.stop = n;
     for (int k = 0; k < f->arrays; k++) all.a[k] = a[k];
     for (int k = 0; k < f->outputs; k++) all.o[k] = o[k];
+    all.stream = km_streams(f, n, o);
     if (n < least) threads = 1;
     if (threads > n / KM_CHUNK) threads = n / KM_CHUNK;
     if (threads > KM_MAX_THREADS) threads = KM_MAX_THREADS;
