@@ -269,7 +269,7 @@ class CExtensionPrinter(Printer):
         (``fast``: ``x_<cname>``, the same statements compiled for AVX, x86 only)."""
         head = "KM_WIDE static void x_" if fast else "static void k_"
         signature = "(const double *const *a, const double *s, double *const *o) {"
-        lines = self._body(routine, f"{head}{cname}{signature}", "double", self.expr)
+        lines = self._body(routine, f"{head}{cname}{signature}", "double", self.expr, fast)
         for k, output in enumerate(routine.outputs):
             zeros = sum(1 for e in output.entries if e == 0)
             size = len(output.entries)
@@ -310,10 +310,15 @@ class CExtensionPrinter(Printer):
         lines.append("}")
         return "\n".join(lines)
 
-    def _body(self, routine: Routine, head: str, kind: str, printer: Any) -> list[str]:
+    def _body(
+        self, routine: Routine, head: str, kind: str, printer: Any, fast: bool = False
+    ) -> list[str]:
         """A kernel's head, the arguments it uses and its bindings, in C type ``kind``
-        (``double``: one configuration; ``km_v``: one per lane, read by KM_LOAD and the
-        shared numbers by KM_SPLAT), each printed by ``printer``."""
+        (``double``: one configuration, its angles' cosines and sines by the runtime's
+        ``km_sincos``, or with ``fast`` (the AVX copy) in vectors of four, two at a time
+        by ``km_sincos2_x`` and one by ``kmv_sincos``, inlined; ``km_v``: one per lane,
+        read by KM_LOAD and the shared numbers by KM_SPLAT), each printed by
+        ``printer``."""
         used = routine.used_symbols()
         lines = [head, "    (void)a;", "    (void)s;"]
         lane = kind == "km_v"
@@ -333,6 +338,22 @@ class CExtensionPrinter(Printer):
             for k, angle in enumerate(angles):
                 lines.append(f"    km_v km_c{k}, km_s{k};")
                 lines.append(f"    kmv_sincos({printer.doprint(angle)}, &km_c{k}, &km_s{k});")
+        elif angles and fast:
+            size = -(-len(angles) // SINCOS_GROUP) * SINCOS_GROUP
+            values = [printer.doprint(a) for a in angles] + ["0.0"] * (size - len(angles))
+            vectors = size // SINCOS_GROUP
+            for v in range(vectors):
+                group = ", ".join(values[v * SINCOS_GROUP : (v + 1) * SINCOS_GROUP])
+                lines.append(f"    const km_v km_x{v} = {{{group}}};")
+                lines.append(f"    km_v km_c{v}, km_s{v};")
+            for v in range(0, vectors - 1, 2):
+                lines.append(
+                    f"    km_sincos2_x(km_x{v}, km_x{v + 1}, &km_c{v}, &km_s{v}, &km_c{v + 1}, "
+                    f"&km_s{v + 1});"
+                )
+            if vectors % 2:
+                v = vectors - 1
+                lines.append(f"    kmv_sincos(km_x{v}, &km_c{v}, &km_s{v});")
         elif angles:
             size = -(-len(angles) // SINCOS_GROUP) * SINCOS_GROUP
             values = [printer.doprint(a) for a in angles] + ["0.0"] * (size - len(angles))
@@ -348,7 +369,12 @@ class CExtensionPrinter(Printer):
                     text = f"(km_v)KM_SPLAT({text})"  # a vector is not initialised by a double
             else:
                 part = "c" if expr.func is sp.cos else "s"
-                text = f"km_{part}{k}" if lane else f"km_{part}[{k}]"
+                if lane:
+                    text = f"km_{part}{k}"
+                elif fast:
+                    text = f"km_{part}{k // SINCOS_GROUP}[{k % SINCOS_GROUP}]"
+                else:
+                    text = f"km_{part}[{k}]"
             lines.append(f"    const {kind} {symbol} = {text};")
         return lines
 
@@ -415,18 +441,20 @@ class CExtensionPrinter(Printer):
         lines = [
             f"static const char *const n_{name}[] = {{{quoted}}};",
             f"static PyObject *i_{name}[{len(names)}];",
-            f"static const km_entry e_{name} = {{&f_{name}, {runner}, {len(names)}, n_{name}, "
-            f"i_{name}, {slot}}};",
+            f"static const km_entry e_{name} = {{&f_{name}, {int(runner == 'km_pose')}, "
+            f"{len(names)}, n_{name}, i_{name}, {slot}}};",
             f"static const char doc_{name}[] =",
             *(f"    {line}" for line in c_string(text)),
             "    ;",
         ]
-        for prefix, strict in (("py", 0), ("ps", 1)):
+        # the public one inlines km_dispatch (its descriptor folded in); the strict one,
+        # called after the wrapper's conversions, runs the shared km_dispatch_any
+        for prefix, strict, dispatch in (("py", 0, "km_dispatch"), ("ps", 1, "km_dispatch_any")):
             lines += [
                 f"static PyObject *{prefix}_{name}(PyObject *self, PyObject *const *args, "
                 "Py_ssize_t nargs,",
                 "                         PyObject *kwnames) {",
-                f"    return km_dispatch(self, &e_{name}, {strict}, args, nargs, kwnames);",
+                f"    return {dispatch}(self, &e_{name}, {strict}, args, nargs, kwnames);",
                 "}",
             ]
         return "\n".join(lines)

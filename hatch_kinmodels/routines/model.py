@@ -580,7 +580,9 @@ def dynamics_routines(d: Derivation, nj: int) -> list[ModelFunction]:
         ),
     ]
     return [
-        model_function(d, name, args, output, Doc(summary, params, (returns,)), **_WIDE)
+        model_function(
+            d, name, args, output, Doc(summary, params, (returns,)), name == "mass_matrix", **_WIDE
+        )
         for name, args, output, summary, params, returns in specs
     ]
 

@@ -12,7 +12,7 @@ from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.emit.c import CExtensionPrinter
 from hatch_kinmodels.routines.model import model_module
 from tests.helpers.compiled import import_file, write_c_module
-from tests.helpers.robots import KINEMATICS, dh_robot
+from tests.helpers.robots import GRAVITY, KINEMATICS, dh_robot
 
 ONE_JOINT = {"a": [0.0], "alpha": [0.0], "d": [0.0], "masses": [1.0], "coms": [[0.1, 0.0, 0.0]]}
 LIBM_FROM = 823549.6653813595
@@ -82,3 +82,47 @@ def test_a_kernel_takes_its_angles_together():
     assert "cos(" not in kernel.replace("km_sincos(", "") and "sin(" not in kernel.replace(
         "km_sincos(", ""
     )
+
+
+SIX_JOINTS = {
+    "a": [0.0, 0.3, 0.25, 0.0, 0.0, 0.0],
+    "alpha": [1.5707963267948966, 0.0, 0.0, -1.5707963267948966, 1.5707963267948966, 0.0],
+    "d": [0.3, 0.0, 0.0, 0.2, 0.0, 0.1],
+    "masses": [1.0, 2.0, 1.5, 1.0, 0.5, 0.3],
+    "coms": [
+        [0.0, 0.0, 0.05],
+        [0.1, 0.0, 0.0],
+        [0.1, 0.0, 0.02],
+        [0.0, 0.02, 0.0],
+        [0.0, 0.0, 0.03],
+        [0.01, 0.0, 0.02],
+    ],
+}
+
+
+@pytest.fixture(scope="module")
+def six(tmp_path_factory):
+    request = ModelRequest("six", dh_robot(SIX_JOINTS), "base", "tool", kinds=KINEMATICS | GRAVITY)
+    path, source = write_c_module(request, tmp_path_factory.mktemp("six"))
+    return import_file(path, "six_sincos"), source
+
+
+def test_a_fast_kernel_takes_its_angles_in_pairs_of_vectors_as_the_wide_kernel_does(six):
+    """Five or more angles: the AVX copy of a kernel runs km_sincos2_x (two vectors at once,
+    inlined); its cosines and sines are the wide kernel's (kmv_sincos), bit for bit, also
+    for the reduction's hardest inputs and the lanes libm takes (gravity: one configuration
+    runs the AVX copy, a batch the wide kernel)."""
+    mod, source = six
+    kernel = source[source.index("KM_WIDE static void x_gravity_zero(") :]
+    kernel = kernel[: kernel.index("\n}\n")]
+    assert "km_sincos2_x(km_x0, km_x1, &km_c0, &km_s0, &km_c1, &km_s1);" in kernel
+    assert "km_sincos(" not in kernel and "cos(" not in kernel.replace("sincos", "")
+    rng = np.random.default_rng(23)
+    x = _angles()
+    x = x[rng.permutation(len(x))][: 6 * 20_000].reshape(-1, 6)
+    x[::50, 5] = LIBM_FROM * 1.01  # a lane libm takes in the second vector
+    x[::70, 1] = 1e22  # and in the first
+    for load in ({}, {"load": 1.5, "com": (0.01, 0.02, 0.03)}):
+        batch = mod.gravity(x, **load)
+        for i in range(0, len(x), 13):
+            assert np.array_equal(mod.gravity(x[i], **load), batch[i]), (i, x[i])

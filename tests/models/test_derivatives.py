@@ -245,7 +245,7 @@ def test_c_batches_of_derivatives_run_wide_kernels():
         assert f"KM_WIDE static void w_{name}(" in source
         assert f"#ifdef KM_X86\nKM_WIDE static void x_{name}(" in source
     dynamics = ("gravity", "mass_matrix", "bias", "inverse_dynamics", "forward_dynamics")
-    for name in (*dynamics, "gravity_zero"):
+    for name in (*dynamics, "gravity_zero", "mass_matrix_zero"):  # (payload-free variants)
         assert named.pop(name)[0] == f"w_{name}"  # wide batches (AVX copy: FAST_LINES)
     assert named and all(rest == ["NULL", f"KM_X86_ONLY(x_{n})"] for n, rest in named.items())
 

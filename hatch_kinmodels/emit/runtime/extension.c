@@ -6,7 +6,9 @@
    the Python module's name, text signature and docstring (so inspect.signature and
    help() show the Python module's), and `_<name>`, the strict one. km_dispatch takes
    the parameters by position or keyword and runs km_call (a model function, the seed's
-   gravity function) or km_pose (the seed's pose function). When an argument is not in
+   gravity function) or km_pose (the seed's pose function); both are inlined into the
+   public function (KM_INLINE), where the descriptors are constants: its fast path is
+   straight-line code with the counts and shapes folded in. When an argument is not in
    the fast form below, the public function calls the wrapper module's Python function
    bound to its name (`_bind`), which checks and converts the arguments as the Python
    module does (its errors, its order) and calls the strict function, which never falls
@@ -15,8 +17,9 @@
    - one configuration: each per-configuration argument must be an ndarray (exactly,
      no subclass) of float64 in native byte order, of shape (KM_SIZE(k),): KM_NQ for the
      configuration (the first), KM_NV for velocities, accelerations and torques (both
-     KM_NJ for a fixed base), C-contiguous (its numbers are copied out, so it need not be
-     aligned), the payload mass a float
+     KM_NJ for a fixed base), C-contiguous (the kernel reads an aligned one in place, all
+     of its numbers before it writes an output, and a copy of one that is not aligned),
+     the payload mass a float
      or int (None too for the seed's gravity function, the Python module's "no
      payload") and the centre of mass a tuple or list of 3 floats or ints; a payload
      mass of 0 runs the payload-free kernel (the centre of mass is not read). Without
@@ -93,6 +96,11 @@
 #define KM_CHUNK 128     /* configurations a thread claims at a time */
 #define KM_MAX_THREADS 256
 #define KM_THREADS_ENV "HATCH_KINMODELS_THREADS"
+
+/* The one-configuration path of a public function: inlined into its entry point, where
+   its descriptor is a constant, so the compiler folds its counts, sizes and shapes (no
+   loop over arguments, no indirect call), as a hand-written function of it would. */
+#define KM_INLINE static inline __attribute__((always_inline))
 
 typedef void (*km_kernel)(const double *const *a, const double *s, double *const *o);
 /* A wide kernel: KM_LANES configurations at once, one in each lane of a vector of doubles
@@ -194,32 +202,37 @@ KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i,
                  km_z_ * (2.08757232129817482790e-09 + km_z_ * -1.13596475577881948265e-11)); \
         const km_v km_hz_ = 0.5 * km_z_, km_wc_ = 1.0 - km_hz_;                              \
         const km_v km_cs_ =                                                                  \
-            km_wc_ + (((1.0 - km_wc_) - km_hz_) + (km_z_ * km_rc_ - km_y_ * km_yt_));       \
-        /* the quadrant n mod 4: an odd n swaps them, sin's sign is n's bit 1, cos's   \
-           (n + 1)'s */                                                                    \
-        km_u km_q_, km_sb_, km_cb_, km_xb_, km_yb_;                                        \
-        memcpy(&km_q_, &km_t_, sizeof km_q_);                                              \
-        memcpy(&km_sb_, &km_sn_, sizeof km_sb_);                                           \
-        memcpy(&km_cb_, &km_cs_, sizeof km_cb_);                                           \
-        const km_u km_swap_ = -(km_q_ & 1u);                                               \
-        const km_u km_so_ = ((km_sb_ & ~km_swap_) | (km_cb_ & km_swap_)) ^ ((km_q_ & 2u) << 62); \
-        const km_u km_co_ =                                                                \
-            ((km_cb_ & ~km_swap_) | (km_sb_ & km_swap_)) ^ (((km_q_ + 1u) & 2u) << 62);    \
-        memcpy(&(s), &km_so_, sizeof km_so_);                                              \
-        memcpy(&(c), &km_co_, sizeof km_co_);                                              \
-        /* |x| and |y|, to find the lanes libm takes */                                    \
-        const km_u km_abs_ = (km_u){0} + 0x7fffffffffffffffu;                              \
-        km_v km_ax_, km_ay_;                                                               \
-        memcpy(&km_xb_, &(x), sizeof km_xb_);                                              \
-        memcpy(&km_yb_, &km_y_, sizeof km_yb_);                                            \
-        km_xb_ &= km_abs_;                                                                 \
-        km_yb_ &= km_abs_;                                                                 \
-        memcpy(&km_ax_, &km_xb_, sizeof km_ax_);                                           \
-        memcpy(&km_ay_, &km_yb_, sizeof km_ay_);                                           \
-        const km_u km_bad_ =                                                               \
-            (km_u) ~(km_ax_ < 823549.6653813595) | (km_u)(km_ay_ * 0x1p49 < km_ax_);       \
-        for (int km_l_ = 0; km_l_ < KM_LANES; km_l_++)                                     \
-            if (km_bad_[km_l_]) (c)[km_l_] = cos((x)[km_l_]), (s)[km_l_] = sin((x)[km_l_]); \
+            km_wc_ + (((1.0 - km_wc_) - km_hz_) + (km_z_ * km_rc_ - km_y_ * km_yt_));        \
+        /* the quadrant n mod 4, from m = n - 4 round(n / 4) in {-2, ..., 2} (exact where the \
+           result is kept: |n| < 2^20), in floating point (no integer vector arithmetic, which \
+           AVX lacks): an odd n swaps them, sin's sign flips for n mod 4 in {2, 3}, cos's for \
+           {1, 2} */                                                                         \
+        const km_v km_f4_ = (km_n_ * 0.25 + km_magic_) - km_magic_;                          \
+        const km_v km_m_ = km_n_ - 4.0 * km_f4_, km_mm_ = km_m_ * km_m_;                     \
+        const km_u km_swap_ = (km_u)(km_mm_ == 1.0), km_two_ = (km_u)(km_mm_ == 4.0);        \
+        const km_u km_sign_ = (km_u){0} + 0x8000000000000000u;                               \
+        const km_u km_sf_ = (km_two_ | (km_u)(km_m_ == -1.0)) & km_sign_;                    \
+        const km_u km_cf_ = (km_two_ | (km_u)(km_m_ == 1.0)) & km_sign_;                     \
+        km_u km_sb_, km_cb_, km_xb_, km_yb_;                                                 \
+        memcpy(&km_sb_, &km_sn_, sizeof km_sb_);                                             \
+        memcpy(&km_cb_, &km_cs_, sizeof km_cb_);                                             \
+        const km_u km_so_ = ((km_sb_ & ~km_swap_) | (km_cb_ & km_swap_)) ^ km_sf_;           \
+        const km_u km_co_ = ((km_cb_ & ~km_swap_) | (km_sb_ & km_swap_)) ^ km_cf_;           \
+        memcpy(&(s), &km_so_, sizeof km_so_);                                                \
+        memcpy(&(c), &km_co_, sizeof km_co_);                                                \
+        /* |x| and |y|, to find the lanes libm takes */                                      \
+        const km_u km_abs_ = (km_u){0} + 0x7fffffffffffffffu;                                \
+        km_v km_ax_, km_ay_;                                                                 \
+        memcpy(&km_xb_, &(x), sizeof km_xb_);                                                \
+        memcpy(&km_yb_, &km_y_, sizeof km_yb_);                                              \
+        km_xb_ &= km_abs_;                                                                   \
+        km_yb_ &= km_abs_;                                                                   \
+        memcpy(&km_ax_, &km_xb_, sizeof km_ax_);                                             \
+        memcpy(&km_ay_, &km_yb_, sizeof km_ay_);                                             \
+        const km_u km_bad_ =                                                                 \
+            (km_u) ~(km_ax_ < 823549.6653813595) | (km_u)(km_ay_ * 0x1p49 < km_ax_);         \
+        for (int km_l_ = 0; km_l_ < KM_LANES; km_l_++)                                       \
+            if (km_bad_[km_l_]) (c)[km_l_] = cos((x)[km_l_]), (s)[km_l_] = sin((x)[km_l_]);  \
     } while (0)
 
 /* km_sincos(n, x, c, s): the cosines and sines of x[0..n), n a multiple of KM_LANES; on
@@ -235,6 +248,104 @@ KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i,
 #ifdef KM_X86
 KM_WIDE static void km_sincos_avx(int n, const double *x, double *c, double *s) {
     KM_SINCOS_LOOP
+}
+
+/* The same for a kernel compiled for AVX (x_<name>), inlined into it, over vectors (its
+   angles in registers: an array of them written number by number and read four at a time
+   waited for the stores): two vectors at once, x_a and x_b (km_sincos2_x), each statement
+   of KM_SINCOS_BODY for both (the long chains of dependent operations of the two overlap,
+   where one vector after the other, with its lane checks between, did not), then the
+   lanes libm takes; one alone by kmv_sincos. Each lane the same operations, so the same
+   numbers as KM_SINCOS_BODY. */
+KM_WIDE KM_INLINE void km_sincos2_x(km_v x_a, km_v x_b, km_v *c_a, km_v *s_a, km_v *c_b,
+                                    km_v *s_b) {
+    const km_v magic = (km_v){0} + 0x1.8p52;
+    const km_u sign = (km_u){0} + 0x8000000000000000u, abs = (km_u){0} + 0x7fffffffffffffffu;
+    {
+        const km_v t_a = x_a * 6.36619772367581382433e-01 + magic;
+        const km_v t_b = x_b * 6.36619772367581382433e-01 + magic;
+        const km_v n_a = t_a - magic, n_b = t_b - magic;
+        const km_v r0_a = x_a - n_a * 1.57079632673412561417e+00;
+        const km_v r0_b = x_b - n_b * 1.57079632673412561417e+00;
+        const km_v w0_a = n_a * 6.07710050630396597660e-11;
+        const km_v w0_b = n_b * 6.07710050630396597660e-11;
+        const km_v r_a = r0_a - w0_a, r_b = r0_b - w0_b;
+        const km_v w_a = n_a * 2.02226624879595063154e-21 - ((r0_a - r_a) - w0_a);
+        const km_v w_b = n_b * 2.02226624879595063154e-21 - ((r0_b - r_b) - w0_b);
+        const km_v y_a = r_a - w_a, y_b = r_b - w_b;
+        const km_v yt_a = (r_a - y_a) - w_a, yt_b = (r_b - y_b) - w_b;
+        const km_v z_a = y_a * y_a, z_b = y_b * y_b;
+        const km_v zz_a = z_a * z_a, zz_b = z_b * z_b;
+        const km_v v_a = z_a * y_a, v_b = z_b * y_b;
+        const km_v rs_a = 8.33333333332248946124e-03 +
+                          z_a * (-1.98412698298579493134e-04 + z_a * 2.75573137070700676789e-06) +
+                          z_a * zz_a *
+                              (-2.50507602534068634195e-08 + z_a * 1.58969099521155010221e-10);
+        const km_v rs_b = 8.33333333332248946124e-03 +
+                          z_b * (-1.98412698298579493134e-04 + z_b * 2.75573137070700676789e-06) +
+                          z_b * zz_b *
+                              (-2.50507602534068634195e-08 + z_b * 1.58969099521155010221e-10);
+        const km_v sn_a = y_a - ((z_a * (0.5 * yt_a - v_a * rs_a) - yt_a) -
+                                 v_a * -1.66666666666666324348e-01);
+        const km_v sn_b = y_b - ((z_b * (0.5 * yt_b - v_b * rs_b) - yt_b) -
+                                 v_b * -1.66666666666666324348e-01);
+        const km_v rc_a =
+            z_a * (4.16666666666666019037e-02 +
+                   z_a * (-1.38888888888741095749e-03 + z_a * 2.48015872894767294178e-05)) +
+            zz_a * zz_a *
+                (-2.75573143513906633035e-07 +
+                 z_a * (2.08757232129817482790e-09 + z_a * -1.13596475577881948265e-11));
+        const km_v rc_b =
+            z_b * (4.16666666666666019037e-02 +
+                   z_b * (-1.38888888888741095749e-03 + z_b * 2.48015872894767294178e-05)) +
+            zz_b * zz_b *
+                (-2.75573143513906633035e-07 +
+                 z_b * (2.08757232129817482790e-09 + z_b * -1.13596475577881948265e-11));
+        const km_v hz_a = 0.5 * z_a, hz_b = 0.5 * z_b;
+        const km_v wc_a = 1.0 - hz_a, wc_b = 1.0 - hz_b;
+        const km_v cs_a = wc_a + (((1.0 - wc_a) - hz_a) + (z_a * rc_a - y_a * yt_a));
+        const km_v cs_b = wc_b + (((1.0 - wc_b) - hz_b) + (z_b * rc_b - y_b * yt_b));
+        const km_v f4_a = (n_a * 0.25 + magic) - magic, f4_b = (n_b * 0.25 + magic) - magic;
+        const km_v m_a = n_a - 4.0 * f4_a, m_b = n_b - 4.0 * f4_b;
+        const km_v mm_a = m_a * m_a, mm_b = m_b * m_b;
+        const km_u swap_a = (km_u)(mm_a == 1.0), swap_b = (km_u)(mm_b == 1.0);
+        const km_u two_a = (km_u)(mm_a == 4.0), two_b = (km_u)(mm_b == 4.0);
+        const km_u sf_a = (two_a | (km_u)(m_a == -1.0)) & sign;
+        const km_u sf_b = (two_b | (km_u)(m_b == -1.0)) & sign;
+        const km_u cf_a = (two_a | (km_u)(m_a == 1.0)) & sign;
+        const km_u cf_b = (two_b | (km_u)(m_b == 1.0)) & sign;
+        km_u sb_a, sb_b, cb_a, cb_b, xb_a, xb_b, yb_a, yb_b;
+        memcpy(&sb_a, &sn_a, sizeof sb_a);
+        memcpy(&sb_b, &sn_b, sizeof sb_b);
+        memcpy(&cb_a, &cs_a, sizeof cb_a);
+        memcpy(&cb_b, &cs_b, sizeof cb_b);
+        const km_u so_a = ((sb_a & ~swap_a) | (cb_a & swap_a)) ^ sf_a;
+        const km_u so_b = ((sb_b & ~swap_b) | (cb_b & swap_b)) ^ sf_b;
+        const km_u co_a = ((cb_a & ~swap_a) | (sb_a & swap_a)) ^ cf_a;
+        const km_u co_b = ((cb_b & ~swap_b) | (sb_b & swap_b)) ^ cf_b;
+        memcpy(s_a, &so_a, sizeof so_a);
+        memcpy(s_b, &so_b, sizeof so_b);
+        memcpy(c_a, &co_a, sizeof co_a);
+        memcpy(c_b, &co_b, sizeof co_b);
+        km_v ax_a, ax_b, ay_a, ay_b;
+        memcpy(&xb_a, &x_a, sizeof xb_a);
+        memcpy(&xb_b, &x_b, sizeof xb_b);
+        memcpy(&yb_a, &y_a, sizeof yb_a);
+        memcpy(&yb_b, &y_b, sizeof yb_b);
+        xb_a &= abs, xb_b &= abs, yb_a &= abs, yb_b &= abs;
+        memcpy(&ax_a, &xb_a, sizeof ax_a);
+        memcpy(&ax_b, &xb_b, sizeof ax_b);
+        memcpy(&ay_a, &yb_a, sizeof ay_a);
+        memcpy(&ay_b, &yb_b, sizeof ay_b);
+        const km_u bad_a = (km_u) ~(ax_a < 823549.6653813595) | (km_u)(ay_a * 0x1p49 < ax_a);
+        const km_u bad_b = (km_u) ~(ax_b < 823549.6653813595) | (km_u)(ay_b * 0x1p49 < ax_b);
+        const km_u bad = bad_a | bad_b;
+        if (bad[0] | bad[1] | bad[2] | bad[3])
+            for (int l = 0; l < KM_LANES; l++) {
+                if (bad_a[l]) (*c_a)[l] = cos(x_a[l]), (*s_a)[l] = sin(x_a[l]);
+                if (bad_b[l]) (*c_b)[l] = cos(x_b[l]), (*s_b)[l] = sin(x_b[l]);
+            }
+    }
 }
 #endif
 static void km_sincos(int n, const double *x, double *c, double *s) {
@@ -293,7 +404,7 @@ static npy_intp km_min_batch(const km_function *f) {
 }
 
 /* The kernel that computes one configuration of `f` here: its fast one where it can run. */
-static km_kernel km_one(const km_function *f) {
+KM_INLINE km_kernel km_one(const km_function *f) {
     return f->fast != NULL && KM_HAVE_WIDE() ? f->fast : f->kernel;
 }
 
@@ -498,7 +609,7 @@ static PyObject *km_outputs(const km_function *f, npy_intp n, double **o, km_poo
 
 /* An ndarray (exactly) of native float64 with `nd` dimensions, the last `size` (and the
    first n when nd is 2 and n >= 0), C-contiguous, and aligned when `aligned`. */
-static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned, npy_intp size) {
+KM_INLINE int km_fits(PyObject *obj, int nd, npy_intp n, int aligned, npy_intp size) {
     if (!PyArray_CheckExact(obj)) return 0;
     PyArrayObject *a = (PyArrayObject *)obj;
     int flags = NPY_ARRAY_C_CONTIGUOUS | (aligned ? NPY_ARRAY_ALIGNED : 0);
@@ -509,10 +620,21 @@ static int km_fits(PyObject *obj, int nd, npy_intp n, int aligned, npy_intp size
 
 /* `size` numbers of `obj` into `dst` when it is one configuration in the fast form: 1,
    else 0. */
-static int km_vector(PyObject *obj, double *dst, npy_intp size) {
+KM_INLINE int km_vector(PyObject *obj, double *dst, npy_intp size) {
     if (!km_fits(obj, 1, -1, 0, size)) return 0;
     memcpy(dst, PyArray_DATA((PyArrayObject *)obj), (size_t)size * sizeof(double));
     return 1;
+}
+
+/* The `size` numbers of `obj` when it is one configuration in the fast form: its own when
+   it is aligned (a kernel reads all of its arguments before it writes an output, so an
+   output may be the same memory), else copied into `dst`; NULL when it is not. */
+KM_INLINE const double *km_numbers(PyObject *obj, double *dst, npy_intp size) {
+    if (!km_fits(obj, 1, -1, 0, size)) return NULL;
+    const double *data = (const double *)PyArray_DATA((PyArrayObject *)obj);
+    if (PyArray_CHKFLAGS((PyArrayObject *)obj, NPY_ARRAY_ALIGNED)) return data;
+    memcpy(dst, data, (size_t)size * sizeof(double));
+    return dst;
 }
 
 /* A float or int as a double into `dst`: 1, else 0 (no error set). */
@@ -543,21 +665,21 @@ typedef struct {
     const char *start, *stop;
 } km_span;
 
-static km_span km_span_of(PyObject *array, npy_intp count) { /* `count` doubles */
+KM_INLINE km_span km_span_of(PyObject *array, npy_intp count) { /* `count` doubles */
     km_span span;
     span.start = (const char *)PyArray_DATA((PyArrayObject *)array);
     span.stop = span.start + count * (npy_intp)sizeof(double);
     return span;
 }
 
-static int km_overlap(km_span a, km_span b) {
+KM_INLINE int km_overlap(km_span a, km_span b) {
     return a.start < a.stop && b.start < b.stop && a.start < b.stop && b.start < a.stop;
 }
 
 /* `obj` as output `d` (its number of dimensions, then its shape; n >= 0: a batch's (n,
    ...)): an ndarray of native float64 of exactly that shape, C-contiguous, aligned and
    writeable. Its data into `data`: 1, else 0. */
-static int km_out_array(PyObject *obj, const npy_intp *d, npy_intp n, double **data) {
+KM_INLINE int km_out_array(PyObject *obj, const npy_intp *d, npy_intp n, double **data) {
     if (!PyArray_Check(obj)) return 0;
     PyArrayObject *a = (PyArrayObject *)obj;
     int j = 0;
@@ -576,7 +698,7 @@ static int km_out_array(PyObject *obj, const npy_intp *d, npy_intp n, double **d
    for one output, else an exact tuple of one per output, none sharing memory with another
    nor (a batch) with the `arrays` inputs; their data into o. 1, else 0 (the wrapper then
    raises). */
-static int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *const *inputs,
+KM_INLINE int km_out(const km_function *f, PyObject *out, npy_intp n, PyObject *const *inputs,
                   double **o) {
     PyObject *items[KM_MAX_OUTPUTS];
     km_span spans[KM_MAX_OUTPUTS + KM_MAX_ARRAYS];
@@ -756,31 +878,19 @@ static int km_loop(const km_function *f, npy_intp n, const double *const *a, con
     return 0;
 }
 
-/* A model function (or the seed's gravity function) over its parameters `args` (NULL: not
-   given): the arrays, then (payload functions) the mass and the centre of mass, then (a
-   model function) out. One configuration or (a model function) a batch of N in the fast
-   form: the outputs, written into `out` when it is given (and `out` returned), else new
-   arrays. None when an argument is not in that form (the wrapper then checks and converts
-   it, with the Python module's errors). */
-static PyObject *km_call(const km_function *f, PyObject *const *args, km_pool *pool) {
-    double in[KM_MAX_ARRAYS][KM_NMAX];
+/* The pool of kept results of public function `slot` (km_entry.slot) of `module`. */
+static km_pool *km_pool_of(PyObject *module, int slot);
+
+/* A batch of model function f (its first argument has two dimensions) over its
+   parameters `args`, as km_call's: the outputs, or None (the wrapper's form). */
+static PyObject *km_batch(const km_function *f, PyObject *const *args) {
     const double *a[KM_MAX_ARRAYS];
     double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     double *o[KM_MAX_OUTPUTS];
-    PyObject *q = args[0];
-    if (q == NULL || !PyArray_CheckExact(q)) Py_RETURN_NONE;
-    const int nd = PyArray_NDIM((PyArrayObject *)q);
-    if (nd != 1 && !(nd == 2 && f->out)) Py_RETURN_NONE;
-    const npy_intp n = nd == 2 ? PyArray_DIM((PyArrayObject *)q, 0) : -1;
+    const npy_intp n = PyArray_DIM((PyArrayObject *)args[0], 0);
     for (int k = 0; k < f->arrays; k++) {
-        if (args[k] == NULL) Py_RETURN_NONE;
-        if (nd == 1) {
-            if (!km_vector(args[k], in[k], KM_SIZE(k))) Py_RETURN_NONE;
-            a[k] = in[k];
-        } else {
-            if (!km_fits(args[k], 2, n, 1, KM_SIZE(k))) Py_RETURN_NONE;
-            a[k] = (const double *)PyArray_DATA((PyArrayObject *)args[k]);
-        }
+        if (args[k] == NULL || !km_fits(args[k], 2, n, 1, KM_SIZE(k))) Py_RETURN_NONE;
+        a[k] = (const double *)PyArray_DATA((PyArrayObject *)args[k]);
     }
     const km_function *run = f;
     if (f->shared) {
@@ -789,28 +899,79 @@ static PyObject *km_call(const km_function *f, PyObject *const *args, km_pool *p
             s[0] = 0.0;
         else if (!km_number(mass, &s[0]))
             Py_RETURN_NONE;
-        /* no payload: one configuration does not read the centre of mass (the Python
-           module's `if not load`), a batch does (its check of every argument) */
-        const int read = n >= 0 || f->zero == NULL || s[0] != 0.0;
-        if (read && point != NULL && !(f->none_is_zero && point == Py_None) &&
-            !km_point(point, &s[1]))
+        /* a batch reads the centre of mass even without a payload (its check of every
+           argument) */
+        if (point != NULL && !(f->none_is_zero && point == Py_None) && !km_point(point, &s[1]))
             Py_RETURN_NONE;
         if (f->zero != NULL && s[0] == 0.0) run = f->zero;
     }
-    PyObject *out = f->out ? args[f->arrays + (f->shared ? 2 : 0)] : NULL;
+    PyObject *out = args[f->arrays + (f->shared ? 2 : 0)];
     if (out == NULL || out == Py_None) {
-        out = km_outputs(run, n, o, pool);
+        out = km_outputs(run, n, o, NULL);
         if (out == NULL) return NULL;
     } else {
         if (!km_out(run, out, n, args, o)) Py_RETURN_NONE;
         Py_INCREF(out);
     }
-    if (n < 0) {
-        km_one(run)(a, s, o);
-    } else if (km_loop(run, n, a, s, o) < 0) {
+    if (km_loop(run, n, a, s, o) < 0) {
         Py_DECREF(out);
         return NULL;
     }
+    return out;
+}
+
+/* A model function (or the seed's gravity function) over its parameters `args` (NULL: not
+   given): the arrays, then (payload functions) the mass and the centre of mass, then (a
+   model function) out. One configuration or (a model function, km_batch) a batch of N in
+   the fast form: the outputs, written into `out` when it is given (and `out` returned),
+   else new arrays (one configuration's from the pool of public function `slot` of
+   `module`). None when an argument is not in that form (the wrapper then checks and
+   converts it, with the Python module's errors). Inlined into each entry point (`f` a
+   constant there): the payload-free variant has the same outputs, so the output checks
+   and shapes are f's. */
+KM_INLINE PyObject *km_call(const km_function *f, PyObject *const *args, PyObject *module,
+                            int slot) {
+    double in[KM_MAX_ARRAYS][KM_NMAX];
+    const double *a[KM_MAX_ARRAYS];
+    double s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
+    double *o[KM_MAX_OUTPUTS];
+    PyObject *q = args[0];
+    if (q == NULL || !PyArray_CheckExact(q)) Py_RETURN_NONE;
+    const int nd = PyArray_NDIM((PyArrayObject *)q);
+    if (nd != 1) {
+        if (nd == 2 && f->out) return km_batch(f, args);
+        Py_RETURN_NONE;
+    }
+    for (int k = 0; k < f->arrays; k++)
+        if (args[k] == NULL || (a[k] = km_numbers(args[k], in[k], KM_SIZE(k))) == NULL)
+            Py_RETURN_NONE;
+    int zero = 0; /* run f->zero */
+    if (f->shared) {
+        PyObject *mass = args[f->arrays], *point = args[f->arrays + 1];
+        if (mass == NULL || (f->none_is_zero && mass == Py_None))
+            s[0] = 0.0;
+        else if (!km_number(mass, &s[0]))
+            Py_RETURN_NONE;
+        /* no payload: one configuration does not read the centre of mass (the Python
+           module's `if not load`) */
+        const int read = f->zero == NULL || s[0] != 0.0;
+        if (read && point != NULL && !(f->none_is_zero && point == Py_None) &&
+            !km_point(point, &s[1]))
+            Py_RETURN_NONE;
+        zero = f->zero != NULL && s[0] == 0.0;
+    }
+    PyObject *out = f->out ? args[f->arrays + (f->shared ? 2 : 0)] : NULL;
+    if (out == NULL || out == Py_None) {
+        out = km_outputs(f, -1, o, km_pool_of(module, slot));
+        if (out == NULL) return NULL;
+    } else {
+        if (!km_out(f, out, -1, args, o)) Py_RETURN_NONE;
+        Py_INCREF(out);
+    }
+    if (zero)
+        km_one(f->zero)(a, s, o);
+    else
+        km_one(f)(a, s, o);
     return out;
 }
 
@@ -853,7 +1014,8 @@ static int km_quaternion(const double *R, double *wxyz) {
 /* The seed's pose function (outputs p (3,), R (3, 3), J) with its parameters q, tcp and
    out (NULL: not given): the result when tcp is None and out one of "pR", "T", "x" (its
    default), "p", "R", else None. */
-static PyObject *km_pose(const km_function *f, PyObject *const *args, km_pool *pool) {
+static PyObject *km_pose(const km_function *f, PyObject *const *args, PyObject *module,
+                         int slot) {
     double q[KM_NQ], p[3], R[9], s[KM_MAX_SHARED] = {0.0, 0.0, 0.0, 0.0};
     const double *a[1] = {q};
     double *o[3] = {p, R, NULL}, *data[3];
@@ -874,7 +1036,7 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args, km_pool *p
     const npy_intp *dims[3] = {kind == 'T' ? four : kind == 'x' ? seven : kind == 'R' ? dR : dp,
                                kind == 'B' ? dR : dJ, dJ};
     int n = kind == 'B' ? 3 : 2;
-    PyObject *result = km_result(pool, dims, n, data);
+    PyObject *result = km_result(km_pool_of(module, slot), dims, n, data);
     if (result == NULL) return NULL;
     if (kind == 'B' || kind == 'p') o[0] = data[0];
     if (kind == 'B') o[1] = data[1];
@@ -903,37 +1065,45 @@ static PyObject *km_pose(const km_function *f, PyObject *const *args, km_pool *p
 
 /* == the public functions: C functions with the Python module's signature == */
 
-typedef PyObject *(*km_runner)(const km_function *f, PyObject *const *args, km_pool *pool);
-
 #define KM_MAX_PARAMS 8
 
-/* A public function: what it computes, how, and its parameters' names in order (and
-   `interned`, the same as interned str, made at its first call: a keyword of a call in
-   Python code is an interned str, so it is found by its address); `slot`, its pool of
-   kept results in the module's state (0 .. KM_ENTRIES - 1). */
+/* A public function: what it computes, how (`pose`: km_pose, the seed's pose function;
+   else km_call), and its parameters' names in order (and `interned`, the same as interned
+   str, made at its first call: a keyword of a call in Python code is an interned str, so
+   it is found by its address); `slot`, its pool of kept results in the module's state
+   (0 .. KM_ENTRIES - 1). */
 typedef struct {
     const km_function *f;
-    km_runner run;
+    int pose;
     int params;
     const char *const *names;
     PyObject **interned;
     int slot;
 } km_entry;
 
-/* The index of parameter `key` of `e`, or -1. */
-static int km_param(const km_entry *e, PyObject *key) {
-    if (e->interned[0] == NULL)
+/* The index of parameter `key` of `e` when it is not one of the interned names (or they
+   are not made yet), or -1. */
+static int km_param_named(const km_entry *e, PyObject *key) {
+    if (e->interned[0] == NULL) {
         for (int j = 0; j < e->params; j++)
             if ((e->interned[j] = PyUnicode_InternFromString(e->names[j])) == NULL) {
                 PyErr_Clear();
                 while (j > 0) Py_CLEAR(e->interned[--j]);
                 break;
             }
-    for (int j = 0; j < e->params; j++)
-        if (key == e->interned[j]) return j;
+        for (int j = 0; j < e->params; j++)
+            if (key == e->interned[j]) return j;
+    }
     for (int j = 0; j < e->params; j++)
         if (PyUnicode_CompareWithASCIIString(key, e->names[j]) == 0) return j;
     return -1;
+}
+
+/* The index of parameter `key` of `e`, or -1: by its address first. */
+KM_INLINE int km_param(const km_entry *e, PyObject *key) {
+    for (int j = 0; j < e->params; j++)
+        if (key == e->interned[j]) return j;
+    return km_param_named(e, key);
 }
 
 /* The module's state: the wrapper's Python function of each public name (`_bind`), called
@@ -943,6 +1113,10 @@ typedef struct {
     PyObject *fallbacks; /* dict: name -> function */
     km_pool pools[KM_ENTRIES]; /* each public function's kept results (km_entry.slot) */
 } km_state;
+
+static km_pool *km_pool_of(PyObject *module, int slot) {
+    return ((km_state *)PyModule_GetState(module))->pools + slot;
+}
 
 static int km_traverse(PyObject *module, visitproc visit, void *arg) {
     km_state *state = (km_state *)PyModule_GetState(module);
@@ -1014,15 +1188,24 @@ static PyObject *km_fallback(PyObject *module, const km_entry *e, PyObject *cons
     return km_call_fallback(module, e->f->name, args, nargs, kwnames);
 }
 
+#ifdef KM_POSE
+#define KM_RUN(e, params, module) \
+    ((e)->pose ? km_pose((e)->f, params, module, (e)->slot) : km_call((e)->f, params, module, (e)->slot))
+#else
+#define KM_RUN(e, params, module) km_call((e)->f, params, module, (e)->slot)
+#endif
+
 /* A call of `e` (METH_FASTCALL | METH_KEYWORDS): its parameters by position or name, then
    its runner; arguments it does not take in the fast form go to the wrapper's function
-   (`strict`: a TypeError instead, for the wrapper's own call after its conversions). */
-static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
-                             PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {
+   (`strict`: a TypeError instead, for the wrapper's own call after its conversions).
+   Inlined into the public entry point of `e` (a constant there); km_dispatch_any, the
+   strict one's, is the same for any `e`. */
+KM_INLINE PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
+                                PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {
     PyObject *params[KM_MAX_PARAMS] = {NULL};
     int fast = nargs <= e->params;
     for (Py_ssize_t i = 0; fast && i < nargs; i++) params[i] = args[i];
-    Py_ssize_t nkw = kwnames == NULL ? 0 : PyTuple_Size(kwnames);
+    const Py_ssize_t nkw = kwnames == NULL ? 0 : Py_SIZE(kwnames);
     for (Py_ssize_t k = 0; fast && k < nkw; k++) {
         const int j = km_param(e, PyTuple_GetItem(kwnames, k));
         if (j < 0 || params[j] != NULL)
@@ -1030,10 +1213,8 @@ static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
         else
             params[j] = args[nargs + k];
     }
-    PyObject *result = NULL;
     if (fast) {
-        km_state *state = (km_state *)PyModule_GetState(module);
-        result = e->run(e->f, params, state->pools + e->slot);
+        PyObject *result = KM_RUN(e, params, module);
         if (result != Py_None) return result; /* the outputs, or NULL on an error */
         Py_DECREF(result);
     }
@@ -1043,4 +1224,9 @@ static PyObject *km_dispatch(PyObject *module, const km_entry *e, int strict,
         return NULL;
     }
     return km_fallback(module, e, args, nargs, kwnames);
+}
+
+static PyObject *km_dispatch_any(PyObject *module, const km_entry *e, int strict,
+                                 PyObject *const *args, Py_ssize_t nargs, PyObject *kwnames) {
+    return km_dispatch(module, e, strict, args, nargs, kwnames);
 }
