@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 import re
+import textwrap
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -122,10 +123,8 @@ class PythonModulePrinter(Printer):
         constants.append(self._print(Constant("BACKEND", self.backend)))
         exports = sorted([*module.exports, "BACKEND"])
         constants.append("__all__ = [" + ", ".join(ascii(n) for n in exports) + "]")
-        if module.absent:
-            items = ", ".join(f"{n!a}: {m!a}" for n, m in module.absent)
-            constants.append(f"_ABSENT = {{{items}}}")
-        top = [*self._header(module.digests), f'"""{module.doc}"""', "", *self._imports(), ""]
+        top = [*self._header(module.digests), f'"""{absent_doc(module)}"""', "", *self._imports()]
+        top.append("")
         code = [
             "\n".join(self._prelude()),
             *(h.text.strip("\n") for h in self.helpers),
@@ -141,8 +140,6 @@ class PythonModulePrinter(Printer):
             "outputs",
             *(h for kind in ordered(module.kinds) for h in kind.runtime),
         }
-        if module.absent:
-            names.add("absent")
         if module.helpers:
             names.add("floating")
         return [helper(name) for name in sorted(names)]
@@ -562,3 +559,17 @@ def _name_order(name: str) -> tuple[str, int]:
     match = _NUMBERED.fullmatch(name)
     assert match is not None, name
     return match.group(1), int(match.group(2))
+
+
+def absent_doc(module: ModelModule) -> str:
+    """The module's docstring, with a section on the functions a kind it holds no longer
+    gives (``coriolis_matrix`` in a module of ``dynamics`` without ``coriolis``): where
+    they went. Not a module ``__getattr__`` (PEP 562) raising that: CPython >= 3.11 does not
+    specialise an attribute load of a module with one, so it made every ``module.name`` of
+    every module holding it (a call ``mod.gravity(q)`` included) about 25 ns slower."""
+    if not module.absent:
+        return module.doc
+    lines = ["", "Not in this module", "------------------"]
+    for _, message in module.absent:
+        lines += textwrap.wrap(message + ".", 88, initial_indent="- ", subsequent_indent="  ")
+    return module.doc.rstrip("\n") + "\n" + "\n".join(lines) + "\n"

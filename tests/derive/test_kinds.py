@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import pytest
 
 from hatch_kinmodels.derive import ModelRequest, derive
@@ -63,17 +65,29 @@ def test_a_module_holds_exactly_its_kinds_functions(kinds):
 
 
 def test_dynamics_without_coriolis_explains_where_the_coriolis_matrix_went(tmp_path):
+    """In its docstring (help()); asking for it is the usual AttributeError."""
     from hatch_kinmodels.emit import emit_module
     from tests.helpers.robots import import_source
 
     model, base, tip = panda_model()
     request = ModelRequest("p", model, base, tip, kinds=frozenset({"dynamics"}))
     mod = import_source(emit_module(request), tmp_path / "p.py", "p_no_coriolis")
-    with pytest.raises(AttributeError, match=r"model kind 'coriolis'.*among the robot's models"):
+    doc = " ".join(mod.__doc__.split())
+    assert "Not in this module" in doc
+    assert "coriolis_matrix is in model kind 'coriolis', which 'dynamics' no longer brings" in doc
+    assert "build with 'coriolis' among the robot's models." in doc
+    with pytest.raises(AttributeError, match="has no attribute 'coriolis_matrix'"):
         mod.coriolis_matrix  # noqa: B018
-    with pytest.raises(AttributeError, match="has no attribute 'nothing'"):
-        mod.nothing  # noqa: B018
     assert not hasattr(mod, "coriolis_matrix") and hasattr(mod, "forward_dynamics")
+    # no module __getattr__: CPython >= 3.11 would not specialise `mod.name` (every call
+    # `mod.gravity(q)` about 25 ns slower)
+    assert "__getattr__" not in vars(mod)
+    full = import_source(
+        emit_module(replace(request, kinds=frozenset({"coriolis"}))),
+        tmp_path / "c.py",
+        "p_coriolis",
+    )
+    assert "Not in this module" not in full.__doc__ and hasattr(full, "coriolis_matrix")
 
 
 def test_the_coriolis_kind_binds_as_dynamics_did_and_changes_no_other_function():
