@@ -148,16 +148,26 @@ typedef void (*km_wide)(const double *(*a)[KM_MAX_ARRAYS], const double *s,
    transpose (moves only) and one store of four doubles a lane, where one store a number
    (KM_STORE) made the stores a floating humanoid's mass matrix's largest cost. */
 #ifdef KM_X86
-KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
-                                     km_v e1, km_v e2, km_v e3) {
+/* r[l]: entries i..i+3 of lane l (the 4 x 4 transpose of e0..e3) */
+KM_WIDE static inline void km_transpose4(km_v e0, km_v e1, km_v e2, km_v e3, __m256d r[4]) {
     const __m256d t0 = _mm256_unpacklo_pd((__m256d)e0, (__m256d)e1);
     const __m256d t1 = _mm256_unpackhi_pd((__m256d)e0, (__m256d)e1);
     const __m256d t2 = _mm256_unpacklo_pd((__m256d)e2, (__m256d)e3);
     const __m256d t3 = _mm256_unpackhi_pd((__m256d)e2, (__m256d)e3);
-    _mm256_storeu_pd(o[0][k] + i, _mm256_permute2f128_pd(t0, t2, 0x20));
-    _mm256_storeu_pd(o[1][k] + i, _mm256_permute2f128_pd(t1, t3, 0x20));
-    _mm256_storeu_pd(o[2][k] + i, _mm256_permute2f128_pd(t0, t2, 0x31));
-    _mm256_storeu_pd(o[3][k] + i, _mm256_permute2f128_pd(t1, t3, 0x31));
+    r[0] = _mm256_permute2f128_pd(t0, t2, 0x20);
+    r[1] = _mm256_permute2f128_pd(t1, t3, 0x20);
+    r[2] = _mm256_permute2f128_pd(t0, t2, 0x31);
+    r[3] = _mm256_permute2f128_pd(t1, t3, 0x31);
+}
+
+KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
+                                     km_v e1, km_v e2, km_v e3) {
+    __m256d r[4];
+    km_transpose4(e0, e1, e2, e3, r);
+    _mm256_storeu_pd(o[0][k] + i, r[0]);
+    _mm256_storeu_pd(o[1][k] + i, r[1]);
+    _mm256_storeu_pd(o[2][k] + i, r[2]);
+    _mm256_storeu_pd(o[3][k] + i, r[3]);
 }
 
 /* km_store4 with non-temporal stores, for a batch whose outputs do not fit in the caches
@@ -169,14 +179,12 @@ KM_WIDE static inline void km_store4(double *(*o)[KM_MAX_OUTPUTS], int k, int i,
    ordinary stores (0.84 against 0.80 us a row, measured; 0.70 with these). */
 KM_WIDE static inline void km_stream4(double *(*o)[KM_MAX_OUTPUTS], int k, int i, km_v e0,
                                       km_v e1, km_v e2, km_v e3) {
-    const __m256d t0 = _mm256_unpacklo_pd((__m256d)e0, (__m256d)e1);
-    const __m256d t1 = _mm256_unpackhi_pd((__m256d)e0, (__m256d)e1);
-    const __m256d t2 = _mm256_unpacklo_pd((__m256d)e2, (__m256d)e3);
-    const __m256d t3 = _mm256_unpackhi_pd((__m256d)e2, (__m256d)e3);
-    _mm256_stream_pd(o[0][k] + i, _mm256_permute2f128_pd(t0, t2, 0x20));
-    _mm256_stream_pd(o[1][k] + i, _mm256_permute2f128_pd(t1, t3, 0x20));
-    _mm256_stream_pd(o[2][k] + i, _mm256_permute2f128_pd(t0, t2, 0x31));
-    _mm256_stream_pd(o[3][k] + i, _mm256_permute2f128_pd(t1, t3, 0x31));
+    __m256d r[4];
+    km_transpose4(e0, e1, e2, e3, r);
+    _mm256_stream_pd(o[0][k] + i, r[0]);
+    _mm256_stream_pd(o[1][k] + i, r[1]);
+    _mm256_stream_pd(o[2][k] + i, r[2]);
+    _mm256_stream_pd(o[3][k] + i, r[3]);
 }
 
 /* Entries i, i + 1 of output k in every lane, non-temporally (16-byte aligned): the first
