@@ -15,8 +15,9 @@ The suite runs on every core (pytest-xdist, ``-n auto --dist loadgroup`` in pypr
 the workers share the module cache (its entries are written by atomic renames), and every
 real build (marker ``wheel``) runs first, in one group on one worker, so their session fixtures
 (the wheelhouse, the numpy-only venv, the builds of the demo projects) are made once while
-the other worker runs the rest. Every test of the markers ``wheel``, ``compiler`` and
-``seeds`` is also marked ``slow``: the inner loop is ``-m "not slow"``.
+the other worker runs the rest; the tests of any other file also go to one worker together,
+so that the file's module fixtures are made once. Every test of the markers ``wheel``,
+``compiler`` and ``seeds`` is also marked ``slow``: the inner loop is ``-m "not slow"``.
 """
 
 from __future__ import annotations
@@ -44,6 +45,10 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
             item.add_marker(pytest.mark.slow)
         if item.get_closest_marker("wheel"):
             item.add_marker(pytest.mark.xdist_group(BUILD_GROUP))
+        elif not item.get_closest_marker("xdist_group"):
+            # a test file's tests on one worker: its module fixtures (compiled modules,
+            # derivations) are made once, not once per worker (inner loop 167 -> 122 s)
+            item.add_marker(pytest.mark.xdist_group(item.nodeid.split("::")[0]))
     # the real builds first: xdist hands out groups in this order, so their worker starts
     # at once and the other runs everything else meanwhile (last, they ran alone at the end)
     items.sort(key=lambda item: item.get_closest_marker("wheel") is None)
