@@ -196,6 +196,33 @@ def write_module(request: Any, backend: str, out: Path, derivation: Any = None) 
     return text, path
 
 
+def timed_c_module(request: Any, tmp: Path, start: float) -> tuple[Any, float, float, float]:
+    """(C module, generation, C emission, compilation: CPU seconds) of ``request``: the
+    generation counts from ``start`` (process time) to the Python module's text, the
+    compilation is the compiler's CPU; the module is written below ``tmp`` and imported."""
+    from hatch_kinmodels.derive import derive
+    from hatch_kinmodels.emit import emit_sources
+    from hatch_kinmodels.emit.backends import extension_name
+    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
+
+    name = request.name
+    derivation = derive(request)
+    emit_sources(request, "python", derivation)
+    generation = time.process_time() - start
+    begin = time.process_time()
+    text, c_source = emit_sources(request, "c", derivation)
+    emit_c = time.process_time() - begin
+    before = _child_cpu()
+    toolchain = find_toolchain()
+    binary = compile_extension(toolchain, extension_name(name), c_source)
+    compiled = _child_cpu() - before
+    folder = tmp / f"{name}-c"
+    folder.mkdir(exist_ok=True)
+    (folder / f"{extension_name(name)}{toolchain.suffix}").write_bytes(binary)
+    (folder / f"{name}.py").write_text(text, encoding="utf-8")
+    return import_file(folder / f"{name}.py", f"kin_{name}_c"), generation, emit_c, compiled
+
+
 BACKEND_NAMES = {"python": "hatch-kinmodels (Python)", "c": "hatch-kinmodels (C)"}
 
 
@@ -1002,9 +1029,6 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
 
     from hatch_kinmodels.derive import ModelRequest
     from hatch_kinmodels.describe import get_format
-    from hatch_kinmodels.emit import emit_sources
-    from hatch_kinmodels.emit.backends import extension_name
-    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
 
     generate_ours(warm_up_urdf(tmp), "warm", "l0", "l2", "c", out=tmp)  # imports not timed
     path = tmp / "humanoid.urdf"
@@ -1021,22 +1045,7 @@ def bench_humanoid(tmp: Path, n_batch: int) -> str:
         frames=tuple(model.subtree("pelvis")[1:]),
         floating=True,
     )
-    from hatch_kinmodels.derive import derive
-
-    derivation = derive(request)
-    emit_sources(request, "python", derivation)
-    generation = time.process_time() - start
-    start = time.process_time()
-    text, c_source = emit_sources(request, "c", derivation)
-    emit_c = time.process_time() - start
-    before = _child_cpu()
-    binary = compile_extension(find_toolchain(), extension_name("humanoid"), c_source)
-    compiled = _child_cpu() - before
-    folder = tmp / "humanoid-c"
-    folder.mkdir(exist_ok=True)
-    (folder / f"{extension_name('humanoid')}{find_toolchain().suffix}").write_bytes(binary)
-    (folder / "humanoid.py").write_text(text, encoding="utf-8")
-    mod = import_file(folder / "humanoid.py", "kin_humanoid_c")
+    mod, generation, emit_c, compiled = timed_c_module(request, tmp, start)
 
     pm = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())
     pd = pm.createData()
@@ -1233,11 +1242,7 @@ def bench_floating_derivatives(tmp: Path, n_batch: int) -> str:
     Python loop; the largest difference from Pinocchio."""
     import pinocchio as pin
 
-    from hatch_kinmodels.derive import derive
-    from hatch_kinmodels.emit import emit_sources
-    from hatch_kinmodels.emit.backends import extension_name
     from hatch_kinmodels.pipeline.generate import build_request
-    from hatch_kinmodels.pipeline.toolchain import compile_extension, find_toolchain
     from hatch_kinmodels.spec import load_spec_file
 
     example = ROOT / "example_project"
@@ -1245,21 +1250,7 @@ def bench_floating_derivatives(tmp: Path, n_batch: int) -> str:
     request = build_request(spec)
     request = replace(request, name="quadder", kinds=frozenset(request.kinds | {"derivatives"}))
     _clear_sympy_cache()
-    start = time.process_time()
-    derivation = derive(request)
-    emit_sources(request, "python", derivation)
-    generation = time.process_time() - start
-    start = time.process_time()
-    text, c_source = emit_sources(request, "c", derivation)
-    emit_c = time.process_time() - start
-    before = _child_cpu()
-    binary = compile_extension(find_toolchain(), extension_name("quadder"), c_source)
-    compiled = _child_cpu() - before
-    folder = tmp / "quadder-c"
-    folder.mkdir(exist_ok=True)
-    (folder / f"{extension_name('quadder')}{find_toolchain().suffix}").write_bytes(binary)
-    (folder / "quadder.py").write_text(text, encoding="utf-8")
-    mod = import_file(folder / "quadder.py", "kin_quadder_c")
+    mod, generation, emit_c, compiled = timed_c_module(request, tmp, time.process_time())
 
     pm = pin.buildModelFromMJCF(str(example / "descriptions" / "quadruped.xml"))
     pm.gravity.linear = np.asarray(mod.GRAVITY, dtype=float)

@@ -81,3 +81,23 @@ def round_trip(module: ModuleType, q: np.ndarray) -> tuple[float, float, list[in
         near = min((wrapped_gap(s, row).max() for s in solutions), default=math.inf)
         furthest = max(furthest, float(near))
     return worst, furthest, counts
+
+
+def assert_c_solves_as_python(
+    request: ModelRequest, folder: Path, rng: np.random.Generator, count: int
+) -> tuple[np.ndarray, np.ndarray]:
+    """Both backends of ``request`` with ``"ik"`` give the same solutions bit for bit, one
+    pose (sorted by ``q_near``) and a batch, on ``count`` samples (the grid too); returns
+    the C batch's (solutions, counts)."""
+    from tests.helpers.compiled import both
+
+    request = dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
+    py, c = both(request, folder)
+    q = samples(py, rng, count, grid=True)
+    for row in q:
+        T = py.fk(row)
+        np.testing.assert_array_equal(c.ik(T, q_near=row), py.ik(T, q_near=row))
+    (s_py, n_py), (s_c, n_c) = py.ik(py.fk(q)), c.ik(py.fk(q))
+    np.testing.assert_array_equal(n_py, n_c)
+    np.testing.assert_array_equal(s_py, s_c)
+    return s_c, n_c

@@ -455,25 +455,13 @@ def test_a_planar_three_joint_chain_stops_the_build_in_one_line():
 
 @pytest.mark.compiler
 def test_the_c_backend_solves_three_joint_chains_as_python_does(tmp_path):
-    from tests.helpers.compiled import both
+    from tests.helpers.ik import assert_c_solves_as_python
 
     rng = np.random.default_rng(3)
     for kind in ("position_parallel", "position_intersecting"):
         request = _three_joint_arm(rng, kind)
-        import dataclasses
-
-        from hatch_kinmodels.derive.kinds import closure
-
-        request = dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
-        py, c = both(request, tmp_path / kind)
-        q = samples(py, rng, 30, grid=True)
-        for row in q:
-            T = py.fk(row)
-            np.testing.assert_array_equal(c.ik(T, q_near=row), py.ik(T, q_near=row))
-        (s_py, n_py), (s_c, n_c) = py.ik(py.fk(q)), c.ik(py.fk(q))
-        np.testing.assert_array_equal(n_py, n_c)
-        np.testing.assert_array_equal(s_py, s_c)
-        assert s_c.shape == (30, 4, 3)
+        solutions, _ = assert_c_solves_as_python(request, tmp_path / kind, rng, 30)
+        assert solutions.shape == (30, 4, 3)
 
 
 # -- what the function returns ------------------------------------------------------------

@@ -152,18 +152,8 @@ def test_short_chains_no_class_fits_stop_the_build_in_one_line():
 
 @pytest.mark.compiler
 def test_the_c_backend_solves_short_chains_as_python_does(tmp_path):
-    from hatch_kinmodels.derive.kinds import closure
-    from tests.helpers.compiled import both
+    from tests.helpers.ik import assert_c_solves_as_python
 
     rng = np.random.default_rng(29)
     for kind in KINDS:
-        request = _random_short(rng, kind)
-        request = dataclasses.replace(request, kinds=closure({"kinematics", "ik"}))
-        py, c = both(request, tmp_path / kind)
-        q = samples(py, rng, 20, grid=True)
-        for row in q:
-            T = py.fk(row)
-            np.testing.assert_array_equal(c.ik(T, q_near=row), py.ik(T, q_near=row))
-        (s_py, n_py), (s_c, n_c) = py.ik(py.fk(q)), c.ik(py.fk(q))
-        np.testing.assert_array_equal(n_py, n_c)
-        np.testing.assert_array_equal(s_py, s_c)
+        assert_c_solves_as_python(_random_short(rng, kind), tmp_path / kind, rng, 20)
