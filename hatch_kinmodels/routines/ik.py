@@ -927,19 +927,26 @@ def _roll(r, ch, R06, hint, T):
 def _wrist2(r, ch, R06, hint, T):
     """A 5-joint chain's: rot4 rot5 = A3^T R06 = M, t4 from rot4 h5 = M h5 (SP1), t5 from
     a normal of axis 5 (SP1), the pose."""
-    H = ch.H
 
     def finish(arm, A, pos):
-        M = mm(tr(A), R06)
-        J4 = _Joint(*_sp1(r, H[3], H[4], mv(M, H[4]), hint[3]))
-        x = ch.normals[4]
-        J5 = _Joint(*_sp1(r, H[4], x, mtv(ch.rot(3, J4), mv(M, x)), hint[4]))
-        S, u = ch.start()
-        for k, j in ((4, J5), (3, J4)):
-            S, u = ch.tail(k, j, S, u)
+        J4, J5, S, u = _last_two(r, ch, 3, mm(tr(A), R06), hint)
         _keep(r, [*arm, J4, J5], A, pos, S, u, T)
 
     return finish
+
+
+def _last_two(r, ch, a, M, hint):
+    """The chain's last two joints a, a + 1 (axes not parallel) from their rotation
+    rot_a rot_a+1 = M: t_a from rot_a h_a+1 = M h_a+1 (SP1), t_a+1 from a normal of its
+    axis (SP1); their joints and the tail from joint a (``ch.tail``)."""
+    H, b = ch.H, a + 1
+    Ja = _Joint(*_sp1(r, H[a], H[b], mv(M, H[b]), hint[a]))
+    x = ch.normals[b]
+    Jb = _Joint(*_sp1(r, H[b], x, mtv(ch.rot(a, Ja), mv(M, x)), hint[b]))
+    S, u = ch.start()
+    for k, j in ((b, Jb), (a, Ja)):
+        S, u = ch.tail(k, j, S, u)
+    return Ja, Jb, S, u
 
 
 def _one_axis(r, ch, R06, p, hint, T) -> None:
@@ -953,13 +960,7 @@ def _one_axis(r, ch, R06, p, hint, T) -> None:
 def _two_axes(r, ch, R06, p, hint, T) -> None:
     """Two joints, axes not parallel: rot1 rot2 = R06, t1 from rot1 h2 = R06 h2 (SP1), t2
     from a normal of axis 2 (SP1), the pose."""
-    H = ch.H
-    J1 = _Joint(*_sp1(r, H[0], H[1], mv(R06, H[1]), hint[0]))
-    x = ch.normals[1]
-    J2 = _Joint(*_sp1(r, H[1], x, mtv(ch.rot(0, J1), mv(R06, x)), hint[1]))
-    S, u = ch.start()
-    for k, j in ((1, J2), (0, J1)):
-        S, u = ch.tail(k, j, S, u)
+    J1, J2, S, u = _last_two(r, ch, 0, R06, hint)
     _keep(r, [J1, J2], IDENTITY, ch.P[0], S, u, T)
 
 

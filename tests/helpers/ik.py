@@ -101,3 +101,11 @@ def assert_c_solves_as_python(
     np.testing.assert_array_equal(n_py, n_c)
     np.testing.assert_array_equal(s_py, s_c)
     return s_c, n_c
+
+
+def eaik_result(robot, module: ModuleType, T: np.ndarray):
+    """EAIK's ``IK`` of the module's pose ``T`` (its tool rotation ``_IK_R`` taken off: EAIK's
+    chain ends at the last joint's frame); its solutions are ``q - _IK_REF``."""
+    pose = T.copy()
+    pose[:3, :3] = T[:3, :3] @ np.array(module._IK_R).T
+    return robot.IK(pose)

@@ -19,7 +19,15 @@ from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.describe.dh import DHTable, dh_model
 from hatch_kinmodels.errors import DescriptionError
 from tests.helpers import require
-from tests.helpers.ik import ik_module, module_of, round_trip, samples, spec_request, wrapped_gap
+from tests.helpers.ik import (
+    eaik_result,
+    ik_module,
+    module_of,
+    round_trip,
+    samples,
+    spec_request,
+    wrapped_gap,
+)
 from tests.helpers.robots import seeds
 
 ROBOTS = {
@@ -171,9 +179,7 @@ def test_held_out_industrial_arms_round_trip_and_equal_eaik(name):
     robot = eaik.HPRobot(np.array(module._IK_H), np.array(module._IK_P))
     for q in samples(module, rng, 20, grid=False):
         T = module.fk(q)
-        pose = T.copy()
-        pose[:3, :3] = T[:3, :3] @ np.array(module._IK_R).T
-        result = robot.IK(pose)
+        result = eaik_result(robot, module, T)
         theirs = [s for s, ls in zip(result.Q, result.is_LS, strict=True) if not ls]
         ours = module.ik(T, limits=False)
         assert len(ours) == len(theirs)
@@ -229,9 +235,7 @@ def _eaik_agrees(module, rng, count: int) -> None:
     robot = eaik.HPRobot(np.array(module._IK_H), np.array(module._IK_P))
     for q in samples(module, rng, count, grid=False):
         T = module.fk(q)
-        pose = T.copy()
-        pose[:3, :3] = T[:3, :3] @ np.array(module._IK_R).T
-        result = robot.IK(pose)
+        result = eaik_result(robot, module, T)
         exact = [s for s, ls in zip(result.Q, result.is_LS, strict=True) if not ls]
         theirs = [s + module._IK_REF for s in exact]
         ours = module.ik(T, limits=False)

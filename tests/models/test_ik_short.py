@@ -20,7 +20,7 @@ from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.describe.dh import DHTable, dh_model
 from hatch_kinmodels.errors import DescriptionError
 from tests.helpers import require
-from tests.helpers.ik import module_of, samples, wrapped_gap
+from tests.helpers.ik import eaik_result, module_of, samples, wrapped_gap
 from tests.helpers.robots import seeds
 
 HALF = math.pi / 2
@@ -115,9 +115,7 @@ def test_four_and_five_joint_chains_equal_eaik(kind):
     robot = eaik.HPRobot(np.array(module._IK_H), np.array(module._IK_P))
     for q in samples(module, rng, 20, grid=False):
         T = module.fk(q)
-        pose = T.copy()
-        pose[:3, :3] = T[:3, :3] @ np.array(module._IK_R).T
-        result = robot.IK(pose)
+        result = eaik_result(robot, module, T)
         # EAIK's solutions that reach the pose (flagged exact, or least-squares ones that do)
         theirs = [s + module._IK_REF for s in result.Q]
         theirs = [s for s in theirs if np.abs(module.fk(s) - T).max() <= 1e-9]
