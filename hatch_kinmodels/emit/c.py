@@ -173,6 +173,12 @@ class CWideExpressionPrinter(CExpressionPrinter):
     def function(self, name: str) -> str:
         return f"kmv_{name}"
 
+    def vector(self, expr) -> str:
+        """``expr`` as a ``km_v`` value: a number (no symbol) splatted, since a vector is
+        not initialised by a double; anything else as printed."""
+        text = self.doprint(expr)
+        return text if getattr(expr, "free_symbols", None) else f"(km_v)KM_SPLAT({text})"
+
     def power(self, base, exp) -> str:
         if not exp.is_Number:
             raise ValueError(f"a power of a symbolic exponent in a wide kernel: {exp}")
@@ -313,11 +319,7 @@ class CExtensionPrinter(Printer):
         lines = self._body(routine, head, "km_v", self.wide)
         lines.insert(3, "    (void)stream;")
         for k, output in enumerate(routine.outputs):
-            values = []
-            for entry in output.entries:
-                text = self.wide.doprint(entry)
-                symbolic = getattr(entry, "free_symbols", None)
-                values.append(text if symbolic else f"(km_v)KM_SPLAT({text})")
+            values = [self.wide.vector(entry) for entry in output.entries]
             size = len(values)
             blocks = size // 4 * 4
             ordinary = [
@@ -406,9 +408,7 @@ class CExtensionPrinter(Printer):
         for symbol, expr in routine.bindings:
             k = index.get(expr.args[0]) if expr.func in (sp.cos, sp.sin) else None
             if k is None:
-                text = printer.doprint(expr)
-                if lane and not expr.free_symbols:
-                    text = f"(km_v)KM_SPLAT({text})"  # a vector is not initialised by a double
+                text = printer.vector(expr) if lane else printer.doprint(expr)
             else:
                 part = "c" if expr.func is sp.cos else "s"
                 if lane:
