@@ -38,6 +38,7 @@ from ..routines.model import (
 from ..routines.routine import Argument, ArgumentKind, Doc, Output, Routine
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
 from .ik import python_solver
+from .inplace import statements
 from .runtime import Helper, helper
 
 __all__ = ["PythonModulePrinter", "literal"]
@@ -235,12 +236,18 @@ class PythonModulePrinter(Printer):
     @staticmethod
     def out_check(routine: Routine, batch: bool = False) -> list[str]:
         """``_outs(out, shapes, names, inputs)`` (``emit/runtime/outputs.py``) when ``out``
-        is given; a batch's shapes get the batch axis ``n``."""
+        is given (for one configuration, when ``_fits`` does not pass it at a glance); a
+        batch's shapes get the batch axis ``n``."""
         shapes = _tuple([repr(o.shape) for o in routine.outputs])
         names = _tuple([ascii(o.name) for o in routine.outputs])
         inputs = _tuple([a.name for a in routine.arguments if a.per_configuration])
-        extra = ", n" if batch else ""
-        return ["if out is not None:", f"    _outs(out, {shapes}, {names}, {inputs}{extra})"]
+        if batch:
+            return ["if out is not None:", f"    _outs(out, {shapes}, {names}, {inputs}, n)"]
+        # one configuration: the quick look first (a control loop's arrays pass it)
+        return [
+            f"if out is not None and not _fits(out, {shapes}):",
+            f"    _outs(out, {shapes}, {names}, {inputs})",
+        ]
 
     def _unpack_q(self, routine: Routine, used: set[Any]) -> list[str]:
         """``q0, _, q2 = q.tolist()`` for each per-configuration argument: the values the
@@ -406,8 +413,12 @@ class PythonModulePrinter(Printer):
             "    else:",
             *indent([line.strip() for line in given], 2),
         ]
+        numbers = {str(s) for s in shared}  # and the bindings of numbers alone (a payload's)
+        for s, e in routine.bindings:
+            if {str(x) for x in e.free_symbols} <= numbers:
+                numbers.add(str(s))
         fixed: list[str] = []
-        body: list[tuple[str, set[Any]]] = []
+        body: list[tuple[list[str], set[Any]]] = []
         for output in routine.outputs:
             for index, e in enumerate(output.entries):
                 if e == 0:
@@ -416,15 +427,16 @@ class PythonModulePrinter(Printer):
                 if not e.free_symbols:
                     fixed.append(f"    {output.name}[:, {where}] = {self.batch.doprint(e)}")
                 else:
-                    body.append(
-                        (f"{output.name}[i:j, {where}] = {self.batch.doprint(e)}", e.free_symbols)
-                    )
-        loop = []
+                    into = f"{output.name}[i:j, {where}]"
+                    lines = statements(None, self.batch.doprint(e), numbers, into)
+                    body.append((lines, e.free_symbols))
+        loop: list[tuple[list[str], set[Any]]] = []
         for a in arrays:
             names = ", ".join(str(s) for s in a.symbols) + ("," if a.size == 1 else "")
-            loop.append((f"{names} = _np.ascontiguousarray({a.name}[i:j].T)", set(a.symbols)))
+            loop.append(([f"{names} = _np.ascontiguousarray({a.name}[i:j].T)"], set(a.symbols)))
         loop += [
-            (self.batch.assignment(str(s), e), {s, *e.free_symbols}) for s, e in routine.bindings
+            (statements(str(s), self.batch.doprint(e), numbers), {s, *e.free_symbols})
+            for s, e in routine.bindings
         ]
         loop += body
         lines = head + fixed
@@ -531,12 +543,14 @@ def literal_default(value: Any) -> str:
     return repr(float(value)) if isinstance(value, float) and math.isfinite(value) else repr(value)
 
 
-def _with_dels(lines: list[tuple[str, set[Any]]], keep: set[Any]) -> list[str]:
-    """The lines with ``del`` after the last use of each temporary (numpy reuses the memory).
+def _with_dels(lines: list[tuple[list[str], set[Any]]], keep: set[Any]) -> list[str]:
+    """The statements with ``del`` after the last use of each temporary (numpy reuses the
+    memory).
 
-    Each line comes with the symbols it mentions; every symbol but those in ``keep``
-    (the arguments shared by the batch) is deleted after its last use, in the order of
-    its name's letters, then its number.
+    Each statement (its lines) comes with the symbols it mentions; every symbol but those
+    in ``keep`` (the arguments shared by the batch) is deleted after its last use, in the
+    order of its name's letters, then its number (with the statement's own temporaries,
+    when it ends deleting them).
     """
     last: dict[Any, int] = {}
     for i, (_, names) in enumerate(lines):
@@ -547,10 +561,14 @@ def _with_dels(lines: list[tuple[str, set[Any]]], keep: set[Any]) -> list[str]:
     for symbol, i in last.items():
         dying.setdefault(i, []).append(str(symbol))
     out: list[str] = []
-    for i, (line, _) in enumerate(lines):
-        out.append(line)
+    for i, (statement, _) in enumerate(lines):
+        out.extend(statement)
         if i in dying:
-            out.append("del " + ", ".join(sorted(dying[i], key=_name_order)))
+            names = ", ".join(sorted(dying[i], key=_name_order))
+            if out[-1].startswith("del "):
+                out[-1] += ", " + names
+            else:
+                out.append("del " + names)
     return out
 
 

@@ -61,6 +61,32 @@ def _outs(out, shapes, names, inputs, n=-1):
                 raise ValueError(f"{_label(names, i, several)} must not share memory with an input")
 
 
+def _fits(out, shapes):
+    """Whether one configuration's ``out`` is plainly right (exact ndarrays of the
+    shapes, the float64 dtype object itself, C-contiguous, aligned, writeable, no two
+    sharing memory): the control loop's case, checked in a fraction of the full check's
+    time. Distinct arrays that each own their memory cannot overlap, so only others
+    are compared. False sends the caller to the full check, which accepts or names the
+    problem."""
+    arrays = (out,) if len(shapes) == 1 else out
+    if type(arrays) is not tuple or len(arrays) != len(shapes):
+        return False
+    array, owners = _np.ndarray, 0
+    for k, a in enumerate(arrays):  # (zip's strict= alone costs more than this loop)
+        if type(a) is not array or a.shape != shapes[k] or a.dtype is not _F8:
+            return False
+        flags = a.flags
+        if not flags.carray:
+            return False
+        owners += flags.owndata
+    for i in range(1, len(arrays)):
+        for j in range(i):
+            a, b = arrays[i], arrays[j]
+            if a is b or (owners < len(arrays) and _np.may_share_memory(a, b)):
+                return False
+    return True
+
+
 def _label(names, i, several):
     """How an error names output ``i``: ``out (M)`` alone, ``out[1] (J)`` in a tuple."""
     return f"out[{i}] ({names[i]})" if several else f"out ({names[i]})"

@@ -1,0 +1,100 @@
+"""The batch's in-place statements (emit/inplace.py) compute exactly what the line computes.
+
+Random expressions over arrays and numbers are evaluated both ways on random arrays and
+the results compared bit for bit; the statements must also really reuse their arrays
+and write an output's last operation into the output.
+"""
+
+from __future__ import annotations
+
+import random
+
+import numpy as np
+import pytest
+
+from hatch_kinmodels.emit.inplace import statements
+
+ARRAYS = ("a0", "a1", "a2", "x3")
+NUMBERS = ("load", "com0")
+
+
+def _expression(rng: random.Random, depth: int) -> str:
+    """A random expression as the batch printer writes them (``_np.`` functions, signed
+    constants, parenthesised sums)."""
+    if depth == 0 or rng.random() < 0.2:
+        pick = rng.random()
+        if pick < 0.6:
+            return rng.choice(ARRAYS)
+        if pick < 0.8:
+            return rng.choice(NUMBERS)
+        return repr(rng.choice([0.384, -0.316, 2, 1.5e-3]))
+    kind = rng.random()
+    a, b = _expression(rng, depth - 1), _expression(rng, depth - 1)
+    if kind < 0.6:
+        return f"({a} {rng.choice('+-*/')} {b})"
+    if kind < 0.75:
+        return f"-({a})"
+    if kind < 0.9:
+        return f"_np.{rng.choice(['cos', 'sin'])}({a})"
+    return f"_np.arctan2({a}, {b})"
+
+
+def _bits(value) -> np.ndarray:
+    return np.asarray(value, dtype=float).view(np.int64)
+
+
+@pytest.mark.parametrize("seed", range(4))
+@np.errstate(all="ignore")  # a random quotient may divide by zero: inf and nan compare too
+def test_statements_compute_the_lines_bits(seed):
+    rng = random.Random(seed)
+    values = np.random.default_rng(seed)
+    scope = {"_np": np, **{n: values.normal(size=64) for n in ARRAYS}}
+    scope.update(load=1.25, com0=-0.0625)
+    for _ in range(150):
+        text = _expression(rng, rng.randint(1, 5))
+        expected = eval(text, dict(scope))
+        if np.ndim(expected) == 0:  # numbers only: the line as it is
+            assert statements("y", text, NUMBERS) == [f"y = {text}"]
+            continue
+        names = dict(scope)
+        exec("\n".join(statements("y", text, NUMBERS)), names)
+        assert np.array_equal(_bits(names["y"]), _bits(expected)), text
+        assert not any(k.startswith("_t") for k in names), "temporaries are deleted"
+        out = np.full((64, 3), 7.0)
+        names = {**scope, "out": out}
+        exec("\n".join(statements(None, text, NUMBERS, into="out[:, 1]")), names)
+        assert np.array_equal(_bits(out[:, 1]), _bits(expected)), text
+        assert (out[:, [0, 2]] == 7.0).all()
+        for name in ARRAYS:  # the arguments are read, never written
+            assert np.array_equal(scope[name], names[name])
+
+
+def test_arrays_are_reused_and_outputs_written_into():
+    assert statements("x7", "c2*x0 - s0*s2") == [
+        "x7 = c2 * x0",
+        "_t1 = s0 * s2",
+        "x7 -= _t1",
+        "del _t1",
+    ]
+    # the right operand reused: + and * swap exactly, - and / keep their order
+    assert statements("x6", "0.333 + 0.316*c1") == ["x6 = 0.316 * c1", "x6 += 0.333"]
+    assert statements("v", "x1 - x2*x3") == ["v = x2 * x3", "_np.subtract(x1, v, v)"]
+    assert statements(None, "x19*x58 - x21*x57", into="J[i:j, 0, 4]") == [
+        "_t1 = x19 * x58",
+        "_t2 = x21 * x57",
+        "_np.subtract(_t1, _t2, J[i:j, 0, 4])",
+        "del _t1, _t2",
+    ]
+    assert statements(None, "-x32", into="T[i:j, 0, 2]") == ["_np.negative(x32, T[i:j, 0, 2])"]
+    assert statements("w", "_np.sqrt(x1*x1)") == ["w = x1 * x1", "_np.sqrt(w, w)"]
+    # numbers alone are one operand
+    assert statements("y", "(load + com0)*x3", NUMBERS) == ["y = (load + com0) * x3"]
+
+
+@pytest.mark.parametrize(
+    "text",
+    ["x1", "x1**3 + x2", "load*com0", "abs(x1) + x2"],
+)
+def test_what_needs_no_rewriting_keeps_its_line(text):
+    assert statements("y", text, NUMBERS) == [f"y = {text}"]
+    assert statements(None, text, NUMBERS, into="T[i:j, 0]") == [f"T[i:j, 0] = {text}"]
