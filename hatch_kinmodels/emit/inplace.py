@@ -4,12 +4,12 @@ A batch expression printed as one line (``x7 = c2*x0 - s0*s2``) makes numpy allo
 new array for every operation and, for an output entry, copy the last one into the
 strided output. ``statements`` writes the same operations, in the same order on the
 same operands, as three-address code that computes into arrays it already holds
-(``x7 = c2*x0``, ``_t1 = s0*s2``, ``x7 -= _t1``) and writes an output entry's last
-operation straight into the output (``_np.subtract(_t1, _t2, J[i:j, 0, 4])``). The
-results are bit for bit those of the line: the expression's tree is Python's parse of
-that very line, and the only reorderings are of ``+`` and ``*`` of two operands, which
-are exact in IEEE arithmetic. Anything the rewriting does not know (a power, a
-comparison) keeps the line as it was.
+(``x7 = c2 * x0``, ``_t1 = s0 * s2``, ``_np.subtract(x7, _t1, x7)``) and writes an
+output entry's last operation straight into the output (``_np.subtract(_t1, _t2,
+J[i:j, 0, 4])``). The results are bit for bit those of the line: the expression's tree
+is Python's parse of that very line, each operation the ufunc Python's operator calls,
+on the same operands in the same order. Anything the rewriting does not know (a power,
+a comparison) keeps the line as it was.
 """
 
 from __future__ import annotations
@@ -25,9 +25,7 @@ _OPERATORS: dict[type, tuple[str, str]] = {
     ast.Mult: ("*", "multiply"),
     ast.Div: ("/", "divide"),
 }
-"""Python operators numpy computes in place: their symbol and ufunc."""
-
-_COMMUTATIVE = (ast.Add, ast.Mult)
+"""Python's operators of the printed expressions: their symbol and numpy ufunc."""
 
 
 class _Unknown(Exception):
@@ -80,59 +78,34 @@ class _Writer:
             text = ast.unparse(node)
             return (text if _is_signed_number(node) else f"({text})"), False
         if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
-            return self._negative(node, last)
+            x = self.value(node.operand)
+            return self._apply("_np.negative", [x], f"-{x[0]}", last)
         if isinstance(node, ast.BinOp) and type(node.op) in _OPERATORS:
-            return self._binary(node, last)
+            left, right = self.value(node.left), self.value(node.right)
+            symbol, ufunc = _OPERATORS[type(node.op)]
+            text = f"{left[0]} {symbol} {right[0]}"
+            return self._apply(f"_np.{ufunc}", [left, right], text, last)
         if isinstance(node, ast.Call) and _is_ufunc(node):
-            return self._call(node, last)
+            values = [self.value(a) for a in node.args]
+            function = ast.unparse(node.func)
+            text = f"{function}({', '.join(t for t, _ in values)})"
+            return self._apply(function, values, text, last)
         raise _Unknown
 
-    def _negative(self, node: ast.UnaryOp, last: bool) -> tuple[str, bool]:
-        x, own = self.value(node.operand)
-        if last and self.into:
-            self.lines.append(f"_np.negative({x}, {self.into})")
-            return self.into, True
-        if own:
-            self.lines.append(f"_np.negative({x}, {x})")
-            return x, True
-        name = self.new()
-        self.lines.append(f"{name} = -{x}")
-        return name, True
-
-    def _binary(self, node: ast.BinOp, last: bool) -> tuple[str, bool]:
-        left, left_own = self.value(node.left)
-        right, right_own = self.value(node.right)
-        symbol, ufunc = _OPERATORS[type(node.op)]
-        if last and self.into:
-            self.lines.append(f"_np.{ufunc}({left}, {right}, {self.into})")
-            return self.into, True
-        if left_own:
-            self.lines.append(f"{left} {symbol}= {right}")
-            return left, True
-        if right_own and isinstance(node.op, _COMMUTATIVE):
-            self.lines.append(f"{right} {symbol}= {left}")
-            return right, True
-        if right_own:
-            self.lines.append(f"_np.{ufunc}({left}, {right}, {right})")
-            return right, True
-        name = self.new()
-        self.lines.append(f"{name} = {left} {symbol} {right}")
-        return name, True
-
-    def _call(self, node: ast.Call, last: bool) -> tuple[str, bool]:
-        values = [self.value(a) for a in node.args]
-        arguments = ", ".join(text for text, _ in values)
-        function = ast.unparse(node.func)
-        mine = [text for text, own in values if own]
-        if last and self.into:
-            self.lines.append(f"{function}({arguments}, {self.into})")
-            return self.into, True
-        if mine:  # a ufunc may write over its own input
-            self.lines.append(f"{function}({arguments}, {mine[0]})")
-            return mine[0], True
-        name = self.new()
-        self.lines.append(f"{name} = {function}({arguments})")
-        return name, True
+    def _apply(
+        self, ufunc: str, operands: list[tuple[str, bool]], text: str, last: bool
+    ) -> tuple[str, bool]:
+        """One operation: ``ufunc`` of the operands written into the output view (the
+        statement's last operation), else over the first operand this statement made,
+        else ``text`` (the operation in Python's syntax) into a new array."""
+        mine = [name for name, own in operands if own]
+        out = self.into if last and self.into else mine[0] if mine else None
+        if out is None:
+            out = self.new()
+            self.lines.append(f"{out} = {text}")
+        else:
+            self.lines.append(f"{ufunc}({', '.join(t for t, _ in operands)}, {out})")
+        return out, True
 
 
 def _is_signed_number(node: ast.AST) -> bool:

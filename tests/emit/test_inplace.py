@@ -73,11 +73,11 @@ def test_arrays_are_reused_and_outputs_written_into():
     assert statements("x7", "c2*x0 - s0*s2") == [
         "x7 = c2 * x0",
         "_t1 = s0 * s2",
-        "x7 -= _t1",
+        "_np.subtract(x7, _t1, x7)",
         "del _t1",
     ]
-    # the right operand reused: + and * swap exactly, - and / keep their order
-    assert statements("x6", "0.333 + 0.316*c1") == ["x6 = 0.316 * c1", "x6 += 0.333"]
+    # the operands keep their order; the array written over is the first one made here
+    assert statements("x6", "0.333 + 0.316*c1") == ["x6 = 0.316 * c1", "_np.add(0.333, x6, x6)"]
     assert statements("v", "x1 - x2*x3") == ["v = x2 * x3", "_np.subtract(x1, v, v)"]
     assert statements(None, "x19*x58 - x21*x57", into="J[i:j, 0, 4]") == [
         "_t1 = x19 * x58",
