@@ -18,7 +18,15 @@ from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers import REPO
-from tests.helpers.robots import GRAVITY, KINEMATICS, SHA, import_source, panda_model, panda_request
+from tests.helpers.robots import (
+    GRAVITY,
+    KINEMATICS,
+    SHA,
+    import_source,
+    panda_model,
+    panda_request,
+    python_module,
+)
 
 
 @pytest.fixture(scope="module")
@@ -61,8 +69,8 @@ def test_unlimited_joints_are_infinite(tmp_path):
 
 
 def test_only_requested_functions(panda_source, tmp_path):
-    kin = import_source(emit_module(panda_request(kinds=KINEMATICS)), tmp_path / "k.py", "k")
-    grav = import_source(emit_module(panda_request(kinds=GRAVITY)), tmp_path / "g.py", "g")
+    kin = python_module(panda_request(kinds=KINEMATICS), tmp_path, "k")
+    grav = python_module(panda_request(kinds=GRAVITY), tmp_path, "g")
     assert not hasattr(kin, "gravity") and not hasattr(kin, "gravmodel_panda")
     assert not hasattr(grav, "fk") and not hasattr(grav, "kinmodel_panda")
     q = np.linspace(-1, 1, 7)
@@ -72,7 +80,7 @@ def test_only_requested_functions(panda_source, tmp_path):
 
 
 def test_prefix_names_the_seed_functions(tmp_path):
-    mod = import_source(emit_module(panda_request(prefix="my_")), tmp_path / "p.py", "p")
+    mod = python_module(panda_request(prefix="my_"), tmp_path, "p")
     assert hasattr(mod, "kinmodel_my_panda") and hasattr(mod, "gravmodel_my_panda")
 
 

@@ -50,14 +50,12 @@ def ball_arm_request(floating: bool, name: str, kinds: frozenset[str]) -> Any:
 
 def ball_arm(folder: Path, floating: bool, name: str, kinds: frozenset[str]) -> tuple[Any, Any]:
     """(MuJoCo model, generated module) of ``ball_arm_request``."""
-    from hatch_kinmodels.emit import emit_module
     from tests.helpers import require
-    from tests.helpers.robots import import_source
+    from tests.helpers.robots import python_module
 
     mujoco = require("mujoco")
     m = mujoco.MjModel.from_xml_string(ball_arm_mjcf(floating))
-    request = ball_arm_request(floating, name, kinds)
-    return m, import_source(emit_module(request), folder / f"{name}.py", name)
+    return m, python_module(ball_arm_request(floating, name, kinds), folder, name)
 
 
 def pinocchio_ball_arm(folder: Path, floating: bool) -> Any:

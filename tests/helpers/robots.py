@@ -495,6 +495,38 @@ def import_source(source: str, path: Path, name: str = "genmod"):
     return import_path(path, name)
 
 
+def python_module(request: Any, folder: Path, name: str | None = None, derivation: Any = None):
+    """The Python module of ``request`` (from ``derivation`` when given), written to
+    ``folder`` and imported as ``name`` (default: the request's name)."""
+    from hatch_kinmodels.emit import emit_module
+
+    name = request.name if name is None else name
+    return import_source(emit_module(request, derivation), folder / f"{name}.py", name)
+
+
+def generate_module(
+    folder: Path, model: RobotModel, base: str, tip: str, name: str, frames=(), **fields
+):
+    """The Python module of the request ``name`` for ``model`` from ``base`` to ``tip`` and
+    ``frames`` (``fields``: the request's other fields), written to ``folder`` and imported."""
+    from hatch_kinmodels.derive import ModelRequest
+
+    request = ModelRequest(name=name, model=model, base=base, tip=tip, frames=frames, **fields)
+    return python_module(request, folder)
+
+
+def assert_batch_is_its_rows(mod, calls, atol: float = 1e-12) -> None:
+    """Each ``(function name, batch arguments)`` of ``calls``: the batch's result has a row
+    per configuration, each within ``atol`` of the call on that row's arguments alone."""
+    for name, args in calls:
+        f = getattr(mod, name)
+        batch = f(*args)
+        for k in range(len(args[0])):
+            one = f(*(x[k] for x in args))
+            assert batch.shape == (len(args[0]), *one.shape), name
+            np.testing.assert_allclose(batch[k], one, rtol=0, atol=atol, err_msg=name)
+
+
 def import_path(path: Path, name: str = "genmod"):
     """Import the file ``path`` as module ``name`` (not left in ``sys.modules``)."""
     spec = importlib.util.spec_from_file_location(name, path)

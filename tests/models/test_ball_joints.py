@@ -12,13 +12,12 @@ import numpy as np
 import pytest
 
 from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import DescriptionError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
 from tests.helpers.ball_joints import ball_arm, ball_arm_request
 from tests.helpers.ball_joints import ball_arm_mjcf as mjcf
-from tests.helpers.robots import import_source
+from tests.helpers.robots import assert_batch_is_its_rows, python_module
 
 TOL = 1e-9
 
@@ -125,7 +124,7 @@ def test_coriolis_like_pinocchios_spherical_joint(tmp_path):
     req = ModelRequest(
         name="sph", model=model, base="world", tip="tip", kinds=frozenset({"dynamics", "coriolis"})
     )
-    mod = import_source(emit_module(req), tmp_path / "sph.py", "sph")
+    mod = python_module(req, tmp_path, "sph")
     pm, here = pin.Model(), pin.SE3.Identity()
     at = pin.SE3(np.eye(3), np.array([0.1, 0.0, 0.2]))
     j1 = pm.addJoint(0, pin.JointModelRZ(), at, "j1")
@@ -157,18 +156,15 @@ def test_a_batch_equals_its_rows(arm):
     rng = np.random.default_rng(4)
     rows = [state(rng, mod) for _ in range(3)]
     Q, V, A = (np.array([r[k] for r in rows]) for k in range(3))
-    for name, args in (
+    calls = [
         ("jacobian", (Q,)),
         ("mass_matrix", (Q,)),
         ("coriolis_matrix", (Q, V)),
         ("forward_dynamics", (Q, V, A)),
         ("integrate", (Q, V)),
         ("difference", (Q, Q[::-1])),
-    ):
-        f = getattr(mod, name)
-        batch = f(*args)
-        for k in range(3):
-            np.testing.assert_allclose(batch[k], f(*(x[k] for x in args)), atol=1e-12)
+    ]
+    assert_batch_is_its_rows(mod, calls)
 
 
 def test_ik_refuses_ball_joints():

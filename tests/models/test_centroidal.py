@@ -14,6 +14,7 @@ Python one.
 from __future__ import annotations
 
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 import pytest
@@ -24,16 +25,14 @@ from hatch_kinmodels.errors import DescriptionError
 from tests.helpers import REPO, require
 from tests.helpers.centroidal import MujocoCentroidal, PinocchioCentroidal
 from tests.helpers.dynamics import with_payload
-from tests.helpers.robots import import_source, random_model, to_mjcf
+from tests.helpers.robots import generate_module, import_source, random_model, to_mjcf
 
 TOL = 1e-9
 KINDS = frozenset({"centroidal"})
 require("pinocchio")
 
 
-def generate(tmp_path, model, base, tip, name, kinds=KINDS, **kw):
-    request = ModelRequest(name=name, model=model, base=base, tip=tip, kinds=kinds, **kw)
-    return import_source(emit_module(request), tmp_path / f"{name}.py", name)
+generate = partial(generate_module, kinds=KINDS)
 
 
 def states(n: int, seed: int, count: int = 2):
@@ -254,7 +253,7 @@ def test_with_dynamics_the_composite_inertias_are_shared(tmp_path):
 
     model, base, tip = random_model(0, n=3)
     both = frozenset({"dynamics", "centroidal"})
-    mod = generate(tmp_path, model, base, tip, "both", both)
+    mod = generate(tmp_path, model, base, tip, "both", kinds=both)
     alone = generate(tmp_path, model, base, tip, "alone")
     q, qd = states(mod.NJ, 3, count=1)
     assert_close(mod.centroidal_bias(q[0], qd[0]), alone.centroidal_bias(q[0], qd[0]), "bias")

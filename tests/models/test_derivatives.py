@@ -14,6 +14,7 @@ per vector) equal its single calls bit for bit.
 from __future__ import annotations
 
 import re
+from functools import partial
 
 import numpy as np
 import pytest
@@ -22,16 +23,14 @@ from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.emit import emit_module
 from tests.helpers import REPO, require
 from tests.helpers.dynamics import PinocchioDynamics, with_payload
-from tests.helpers.robots import DYNAMICS, import_source, random_model
+from tests.helpers.robots import DYNAMICS, generate_module, import_source, random_model
 
 TOL = 1e-9
 KINDS = DYNAMICS | {"derivatives"}
 require("pinocchio")
 
 
-def generate(tmp_path, model, base, tip, name, **kw):
-    request = ModelRequest(name=name, model=model, base=base, tip=tip, kinds=KINDS, **kw)
-    return import_source(emit_module(request), tmp_path / f"{name}.py", name)
+generate = partial(generate_module, kinds=KINDS)
 
 
 def states(n: int, seed: int, count: int = 2):

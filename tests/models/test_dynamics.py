@@ -13,13 +13,12 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from functools import partial
 
 import numpy as np
 import pytest
 
-from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.describe.mjcf import model_from_mujoco
-from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.model import Joint, Link, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform
 from tests.helpers import require
@@ -29,15 +28,13 @@ from tests.helpers.dynamics import (
     mjcf_with_armature,
     with_payload,
 )
-from tests.helpers.robots import CORIOLIS, dh_robot, import_source, random_model
+from tests.helpers.robots import CORIOLIS, dh_robot, generate_module, random_model
 
 TOL = 1e-9
 require("pinocchio")
 
 
-def generate(tmp_path, model, base, tip, name, **kw):
-    request = ModelRequest(name=name, model=model, base=base, tip=tip, kinds=CORIOLIS, **kw)
-    return import_source(emit_module(request), tmp_path / f"{name}.py", name)
+generate = partial(generate_module, kinds=CORIOLIS)
 
 
 def rates(mod, seed):

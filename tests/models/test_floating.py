@@ -18,7 +18,6 @@ import numpy as np
 import pytest
 
 from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.verify.checks import full_inertia
 from tests.helpers import require
@@ -28,7 +27,11 @@ from tests.helpers.floating import (
     random_state,
     unit_q,
 )
-from tests.helpers.robots import import_source, random_model
+from tests.helpers.robots import (
+    assert_batch_is_its_rows,
+    python_module,
+    random_model,
+)
 
 TOL = 1e-9
 REPO = Path(__file__).resolve().parents[2]
@@ -53,8 +56,7 @@ REQUESTS = {
 def floating(request, tmp_path_factory):
     """(request, module) of a random floating tree (prismatic joints, mimic joints)."""
     req = REQUESTS[request.param]()
-    folder = tmp_path_factory.mktemp(req.name)
-    return req, import_source(emit_module(req), folder / f"{req.name}.py", req.name)
+    return req, python_module(req, tmp_path_factory.mktemp(req.name))
 
 
 def test_constants_say_what_q_and_v_hold(floating):
@@ -118,7 +120,7 @@ def test_a_batch_equals_its_rows(floating):
     rng = np.random.default_rng(5)
     rows = [random_state(rng, mod.NJ, mod.NV) for _ in range(4)]
     Q, V, A = (np.array([r[k] for r in rows]) for k in range(3))
-    for name, args in (
+    calls = [
         ("fk_frames", (Q,)),
         ("jacobian", (Q,)),
         ("gravity", (Q,)),
@@ -127,12 +129,8 @@ def test_a_batch_equals_its_rows(floating):
         ("inverse_dynamics", (Q, V, A)),
         ("forward_dynamics", (Q, V, A)),
         ("jacobian_dot", (Q, V)),
-    ):
-        f = getattr(mod, name)
-        batch = f(*args)
-        for k in range(len(rows)):
-            one = f(*(x[k] for x in args))
-            np.testing.assert_allclose(batch[k], one, rtol=0, atol=1e-12, err_msg=name)
+    ]
+    assert_batch_is_its_rows(mod, calls)
 
 
 def test_arguments_have_the_configuration_and_velocity_sizes(floating):
@@ -209,7 +207,7 @@ def quadruped(tmp_path_factory):
     spec = load_spec_file(EXAMPLE / "robot_specs" / "quadruped.toml", root=EXAMPLE)
     req = build_request(spec)
     folder = tmp_path_factory.mktemp("quadruped")
-    return req, import_source(emit_module(req), folder / "quadruped.py", "quadruped")
+    return req, python_module(req, folder, "quadruped")
 
 
 def test_the_free_joint_body_is_the_base(quadruped):
@@ -311,7 +309,7 @@ def test_errors_are_one_line(tmp_path, text, message):
 def test_a_fixed_base_module_says_so(tmp_path):
     model, base, tip = random_model(1, 2, 1)
     req = ModelRequest(name="fixed", model=model, base=base, tip=tip)
-    mod = import_source(emit_module(req), tmp_path / "fixed.py", "fixed")
+    mod = python_module(req, tmp_path, "fixed")
     assert mod.FLOATING is False and mod.NQ == mod.NV == mod.NJ
     assert "integrate" not in mod.__all__
 

@@ -20,7 +20,6 @@ import numpy as np
 import pytest
 
 from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.emit import emit_module
 from tests.helpers import require
 from tests.helpers.ball_joints import ball_arm as build_ball_arm
 from tests.helpers.dynamics import with_payload
@@ -30,7 +29,11 @@ from tests.helpers.floating import (
     random_floating_request,
     random_state,
 )
-from tests.helpers.robots import import_source, random_model
+from tests.helpers.robots import (
+    assert_batch_is_its_rows,
+    python_module,
+    random_model,
+)
 
 TOL = 1e-9
 REPO = Path(__file__).resolve().parents[2]
@@ -53,8 +56,7 @@ REQUESTS = {
 def floating(request, tmp_path_factory):
     """(request, module) of a random floating tree with the centroidal kind."""
     req = REQUESTS[request.param]()
-    folder = tmp_path_factory.mktemp(req.name)
-    return req, import_source(emit_module(req), folder / f"{req.name}.py", req.name)
+    return req, python_module(req, tmp_path_factory.mktemp(req.name))
 
 
 def assert_close(got, want, what, tol=TOL):
@@ -103,7 +105,7 @@ def test_a_payload_like_pinocchio(tmp_path):
     require("pinocchio")
     model, base, tip = random_model(5, 4, 2, mimic=False)
     req = ModelRequest(name="fcp", model=model, base=base, tip=tip, kinds=KINDS, floating=True)
-    mod = import_source(emit_module(req), tmp_path / "fcp.py", "fcp")
+    mod = python_module(req, tmp_path, "fcp")
     load, com = 0.9, (0.05, -0.02, 0.1)
     ref = PinocchioFloating(with_payload(model, tip, load, com), mod.JOINT_NAMES)
     q, v, _ = random_state(np.random.default_rng(2), mod.NJ, mod.NV)
@@ -115,12 +117,7 @@ def test_a_batch_equals_its_rows(floating):
     rng = np.random.default_rng(5)
     rows = [random_state(rng, mod.NJ, mod.NV) for _ in range(3)]
     Q, V = np.array([r[0] for r in rows]), np.array([r[1] for r in rows])
-    for name, args in [*((f, (Q,)) for f in FUNCTIONS), ("centroidal_bias", (Q, V))]:
-        f = getattr(mod, name)
-        batch = f(*args)
-        for k in range(len(rows)):
-            one = f(*(x[k] for x in args))
-            np.testing.assert_allclose(batch[k], one, rtol=0, atol=1e-12, err_msg=name)
+    assert_batch_is_its_rows(mod, [*((f, (Q,)) for f in FUNCTIONS), ("centroidal_bias", (Q, V))])
 
 
 @pytest.fixture(scope="module")
@@ -134,7 +131,7 @@ def quadruped(tmp_path_factory):
     assert "centroidal" in req.kinds, "the example's quadruped asks for the centroidal kind"
     req = dataclasses.replace(req, kinds=KINDS)
     folder = tmp_path_factory.mktemp("quadruped")
-    return req, import_source(emit_module(req), folder / "quadruped.py", "quadruped")
+    return req, python_module(req, folder, "quadruped")
 
 
 def test_the_quadruped_like_mujoco_subtrees(quadruped):

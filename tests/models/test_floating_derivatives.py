@@ -16,7 +16,6 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from hatch_kinmodels.emit import emit_module
 from tests.helpers import REPO, require
 from tests.helpers.ball_joints import (
     ball_arm_request,
@@ -30,7 +29,7 @@ from tests.helpers.floating import (
     random_state,
     tangent_central,
 )
-from tests.helpers.robots import import_source
+from tests.helpers.robots import python_module
 
 TOL = 1e-9
 KINDS = frozenset({"kinematics", "dynamics", "derivatives"})
@@ -51,8 +50,7 @@ TREES = {  # prismatic and mimic joints; no mimic joints and armature (for aba's
 def tree(request, tmp_path_factory):
     """(request, module) of a random floating tree with derivatives."""
     req = TREES[request.param]()
-    folder = tmp_path_factory.mktemp(req.name)
-    return req, import_source(emit_module(req), folder / f"{req.name}.py", req.name)
+    return req, python_module(req, tmp_path_factory.mktemp(req.name))
 
 
 @pytest.fixture(
@@ -71,7 +69,7 @@ def balls(request, tmp_path_factory):
     name = f"dball{int(request.param)}"
     req = ball_arm_request(request.param, name, KINDS)
     d = derive(req)
-    mod = import_source(emit_module(req, d), folder / f"{name}.py", name)
+    mod = python_module(req, folder, name, d)
     return mod, pinocchio_ball_arm(folder, request.param), (req, d)
 
 
@@ -201,7 +199,7 @@ def test_the_quadruped_like_pinocchio(tmp_path):
     example = REPO / "example_project"
     req = build_request(load_spec_file(example / "robot_specs" / "quadruped.toml", root=example))
     req = dataclasses.replace(req, kinds=frozenset(req.kinds | {"derivatives"}))
-    mod = import_source(emit_module(req), tmp_path / "quadd.py", "quadd")
+    mod = python_module(req, tmp_path, "quadd")
     m = pin.buildModelFromMJCF(str(example / "descriptions" / "quadruped.xml"))
     assert (m.nq, m.nv) == (mod.NQ, mod.NV)
     m.gravity.linear = np.asarray(mod.GRAVITY, dtype=float)

@@ -18,10 +18,9 @@ import pytest
 
 from hatch_kinmodels.derive import ModelRequest
 from hatch_kinmodels.describe.urdf import load_urdf
-from hatch_kinmodels.emit import emit_module
 from tests.helpers import require
 from tests.helpers.floating import PinocchioFloating, random_state
-from tests.helpers.robots import import_source
+from tests.helpers.robots import python_module
 
 ROBOTS = {
     "solo12": ("solo_description/robots/solo12.urdf", ("FL_FOOT", "FR_FOOT", "HL_FOOT", "HR_FOOT")),
@@ -51,7 +50,7 @@ def test_legged_robot_like_pinocchio(name, tmp_path):
         name=name, model=model, base=model.root, tip=feet[0], frames=feet[1:],
         kinds=frozenset({"kinematics", "dynamics", "coriolis"}), floating=True,
     )  # fmt: skip
-    mod = import_source(emit_module(req), tmp_path / f"{name}.py", name)
+    mod = python_module(req, tmp_path, name)
     assert (mod.NQ, mod.NV) == (19, 18)
     ref = PinocchioFloating(model, mod.JOINT_NAMES)
     full = pin.buildModelFromUrdf(str(path), pin.JointModelFreeFlyer())

@@ -15,22 +15,18 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from hatch_kinmodels.derive import ModelRequest
-from hatch_kinmodels.emit import emit_module
 from hatch_kinmodels.errors import KinModelsError
 from hatch_kinmodels.model import Joint, Link, Mimic, RobotModel
 from hatch_kinmodels.model.transforms import as_matrix4, make_transform, rpy_to_matrix
 from tests.helpers import require
 from tests.helpers.dynamics import MujocoDynamics, PinocchioDynamics, assert_frames_like_mujoco
-from tests.helpers.robots import CORIOLIS, import_source, random_model, to_mjcf
+from tests.helpers.robots import CORIOLIS, generate_module, random_model, to_mjcf
 
 TOL = 1e-9
 require("pinocchio")
 
 
-def generate(tmp_path, model, base, tip, name, frames=(), **kw):
-    request = ModelRequest(name=name, model=model, base=base, tip=tip, frames=frames, **kw)
-    return import_source(emit_module(request), tmp_path / f"{name}.py", name)
+generate = generate_module
 
 
 def _origin(xyz, rpy=(0.0, 0.0, 0.0)):
