@@ -79,9 +79,9 @@ def _requests() -> dict[str, ModelRequest]:
 REQUESTS = _requests()
 
 
-SLOW_REQUESTS = frozenset({"panda", "tree2", "grav", "hand"})
+SLOW_REQUESTS = frozenset({"panda", "tree2", "grav", "hand", "dh"})
 """Compiled only in the full run (the Panda with dynamics alone compiles for ~10 s); the
-inner loop keeps a tree with dynamics, the frames tree, DH and kinematics-only."""
+inner loop keeps a tree with dynamics, the frames tree and kinematics-only."""
 
 
 @pytest.fixture(

@@ -25,7 +25,13 @@ from hatch_kinmodels.errors import DescriptionError
 from tests.helpers import REPO, require
 from tests.helpers.centroidal import MujocoCentroidal, PinocchioCentroidal
 from tests.helpers.dynamics import with_payload
-from tests.helpers.robots import generate_module, import_source, random_model, to_mjcf
+from tests.helpers.robots import (
+    generate_module,
+    import_source,
+    python_module,
+    random_model,
+    to_mjcf,
+)
 
 TOL = 1e-9
 KINDS = frozenset({"centroidal"})
@@ -252,16 +258,18 @@ def test_with_dynamics_the_composite_inertias_are_shared(tmp_path):
     from hatch_kinmodels.derive import derive
 
     model, base, tip = random_model(0, n=3)
-    both = frozenset({"dynamics", "centroidal"})
-    mod = generate(tmp_path, model, base, tip, "both", kinds=both)
-    alone = generate(tmp_path, model, base, tip, "alone")
+    both, dynamics = frozenset({"dynamics", "centroidal"}), frozenset({"dynamics"})
+    requests = {
+        kinds: ModelRequest(name, model, base, tip, kinds=kinds)
+        for name, kinds in (("both", both), ("alone", KINDS), ("dyn", dynamics))
+    }
+    derived = {kinds: derive(request) for kinds, request in requests.items()}
+    mod = python_module(requests[both], tmp_path, derivation=derived[both])
+    alone = python_module(requests[KINDS], tmp_path, derivation=derived[KINDS])
     q, qd = states(mod.NJ, 3, count=1)
     assert_close(mod.centroidal_bias(q[0], qd[0]), alone.centroidal_bias(q[0], qd[0]), "bias")
-    sizes = {
-        kinds: len(derive(ModelRequest("s", model, base, tip, kinds=kinds)).assignments)
-        for kinds in (KINDS, frozenset({"dynamics"}), both)
-    }
-    assert sizes[both] < sizes[KINDS] + sizes[frozenset({"dynamics"})]
+    sizes = {kinds: len(d.assignments) for kinds, d in derived.items()}
+    assert sizes[both] < sizes[KINDS] + sizes[dynamics]
 
 
 @pytest.mark.compiler

@@ -52,9 +52,10 @@ REQUESTS = {
 }
 
 
-@pytest.fixture(scope="module", params=sorted(REQUESTS))
+@pytest.fixture(scope="module", params=["mimic", pytest.param("plain", marks=pytest.mark.seeds)])
 def floating(request, tmp_path_factory):
-    """(request, module) of a random floating tree with the centroidal kind."""
+    """(request, module) of a random floating tree with the centroidal kind (the inner
+    loop's the first)."""
     req = REQUESTS[request.param]()
     return req, python_module(req, tmp_path_factory.mktemp(req.name))
 

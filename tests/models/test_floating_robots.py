@@ -38,7 +38,7 @@ def robots_folder() -> Path:
     return Path(str(dist.locate_file("cmeel.prefix/share/example-robot-data/robots")))
 
 
-@pytest.mark.parametrize("name", sorted(ROBOTS))
+@pytest.mark.parametrize("name", ["go1", pytest.param("solo12", marks=pytest.mark.seeds)])
 def test_legged_robot_like_pinocchio(name, tmp_path):
     pin = require("pinocchio")
     relative, feet = ROBOTS[name]

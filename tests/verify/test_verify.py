@@ -221,7 +221,10 @@ def test_a_wrong_world_pose_is_caught_by_the_free_joint(quadruped_spec):
 # -- ball joints ---------------------------------------------------------------------------
 
 
-@pytest.mark.parametrize("floating", [False, True], ids=["fixed", "floating"])
+@pytest.mark.parametrize(
+    "floating",
+    [pytest.param(False, id="fixed", marks=pytest.mark.seeds), pytest.param(True, id="floating")],
+)
 def test_ball_joints_verify_and_a_wrong_column_is_named(tmp_path, floating):
     """An arm with two ball joints (MJCF): verify passes it, fixed or floating, and names
     the ball joint's axis of a wrong Jacobian column."""
