@@ -1,15 +1,16 @@
-"""numpy statements that reuse their temporaries: ``x = a*b - c*d`` as in-place operations.
+"""numpy statements that reuse their arrays: ``x = a*b - c*d`` as in-place operations.
 
 A batch expression printed as one line (``x7 = c2*x0 - s0*s2``) makes numpy allocate a
 new array for every operation and, for an output entry, copy the last one into the
-strided output. ``statements`` writes the same operations, in the same order on the
-same operands, as three-address code that computes into arrays it already holds
-(``x7 = c2 * x0``, ``_t1 = s0 * s2``, ``_np.subtract(x7, _t1, x7)``) and writes an
-output entry's last operation straight into the output (``_np.subtract(_t1, _t2,
-J[i:j, 0, 4])``). The results are bit for bit those of the line: the expression's tree
-is Python's parse of that very line, each operation the ufunc Python's operator calls,
-on the same operands in the same order. Anything the rewriting does not know (a power,
-a comparison) keeps the line as it was.
+strided output. ``statements`` computes a binding's expression into the array of its
+first operation and applies the rest there (``x7 = c2*x0``, ``x7 -= s0*s2``), and writes
+an output entry's last operation straight into the output
+(``_np.subtract(x19*x58, x21*x57, J[i:j, 0, 4])``). The results are bit for bit those
+of the line: the tree is Python's parse of that very line, every operand is that line's
+own text, and every operation is the ufunc Python's operator calls, on the same
+operands, the only exchange being of the two operands of ``+`` or ``*``, which is exact
+in IEEE arithmetic. An operation the rewriting does not know (a power) is assigned as
+it was.
 """
 
 from __future__ import annotations
@@ -27,94 +28,73 @@ _OPERATORS: dict[type, tuple[str, str]] = {
 }
 """Python's operators of the printed expressions: their symbol and numpy ufunc."""
 
-
-class _Unknown(Exception):
-    """The expression holds a node the rewriting leaves alone."""
+_COMMUTATIVE = (ast.Add, ast.Mult)
 
 
 class _Writer:
-    """The lines of one statement: ``target`` takes the first new array, or the output
-    view ``into`` takes the last operation."""
+    """The lines of one statement over the parse of ``text``."""
 
-    def __init__(self, target: str | None, into: str | None, scalars: Collection[str]) -> None:
-        self.target, self.into, self.scalars = target, into, scalars
-        self.lines: list[str] = []
-        self.temporaries: list[str] = []
+    def __init__(self, text: str, scalars: Collection[str]) -> None:
+        self.text, self.scalars = text, scalars
+        self.tree = ast.parse(text, mode="eval").body
         self.arrays: set[int] = set()  # the ids of the tree's nodes that are arrays
+        self._mark(self.tree)
+        self.lines: list[str] = []
 
-    def new(self) -> str:
-        """A name for a new array: the target first, then ``_t1``, ``_t2`` ..."""
-        if self.target is not None and self.target not in self.temporaries:
-            name = self.target
-        else:
-            name = f"_t{len(self.temporaries) + (self.target is None)}"
-        self.temporaries.append(name)
-        return name
-
-    def mark(self, node: ast.AST) -> bool:
-        """Record which nodes of ``node``'s tree are arrays (they read a name that is not a
-        number: not a scalar argument, not a module such as ``_np``); whether it is one."""
+    def _mark(self, node: ast.AST) -> bool:
+        """Record which nodes are arrays (they read a name that is not a number: not a
+        scalar argument, not a module such as ``_np``); whether ``node`` is one."""
         if isinstance(node, ast.Name):
             array = node.id not in self.scalars and not node.id.startswith("_")
         else:
             array = False
             for child in ast.iter_child_nodes(node):
-                array = self.mark(child) or array
+                array = self._mark(child) or array
         if array:
             self.arrays.add(id(node))
         return array
 
-    def is_array(self, node: ast.AST) -> bool:
-        return id(node) in self.arrays
+    def source(self, node: ast.AST) -> str:
+        """``node``'s own text in the line (a whole expression wherever it is used)."""
+        segment = ast.get_source_segment(self.text, node)
+        assert segment is not None
+        return segment
 
-    def value(self, node: ast.AST, last: bool = False) -> tuple[str, bool]:
-        """The text of ``node``'s value and whether it is an array this statement made
-        (so later operations may overwrite it); ``last`` writes it into ``into``."""
-        if isinstance(node, ast.Name):
-            return node.id, False
-        if isinstance(node, ast.Constant):
-            return repr(node.value), False
-        if not self.is_array(node):  # numbers only: as it was, as one operand
-            text = ast.unparse(node)
-            return (text if _is_signed_number(node) else f"({text})"), False
-        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
-            x = self.value(node.operand)
-            return self._apply("_np.negative", [x], f"-{x[0]}", last)
+    def computed(self, node: ast.AST) -> bool:
+        """Whether ``node`` is an array that an operation makes (not a name)."""
+        return id(node) in self.arrays and not isinstance(node, ast.Name)
+
+    def operation(self, node: ast.AST) -> tuple[str, list[ast.AST]] | None:
+        """``node`` as (ufunc, operands) when it is an operation on arrays numpy can write
+        into a given array; None otherwise."""
+        if not self.computed(node):
+            return None
         if isinstance(node, ast.BinOp) and type(node.op) in _OPERATORS:
-            left, right = self.value(node.left), self.value(node.right)
-            symbol, ufunc = _OPERATORS[type(node.op)]
-            text = f"{left[0]} {symbol} {right[0]}"
-            return self._apply(f"_np.{ufunc}", [left, right], text, last)
+            return f"_np.{_OPERATORS[type(node.op)][1]}", [node.left, node.right]
+        if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            return "_np.negative", [node.operand]
         if isinstance(node, ast.Call) and _is_ufunc(node):
-            values = [self.value(a) for a in node.args]
-            function = ast.unparse(node.func)
-            text = f"{function}({', '.join(t for t, _ in values)})"
-            return self._apply(function, values, text, last)
-        raise _Unknown
+            return ast.unparse(node.func), list(node.args)
+        return None
 
-    def _apply(
-        self, ufunc: str, operands: list[tuple[str, bool]], text: str, last: bool
-    ) -> tuple[str, bool]:
-        """One operation: ``ufunc`` of the operands written into the output view (the
-        statement's last operation), else over the first operand this statement made,
-        else ``text`` (the operation in Python's syntax) into a new array."""
-        mine = [name for name, own in operands if own]
-        out = self.into if last and self.into else mine[0] if mine else None
-        if out is None:
-            out = self.new()
-            self.lines.append(f"{out} = {text}")
-        else:
-            self.lines.append(f"{ufunc}({', '.join(t for t, _ in operands)}, {out})")
-        return out, True
-
-
-def _is_signed_number(node: ast.AST) -> bool:
-    """``-0.316``: an operand that needs no parentheses next to ``+ - * /``."""
-    return (
-        isinstance(node, ast.UnaryOp)
-        and isinstance(node.op, ast.USub)
-        and isinstance(node.operand, ast.Constant)
-    )
+    def into(self, target: str, node: ast.AST) -> None:
+        """Lines computing ``node`` into the new array ``target``: the first operation of
+        the first computed operand makes it, the others apply there."""
+        found = self.operation(node)
+        mine = [k for k, x in enumerate(found[1]) if self.computed(x)] if found else []
+        if not found or not mine:
+            self.lines.append(f"{target} = {self.source(node)}")
+            return
+        ufunc, operands = found
+        first = mine[0]
+        self.into(target, operands[first])
+        if isinstance(node, ast.BinOp):
+            other = self.source(operands[1 - first])
+            if first == 0 or isinstance(node.op, _COMMUTATIVE):
+                self.lines.append(f"{target} {_OPERATORS[type(node.op)][0]}= {other}")
+                return
+        texts = [target if k == first else self.source(x) for k, x in enumerate(operands)]
+        self.lines.append(f"{ufunc}({', '.join(texts)}, {target})")
 
 
 def _is_ufunc(node: ast.Call) -> bool:
@@ -136,18 +116,14 @@ def statements(
     into the output view ``into`` (``J[i:j, 0, 4]``), reusing the arrays they make.
 
     ``scalars`` names the arguments that are numbers, not arrays (a payload's mass): an
-    operation on numbers alone stays as it is. Temporaries (``_t1`` ...) are deleted at
-    the end; the target keeps its array."""
-    plain = [f"{into} = {text}" if into else f"{target} = {text}"]
-    writer = _Writer(target, into, scalars)
-    try:
-        tree = ast.parse(text, mode="eval").body
-        writer.mark(tree)
-        result, own = writer.value(tree, last=True)
-    except _Unknown:
-        return plain
-    if not own or (target is not None and result != target):
-        return plain  # a name, a number, or an expression of numbers only
-    lines = writer.lines
-    temporaries = [t for t in writer.temporaries if t != target]
-    return [*lines, "del " + ", ".join(temporaries)] if temporaries else lines
+    operation on numbers alone stays as it is."""
+    writer = _Writer(text, scalars)
+    if into is None:
+        assert target is not None
+        writer.into(target, writer.tree)
+        return writer.lines
+    found = writer.operation(writer.tree)
+    if found is None:
+        return [f"{into} = {text}"]
+    ufunc, operands = found
+    return [f"{ufunc}({', '.join(writer.source(x) for x in operands)}, {into})"]

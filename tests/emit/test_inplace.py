@@ -53,47 +53,41 @@ def test_statements_compute_the_lines_bits(seed):
     for _ in range(150):
         text = _expression(rng, rng.randint(1, 5))
         expected = eval(text, dict(scope))
-        if np.ndim(expected) == 0:  # numbers only: the line as it is
-            assert statements("y", text, NUMBERS) == [f"y = {text}"]
-            continue
+        lines = statements("y", text, NUMBERS)
+        if np.ndim(expected) == 0:  # numbers only: one assignment
+            assert len(lines) == 1 and lines[0].startswith("y = "), lines
         names = dict(scope)
-        exec("\n".join(statements("y", text, NUMBERS)), names)
+        exec("\n".join(lines), names)
         assert np.array_equal(_bits(names["y"]), _bits(expected)), text
         assert not any(k.startswith("_t") for k in names), "temporaries are deleted"
         out = np.full((64, 3), 7.0)
         names = {**scope, "out": out}
         exec("\n".join(statements(None, text, NUMBERS, into="out[:, 1]")), names)
-        assert np.array_equal(_bits(out[:, 1]), _bits(expected)), text
+        assert np.array_equal(_bits(out[:, 1]), _bits(np.broadcast_to(expected, 64))), text
         assert (out[:, [0, 2]] == 7.0).all()
         for name in ARRAYS:  # the arguments are read, never written
             assert np.array_equal(scope[name], names[name])
 
 
 def test_arrays_are_reused_and_outputs_written_into():
-    assert statements("x7", "c2*x0 - s0*s2") == [
-        "x7 = c2 * x0",
-        "_t1 = s0 * s2",
-        "_np.subtract(x7, _t1, x7)",
-        "del _t1",
-    ]
-    # the operands keep their order; the array written over is the first one made here
-    assert statements("x6", "0.333 + 0.316*c1") == ["x6 = 0.316 * c1", "_np.add(0.333, x6, x6)"]
-    assert statements("v", "x1 - x2*x3") == ["v = x2 * x3", "_np.subtract(x1, v, v)"]
+    assert statements("x7", "c2*x0 - s0*s2") == ["x7 = c2*x0", "x7 -= s0*s2"]
+    assert statements("x17", "-c3*x1 - s3*x7") == ["x17 = -c3", "x17 *= x1", "x17 -= s3*x7"]
+    # + and * take their computed operand first (exact); - and / keep their order
+    assert statements("x6", "0.333 + 0.316*c1") == ["x6 = 0.316*c1", "x6 += 0.333"]
+    assert statements("v", "x1 - x2*x3") == ["v = x2*x3", "_np.subtract(x1, v, v)"]
     assert statements(None, "x19*x58 - x21*x57", into="J[i:j, 0, 4]") == [
-        "_t1 = x19 * x58",
-        "_t2 = x21 * x57",
-        "_np.subtract(_t1, _t2, J[i:j, 0, 4])",
-        "del _t1, _t2",
+        "_np.subtract(x19*x58, x21*x57, J[i:j, 0, 4])"
     ]
     assert statements(None, "-x32", into="T[i:j, 0, 2]") == ["_np.negative(x32, T[i:j, 0, 2])"]
-    assert statements("w", "_np.sqrt(x1*x1)") == ["w = x1 * x1", "_np.sqrt(w, w)"]
+    assert statements("w", "_np.sqrt(x1*x1)") == ["w = x1*x1", "_np.sqrt(w, w)"]
+    assert statements("z", "x1**3 + x2") == ["z = x1**3", "z += x2"]  # a power: assigned
     # numbers alone are one operand
-    assert statements("y", "(load + com0)*x3", NUMBERS) == ["y = (load + com0) * x3"]
+    assert statements("y", "(load + com0)*x3", NUMBERS) == ["y = (load + com0)*x3"]
 
 
 @pytest.mark.parametrize(
     "text",
-    ["x1", "x1**3 + x2", "load*com0", "abs(x1) + x2"],
+    ["x1", "x1**3", "load*com0", "abs(x1)"],
 )
 def test_what_needs_no_rewriting_keeps_its_line(text):
     assert statements("y", text, NUMBERS) == [f"y = {text}"]
