@@ -2,8 +2,8 @@
 
 A batch expression printed as one line (``x7 = c2*x0 - s0*s2``) makes numpy allocate a
 new array for every operation and, for an output entry, copy the last one into the
-strided output. ``statements`` computes a binding's expression into the array of its
-first operation and applies the rest there (``x7 = c2*x0``, ``x7 -= s0*s2``), and writes
+strided output. ``binding`` computes a binding's expression into the array of its first
+operation and applies the rest there (``x7 = c2*x0``, ``x7 -= s0*s2``); ``output`` writes
 an output entry's last operation straight into the output
 (``_np.subtract(x19*x58, x21*x57, J[i:j, 0, 4])``). The results are bit for bit those
 of the line: the tree is Python's parse of that very line, every operand is that line's
@@ -18,7 +18,7 @@ from __future__ import annotations
 import ast
 from collections.abc import Collection
 
-__all__ = ["statements"]
+__all__ = ["binding", "output"]
 
 _OPERATORS: dict[type, tuple[str, str]] = {
     ast.Add: ("+", "add"),
@@ -109,21 +109,22 @@ def _is_ufunc(node: ast.Call) -> bool:
     )
 
 
-def statements(
-    target: str | None, text: str, scalars: Collection[str] = (), into: str | None = None
-) -> list[str]:
-    """The lines computing the batch expression ``text`` into ``target`` (a new name) or
-    into the output view ``into`` (``J[i:j, 0, 4]``), reusing the arrays they make.
-
-    ``scalars`` names the arguments that are numbers, not arrays (a payload's mass): an
-    operation on numbers alone stays as it is."""
+def binding(target: str, text: str, scalars: Collection[str] = ()) -> list[str]:
+    """The lines computing the batch expression ``text`` into the new array ``target``,
+    reusing the array its first operation makes. ``scalars`` names the arguments that are
+    numbers, not arrays (a payload's mass): an operation on numbers alone stays as it is."""
     writer = _Writer(text, scalars)
-    if into is None:
-        assert target is not None
-        writer.into(target, writer.tree)
-        return writer.lines
+    writer.into(target, writer.tree)
+    return writer.lines
+
+
+def output(view: str, text: str, scalars: Collection[str] = ()) -> str:
+    """The line writing the batch expression ``text`` into the output ``view``
+    (``J[i:j, 0, 4]``): its last operation's ufunc with ``view`` as the output, or an
+    assignment of a name or a number."""
+    writer = _Writer(text, scalars)
     found = writer.operation(writer.tree)
     if found is None:
-        return [f"{into} = {text}"]
+        return f"{view} = {text}"
     ufunc, operands = found
-    return [f"{ufunc}({', '.join(writer.source(x) for x in operands)}, {into})"]
+    return f"{ufunc}({', '.join(writer.source(x) for x in operands)}, {view})"

@@ -36,9 +36,9 @@ from ..routines.model import (
     SeedPose,
 )
 from ..routines.routine import Argument, ArgumentKind, Doc, Output, Routine
+from . import inplace
 from .expressions import BatchPrinter, ScalarPrinter, float_literal
 from .ik import python_solver
-from .inplace import statements
 from .runtime import Helper, helper
 
 __all__ = ["PythonModulePrinter", "literal"]
@@ -427,15 +427,15 @@ class PythonModulePrinter(Printer):
                 if not e.free_symbols:
                     fixed.append(f"    {output.name}[:, {where}] = {self.batch.doprint(e)}")
                 else:
-                    into = f"{output.name}[i:j, {where}]"
-                    lines = statements(None, self.batch.doprint(e), numbers, into)
-                    body.append((lines, e.free_symbols))
+                    view = f"{output.name}[i:j, {where}]"
+                    line = inplace.output(view, self.batch.doprint(e), numbers)
+                    body.append(([line], e.free_symbols))
         loop: list[tuple[list[str], set[Any]]] = []
         for a in arrays:
             names = ", ".join(str(s) for s in a.symbols) + ("," if a.size == 1 else "")
             loop.append(([f"{names} = _np.ascontiguousarray({a.name}[i:j].T)"], set(a.symbols)))
         loop += [
-            (statements(str(s), self.batch.doprint(e), numbers), {s, *e.free_symbols})
+            (inplace.binding(str(s), self.batch.doprint(e), numbers), {s, *e.free_symbols})
             for s, e in routine.bindings
         ]
         loop += body

@@ -12,7 +12,7 @@ import random
 import numpy as np
 import pytest
 
-from hatch_kinmodels.emit.inplace import statements
+from hatch_kinmodels.emit.inplace import binding, output
 
 ARRAYS = ("a0", "a1", "a2", "x3")
 NUMBERS = ("load", "com0")
@@ -53,7 +53,7 @@ def test_statements_compute_the_lines_bits(seed):
     for _ in range(150):
         text = _expression(rng, rng.randint(1, 5))
         expected = eval(text, dict(scope))
-        lines = statements("y", text, NUMBERS)
+        lines = binding("y", text, NUMBERS)
         if np.ndim(expected) == 0:  # numbers only: one assignment
             assert len(lines) == 1 and lines[0].startswith("y = "), lines
         names = dict(scope)
@@ -62,7 +62,7 @@ def test_statements_compute_the_lines_bits(seed):
         assert not any(k.startswith("_t") for k in names), "temporaries are deleted"
         out = np.full((64, 3), 7.0)
         names = {**scope, "out": out}
-        exec("\n".join(statements(None, text, NUMBERS, into="out[:, 1]")), names)
+        exec(output("out[:, 1]", text, NUMBERS), names)
         assert np.array_equal(_bits(out[:, 1]), _bits(np.broadcast_to(expected, 64))), text
         assert (out[:, [0, 2]] == 7.0).all()
         for name in ARRAYS:  # the arguments are read, never written
@@ -70,19 +70,18 @@ def test_statements_compute_the_lines_bits(seed):
 
 
 def test_arrays_are_reused_and_outputs_written_into():
-    assert statements("x7", "c2*x0 - s0*s2") == ["x7 = c2*x0", "x7 -= s0*s2"]
-    assert statements("x17", "-c3*x1 - s3*x7") == ["x17 = -c3", "x17 *= x1", "x17 -= s3*x7"]
+    assert binding("x7", "c2*x0 - s0*s2") == ["x7 = c2*x0", "x7 -= s0*s2"]
+    assert binding("x17", "-c3*x1 - s3*x7") == ["x17 = -c3", "x17 *= x1", "x17 -= s3*x7"]
     # + and * take their computed operand first (exact); - and / keep their order
-    assert statements("x6", "0.333 + 0.316*c1") == ["x6 = 0.316*c1", "x6 += 0.333"]
-    assert statements("v", "x1 - x2*x3") == ["v = x2*x3", "_np.subtract(x1, v, v)"]
-    assert statements(None, "x19*x58 - x21*x57", into="J[i:j, 0, 4]") == [
-        "_np.subtract(x19*x58, x21*x57, J[i:j, 0, 4])"
-    ]
-    assert statements(None, "-x32", into="T[i:j, 0, 2]") == ["_np.negative(x32, T[i:j, 0, 2])"]
-    assert statements("w", "_np.sqrt(x1*x1)") == ["w = x1*x1", "_np.sqrt(w, w)"]
-    assert statements("z", "x1**3 + x2") == ["z = x1**3", "z += x2"]  # a power: assigned
+    assert binding("x6", "0.333 + 0.316*c1") == ["x6 = 0.316*c1", "x6 += 0.333"]
+    assert binding("v", "x1 - x2*x3") == ["v = x2*x3", "_np.subtract(x1, v, v)"]
+    written = "_np.subtract(x19*x58, x21*x57, J[i:j, 0, 4])"
+    assert output("J[i:j, 0, 4]", "x19*x58 - x21*x57") == written
+    assert output("T[i:j, 0, 2]", "-x32") == "_np.negative(x32, T[i:j, 0, 2])"
+    assert binding("w", "_np.sqrt(x1*x1)") == ["w = x1*x1", "_np.sqrt(w, w)"]
+    assert binding("z", "x1**3 + x2") == ["z = x1**3", "z += x2"]  # a power: assigned
     # numbers alone are one operand
-    assert statements("y", "(load + com0)*x3", NUMBERS) == ["y = (load + com0)*x3"]
+    assert binding("y", "(load + com0)*x3", NUMBERS) == ["y = (load + com0)*x3"]
 
 
 @pytest.mark.parametrize(
@@ -90,5 +89,5 @@ def test_arrays_are_reused_and_outputs_written_into():
     ["x1", "x1**3", "load*com0", "abs(x1)"],
 )
 def test_what_needs_no_rewriting_keeps_its_line(text):
-    assert statements("y", text, NUMBERS) == [f"y = {text}"]
-    assert statements(None, text, NUMBERS, into="T[i:j, 0]") == [f"T[i:j, 0] = {text}"]
+    assert binding("y", text, NUMBERS) == [f"y = {text}"]
+    assert output("T[i:j, 0]", text, NUMBERS) == f"T[i:j, 0] = {text}"
