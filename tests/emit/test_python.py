@@ -207,6 +207,39 @@ def test_import_defines_only(panda_source):
             assert isinstance(node.value, ast.Constant)
 
 
+def test_the_quick_look_at_out_passes_only_what_the_full_check_accepts(panda_source, tmp_path):
+    """``_fits`` (one configuration's out=) says yes only to distinct arrays of the exact
+    shapes, float64, C-contiguous, aligned, writeable, sharing no memory; everything else
+    goes to the full check (``_outs``), which then accepts it or raises."""
+    mod = import_source(panda_source, tmp_path / "fits.py", "fits")
+    shapes = ((3,), (3,))
+    memory = np.empty(6)
+    readonly = np.empty(3)
+    readonly.flags.writeable = False
+    a = np.empty(3)
+    passes = {
+        "two arrays": (a, np.empty(3)),
+        "two views of one buffer, apart": (memory[:3], memory[3:]),
+    }
+    refused = {
+        "one array twice": (a, a),
+        "overlapping views": (memory[:3], memory[1:4]),
+        "a list": [a, np.empty(3)],
+        "a read-only array": (a, readonly),
+        "a strided view": (a, np.empty(6)[::2]),
+        "float32": (a, np.empty(3, np.float32)),
+        "big-endian": (a, np.empty(3, ">f8")),
+        "a wrong shape": (a, np.empty((3, 1))),
+        "a subclass": (a, np.empty(3).view(np.matrix)),
+    }
+    for what, out in passes.items():
+        assert mod._fits(out, shapes), what
+        mod._outs(out, shapes, ("a", "b"), ())  # the full check agrees
+    for what, out in refused.items():
+        assert not mod._fits(out, shapes), what
+    assert mod._fits(a, ((3,),)) and not mod._fits(readonly, ((3,),))
+
+
 @pytest.mark.skipif(
     shutil.which("ruff") is None and not Path(sys.executable).with_name("ruff").exists(),
     reason="ruff not installed",
