@@ -549,8 +549,7 @@ def _with_dels(lines: list[tuple[list[str], set[Any]]], keep: set[Any]) -> list[
 
     Each statement (its lines) comes with the symbols it mentions; every symbol but those
     in ``keep`` (the arguments shared by the batch) is deleted after its last use, in the
-    order of its name's letters, then its number (with the statement's own temporaries,
-    when it ends deleting them).
+    order of its name's letters, then its number.
     """
     last: dict[Any, int] = {}
     for i, (_, names) in enumerate(lines):
@@ -564,11 +563,7 @@ def _with_dels(lines: list[tuple[list[str], set[Any]]], keep: set[Any]) -> list[
     for i, (statement, _) in enumerate(lines):
         out.extend(statement)
         if i in dying:
-            names = ", ".join(sorted(dying[i], key=_name_order))
-            if out[-1].startswith("del "):
-                out[-1] += ", " + names
-            else:
-                out.append("del " + names)
+            out.append("del " + ", ".join(sorted(dying[i], key=_name_order)))
     return out
 
 

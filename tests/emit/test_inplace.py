@@ -59,7 +59,7 @@ def test_statements_compute_the_lines_bits(seed):
         names = dict(scope)
         exec("\n".join(lines), names)
         assert np.array_equal(_bits(names["y"]), _bits(expected)), text
-        assert not any(k.startswith("_t") for k in names), "temporaries are deleted"
+        assert set(names) - set(scope) == {"y", "__builtins__"}, "no other name is bound"
         out = np.full((64, 3), 7.0)
         names = {**scope, "out": out}
         exec(output("out[:, 1]", text, NUMBERS), names)
